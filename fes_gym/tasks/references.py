@@ -1,0 +1,143 @@
+"""Reference trajectories: each returns angle, rate and acceleration at time ``t`` (rad, s).
+
+All references accept a float or a numpy array of times and return ``(r, r_dot, r_ddot)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable, Sequence, Union
+
+import numpy as np
+
+Number = Union[float, np.ndarray]
+
+
+class Reference:
+    """Base class: ``ref(t) -> (r, r_dot, r_ddot)``."""
+
+    def __call__(self, t: Number) -> tuple[Number, Number, Number]:
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class Setpoints(Reference):
+    """Piecewise-constant setpoints: ``values[k]`` from ``times[k]`` (``values[0]`` before).
+
+    ``Setpoints(times=(5,), values=(0, 40deg))`` is the ch. 4 step (4.17).
+    """
+
+    times: tuple[float, ...]
+    values: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        if len(self.values) != len(self.times) + 1:
+            raise ValueError("Setpoints: 'values' must have one more entry than 'times' "
+                             f"(got {len(self.values)} values, {len(self.times)} times)")
+        if any(b <= a for a, b in zip(self.times, self.times[1:])):
+            raise ValueError(f"Setpoints: 'times' must increase strictly, got {self.times}")
+
+    def __call__(self, t: Number) -> tuple[Number, Number, Number]:
+        idx = np.searchsorted(np.asarray(self.times), t, side="right")
+        r = np.asarray(self.values)[idx]
+        zero = np.zeros_like(r, dtype=float)
+        if np.ndim(t) == 0:
+            return float(r), 0.0, 0.0
+        return r.astype(float), zero, zero
+
+
+@dataclass(frozen=True)
+class Sinusoid(Reference):
+    """``low + (high - low) (1 - cos(2 pi (t - start) / period)) / 2``: starts at ``low`` at rest.
+
+    Before ``start`` the reference stays at ``low``.
+    """
+
+    low: float
+    high: float
+    period: float
+    start: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not self.period > 0:
+            raise ValueError(f"Sinusoid: 'period' must be > 0 s, got {self.period}")
+
+    def __call__(self, t: Number) -> tuple[Number, Number, Number]:
+        w = 2.0 * math.pi / self.period
+        amp = 0.5 * (self.high - self.low)
+        tau = np.maximum(np.asarray(t, dtype=float) - self.start, 0.0)
+        on = np.asarray(t) >= self.start
+        r = self.low + amp * (1.0 - np.cos(w * tau))
+        rd = np.where(on, amp * w * np.sin(w * tau), 0.0)
+        rdd = np.where(on, amp * w * w * np.cos(w * tau), 0.0)
+        if np.ndim(t) == 0:
+            return float(r), float(rd), float(rdd)
+        return r, rd, rdd
+
+
+@dataclass(frozen=True)
+class Samples(Reference):
+    """A user trajectory given as samples, linearly interpolated (rate by finite differences)."""
+
+    times: tuple[float, ...]
+    values: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        if len(self.times) != len(self.values) or len(self.times) < 2:
+            raise ValueError("Samples: 'times' and 'values' need the same length, at least 2")
+        if any(b <= a for a, b in zip(self.times, self.times[1:])):
+            raise ValueError("Samples: 'times' must increase strictly")
+
+    def __call__(self, t: Number) -> tuple[Number, Number, Number]:
+        ts, vs = np.asarray(self.times), np.asarray(self.values)
+        r = np.interp(t, ts, vs)
+        slopes = np.diff(vs) / np.diff(ts)
+        k = np.clip(np.searchsorted(ts, t, side="right") - 1, 0, len(slopes) - 1)
+        rd = np.where((np.asarray(t) >= ts[0]) & (np.asarray(t) <= ts[-1]), slopes[k], 0.0)
+        if np.ndim(t) == 0:
+            return float(r), float(rd), 0.0
+        return r, rd, np.zeros_like(r)
+
+
+@dataclass(frozen=True)
+class FunctionReference(Reference):
+    """Wrap a user function ``f(t) -> r`` or ``f(t) -> (r, r_dot, r_ddot)``."""
+
+    fn: Callable[[float], Any]
+
+    def __call__(self, t: Number) -> tuple[Number, Number, Number]:
+        out = self.fn(t)
+        if isinstance(out, tuple):
+            if len(out) != 3:
+                raise ValueError("a reference function must return r or (r, r_dot, r_ddot)")
+            return out
+        if np.ndim(t) == 0:
+            return float(out), 0.0, 0.0
+        return out, np.zeros_like(out), np.zeros_like(out)
+
+
+_REFERENCE_TYPES = {"setpoints": Setpoints, "sinusoid": Sinusoid, "samples": Samples}
+_ANGLE_FIELDS = {"setpoints": ("values",), "sinusoid": ("low", "high"), "samples": ("values",)}
+
+
+def reference_from_mapping(spec: dict, where: str = "reference") -> Reference:
+    """Build a reference from ``{"type": ..., <fields>}``; angles given in degrees with ``*_deg``.
+
+    Example: ``{"type": "sinusoid", "low_deg": 10, "high_deg": 50, "period": 4}``.
+    """
+    spec = dict(spec)
+    kind = spec.pop("type", None)
+    if kind not in _REFERENCE_TYPES:
+        raise ValueError(f"{where}: field 'type' must be one of {sorted(_REFERENCE_TYPES)}, got {kind!r}")
+    for name in _ANGLE_FIELDS[kind]:
+        if f"{name}_deg" in spec:
+            v = spec.pop(f"{name}_deg")
+            spec[name] = tuple(math.radians(x) for x in v) if isinstance(v, Sequence) else math.radians(v)
+    for k in ("times", "values"):
+        if k in spec:
+            spec[k] = tuple(float(x) for x in spec[k])
+    try:
+        return _REFERENCE_TYPES[kind](**spec)
+    except TypeError as exc:
+        raise ValueError(f"{where}: {exc}") from exc
