@@ -134,6 +134,49 @@ def knee_step_kernel(form: str, backend: str = "math") -> Callable[..., tuple]:
     raise ValueError(f"backend must be 'math', 'numpy' or 'numba', got {backend!r}")
 
 
+@lru_cache(maxsize=None)
+def knee_batch_kernel(form: str) -> Callable[..., np.ndarray]:
+    """numba loop of the scalar RK4 step over a batch (the vector env's fast path).
+
+    ``batch(X (4, N), U (N,), I (N,), tau_d (N,), P_rows (N, N_PARAMS), h, n) -> X_next (4, N)``.
+    Each column gets exactly the arithmetic of :func:`knee_step_kernel` with ``"numba"``, so a
+    batch matches single environments bit for bit.
+    """
+    from ._jit import njit
+
+    step = knee_step_kernel(form, "numba")
+
+    def batch(X, U, I, tau_d, P_rows, h, n):
+        out = np.empty_like(X)
+        for j in range(X.shape[1]):
+            th, thd, a, mu = step(X[0, j], X[1, j], X[2, j], X[3, j], U[j], I[j], tau_d[j], P_rows[j], h, n)
+            out[0, j] = th
+            out[1, j] = thd
+            out[2, j] = a
+            out[3, j] = mu
+        return out
+
+    return njit(batch)
+
+
+@lru_cache(maxsize=None)
+def knee_gain_kernel(form: str, backend: str = "math") -> Callable[..., Any]:
+    """``gain(phi, phi_dot, c)``: FES torque per unit ``a * mu`` (N m), compiled like the step."""
+    if backend == "numba":
+        from ._jit import NUMBA_OPS, njit
+        return make_torque_functions(form, NUMBA_OPS, njit).gain
+    return make_torque_functions(form, NUMPY if backend == "numpy" else MATH).gain
+
+
+def default_backend() -> str:
+    """``"numba"`` where numba imports, else ``"math"`` (same results, ~25x slower steps)."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return "math"
+    return "numba"
+
+
 class InfeasibleTargetError(ValueError):
     """A requested equilibrium cannot be reached within the actuator ranges."""
 

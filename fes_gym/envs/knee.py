@@ -1,0 +1,327 @@
+"""Knee-extension rig environments: ``fes_gym/KneeFES-v0`` and ``fes_gym/KneeHybrid-v0``."""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Optional
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from ..errors import ConfigError
+from ..physiology.recruitment import stimulation_level
+from ..plants.knee import HALF_PI, M0, THETA_EQ, KneePlant, default_backend, knee_gain_kernel, knee_step_kernel
+from ..subjects import Subject, load_subject
+from .actuators import Actuator, EnvDescription
+from .knee_config import (
+    ELECTRODE_RESISTANCE_OHM, PULSE_WIDTH_S, STIM_FREQUENCY_HZ, KneeConfig,
+)
+
+MEASURED_OBS = ("theta", "theta_dot", "reference", "reference_dot", "reference_ddot", "last_stimulation")
+HYBRID_MEASURED_OBS = MEASURED_OBS + ("last_motor",)
+FULL_EXTRA_OBS = ("activation", "fatigue")
+RESET_OPTIONS = ("subject", "fatigue", "state")
+
+
+def check_action(action: Any, n: int) -> list[float]:
+    """Validate a normalized action: shape ``(n,)``, finite, inside [-1, 1]; else raise.
+
+    Returns the action as Python floats.
+    """
+    a = np.asarray(action, dtype=np.float64)
+    if a.shape != (n,):
+        raise ValueError(f"action must have shape ({n},), got {a.shape}")
+    values = a.tolist()
+    for v in values:
+        if not -1.0 <= v <= 1.0:  # also false for NaN
+            what = "finite" if not math.isfinite(v) else "in [-1, 1] (normalized; not clipped)"
+            raise ValueError(f"action must be {what}, got {values}")
+    return values
+
+
+_FES_POWER_GAIN = (STIM_FREQUENCY_HZ * PULSE_WIDTH_S * 1e-3) ** 2 * ELECTRODE_RESISTANCE_OHM
+MAX_ANGULAR_VELOCITY = 50.0  # rad/s: observation bound; faster motion terminates the episode
+MAX_REFERENCE_ACCEL = 1000.0  # rad/s^2: observation bound of reference_ddot
+
+
+def fes_power(stim_mA: Any) -> Any:
+    """Electrical stimulation power ``(f_s w_p I)^2 R_s`` (W) for amplitude ``I`` in mA."""
+    return _FES_POWER_GAIN * stim_mA * stim_mA
+
+
+class KneeEnv(gym.Env):
+    """Seated leg-extension rig with quadriceps FES and, for the hybrid env, a knee motor.
+
+    The plant is :class:`fes_gym.plants.KneePlant` (seed 000, ch. 4.1/6.1 with the fatigue state of
+    eq. 3.6). The public angle convention is the shank angle ``theta`` of ch. 4-6 (rad): ``theta +
+    theta_eq`` is the shank angle from vertical, extension positive; the anatomical knee angle is
+    ``phi = pi/2 - theta - theta_eq`` (0 = full extension). Tasks ("step to 40 deg") are in ``theta``.
+
+    ## Action Space
+    ``Box(-1, 1, (1,))`` for ``KneeFES-v0``, ``Box(-1, 1, (2,))`` ordered [stimulation, motor] for
+    ``KneeHybrid-v0``. The affine maps (``env.unwrapped.actuators``) are
+
+    | index | actuator | physical range | map |
+    |---|---|---|---|
+    | 0 | stimulation (normalized, Kirsch 2.7) | [0, 1] | ``u = (a + 1) / 2`` |
+    | 1 | motor current | [-i_max, i_max] A | ``i = a * i_max`` (torque ``K_m i``) |
+
+    Actions that are NaN, infinite, of the wrong shape or outside [-1, 1] raise ``ValueError``;
+    nothing is clipped.
+
+    ## Observation Space
+    ``Box`` of float32, ``"measured"`` mode (what the rig senses or the controller knows):
+
+    | index | observation | unit |
+    |---|---|---|
+    | 0 | theta | rad |
+    | 1 | theta_dot (bounded by 50 rad/s) | rad/s |
+    | 2-4 | reference, its rate and acceleration | rad, rad/s, rad/s^2 |
+    | 5 | last applied stimulation (normalized) | 1 |
+    | 6 | last motor current / i_max (hybrid only) | 1 |
+
+    ``observe="full"`` appends the hidden muscle states ``activation`` and ``fatigue`` (mu).
+
+    ## Rewards
+    ``r = -(w_tracking e^2 + w_stimulation u^2 + w_motor_power max(P_m, 0) + w_fatigue (1 - mu))``
+    per step, with ``e = reference - theta`` (rad), ``u`` the normalized stimulation, ``P_m = R i^2 +
+    K_m i theta_dot`` the motor's electrical input power (W) and ``1 - mu`` the lost force capacity.
+    Defaults ``reward_weights = {"tracking": 1.0, "stimulation": 0.05, "motor_power": 0.002,
+    "fatigue": 0.1}``: 1 rad^2 of error costs as much as 500 W of motor power.
+
+    ## Starting State
+    At rest at the passive equilibrium of the subject (plus load), ``a = 0``, ``mu =
+    initial_fatigue``; ``initial_angle_noise`` (rad) adds a uniform offset drawn from the env's
+    ``np_random``. ``reset(options=...)`` accepts ``subject`` (id, path, mapping, Subject),
+    ``fatigue`` (initial mu) and ``state`` ([theta, theta_dot, a, mu]).
+
+    ## Episode End
+    | condition | signal |
+    |---|---|
+    | knee angle leaves ``safe_knee_angle`` (default -5 to 115 deg), ``abs(theta_dot) > 50`` rad/s, or the state is not finite | ``terminated``, ``info["termination_reason"]`` |
+    | the task duration elapses | ``truncated`` |
+
+    ## Arguments
+    ``subject`` (id, path, mapping, Subject, or a callable ``rng -> Subject`` such as
+    :class:`~fes_gym.subjects.SubjectSampler` for per-episode subjects), ``task`` (name of
+    :data:`fes_gym.tasks.KNEE_TASKS`, a Task, a mapping, or a function ``t -> theta``), ``duration``
+    (s, overrides the task's), ``dt`` (control period, 0.01 s), ``substeps`` (RK4 substeps per
+    step, 2), ``observe``, ``reward_weights``, ``disturbance`` (impulses or ``t -> N m``, added to
+    the task's), ``added_load`` (``{mass, distance}``), ``fatigue`` (False holds mu),
+    ``initial_fatigue``, ``initial_angle_noise``, ``safe_knee_angle`` (rad), ``render_mode``
+    (``"rgb_array"``); hybrid only: ``i_max`` (9 A), ``K_m`` (6 N m/A), ``motor_resistance``
+    (1 ohm, assumed). Unknown names raise with the allowed list.
+
+    ## Info
+    Every ``reset``/``step`` returns, in SI units (angles in rad): ``time``, ``angle``,
+    ``knee_angle``, ``angular_velocity``, ``reference``, ``reference_dot``, ``reference_ddot``,
+    ``error``, ``stimulation`` (normalized, applied over the last step), ``stimulation_mA``,
+    ``activation``, ``fatigue``, ``fes_torque``, ``motor_current``, ``motor_torque``,
+    ``motor_power_W``, ``fes_power_W``, ``disturbance_torque``, ``subject``.
+
+    ## Version History
+    * v0: initial release.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
+    hybrid = False
+    env_id = "fes_gym/KneeFES-v0"
+
+    def __init__(self, render_mode: Optional[str] = None, **kwargs: Any) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ConfigError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        self.render_mode = render_mode
+        self.config = cfg = KneeConfig.from_kwargs(self.hybrid, kwargs)
+        self.actuators = self._make_actuators(cfg)
+        self.n_act = len(self.actuators)
+        self._rest_action = [-1.0, 0.0][: self.n_act]  # zero stimulation, zero current
+        names = HYBRID_MEASURED_OBS if self.hybrid else MEASURED_OBS
+        self.observation_names = names + (FULL_EXTRA_OBS if cfg.observe == "full" else ())
+        self.action_space = spaces.Box(-1.0, 1.0, (self.n_act,), dtype=np.float32)
+        self.observation_space = self._make_observation_space(self.observation_names)
+        self._times = cfg.time_grid()
+        self._n_steps = len(self._times) - 1
+        r, rd, rdd = cfg.task_obj.reference(self._times)
+        self._ref = (np.asarray(r, float), np.asarray(rd, float), np.asarray(rdd, float))
+        self._tau_d = cfg.disturbance_grid(self._times)
+        backend = default_backend()
+        self._backend = backend
+        self._plant: Optional[KneePlant] = None
+        self._plant_subject: Optional[Subject] = None
+        self._x = (0.0, 0.0, 0.0, 1.0)
+        self._k = 0
+        self._last = self._rest_action
+
+    # --- construction helpers (shared with the vector env) ------------------------------------
+    @staticmethod
+    def _make_actuators(cfg: KneeConfig) -> tuple[Actuator, ...]:
+        acts = (Actuator("stimulation", "stimulation", "1", 0.0, 1.0),)
+        if cfg.hybrid:
+            acts += (Actuator("motor", "motor", "A", -cfg.i_max, cfg.i_max),)
+        return acts
+
+    @staticmethod
+    def _make_observation_space(names: tuple[str, ...]) -> spaces.Box:
+        bounds = {"theta": math.pi, "reference": math.pi, "last_stimulation": 1.0, "last_motor": 1.0,
+                  "activation": 1.0, "fatigue": 1.0, "theta_dot": MAX_ANGULAR_VELOCITY,
+                  "reference_dot": MAX_ANGULAR_VELOCITY, "reference_ddot": MAX_REFERENCE_ACCEL}
+        high = np.array([bounds[n] for n in names], dtype=np.float32)
+        low = np.where(np.isin(names, ("last_stimulation", "activation", "fatigue")), 0.0, -high).astype(np.float32)
+        return spaces.Box(low, high, dtype=np.float32)
+
+    @property
+    def description(self) -> EnvDescription:
+        """What a policy may know before acting (see :mod:`baselines.base`)."""
+        return EnvDescription(
+            env_id=self.env_id, dt=self.config.dt, actuators=self.actuators,
+            observation_names=self.observation_names, observe=self.config.observe,
+            subject=self._plant_subject or self.config.fixed_subject, task=self.config.task_obj,
+            K_m=self.config.K_m if self.hybrid else None,
+        )
+
+    @property
+    def plant(self) -> KneePlant:
+        """The simulated plant of the current episode (load included)."""
+        if self._plant is None:
+            raise gym.error.ResetNeeded("call reset() before using the plant")
+        return self._plant
+
+    def _use_subject(self, subject: Subject) -> None:
+        if subject is not self._plant_subject:
+            self._plant_subject = subject
+            self._plant = self.config.plant_for(subject)
+            self._p = self._plant.p.copy() if self._backend == "numba" else self._plant._p_tuple
+            self._c = self._p[M0:M0 + 6]
+            self._theta_eq = float(self._plant.p[THETA_EQ])
+            self._rest = float(self._plant.equilibrium_angle())
+            self._step_kernel = knee_step_kernel(self._plant.form, self._backend)
+            self._gain_kernel = knee_gain_kernel(self._plant.form, self._backend)
+
+    # --- Gymnasium API ---------------------------------------------------------------------
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        super().reset(seed=seed)
+        options = dict(options or {})
+        unknown = sorted(set(options) - set(RESET_OPTIONS))
+        if unknown:
+            raise ConfigError(f"reset options: unknown key(s) {unknown}; allowed: {list(RESET_OPTIONS)}")
+        cfg = self.config
+        if "subject" in options:
+            self._use_subject(load_subject(options["subject"]))
+        elif cfg.sampler is not None:
+            self._use_subject(cfg.sampler(self.np_random))
+        else:
+            self._use_subject(cfg.fixed_subject)
+        mu0 = float(options.get("fatigue", cfg.initial_fatigue))
+        if not 0.0 < mu0 <= 1.0:
+            raise ConfigError(f"reset option 'fatigue' must be in (0, 1], got {mu0!r}")
+        theta0 = self._rest
+        if cfg.initial_angle_noise > 0:
+            theta0 += float(self.np_random.uniform(-cfg.initial_angle_noise, cfg.initial_angle_noise))
+        x = (theta0, 0.0, 0.0, mu0)
+        if "state" in options:
+            x = tuple(float(v) for v in options["state"])
+            if len(x) != 4 or not all(math.isfinite(v) for v in x) or not (0 <= x[2] <= 1 and 0 < x[3] <= 1):
+                raise ConfigError("reset option 'state' must be finite [theta, theta_dot, a in [0,1], mu in (0,1]]")
+        self._x = x
+        self._k = 0
+        self._last = self._rest_action
+        self._applied = (0.0, 0.0)
+        return self._observation(), self._info()
+
+    def step(self, action: Any):
+        if self._plant is None:
+            raise gym.error.ResetNeeded("call reset() before step()")
+        a = check_action(action, self.n_act)
+        u = 0.5 * (a[0] + 1.0)  # a is a list of floats
+        i = a[1] * self.config.i_max if self.hybrid else 0.0
+        cfg = self.config
+        th, thd, act, mu = self._x
+        self._x = self._step_kernel(th, thd, act, mu, u, i, self._tau_d[self._k], self._p,
+                                    cfg.dt / cfg.substeps, cfg.substeps)
+        self._k += 1
+        self._last = a
+        self._applied = (u, i)
+        th, thd, act, mu = self._x
+        e = self._ref[0][self._k] - th
+        p_motor = cfg.motor_resistance * i * i + cfg.K_m * i * thd if self.hybrid else 0.0
+        w = cfg.weights
+        reward = -(w["tracking"] * e * e + w["stimulation"] * u * u
+                   + w["motor_power"] * max(p_motor, 0.0) + w["fatigue"] * (1.0 - mu))
+        phi = HALF_PI - th - self._theta_eq
+        lo, hi = cfg.safe_knee_angle
+        info = self._info()
+        if not lo <= phi <= hi:  # also catches NaN
+            info["termination_reason"] = (
+                f"knee angle {math.degrees(phi):.1f} deg left the safe range "
+                f"[{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg")
+        elif not abs(thd) <= MAX_ANGULAR_VELOCITY:
+            info["termination_reason"] = f"angular velocity {thd:.1f} rad/s beyond {MAX_ANGULAR_VELOCITY} rad/s"
+        terminated = "termination_reason" in info
+        truncated = self._k >= self._n_steps
+        return self._observation(), float(reward), terminated, truncated, info
+
+    def _observation(self) -> np.ndarray:
+        th, thd, act, mu = self._x
+        k = self._k
+        obs = [th, thd, self._ref[0][k], self._ref[1][k], self._ref[2][k], 0.5 * (self._last[0] + 1.0)]
+        if self.hybrid:
+            obs.append(self._last[1])
+        if self.config.observe == "full":
+            obs += [act, mu]
+        return np.array(obs, dtype=np.float32)
+
+    def _info(self) -> dict[str, Any]:
+        th, thd, act, mu = self._x
+        k = self._k
+        u, i = self._applied if k else (0.0, 0.0)
+        cfg = self.config
+        phi = HALF_PI - th - self._theta_eq
+        subj = self._plant_subject
+        stim_mA = float(stimulation_level(u, subj["I_t"], subj["I_s"])) if u > 0 else 0.0
+        return {
+            "time": float(self._times[k]),
+            "angle": th,
+            "knee_angle": phi,
+            "angular_velocity": thd,
+            "reference": float(self._ref[0][k]),
+            "reference_dot": float(self._ref[1][k]),
+            "reference_ddot": float(self._ref[2][k]),
+            "error": float(self._ref[0][k] - th),
+            "stimulation": u,
+            "stimulation_mA": stim_mA,
+            "activation": act,
+            "fatigue": mu,
+            "fes_torque": self._gain_kernel(phi, -thd, self._c) * act * mu,
+            "motor_current": i,
+            "motor_torque": cfg.K_m * i if self.hybrid else 0.0,
+            "motor_power_W": (cfg.motor_resistance * i * i + cfg.K_m * i * thd) if self.hybrid else 0.0,
+            "fes_power_W": fes_power(stim_mA),
+            "disturbance_torque": float(self._tau_d[k - 1]) if k else 0.0,
+            "subject": subj.id,
+        }
+
+    def render(self) -> Optional[np.ndarray]:
+        if self.render_mode != "rgb_array":
+            return None
+        from .rendering import render_knee
+
+        th, _, _, mu = self._x
+        return render_knee(
+            theta=th, reference=float(self._ref[0][self._k]), theta_eq=self._theta_eq,
+            stimulation=self._applied[0] if self._k else 0.0, fatigue=mu,
+            motor_current=self._applied[1] if self.hybrid and self._k else None,
+            i_max=self.config.i_max if self.hybrid else None, time=float(self._times[self._k]),
+        )
+
+
+class KneeFESEnv(KneeEnv):
+    __doc__ = KneeEnv.__doc__
+    hybrid = False
+    env_id = "fes_gym/KneeFES-v0"
+
+
+class KneeHybridEnv(KneeEnv):
+    __doc__ = KneeEnv.__doc__
+    hybrid = True
+    env_id = "fes_gym/KneeHybrid-v0"

@@ -1,0 +1,156 @@
+"""Keyword arguments of the knee environments, parsed and validated once for single and vector envs."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Any, Callable, Mapping, Optional
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..plants.knee import DEFAULT_K_M, KneePlant
+from ..subjects import Subject, load_subject
+from ..tasks import AddedLoad, Impulse, Task, make_task
+
+REWARD_TERMS = ("tracking", "stimulation", "motor_power", "fatigue")
+DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1}
+
+# Stimulation pulse train of Table 2.1 and an assumed skin-electrode load, for FES power
+# P = (f_s * w_p * I)^2 * R_s (shared/design.md, "Metrics the field reports").
+STIM_FREQUENCY_HZ = 35.0
+PULSE_WIDTH_S = 400e-6
+ELECTRODE_RESISTANCE_OHM = 1000.0  # assumed
+
+
+@dataclass
+class KneeConfig:
+    """Validated knee-environment settings (see the env docstrings for meanings)."""
+
+    hybrid: bool
+    subject: Any = None
+    task: Any = None
+    duration: Optional[float] = None
+    dt: float = 0.01
+    substeps: int = 2
+    observe: str = "measured"
+    reward_weights: Mapping[str, float] = field(default_factory=dict)
+    disturbance: Any = None
+    added_load: Any = None
+    fatigue: bool = True
+    initial_fatigue: float = 1.0
+    initial_angle_noise: float = 0.0
+    safe_knee_angle: tuple[float, float] = (math.radians(-5.0), math.radians(115.0))
+    i_max: float = 9.0
+    K_m: float = DEFAULT_K_M
+    motor_resistance: float = 1.0
+
+    # Derived in __post_init__.
+    task_obj: Task = field(init=False)
+    weights: dict = field(init=False)
+    sampler: Optional[Callable] = field(init=False, default=None)
+    fixed_subject: Optional[Subject] = field(init=False, default=None)
+    extra_disturbance: Optional[Callable[[float], float]] = field(init=False, default=None)
+    load: Optional[AddedLoad] = field(init=False, default=None)
+
+    def __post_init__(self) -> None:
+        if self.subject is None:
+            self.subject = "kirsch2016/SCI" if self.hybrid else "kirsch2016/P1"
+        if self.task is None:
+            self.task = "ch6_step" if self.hybrid else "ch4_step"
+        if callable(self.subject) and not isinstance(self.subject, (str, Subject)):
+            self.sampler = self.subject
+        else:
+            try:
+                self.fixed_subject = load_subject(self.subject)
+            except ValueError as exc:
+                raise ConfigError(f"subject: {exc}") from exc
+        if self.duration is not None and not (isinstance(self.duration, (int, float)) and self.duration > 0):
+            raise ConfigError(f"duration must be a positive number of seconds, got {self.duration!r}")
+        try:
+            self.task_obj = make_task(self.task, self.duration)
+        except ValueError as exc:
+            raise ConfigError(str(exc)) from exc
+        if self.task_obj.hybrid_only and not self.hybrid:
+            raise ConfigError(f"task {self.task_obj.name!r} needs the knee motor: use fes_gym/KneeHybrid-v0")
+        if not (isinstance(self.dt, (int, float)) and 1e-4 <= self.dt <= 0.1):
+            raise ConfigError(f"dt must be in [0.0001, 0.1] s, got {self.dt!r}")
+        if not (isinstance(self.substeps, int) and 1 <= self.substeps <= 100):
+            raise ConfigError(f"substeps must be an integer in [1, 100], got {self.substeps!r}")
+        if self.observe not in ("measured", "full"):
+            raise ConfigError(f"observe must be 'measured' or 'full', got {self.observe!r}")
+        unknown = sorted(set(self.reward_weights) - set(REWARD_TERMS))
+        if unknown:
+            raise ConfigError(f"reward_weights: unknown term(s) {unknown}; allowed: {list(REWARD_TERMS)}")
+        self.weights = {**DEFAULT_REWARD_WEIGHTS, **{k: float(v) for k, v in self.reward_weights.items()}}
+        if any(not (math.isfinite(w) and w >= 0) for w in self.weights.values()):
+            raise ConfigError(f"reward_weights must be finite and >= 0, got {self.weights}")
+        self.extra_disturbance = self._parse_disturbance(self.disturbance)
+        self.load = self.task_obj.added_load
+        if self.added_load is not None:
+            self.load = self.added_load if isinstance(self.added_load, AddedLoad) else AddedLoad(**self.added_load)
+        if not (0.0 < self.initial_fatigue <= 1.0):
+            raise ConfigError(f"initial_fatigue must be in (0, 1], got {self.initial_fatigue!r}")
+        if not (0.0 <= self.initial_angle_noise <= 0.5):
+            raise ConfigError(f"initial_angle_noise must be in [0, 0.5] rad, got {self.initial_angle_noise!r}")
+        lo, hi = self.safe_knee_angle
+        if not lo < hi:
+            raise ConfigError(f"safe_knee_angle must be (low, high) with low < high (rad), got {self.safe_knee_angle}")
+        if not (math.isfinite(self.i_max) and self.i_max > 0):
+            raise ConfigError(f"i_max must be a positive current in A, got {self.i_max!r}")
+        if not (math.isfinite(self.K_m) and self.K_m > 0):
+            raise ConfigError(f"K_m must be a positive motor constant in N m/A, got {self.K_m!r}")
+        if not (math.isfinite(self.motor_resistance) and self.motor_resistance >= 0):
+            raise ConfigError(f"motor_resistance must be >= 0 ohm, got {self.motor_resistance!r}")
+
+    @staticmethod
+    def _parse_disturbance(spec: Any) -> Optional[Callable[[float], float]]:
+        if spec is None:
+            return None
+        if callable(spec):
+            return spec
+        if isinstance(spec, (list, tuple)):
+            try:
+                impulses = tuple(i if isinstance(i, Impulse) else Impulse(**i) for i in spec)
+            except TypeError as exc:
+                raise ConfigError(f"disturbance: each impulse is {{time, torque, duration}}: {exc}") from exc
+            return lambda t: sum(imp(t) for imp in impulses)
+        raise ConfigError("disturbance must be None, a list of impulses {time, torque, duration} "
+                          f"or a function t -> torque (N m), got {type(spec).__name__}")
+
+    @classmethod
+    def from_kwargs(cls, hybrid: bool, kwargs: Mapping[str, Any]) -> "KneeConfig":
+        allowed = [f.name for f in fields(cls) if f.init and f.name != "hybrid"]
+        if not hybrid:
+            allowed = [a for a in allowed if a not in ("i_max", "K_m", "motor_resistance")]
+        unknown = sorted(set(kwargs) - set(allowed))
+        if unknown:
+            raise ConfigError(f"unknown keyword argument(s) {unknown} for the knee "
+                              f"{'hybrid' if hybrid else 'FES'} env; allowed: {allowed + ['render_mode']}")
+        return cls(hybrid=hybrid, **kwargs)
+
+    # --- per-episode pieces ----------------------------------------------------------------
+    def plant_for(self, subject: Subject) -> KneePlant:
+        """The simulated plant for ``subject``, including any added load."""
+        if self.load is not None and self.load.mass > 0:
+            subject = subject_with_load(subject, self.load)
+        return KneePlant(subject, K_m=self.K_m, fatigue=self.fatigue)
+
+    def time_grid(self) -> np.ndarray:
+        n = int(round(self.task_obj.duration / self.dt))
+        return np.arange(n + 1) * self.dt
+
+    def disturbance_grid(self, times: np.ndarray) -> np.ndarray:
+        tau = np.array([self.task_obj.disturbance(t) for t in times])
+        if self.extra_disturbance is not None:
+            tau = tau + np.array([float(self.extra_disturbance(t)) for t in times])
+        return tau
+
+
+def subject_with_load(subject: Subject, load: AddedLoad, g: float = 9.81) -> Subject:
+    """``subject`` with a point mass on the shank: ``J += m d^2``, ``m g l_c += m g d``."""
+    J = 1.0 / subject["alpha"]
+    mgl = subject["beta"] * J
+    J2 = J + load.mass * load.distance ** 2
+    return subject.with_values(id=f"{subject.id}+{load.mass:g}kg",
+                               alpha=1.0 / J2, beta=(mgl + load.mass * g * load.distance) / J2)
