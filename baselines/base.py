@@ -38,6 +38,19 @@ class Policy:
         """Normalized action for the current observation."""
         raise NotImplementedError
 
+    def to_action(self, stimulation: float = 0.0, motor_current: float = 0.0) -> np.ndarray:
+        """Normalized action for a physical command, saturated at the actuator limits.
+
+        Controllers saturate their own commands (as the dissertations' do); the env itself never
+        clips. ``stimulation`` is normalized in [0, 1], ``motor_current`` in A (ignored without motor).
+        """
+        out = []
+        for act in self.description.actuators:
+            value = stimulation if act.kind == "stimulation" else motor_current
+            value = min(max(float(value), act.low), act.high)
+            out.append(act.to_normalized(value))
+        return np.clip(np.array(out, dtype=np.float32), -1.0, 1.0)
+
     @property
     def stats(self) -> dict[str, Any]:
         """Per-episode diagnostics (e.g. ``solve_ms`` list for optimizing controllers)."""
