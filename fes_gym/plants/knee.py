@@ -244,7 +244,7 @@ class KneePlant:
         """Jacobians ``A = df/dx`` (4x4) and ``B = df/du`` (4x2) at ``(x, u)`` via casadi AD."""
         xs, us = ca.SX.sym("x", 4), ca.SX.sym("u", 2)
         f = self.casadi_rhs(xs, us)
-        jac = ca.Function("jac", [xs, us], [ca.jacobian(f, xs), ca.jacobian(f, us)])
+        jac = ca.Function("knee_jacobians", [xs, us], [ca.jacobian(f, xs), ca.jacobian(f, us)])
         A, B = jac(np.asarray(x, float), np.asarray(u, float))
         return np.array(A), np.array(B)
 
