@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import json
+from pathlib import Path
 
 import pytest
 import yaml
@@ -105,7 +106,7 @@ _DROP = object()
 @pytest.mark.parametrize("changes,field", [
     ({"d1": _DROP}, "d1"),                      # missing parameter
     ({"beta": "forty"}, "beta"),                # wrong type
-    ({"c0": "1e-10"}, "c0"),                    # YAML 1.1 reads 1e-10 (no dot) as a string
+    ({"c0": "1e-10"}, "c0"),                    # a string is not a number
     ({"alpha": True}, "alpha"),                 # bool is not a number
     ({"T_f": -1.0}, "T_f"),                     # negative time constant
     ({"T_r": 0.0}, "T_r"),
@@ -179,3 +180,16 @@ def test_nonexistent_path_and_unknown_id():
         load_subject("kirsch2016/P9")
     with pytest.raises(ValueError, match="Subject"):
         load_subject(42)
+
+
+def test_yaml_exponent_without_dot_reads_as_float(tmp_path):
+    # PyYAML's YAML 1.1 resolver would read 1e-10 as a string; subject files follow YAML 1.2.
+    text = (Path(__file__).parents[1] / "fes_gym/subjects/data/kirsch2016/P1.yaml").read_text()
+    path = tmp_path / "p1.yaml"
+    path.write_text(text.replace("value: 1.0e-10", "value: 1e-10"))
+    assert load_subject(str(path))["d3"] == 1e-10
+
+
+def test_missing_subject_file_is_a_value_error(tmp_path):
+    with pytest.raises(ValueError, match="does not exist"):
+        load_subject_file(tmp_path / "nope.yaml")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from functools import lru_cache
 from pathlib import Path
 from typing import Any, Mapping, Union
@@ -16,6 +17,17 @@ _FILE_KEYS = {"id", "plant", "muscle_form", "description", "assumptions", "param
 _PARAM_KEYS = {"value", "unit", "source"}
 
 SubjectLike = Union[str, Path, Mapping[str, Any], Subject]
+
+
+class _Yaml12FloatLoader(yaml.SafeLoader):
+    """SafeLoader that also reads ``1e-10`` (no dot) as a float, as YAML 1.2 and JSON do."""
+
+
+_Yaml12FloatLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
 
 
 @lru_cache(maxsize=None)
@@ -78,9 +90,11 @@ def subject_from_mapping(data: Mapping[str, Any], where: str = "subject mapping"
 def load_subject_file(path: Union[str, Path]) -> Subject:
     """Read a YAML or JSON subject file."""
     path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"subject file {path} does not exist")
     text = path.read_text()
     try:
-        data = json.loads(text) if path.suffix == ".json" else yaml.safe_load(text)
+        data = json.loads(text) if path.suffix == ".json" else yaml.load(text, Loader=_Yaml12FloatLoader)
     except (yaml.YAMLError, json.JSONDecodeError) as exc:
         raise ValueError(f"subject file {path}: not valid {'JSON' if path.suffix == '.json' else 'YAML'}: {exc}") from exc
     return subject_from_mapping(data, where=f"subject file {path}")
@@ -103,8 +117,6 @@ def load_subject(subject: SubjectLike) -> Subject:
             return _load_registered(key)
         path = Path(key)
         if path.suffix in (".yaml", ".yml", ".json"):
-            if not path.is_file():
-                raise ValueError(f"subject file {path} does not exist")
             return load_subject_file(path)
         raise ValueError(f"unknown subject {key!r}: use one of {list_subjects()}, "
                          "a path to a .yaml/.json file, or a mapping")
