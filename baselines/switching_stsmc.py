@@ -1,0 +1,284 @@
+"""Fatigue-switched FES/motor control: feedback linearization + variable-gain super-twisting.
+
+Seed 000 (Kirsch 2016), ch. 5. The knee dynamics (5.1)-(5.8) are feedback linearized (5.14) with
+the switched actuation gain ``B_sigma`` of (5.9): the quadriceps (``psi_l psi_v mu kappa_k``) while
+the muscle is fresh, the motor (``K_m kappa_m``) while it is fatigued. The linearized error system
+(5.15)-(5.18) is driven onto the sliding surface ``s = e2 + alpha e1`` by the variable-gain
+super-twisting algorithm (VGSTA, 5.19) with constant gains, as in ch. 5.4::
+
+    e1 = q_d - q,   e2 = e1_dot,   s = e2 + alpha e1
+    u2 = -alpha e2 + u3                                                         (5.17)
+    u3 = -k1 phi1(s) - z,  z_dot = k2 phi2(s)                                   (5.19)
+    phi1 = |s|^(1/2) sign(s) + k3 s,   phi2 = sign(s)/2 + 3/2 k3 |s|^(1/2) sign(s) + k3^2 s
+    tau  = J (q_d_ddot - u2) + G(q) - tau_p(q, q_dot)                           (5.14)
+    u1   = tau / B_sigma,   stimulation = kappa_k sigma_k u1,   current = kappa_m sigma_m u1
+
+``G = m g l_c sin(q + q_eq)`` and ``tau_p`` (5.2) come from the model instance given at reset
+(``-KneePlant.gravity_torque`` and ``KneePlant.passive_torque``), whose subject may differ from
+the plant's. ``J``, ``G`` and ``tau_p`` enter exactly as in (5.1); the muscle gain is the model's
+own form (the smooth ``gaussian`` one of ch. 5 for ``kirsch2016/SCI-ch5``; for the ``quadratic``
+form ``psi_l psi_v`` can reach 0 and is floored at 1e-3 N m, so the command saturates there).
+Because the applied inputs are ``kappa u1`` and ``u1`` is divided by ``B_sigma``, which contains
+``kappa``, the Table 5.2 scalings ``kappa_k = kappa_m = 1`` cancel in the closed loop; they are kept
+so that the law reads as (5.8)-(5.10).
+
+Switching (5.10) uses a logic-based domain ``F`` with hysteresis (ch. 5.4): FES -> motor when the
+*estimated* fatigue drops below ``mu_off`` (0.5), motor -> FES when it recovers above ``mu_on``
+(0.9). The estimate comes from an open-loop observer that integrates the model's activation law
+(2.6) and fatigue law (3.6 / 5.7, with the model's ``T_a``, ``T_f``, ``T_r``, ``mu_min``) from the
+stimulation actually applied (``info["stimulation"]``); the plant's true ``info["fatigue"]`` and
+``info["activation"]`` are never read.
+
+Two departures from ch. 5, both needed on this simulator:
+
+* **Activation dynamics.** Ch. 5 assumes stimulation acts on the muscle directly (below 5.5); the
+  plant keeps ``a_dot = (u - a)/T_a``. With ``activation_compensation`` the controller picks the
+  stimulation whose *mean* activation over the coming zero-order-hold interval (from the observed
+  activation) delivers the linearizing torque, and in motor mode subtracts the decaying FES torque
+  of the residual activation from the motor demand. The exact mean inversion makes the end-of-period
+  activation alternate (factor -0.85 per period for T_a = 0.02 s, dt = 0.01 s), which after a step
+  in demand (the switch back to FES) rings against ``u >= 0``; the stimulation is therefore capped
+  so that zero stimulation in the next period could still bring the mean back. Without compensation the
+  stimulation is set as if ``a = u`` (ch. 5's assumption).
+* **Discretization.** The text's result is a continuous-time simulation. The linear part of (5.19)
+  gives ``s_ddot + k1 k3 s_dot + k2 k3^2 s = 0``: with Table 5.2 gains a 589 rad/s oscillation
+  damped at 17 rad/s (``zeta = 0.03``). Sampled at 100 Hz with a forward-Euler integral
+  (``discretization="euler"``) the loop is unstable (the discrete characteristic polynomial has
+  constant term ``1 - h k1 k3 + h^2 k2 k3^2 = 35``). ``discretization="predictive"`` (default)
+  keeps the paper gains: at each sample it integrates (5.18)-(5.19) of the nominal linearized
+  system, ``s_dot = u3(s, z)``, from the measured ``s`` over the control period with
+  ``internal_substeps`` RK4 steps, and applies the constant ``u2`` that moves the real ``s`` to the
+  same end value (the exact zero-order-hold solution of ``s_dot = u2 + alpha e2``). At the sampling
+  instants ``(s, z)`` then follow the continuous VGSTA flow, whose stability is Theorem 2's.
+  When a command saturates, the integral state keeps its value (conditional integration), since
+  the predicted end point will not be reached.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping, Optional
+
+import numpy as np
+
+from .base import Policy
+
+DISCRETIZATIONS = ("predictive", "euler")
+_MIN_FES_GAIN = 1e-3  # N m: floor of psi_l psi_v (the quadratic form reaches 0; (5.14) divides by it)
+
+
+def _phi1(s: float, k3: float) -> float:
+    """``phi1(s) = |s|^(1/2) sign(s) + k3 s`` of (5.19)."""
+    return math.copysign(math.sqrt(abs(s)), s) + k3 * s
+
+
+def _phi2(s: float, k3: float) -> float:
+    """``phi2(s) = sign(s)/2 + 3/2 k3 |s|^(1/2) sign(s) + k3^2 s`` of (5.19) (``phi1 phi1'``, 5.20)."""
+    if s == 0.0:
+        return 0.0
+    r = math.sqrt(abs(s))
+    return math.copysign(0.5 + 1.5 * k3 * r, s) + k3 * k3 * s
+
+
+def vgsta_flow(s: float, z: float, k1: float, k2: float, k3: float, h: float, n: int) -> tuple[float, float]:
+    """Integrate the nominal closed loop ``s_dot = -k1 phi1(s) - z``, ``z_dot = k2 phi2(s)``.
+
+    (5.18) with (5.19) and constant gains; RK4 over ``n`` steps of ``h / n``. Returns ``(s, z)``.
+    """
+    dh = h / n
+    for _ in range(n):
+        a1, b1 = -k1 * _phi1(s, k3) - z, k2 * _phi2(s, k3)
+        s2, z2 = s + 0.5 * dh * a1, z + 0.5 * dh * b1
+        a2, b2 = -k1 * _phi1(s2, k3) - z2, k2 * _phi2(s2, k3)
+        s3, z3 = s + 0.5 * dh * a2, z + 0.5 * dh * b2
+        a3, b3 = -k1 * _phi1(s3, k3) - z3, k2 * _phi2(s3, k3)
+        s4, z4 = s + dh * a3, z + dh * b3
+        a4, b4 = -k1 * _phi1(s4, k3) - z4, k2 * _phi2(s4, k3)
+        s += dh / 6.0 * (a1 + 2.0 * (a2 + a3) + a4)
+        z += dh / 6.0 * (b1 + 2.0 * (b2 + b3) + b4)
+    return s, z
+
+
+class MuscleObserver:
+    """Open-loop activation and fatigue estimate from the applied stimulation (eqs. 2.6, 3.6/5.7).
+
+    ``(a, mu)`` is integrated with RK4 at steps of at most 5 ms under the zero-order-held
+    stimulation (the env's default scheme). Parameters are the controller's model, so a mismatched
+    model gives a mismatched estimate.
+    """
+
+    def __init__(self, T_a: float, T_f: float, T_r: float, mu_min: float, mu0: float = 1.0) -> None:
+        self.T_a, self.T_f, self.T_r, self.mu_min = float(T_a), float(T_f), float(T_r), float(mu_min)
+        self.a, self.mu = 0.0, float(mu0)
+
+    def _rates(self, a: float, mu: float, u: float) -> tuple[float, float]:
+        return ((u - a) / self.T_a,
+                (self.mu_min - mu) * a / self.T_f + (1.0 - mu) * (1.0 - a) / self.T_r)
+
+    def propagate(self, u: float, duration: float) -> None:
+        """Advance both states by ``duration`` (s) under constant stimulation ``u``."""
+        if duration <= 0.0:
+            return
+        n = max(1, math.ceil(duration / 0.005 - 1e-9))
+        h = duration / n
+        a, mu = self.a, self.mu
+        for _ in range(n):
+            ka1, km1 = self._rates(a, mu, u)
+            ka2, km2 = self._rates(a + 0.5 * h * ka1, mu + 0.5 * h * km1, u)
+            ka3, km3 = self._rates(a + 0.5 * h * ka2, mu + 0.5 * h * km2, u)
+            ka4, km4 = self._rates(a + h * ka3, mu + h * km3, u)
+            a += h / 6.0 * (ka1 + 2.0 * (ka2 + ka3) + ka4)
+            mu += h / 6.0 * (km1 + 2.0 * (km2 + km3) + km4)
+        self.a, self.mu = a, mu
+
+    def mean_activation_weight(self, h: float) -> float:
+        """``c`` with ``mean(a) = u + (a0 - u) c`` over a hold of ``h`` s: ``(T_a/h)(1 - e^(-h/T_a))``."""
+        return self.T_a / h * (1.0 - math.exp(-h / self.T_a))
+
+
+class SwitchingSTSMC(Policy):
+    """Ch. 5 fatigue-switched feedback-linearizing VGSTA controller for ``fes_gym/KneeHybrid-v0``.
+
+    Args:
+        alpha: sliding-surface slope (1/s), Table 5.2: 16.4.
+        k1, k2, k3: VGSTA gains of (5.19), Table 5.2: 0.58, 97.6, 59.6 (``k3 = 0``: plain
+            super-twisting).
+        kappa_k, kappa_m: control scalings of (5.9), Table 5.2: 1 (they cancel, see module doc).
+        mu_off: estimated fatigue below which FES hands over to the motor (ch. 5.4: 0.5).
+        mu_on: estimated fatigue above which control returns to FES (ch. 5.4: 0.9).
+        initial_fatigue: the observer's fatigue at reset (1 = rested).
+        discretization: ``"predictive"`` (default) or ``"euler"`` (see module doc).
+        internal_substeps: RK4 steps per control period of the predictive VGSTA.
+        activation_compensation: account for the activation lag and residual activation.
+
+    ``stats``: ``switch_times`` (s), ``modes`` (the mode entered at each switch), ``mode_trace``
+    and ``fatigue_estimate`` (one entry per :meth:`act`), ``saturated_steps``.
+    """
+
+    name = "switching_stsmc"
+    env_ids = ("fes_gym/KneeHybrid-v0",)
+    model_based = True
+
+    def __init__(self, alpha: float = 16.4, k1: float = 0.58, k2: float = 97.6, k3: float = 59.6,
+                 kappa_k: float = 1.0, kappa_m: float = 1.0, mu_off: float = 0.5, mu_on: float = 0.9,
+                 initial_fatigue: float = 1.0, discretization: str = "predictive",
+                 internal_substeps: int = 20, activation_compensation: bool = True) -> None:
+        for field, value in (("alpha", alpha), ("k1", k1), ("k2", k2), ("kappa_k", kappa_k),
+                             ("kappa_m", kappa_m)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{field} must be a finite number > 0, got {value!r}")
+        if not (isinstance(k3, (int, float)) and math.isfinite(k3) and k3 >= 0):
+            raise ValueError(f"k3 must be a finite number >= 0, got {k3!r}")
+        if not (isinstance(mu_off, (int, float)) and isinstance(mu_on, (int, float))
+                and 0.0 < mu_off < mu_on <= 1.0):
+            raise ValueError(f"mu_off and mu_on must satisfy 0 < mu_off < mu_on <= 1, got "
+                             f"mu_off={mu_off!r}, mu_on={mu_on!r}")
+        if not (isinstance(initial_fatigue, (int, float)) and 0.0 < initial_fatigue <= 1.0):
+            raise ValueError(f"initial_fatigue must be in (0, 1], got {initial_fatigue!r}")
+        if discretization not in DISCRETIZATIONS:
+            raise ValueError(f"discretization must be one of {DISCRETIZATIONS}, got {discretization!r}")
+        if not (isinstance(internal_substeps, int) and 1 <= internal_substeps <= 1000):
+            raise ValueError(f"internal_substeps must be an integer in [1, 1000], got {internal_substeps!r}")
+        self.alpha, self.k1, self.k2, self.k3 = float(alpha), float(k1), float(k2), float(k3)
+        self.kappa_k, self.kappa_m = float(kappa_k), float(kappa_m)
+        self.mu_off, self.mu_on = float(mu_off), float(mu_on)
+        self.initial_fatigue = float(initial_fatigue)
+        self.discretization = discretization
+        self.internal_substeps = internal_substeps
+        self.activation_compensation = bool(activation_compensation)
+
+    def reset(self, description: Any, model: Optional[Any] = None) -> None:
+        if model is None:
+            raise ValueError("model: SwitchingSTSMC is model-based; pass a KneePlant (its subject may "
+                             "differ from the plant's)")
+        if not description.hybrid:
+            raise ValueError(f"description: SwitchingSTSMC needs a motor actuator (fes_gym/KneeHybrid-v0), "
+                             f"got {description.env_id!r}")
+        super().reset(description, model)
+        self.dt = float(description.dt)
+        v = model.subject.values
+        self.J = 1.0 / v["alpha"]
+        self.observer = MuscleObserver(v["T_a"], v["T_f"], v["T_r"], v["mu_min"], self.initial_fatigue)
+        self._c_mean = self.observer.mean_activation_weight(self.dt) if self.activation_compensation else 0.0
+        self._decay = math.exp(-self.dt / self.observer.T_a)
+        stim_act, motor_act = description.actuators
+        self._u_lim, self._i_lim = (stim_act.low, stim_act.high), (motor_act.low, motor_act.high)
+        self.mode = "fes"
+        self.z = 0.0
+        self._t_prev = None
+        self._switch_times: list[float] = []
+        self._modes: list[str] = []
+        self._mode_trace: list[str] = []
+        self._mu_trace: list[float] = []
+        self._saturated = 0
+
+    def _update_observer(self, info: Mapping[str, Any]) -> float:
+        t = float(info["time"])
+        if self._t_prev is not None:
+            self.observer.propagate(float(info["stimulation"]), t - self._t_prev)
+        self._t_prev = t
+        return t
+
+    def _update_mode(self, t: float) -> None:
+        mu = self.observer.mu
+        new = "motor" if self.mode == "fes" and mu < self.mu_off else \
+              "fes" if self.mode == "motor" and mu > self.mu_on else self.mode
+        if new != self.mode:
+            self.mode = new
+            self._switch_times.append(t)
+            self._modes.append(new)
+
+    def _sliding_input(self, s: float, e2: float) -> tuple[float, float]:
+        """``u2`` for the coming period and the VGSTA integral state after it."""
+        h, k1, k2, k3 = self.dt, self.k1, self.k2, self.k3
+        if self.discretization == "euler":
+            u3 = -k1 * _phi1(s, k3) - self.z
+            return -self.alpha * e2 + u3, self.z + h * k2 * _phi2(s, k3)
+        s_end, z_end = vgsta_flow(s, self.z, k1, k2, k3, h, self.internal_substeps)
+        # Constant u2 with s(h) = s_end for s_dot = u2 + alpha e2(t), e2(t) = e2 + t u2 (5.15-5.17).
+        u2 = ((s_end - s) / h - self.alpha * e2) / (1.0 + 0.5 * self.alpha * h)
+        return u2, z_end
+
+    def _actuator_commands(self, tau: float, q: float, qd: float) -> tuple[float, float]:
+        """Stimulation and motor current that deliver ``tau`` in the current mode (5.9)-(5.10)."""
+        m, obs, c = self.model, self.observer, self._c_mean
+        fes_gain = max(m.fes_gain(q, qd), _MIN_FES_GAIN)
+        if self.mode == "motor":
+            b_sigma = m.K_m * self.kappa_m                                        # sigma_m = 1
+            tau_residual = fes_gain * obs.mu * c * obs.a                          # decaying FES torque
+            return 0.0, self.kappa_m * ((tau - tau_residual) / b_sigma)
+        b_sigma = fes_gain * obs.mu * self.kappa_k                                # sigma_k = 1
+        a_mean = self.kappa_k * (tau / b_sigma)              # mean activation over the coming hold
+        stim = (a_mean - c * obs.a) / (1.0 - c)
+        if c > 0.0:
+            # Do not raise the activation beyond what zero stimulation over the next period could
+            # bring back to this mean, or the mean inversion rings against u >= 0 (after a switch).
+            stim = min(stim, (a_mean / c - self._decay * obs.a) / (1.0 - self._decay))
+        return stim, 0.0
+
+    def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
+        t = self._update_observer(info)
+        self._update_mode(t)
+        q, qd = float(info["angle"]), float(info["angular_velocity"])
+        e1 = float(info["reference"]) - q
+        e2 = float(info["reference_dot"]) - qd
+        s = e2 + self.alpha * e1
+        u2, z_next = self._sliding_input(s, e2)
+        m = self.model
+        tau = self.J * (float(info["reference_ddot"]) - u2) - m.gravity_torque(q) - m.passive_torque(q, qd)
+        stim, current = self._actuator_commands(tau, q, qd)
+        applied = (min(max(stim, self._u_lim[0]), self._u_lim[1]),
+                   min(max(current, self._i_lim[0]), self._i_lim[1]))
+        if applied != (stim, current):
+            self._saturated += 1
+        else:  # conditional integration: the VGSTA state advances only when its input is applied
+            self.z = z_next
+        self._mode_trace.append(self.mode)
+        self._mu_trace.append(self.observer.mu)
+        return self.to_action(*applied)
+
+    @property
+    def stats(self) -> dict[str, Any]:
+        return {"switch_times": list(self._switch_times), "modes": list(self._modes),
+                "mode_trace": list(self._mode_trace), "fatigue_estimate": list(self._mu_trace),
+                "saturated_steps": self._saturated}
