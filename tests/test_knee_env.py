@@ -202,8 +202,6 @@ def test_bad_render_mode_raises():
         KneeFESEnv(render_mode="human")
 
 
-@pytest.mark.xfail(reason="added_load={'mass': 1} reaches AddedLoad(**spec) unchecked: a bare TypeError "
-                          "that names neither 'added_load' nor the missing 'distance' field", strict=True)
 def test_added_load_missing_field_raises_config_error():
     with pytest.raises(ConfigError, match="added_load"):
         gym.make(FES, added_load={"mass": 1.0})
@@ -494,9 +492,16 @@ def test_termination_when_the_motor_flexes_past_115_deg():
     assert "safe range" in info["termination_reason"] and "115.0] deg" in info["termination_reason"]
 
 
+def test_reset_state_beyond_velocity_bound_is_rejected():
+    with pytest.raises(ConfigError, match="theta_dot"):
+        KneeFESEnv().reset(seed=0, options={"state": [0.2, 60.0, 0.0, 1.0]})
+
+
 def test_termination_on_runaway_velocity():
-    env = KneeFESEnv()  # unwrapped: the forced start lies outside the observation space on purpose
-    env.reset(seed=0, options={"state": [0.2, 60.0, 0.0, 1.0]})
+    # A fast start plus a 1000 N m kick exceeds 50 rad/s within one step; the widened safe range
+    # keeps the angle check from ending the episode first.
+    env = KneeFESEnv(safe_knee_angle=(-10.0, 10.0), disturbance=[{"time": 0.0, "torque": 1000.0, "duration": 0.05}])
+    env.reset(seed=0, options={"state": [0.2, 49.0, 0.0, 1.0]})
     _, _, terminated, _, info = env.step(np.array([-1.0]))
     assert terminated and "rad/s" in info["termination_reason"]
 

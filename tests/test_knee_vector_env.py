@@ -113,10 +113,6 @@ def test_sub_envs_match_single_envs_bit_for_bit_across_terminations(env_id):
     assert n_term >= 3 and n_trunc == 0  # autoresets after termination were exercised
 
 
-@pytest.mark.xfail(raises=IndexError, strict=True, reason=(
-    "KneeVectorEnv.step integrates sub-envs that are pending a NEXT_STEP autoreset before resetting "
-    "them; after truncation their step index is n_steps, so self._ref[0][self._k] reads index "
-    "n_steps + 1 and raises IndexError on the first step after any truncation"))
 @pytest.mark.parametrize("env_id", [FES, HYBRID])
 def test_sub_envs_match_single_envs_across_truncation(env_id):
     n = 3

@@ -221,8 +221,10 @@ class KneeEnv(gym.Env):
         x = (theta0, 0.0, 0.0, mu0)
         if "state" in options:
             x = tuple(float(v) for v in options["state"])
-            if len(x) != 4 or not all(math.isfinite(v) for v in x) or not (0 <= x[2] <= 1 and 0 < x[3] <= 1):
-                raise ConfigError("reset option 'state' must be finite [theta, theta_dot, a in [0,1], mu in (0,1]]")
+            if (len(x) != 4 or not all(math.isfinite(v) for v in x) or abs(x[1]) > MAX_ANGULAR_VELOCITY
+                    or not (0 <= x[2] <= 1 and 0 < x[3] <= 1)):
+                raise ConfigError("reset option 'state' must be finite [theta, theta_dot (|.| <= "
+                                  f"{MAX_ANGULAR_VELOCITY} rad/s), a in [0, 1], mu in (0, 1]], got {x}")
         self._x = x
         self._k = 0
         self._last = self._rest_action

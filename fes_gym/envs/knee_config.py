@@ -87,8 +87,13 @@ class KneeConfig:
             raise ConfigError(f"reward_weights must be finite and >= 0, got {self.weights}")
         self.extra_disturbance = self._parse_disturbance(self.disturbance)
         self.load = self.task_obj.added_load
+        if self.added_load is not None and not isinstance(self.added_load, AddedLoad):
+            try:
+                self.added_load = AddedLoad(**self.added_load)
+            except (TypeError, ValueError) as exc:
+                raise ConfigError(f"added_load: must be {{mass (kg), distance (m)}} >= 0: {exc}") from exc
         if self.added_load is not None:
-            self.load = self.added_load if isinstance(self.added_load, AddedLoad) else AddedLoad(**self.added_load)
+            self.load = self.added_load
         if not (0.0 < self.initial_fatigue <= 1.0):
             raise ConfigError(f"initial_fatigue must be in (0, 1], got {self.initial_fatigue!r}")
         if not (0.0 <= self.initial_angle_noise <= 0.5):

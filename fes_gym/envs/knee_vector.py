@@ -120,6 +120,11 @@ class KneeVectorEnv(VectorEnv):
         if not np.all(np.abs(A) <= 1.0):  # also false for NaN
             check_action(A.reshape(-1), A.size)  # raises with the offending values
         cfg = self.config
+        # NEXT_STEP autoreset: sub-envs that ended on the previous step start over now and
+        # ignore their action (their integration below is discarded).
+        pending = self._done.copy()
+        for j in np.flatnonzero(pending):
+            self._reset_one(j, {})
         U = 0.5 * (A[:, 0] + 1.0)
         I = A[:, 1] * cfg.i_max if self.hybrid else np.zeros(self.num_envs)
         X, h, n = self._X, cfg.dt / cfg.substeps, cfg.substeps
@@ -127,9 +132,10 @@ class KneeVectorEnv(VectorEnv):
             self._X = self._batch_kernel(X, U, I, self._tau_d[self._k], self._P_rows, h, n)
         else:
             self._X = np.array(self._step_kernel(X[0], X[1], X[2], X[3], U, I, self._tau_d[self._k], self._P, h, n))
-        self._k = self._k + 1
-        self._last = A.T.copy()
-        self._applied = np.stack([U, I])
+        self._X = np.where(pending, X, self._X)
+        self._k = np.where(pending, 0, self._k + 1)
+        self._last = np.where(pending, self._last, A.T)
+        self._applied = np.where(pending, 0.0, np.stack([U, I]))
         th, thd, _, mu = self._X
         e = self._ref[0][self._k] - th
         p_motor = (cfg.motor_resistance * I * I + cfg.K_m * I * thd) if self.hybrid else np.zeros(self.num_envs)
@@ -147,12 +153,9 @@ class KneeVectorEnv(VectorEnv):
             reason[j] = (f"knee angle {math.degrees(phi[j]):.1f} deg left the safe range "
                          f"[{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg" if out_of_range[j] else
                          f"angular velocity {thd[j]:.1f} rad/s beyond {MAX_ANGULAR_VELOCITY} rad/s")
-        # NEXT_STEP autoreset: sub-envs that ended on the previous step start over now.
-        for j in np.flatnonzero(self._done):
-            self._reset_one(j, {})
-            reward[j] = 0.0
-            terminated[j] = truncated[j] = False
-            reason[j] = ""
+        reward[pending] = 0.0
+        terminated[pending] = truncated[pending] = False
+        reason[pending] = ""
         self._done = terminated | truncated
         info = self._info()
         info["termination_reason"] = reason
