@@ -1,0 +1,229 @@
+"""The ``fes-gym`` command line: ``list``, ``evaluate``, ``benchmark`` (and ``train`` from :mod:`agents`).
+
+::
+
+    fes-gym list [envs|subjects|tasks|policies|metrics ...]
+    fes-gym evaluate --env fes_gym/KneeFES-v0 --policy pd nmpc --subject kirsch2016/P1 \\
+        --task ch4_step --seeds 0 1 --model-subject same kirsch2016/P2 --out results/step
+    fes-gym evaluate --config configs/examples/mismatch.yaml --out results/mismatch
+    fes-gym benchmark [--out DIR] [--config configs/benchmark.yaml] [--quick]
+
+Bad arguments exit with status 2 and a message naming the problem and the allowed values; runs
+that fail under ``--keep-going`` (always for ``benchmark``) make the status 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import inspect
+import sys
+from pathlib import Path
+from typing import Any, Optional, Sequence
+
+import yaml
+
+from .errors import ConfigError
+
+LIST_SECTIONS = ("envs", "subjects", "tasks", "policies", "metrics")
+
+
+def _first_line(obj: Any) -> str:
+    doc = inspect.getdoc(obj) or ""
+    return doc.strip().splitlines()[0] if doc.strip() else ""
+
+
+def _list_lines(section: str) -> list[str]:
+    if section == "envs":
+        import fes_gym
+
+        return [f"  {env_id:24s} {desc}" for env_id, (_, _, desc) in fes_gym.ENVIRONMENTS.items()]
+    if section == "subjects":
+        from .subjects import list_subjects, load_subject
+
+        return [f"  {sid:24s} {(load_subject(sid).description.strip().splitlines() or [''])[0]}"
+                for sid in list_subjects()]
+    if section == "tasks":
+        from .tasks import KNEE_TASKS
+
+        return [f"  {name:24s} {task.duration:g} s, ch. {task.chapter}{' (hybrid only)' if task.hybrid_only else ''}"
+                for name, task in KNEE_TASKS.items()]
+    if section == "policies":
+        from baselines import POLICIES, policy_class
+
+        from .evaluation.policies import POLICY_PREFIXES, load_prefix_providers
+
+        lines = []
+        for name in POLICIES:
+            try:
+                text = _first_line(policy_class(name))
+            except Exception as exc:  # a controller still being written
+                text = f"(not importable yet: {type(exc).__name__})"
+            lines.append(f"  {name:24s} {text}")
+        try:
+            load_prefix_providers()
+        except ConfigError as exc:
+            lines.append(f"  (prefixed specs unavailable: {exc})")
+        lines += [f"  {prefix + ':PATH':24s} trained agent, loaded by {getattr(loader, '__module__', '?')}"
+                  for prefix, loader in sorted(POLICY_PREFIXES.items())]
+        return lines
+    from .evaluation.metrics import METRICS
+
+    return [f"  {name:24s} {_first_line(fn)}" for name, fn in METRICS.items()]
+
+
+def cmd_list(args: argparse.Namespace) -> int:
+    unknown = [w for w in args.what if w not in LIST_SECTIONS]
+    if unknown:
+        raise ConfigError(f"unknown section(s) {unknown}; allowed: {list(LIST_SECTIONS)}")
+    for section in args.what or LIST_SECTIONS:
+        print(f"{section}:")
+        print("\n".join(_list_lines(section)))
+    return 0
+
+
+def _policy_arg(text: str) -> Any:
+    """A policy flag: a name / prefixed spec, or an inline YAML mapping ``{name: pd, config: {...}}``."""
+    return yaml.safe_load(text) if text.lstrip().startswith("{") else text
+
+
+def _env_kwargs(pairs: Sequence[str]) -> dict[str, Any]:
+    out = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key:
+            raise ConfigError(f"--env-kwarg expects KEY=VALUE (VALUE in YAML, e.g. fatigue=false), got {pair!r}")
+        out[key] = yaml.safe_load(value)
+    return out
+
+
+def _print_result(result: Any) -> int:
+    from .evaluation.report import summary_table
+
+    if result.records:
+        print("\n".join(summary_table(result.records, result.config.summary_metrics)))
+    for s in result.skipped:
+        print(f"skipped {s['policy']} ({s['sweep']}): {s['reason']}")
+    for f in result.failed:
+        print(f"failed {f['run_id']}: {f['error']}")
+    print(f"{len(result.ran)} runs simulated, {len(result.reused)} reused; results in {result.out_dir}")
+    print(f"report: {result.summary_path}")
+    return 1 if result.failed else 0
+
+
+_SWEEP_FLAGS = ("env", "policy", "subject", "task", "seeds", "model_subject", "env_kwarg", "ss_window")
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    from .evaluation import load_config, run_experiment, single_sweep_config
+
+    given = [f"--{f.replace('_', '-')}" for f in _SWEEP_FLAGS if getattr(args, f) is not None]
+    if args.config is not None:
+        if given:
+            raise ConfigError(f"--config describes the sweep itself; drop {given} or drop --config")
+        cfg = load_config(args.config)
+    else:
+        if args.env is None or args.policy is None:
+            raise ConfigError("evaluate needs --config FILE, or at least --env and --policy (see `fes-gym list`)")
+        experiment: dict[str, Any] = {}
+        for key in ("failure_bound_deg", "failure_hold_s", "metrics"):
+            if getattr(args, key) is not None:
+                experiment[key] = getattr(args, key)
+        cfg = single_sweep_config(
+            args.env, [_policy_arg(p) for p in args.policy], subjects=args.subject or [None],
+            tasks=args.task or [None], seeds=args.seeds if args.seeds is not None else [0],
+            model_subjects=[None if m.lower() in ("same", "none") else m for m in (args.model_subject or ["same"])],
+            env_kwargs=_env_kwargs(args.env_kwarg or []), ss_window=args.ss_window, name=args.name, **experiment)
+    out = Path(args.out) if args.out else Path("results") / cfg.name
+    result = run_experiment(cfg, out, force=args.force, keep_going=args.keep_going, progress=not args.no_progress,
+                            plots=not args.no_plots)
+    return _print_result(result)
+
+
+def cmd_benchmark(args: argparse.Namespace) -> int:
+    from .evaluation import run_benchmark
+
+    return _print_result(run_benchmark(args.out, args.config, quick=args.quick, force=args.force,
+                                       progress=not args.no_progress))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="fes-gym", description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("list", help="registered envs, subjects, tasks, policies and metrics")
+    p.add_argument("what", nargs="*", metavar="SECTION",
+                   help=f"sections to print (default: all of {', '.join(LIST_SECTIONS)})")
+    p.set_defaults(func=cmd_list)
+
+    p = sub.add_parser("evaluate", help="run policies x envs x subjects x tasks x seeds and write a report")
+    p.add_argument("--config", help="YAML experiment file (instead of the sweep flags)")
+    p.add_argument("--env", nargs="+", help="env ids (fes-gym list envs)")
+    p.add_argument("--policy", nargs="+", help="policy names, PREFIX:PATH specs or inline YAML {name, config, label}")
+    p.add_argument("--subject", nargs="+", help="plant subjects (default: the env's)")
+    p.add_argument("--task", nargs="+", help="task names (default: the env's)")
+    p.add_argument("--seeds", nargs="+", type=int, help="episode seeds (default: 0)")
+    p.add_argument("--model-subject", nargs="+",
+                   help="subjects of the model-based controllers' models ('same': the plant's; default same)")
+    p.add_argument("--env-kwarg", nargs="+", metavar="KEY=VALUE", help="env keyword arguments, e.g. fatigue=false duration=20")
+    p.add_argument("--ss-window", nargs=2, type=float, metavar=("START", "END"),
+                   help="steady-state window in s (default: the task's)")
+    p.add_argument("--failure-bound-deg", type=float, help="time_to_failure error bound (deg, default 5)")
+    p.add_argument("--failure-hold-s", type=float, help="time_to_failure hold (s, default 2)")
+    p.add_argument("--metrics", nargs="+", help="metrics to compute (default: all; fes-gym list metrics)")
+    p.add_argument("--name", default="evaluate", help="experiment name (report title, default folder)")
+    p.add_argument("--out", help="output folder (default: results/<name>)")
+    p.add_argument("--keep-going", action="store_true", help="record runs that raise and continue")
+    _common(p)
+    p.set_defaults(func=cmd_evaluate)
+
+    p = sub.add_parser("benchmark", help="the paper controllers on the knee tasks (configs/benchmark.yaml)")
+    p.add_argument("--config", help="benchmark config (default: configs/benchmark.yaml)")
+    p.add_argument("--out", help="output folder (default: results/benchmark[-quick])")
+    p.add_argument("--quick", action="store_true", help="shortened episodes (each sweep's quick overrides)")
+    _common(p, plots=False)
+    p.set_defaults(func=cmd_benchmark)
+    _add_provided_subcommands(sub)
+    return parser
+
+
+SUBCOMMAND_PROVIDERS: list[str] = ["agents.cli:add_train_parser"]
+"""``"module:function"`` hooks that add sub-commands: ``function(subparsers)`` adds a parser whose
+``func`` default takes the parsed args and returns the exit status (``fes-gym train``). Missing
+modules are ignored."""
+
+
+def _add_provided_subcommands(sub: Any) -> None:
+    import importlib
+
+    for hook in SUBCOMMAND_PROVIDERS:
+        module, _, func = hook.partition(":")
+        try:
+            getattr(importlib.import_module(module), func)(sub)
+        except ModuleNotFoundError as exc:
+            if exc.name is None or not module.startswith(exc.name):
+                print(f"fes-gym: warning: {hook} unavailable: {exc}", file=sys.stderr)
+        except Exception as exc:  # a broken provider must not take list/evaluate down with it
+            print(f"fes-gym: warning: {hook} unavailable: {type(exc).__name__}: {exc}", file=sys.stderr)
+
+
+def _common(p: argparse.ArgumentParser, plots: bool = True) -> None:
+    p.add_argument("--force", action="store_true", help="rerun runs that already finished")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    if plots:
+        p.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Entry point of the ``fes-gym`` console script; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ConfigError as exc:
+        print(f"fes-gym {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

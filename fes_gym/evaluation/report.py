@@ -1,0 +1,114 @@
+"""``summary.md``: mean +/- std over seeds per policy x subject x task for the headline metrics."""
+
+from __future__ import annotations
+
+import math
+import os
+from collections import defaultdict
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from . import results as rs
+
+
+def format_value(x: float) -> str:
+    """Compact number: 3 significant digits, no exponent for everyday magnitudes."""
+    if x == 0:
+        return "0"
+    ax = abs(x)
+    if ax >= 1e5 or ax < 1e-3:
+        return f"{x:.2e}"
+    if ax >= 100:
+        return f"{x:.0f}"
+    return f"{x:#.3g}" if ax < 1 else f"{x:.2f}"
+
+
+def aggregate(values: Sequence[Any]) -> str:
+    """``mean +/- std`` of the numeric values (sample std, ddof = 1); booleans as ``k/n`` true.
+
+    ``-`` if no value applies; ``(m/n)`` appended when only ``m`` of the ``n`` seeds have one.
+    """
+    n = len(values)
+    if values and all(isinstance(v, bool) for v in values):
+        return f"{sum(values)}/{n}"
+    nums = [float(v) for v in values if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)]
+    if not nums:
+        return "-"
+    text = format_value(float(np.mean(nums)))
+    if len(nums) > 1:
+        text += f" ± {format_value(float(np.std(nums, ddof=1)))}"
+    if len(nums) < n:
+        text += f" ({len(nums)}/{n})"
+    return text
+
+
+def _window(params: Mapping[str, Any]) -> str:
+    start, end = params["ss_window"]
+    return f"{format_value(start)}-{'end' if end is None else format_value(end)} s"
+
+
+def summary_table(records: Sequence[Mapping[str, Any]], metric_names: Sequence[str]) -> list[str]:
+    """Markdown lines: one table per task, one row per env x subject x model subject x policy."""
+    groups: dict[tuple, list[Mapping[str, Any]]] = defaultdict(list)
+    for rec in records:
+        spec = rec["spec"]
+        groups[(rec["task"], spec["env"], rec["subject"], rec.get("model_subject") or "", spec["policy"]["label"],
+                spec["sweep"])].append(rec)
+    lines: list[str] = []
+    for task in dict.fromkeys(k[0] for k in groups):
+        keys = [k for k in groups if k[0] == task]
+        windows = sorted({_window(r["metric_params"]) for k in keys for r in groups[k]})
+        lines += [f"### {task}", "", f"Steady-state window: {', '.join(windows)}.", ""]
+        header = ["env", "subject", "model subject", "policy", "seeds"] + list(metric_names)
+        lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        for key in keys:
+            recs = groups[key]
+            _, env, subject, model, label, _ = key
+            cells = [env.split("/")[-1], subject, model or "same", label, str(len(recs))]
+            cells += [aggregate([r["metrics"].get(m) for r in recs]) for m in metric_names]
+            lines.append("| " + " | ".join(cells) + " |")
+        lines.append("")
+    return lines
+
+
+def write_summary(out_dir: Path, config: Any, result: Any, figures: Sequence[Path],
+                  conventions: Mapping[str, str]) -> Path:
+    """Write ``summary.md`` for an experiment result; returns its path."""
+    from .. import __version__
+
+    out_dir = Path(out_dir)
+    lines = [f"# {config.name}", ""]
+    if config.description:
+        lines += [config.description.strip(), ""]
+    lines += [f"fes-gym {__version__}: {len(result.records)} runs ({len(result.ran)} simulated now, "
+              f"{len(result.reused)} reused from an earlier call), {len(result.skipped)} skipped, "
+              f"{len(result.failed)} failed. Full results: `results.csv`, `results.json`; "
+              "per run: `runs/<run>/trajectory.npz`, `metrics.json`.", ""]
+    if result.records:
+        lines += ["## Results", "", "Mean ± std over seeds (`-`: does not apply, e.g. no solve times for a "
+                  "non-optimizing controller; `(m/n)`: only m of n seeds have a value).", ""]
+        lines += summary_table(result.records, config.summary_metrics)
+    terminated = [r for r in result.records if r["metrics"].get("terminated")]
+    if terminated:
+        lines += ["## Terminated runs", ""]
+        lines += [f"- `{r['run_id']}` at t = {format_value(r['metrics'].get('episode_time_s') or 0)} s: "
+                  f"{r.get('termination_reason') or 'terminated'}" for r in terminated]
+        lines.append("")
+    if result.skipped or result.failed:
+        lines += ["## Not run", ""]
+        lines += [f"- skipped `{s['policy']}` in sweep `{s['sweep']}`"
+                  + (f" on `{s['env']}`" if s.get("env") else "") + f": {s['reason']}" for s in result.skipped]
+        lines += [f"- failed `{f['run_id']}`: {f['error']}" for f in result.failed]
+        lines.append("")
+    lines += ["## Conventions", ""] + [f"- {k}: {v}" for k, v in conventions.items()] + [""]
+    if figures:
+        lines += ["## Plots", ""]
+        for path in figures:
+            rel = Path(os.path.relpath(path, out_dir)).as_posix()
+            lines += [f"![{path.stem}]({rel})", ""]
+    path = out_dir / "summary.md"
+    rs.write_text(path, "\n".join(lines))
+    return path
+

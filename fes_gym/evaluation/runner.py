@@ -1,0 +1,486 @@
+"""The runner: plan the runs of an experiment, run each episode, store and resume results.
+
+One run is one episode of one policy on one env, subject, task and seed (and, for model-based
+policies, one model subject). :func:`run_experiment` plans every run of a config, skips the ones
+finished by an earlier call (same spec: their ``metrics.json`` exists; metrics are recomputed from
+the stored trajectory if only the metric choices changed), runs the others with a progress bar and
+writes the experiment's results, plots and summary.
+"""
+
+from __future__ import annotations
+
+import json
+import random
+import sys
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Mapping, Optional, Sequence, Union
+
+import gymnasium as gym
+import numpy as np
+
+from ..errors import ConfigError
+from . import results as rs
+from .config import ExperimentConfig, load_config, task_label
+from .metrics import MetricParams, compute_metrics
+from .policies import (
+    PolicySpec, applies_to, build_policy, make_model, policy_class, unavailable_reason,
+)
+
+Log = Callable[[str], None]
+
+
+def _default_log(msg: str) -> None:
+    from tqdm import tqdm
+
+    tqdm.write(msg, file=sys.stderr)
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """Everything that determines one episode (and the metric choices applied to it).
+
+    ``subject``/``task``/``model_subject`` are the config values (``None``: env default / same as the
+    plant); ``subject_id``, ``task_name`` and ``model_subject_id`` are the resolved names results use.
+    """
+
+    sweep: str
+    env_id: str
+    env_kwargs: Mapping[str, Any]
+    subject: Optional[str]
+    subject_id: str
+    task: Any
+    task_name: str
+    policy: PolicySpec
+    model_subject: Optional[str]
+    model_subject_id: Optional[str]
+    model_kwargs: Mapping[str, Any]
+    seed: int
+    metric_params: MetricParams
+    metrics: tuple[str, ...]
+
+    @property
+    def run_id(self) -> str:
+        """Folder name under ``runs/``: readable and unique within an experiment."""
+        parts = [self.sweep, self.env_id.split("/")[-1], self.task_name, self.subject_id, self.policy.label]
+        if self.model_subject_id is not None:
+            parts.append(f"model-{self.model_subject_id}")
+        parts.append(f"seed{self.seed}")
+        return "__".join(rs.slug(p) for p in parts)
+
+    def sim_spec(self) -> dict[str, Any]:
+        """The fields that determine the simulated episode (compared on resume)."""
+        return rs.jsonable({
+            "sweep": self.sweep, "env": self.env_id, "env_kwargs": dict(self.env_kwargs),
+            "subject": self.subject, "task": self.task, "policy": self.policy.to_dict(),
+            "model_subject": self.model_subject, "model_kwargs": dict(self.model_kwargs), "seed": self.seed,
+        })
+
+
+@dataclass
+class Plan:
+    """The runs of an experiment, plus the policies skipped (not importable, not applicable)."""
+
+    runs: list[RunSpec]
+    skipped: list[dict[str, Any]]
+    envs: "EnvCache"
+
+
+class EnvCache:
+    """One env per (env id, subject, task, env kwargs), reused across policies and seeds.
+
+    Reuse is safe: ``reset(seed=...)`` restores the initial state and reseeds the env.
+    """
+
+    def __init__(self) -> None:
+        self._envs: dict[str, gym.Env] = {}
+
+    @staticmethod
+    def _key(env_id: str, subject: Any, task: Any, env_kwargs: Mapping[str, Any]) -> str:
+        return json.dumps(rs.jsonable([env_id, subject, task, dict(env_kwargs)]), sort_keys=True)
+
+    def get(self, env_id: str, subject: Any, task: Any, env_kwargs: Mapping[str, Any], where: str = "") -> gym.Env:
+        key = self._key(env_id, subject, task, env_kwargs)
+        if key not in self._envs:
+            kwargs = dict(env_kwargs)
+            if subject is not None:
+                kwargs["subject"] = subject
+            if task is not None:
+                kwargs["task"] = task
+            try:
+                self._envs[key] = gym.make(env_id, **kwargs)
+            except (ValueError, TypeError) as exc:
+                raise ConfigError(f"{where}: env {env_id!r} rejects this setup: {exc}") from exc
+        return self._envs[key]
+
+    def close(self) -> None:
+        for env in self._envs.values():
+            env.close()
+        self._envs.clear()
+
+
+def _subject_id(subject: Any) -> str:
+    return str(getattr(subject, "id", subject))
+
+
+def plan(config: ExperimentConfig, log: Log = _default_log, envs: Optional[EnvCache] = None) -> Plan:
+    """Expand the sweeps into runs, validating every env setup (raises :class:`ConfigError`).
+
+    A policy whose module cannot be imported yet is skipped (recorded with the reason), as is a
+    policy on an env outside its declared ``env_ids``; a policy that applies to none of its
+    sweep's envs is a config error.
+    """
+    from ..subjects import load_subject
+
+    envs = envs or EnvCache()
+    runs: list[RunSpec] = []
+    skipped: list[dict[str, Any]] = []
+    for sw in config.sweeps:
+        where = f"sweep {sw.name!r}"
+        available: list[PolicySpec] = []
+        for spec in sw.policies:
+            reason = unavailable_reason(spec)
+            if reason is not None:
+                skipped.append({"sweep": sw.name, "policy": spec.label, "reason": reason})
+                log(f"[fes-gym] skipping {spec.label!r} in {where}: {reason}")
+                continue
+            if not any(applies_to(spec, env_id) for env_id in sw.envs):
+                cls = policy_class(spec)
+                raise ConfigError(f"{where}: policy {spec.label!r} applies to envs {list(cls.env_ids)}, "
+                                  f"not to {list(sw.envs)}")
+            available.append(spec)
+        for env_id in sw.envs:
+            for spec in available:
+                if not applies_to(spec, env_id):
+                    reason = f"declares env_ids {list(policy_class(spec).env_ids)}"
+                    skipped.append({"sweep": sw.name, "policy": spec.label, "env": env_id, "reason": reason})
+                    log(f"[fes-gym] skipping {spec.label!r} on {env_id} in {where}: {reason}")
+            for subject in sw.subjects:
+                for task in sw.tasks:
+                    env = envs.get(env_id, subject, task, sw.env_kwargs, where)
+                    env.reset(seed=0)
+                    desc = env.unwrapped.description
+                    task_obj = desc.task
+                    start, end = sw.ss_window or tuple(getattr(task_obj, "ss_window", (0.0, float("inf"))))
+                    duration = float(getattr(task_obj, "duration", end))
+                    if start < duration:  # state the window actually evaluated (episode may be shortened)
+                        end = min(end, duration)
+                    else:
+                        log(f"[fes-gym] {where}: steady-state window [{start}, {end}] s lies beyond the "
+                            f"{duration:g} s episode of {getattr(task_obj, 'name', task)!r}; ss_rmse_deg will "
+                            "be None (set the sweep's ss_window)")
+                    params = MetricParams(ss_window=(start, end), failure_bound_deg=sw.failure_bound_deg,
+                                          failure_hold_s=sw.failure_hold_s)
+                    for spec in available:
+                        if not applies_to(spec, env_id):
+                            continue
+                        cls = policy_class(spec)
+                        model_based = bool(getattr(cls, "model_based", False))
+                        for model_subject in (sw.model_subjects if model_based else (None,)):
+                            for seed in sw.seeds:
+                                runs.append(RunSpec(
+                                    sweep=sw.name, env_id=env_id, env_kwargs=dict(sw.env_kwargs),
+                                    subject=subject, subject_id=_subject_id(desc.subject), task=task,
+                                    task_name=task_label(task) or getattr(task_obj, "name", "default"),
+                                    policy=spec, model_subject=model_subject,
+                                    model_subject_id=(load_subject(model_subject).id
+                                                      if model_subject is not None else None),
+                                    model_kwargs=dict(sw.model_kwargs), seed=seed, metric_params=params,
+                                    metrics=config.metrics))
+    ids = [r.run_id for r in runs]
+    dup = sorted({i for i in ids if ids.count(i) > 1})
+    if dup:
+        raise ConfigError(f"runs with identical names {dup[:3]}: give the policies distinct labels")
+    return Plan(runs=runs, skipped=skipped, envs=envs)
+
+
+# --- one episode ----------------------------------------------------------------------------------
+def _is_number(v: Any) -> bool:
+    if isinstance(v, (bool, int, float, np.number, np.bool_)):
+        return True
+    return isinstance(v, np.ndarray) and v.dtype.kind in "biuf"
+
+
+def _stack_infos(infos: Sequence[Mapping[str, Any]]) -> dict[str, np.ndarray]:
+    """Every numeric info key over time (missing samples as NaN; ragged arrays left out)."""
+    keys = dict.fromkeys(k for info in infos for k, v in info.items() if _is_number(v))
+    out = {}
+    for key in keys:
+        values = [info.get(key) for info in infos]
+        try:
+            out[key] = np.array([v if _is_number(v) else np.nan for v in values], dtype=float)
+        except ValueError:  # per-sample arrays of different shapes
+            continue
+    return out
+
+
+def _policy_stats(policy: Any) -> dict[str, Any]:
+    stats = getattr(policy, "stats", {})
+    stats = stats() if callable(stats) else stats
+    return dict(stats or {})
+
+
+def run_episode(env: gym.Env, policy: Any, seed: int, model: Any = None,
+                model_factory: Optional[Callable[[Any], Any]] = None,
+                on_step: Optional[Callable[[], None]] = None) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Run one episode; returns ``(trajectory, extras)``.
+
+    The policy is reset with the env's description after ``env.reset(seed=seed)`` and with
+    ``model``, or ``model_factory(description)`` if given (built after the reset, so it sees the
+    episode's description). The trajectory follows :mod:`fes_gym.evaluation.metrics`; each
+    ``policy.act`` call is timed (``act_ms``) and ``policy.stats["solve_ms"]``, if the policy
+    reports it, is stored as ``solve_ms``. ``extras`` holds the termination reason and the
+    policy's scalar and mapping stats (array stats go to the trajectory as ``stats__<key>``).
+    """
+    obs, info = env.reset(seed=seed)
+    description = env.unwrapped.description
+    if model_factory is not None:
+        model = model_factory(description)
+    policy.reset(description, model)
+    infos, actions, rewards, act_ns = [info], [], [], []
+    terminated = truncated = False
+    while not (terminated or truncated):
+        t0 = time.perf_counter_ns()
+        action = policy.act(obs, info)
+        act_ns.append(time.perf_counter_ns() - t0)
+        obs, reward, terminated, truncated, info = env.step(action)
+        infos.append(info)
+        actions.append(np.asarray(action, dtype=float))
+        rewards.append(float(reward))
+        if on_step is not None:
+            on_step()
+    traj: dict[str, Any] = _stack_infos(infos)
+    dt = float(description.dt)
+    traj.setdefault("time", np.arange(len(infos)) * dt)
+    traj.update(action=np.array(actions), reward=np.array(rewards), act_ms=np.array(act_ns) / 1e6,
+                dt=dt, terminated=bool(terminated), truncated=bool(truncated))
+    extras: dict[str, Any] = {"termination_reason": info.get("termination_reason"), "policy_stats": {}}
+    for key, value in _policy_stats(policy).items():
+        if isinstance(value, Mapping):  # e.g. counts per limit: kept in metrics.json
+            extras["policy_stats"][key] = rs.jsonable(value)
+            continue
+        arr = np.asarray(value)
+        if key == "solve_ms":
+            traj["solve_ms"] = arr.astype(float).ravel()
+        elif arr.ndim == 0 and _is_number(arr):
+            extras["policy_stats"][key] = arr.item()
+        elif arr.dtype.kind in "biufU":  # numeric or text traces (e.g. controller modes)
+            traj[f"stats__{key}"] = arr
+    return traj, extras
+
+
+def _record(spec: RunSpec, traj: Mapping[str, Any], extras: Mapping[str, Any], wall_s: float) -> dict[str, Any]:
+    return {
+        "run_id": spec.run_id, "spec": spec.sim_spec(), "metric_params": spec.metric_params.to_dict(),
+        "subject": spec.subject_id, "model_subject": spec.model_subject_id, "task": spec.task_name,
+        "metrics": compute_metrics(traj, spec.metric_params, spec.metrics),
+        "termination_reason": extras.get("termination_reason"), "policy_stats": extras.get("policy_stats", {}),
+        "steps": int(len(traj["reward"])), "wall_s": wall_s,
+    }
+
+
+def execute_run(spec: RunSpec, envs: EnvCache, run_dir: Path,
+                on_step: Optional[Callable[[], None]] = None) -> dict[str, Any]:
+    """Run ``spec`` and write its trajectory and metrics; returns the record."""
+    env = envs.get(spec.env_id, spec.subject, spec.task, spec.env_kwargs)
+    # Controllers that draw from the global RNGs (e.g. random NN weights) become reproducible.
+    random.seed(spec.seed)
+    np.random.seed(spec.seed)
+    t0 = time.perf_counter()
+    policy = build_policy(spec.policy)
+    applies = getattr(policy, "env_ids", ())
+    if applies and spec.env_id not in applies:
+        raise ConfigError(f"policy {spec.policy.label!r} applies to envs {list(applies)}, not {spec.env_id!r}")
+    factory = None
+    if getattr(policy, "model_based", False):
+        def factory(desc: Any) -> Any:
+            return make_model(spec.env_id, spec.model_subject or desc.subject, desc, spec.env_kwargs,
+                              spec.model_kwargs)
+    traj, extras = run_episode(env, policy, spec.seed, model_factory=factory, on_step=on_step)
+    record = _record(spec, traj, extras, time.perf_counter() - t0)
+    rs.save_trajectory(run_dir / rs.TRAJECTORY_FILE, traj)
+    rs.write_json(run_dir / rs.RECORD_FILE, record)
+    return rs.jsonable(record)
+
+
+# --- an experiment --------------------------------------------------------------------------------
+@dataclass
+class ExperimentResult:
+    """What :func:`run_experiment` did and wrote.
+
+    Attributes:
+        config: the experiment that ran.
+        out_dir: the experiment folder.
+        records: one record per finished run (the contents of its ``metrics.json``).
+        ran, reused: run ids simulated now / taken from an earlier call.
+        skipped: policies not run, with the reason.
+        failed: runs that raised (only with ``keep_going``), with the error.
+        files: the aggregate files written (results, summary, plots).
+    """
+
+    config: ExperimentConfig
+    out_dir: Path
+    records: list[dict[str, Any]]
+    ran: list[str] = field(default_factory=list)
+    reused: list[str] = field(default_factory=list)
+    skipped: list[dict[str, Any]] = field(default_factory=list)
+    failed: list[dict[str, Any]] = field(default_factory=list)
+    files: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def summary_path(self) -> Path:
+        return self.out_dir / "summary.md"
+
+
+def conventions(config: ExperimentConfig) -> dict[str, Any]:
+    """The stated sample and aggregation conventions (written to results.json and summary.md)."""
+    return {
+        "samples": "metrics use the step samples k = 1..N (state after each action; reset sample excluded)",
+        "error": "e_k = reference_k - angle_k (theta, rad), reported in deg",
+        "integrals": "rectangle rule: dt * sum_{k=1..N} x_k",
+        "ss_window": "steady-state RMSE over samples with start <= t_k <= end (per run: metric_params)",
+        "time_to_failure": (f"first t_k after which |e| > failure_bound_deg for at least failure_hold_s "
+                            f"(or until a terminated episode ends); experiment default "
+                            f"{config.failure_bound_deg} deg for {config.failure_hold_s} s"),
+        "solve_ms": "from policy.stats['solve_ms'] (optimizing controllers only); act_ms times policy.act",
+        "aggregation": "mean +/- sample std (ddof = 1) over seeds",
+    }
+
+
+def _load_or_reuse(spec: RunSpec, run_dir: Path, force: bool) -> Optional[dict[str, Any]]:
+    """The finished record for ``spec`` if an earlier call ran the same episode, else ``None``."""
+    if force:
+        return None
+    record = rs.read_record(run_dir)
+    if record is None or record.get("spec") != spec.sim_spec():
+        return None
+    params = spec.metric_params.to_dict()
+    if record.get("metric_params") != rs.jsonable(params) or list(record.get("metrics", {})) != list(spec.metrics):
+        # Same episode, other metric choices: recompute from the stored trajectory.
+        traj = rs.load_trajectory(run_dir)
+        record["metric_params"] = params
+        record["metrics"] = compute_metrics(traj, spec.metric_params, spec.metrics)
+        rs.write_json(run_dir / rs.RECORD_FILE, record)
+        record = rs.jsonable(record)
+    return record
+
+
+def run_experiment(config: Union[ExperimentConfig, str, Path], out_dir: Union[str, Path], *, force: bool = False,
+                   keep_going: bool = False, progress: bool = True, plots: bool = True,
+                   log: Log = _default_log) -> ExperimentResult:
+    """Run (or resume) every run of ``config`` and write results, summary and plots under ``out_dir``.
+
+    Args:
+        config: an :class:`ExperimentConfig` or a path to a YAML file.
+        out_dir: experiment folder (created).
+        force: rerun finished runs instead of reusing them.
+        keep_going: record a run that raises under ``failed`` and go on; by default the error
+            propagates (finished runs keep their files, a rerun resumes after them).
+        progress: show tqdm progress bars (runs, and steps of the current run).
+        plots: write the PNG figures.
+        log: where skip and failure messages go (stderr by default).
+    """
+    from tqdm import tqdm
+
+    if not isinstance(config, ExperimentConfig):
+        config = load_config(config)
+    out_dir = Path(out_dir)
+    the_plan = plan(config, log)
+    result = ExperimentResult(config=config, out_dir=out_dir, records=[], skipped=the_plan.skipped)
+    try:
+        bar = tqdm(the_plan.runs, desc=config.name, unit="run", disable=not progress, file=sys.stderr)
+        for spec in bar:
+            bar.set_postfix_str(spec.run_id, refresh=True)
+            run_dir = out_dir / "runs" / spec.run_id
+            record = _load_or_reuse(spec, run_dir, force)
+            if record is not None:
+                result.records.append(record)
+                result.reused.append(spec.run_id)
+                continue
+            env = the_plan.envs.get(spec.env_id, spec.subject, spec.task, spec.env_kwargs)
+            desc = env.unwrapped.description
+            total = int(round(getattr(desc.task, "duration", 0.0) / desc.dt)) or None
+            with tqdm(total=total, unit="step", leave=False, disable=not progress, file=sys.stderr) as steps:
+                try:
+                    record = execute_run(spec, the_plan.envs, run_dir, on_step=lambda: steps.update())
+                except Exception as exc:
+                    if not keep_going:
+                        raise
+                    result.failed.append({"run_id": spec.run_id, "error": f"{type(exc).__name__}: {exc}",
+                                          "traceback": traceback.format_exc(limit=5)})
+                    log(f"[fes-gym] run {spec.run_id} failed: {type(exc).__name__}: {exc}")
+                    continue
+            result.records.append(record)
+            result.ran.append(spec.run_id)
+        bar.close()
+    finally:
+        the_plan.envs.close()
+    _write_outputs(result, plots)
+    return result
+
+
+def _write_outputs(result: ExperimentResult, plots: bool) -> None:
+    from .report import write_summary
+
+    config, out = result.config, result.out_dir
+    rs.write_results(out, config=config.to_dict(), conventions=conventions(config), records=result.records,
+                     metric_names=config.metrics, skipped=result.skipped, failed=result.failed)
+    result.files = {"results_json": out / "results.json", "results_csv": out / "results.csv"}
+    figures: list[Path] = []
+    if plots and result.records:
+        from .plots import plot_experiment
+
+        figures = plot_experiment(out, result.records)
+    result.files["plots"] = figures
+    result.files["summary"] = write_summary(out, config, result, figures, conventions(config))
+
+
+# --- the benchmark --------------------------------------------------------------------------------
+BENCHMARK_CONFIG = "configs/benchmark.yaml"
+
+
+def default_benchmark_config() -> Path:
+    """``configs/benchmark.yaml`` in the working directory, else in the fes-gym source tree."""
+    local = Path(BENCHMARK_CONFIG)
+    if local.is_file():
+        return local
+    source_tree = Path(__file__).resolve().parents[2] / BENCHMARK_CONFIG
+    if source_tree.is_file():
+        return source_tree
+    raise ConfigError(f"no {BENCHMARK_CONFIG} in {Path.cwd()} or the fes-gym source tree; pass --config FILE")
+
+
+def run_benchmark(out_dir: Optional[Union[str, Path]] = None, config: Optional[Union[str, Path]] = None, *,
+                  quick: bool = False, force: bool = False, progress: bool = True,
+                  log: Log = _default_log) -> ExperimentResult:
+    """Run the paper-controller benchmark (``configs/benchmark.yaml``) and write its report.
+
+    ``quick`` applies each sweep's ``quick`` overrides (shorter episodes). Runs that raise are
+    recorded as failed rather than stopping the report; controllers not importable yet are skipped.
+    Default folder: ``results/benchmark`` (``results/benchmark-quick`` with ``quick``).
+    """
+    cfg = load_config(config or default_benchmark_config())
+    if quick:
+        cfg = cfg.quick()
+    out = Path(out_dir) if out_dir is not None else Path("results") / (f"{cfg.name}-quick" if quick else cfg.name)
+    return run_experiment(cfg, out, force=force, keep_going=True, progress=progress, log=log)
+
+
+def evaluate(envs: Any, policies: Any, out_dir: Union[str, Path], *, subjects: Any = None, tasks: Any = None,
+             seeds: Any = 0, model_subjects: Any = None, env_kwargs: Optional[Mapping[str, Any]] = None,
+             ss_window: Optional[Sequence[float]] = None, name: str = "evaluate", force: bool = False,
+             keep_going: bool = False, progress: bool = True, plots: bool = True, log: Log = _default_log,
+             **experiment: Any) -> ExperimentResult:
+    """Evaluate ``policies x envs x subjects x tasks x seeds x model_subjects`` (each a value or a list).
+
+    The Python twin of ``fes-gym evaluate``; see :func:`~fes_gym.evaluation.config.single_sweep_config`
+    and :func:`run_experiment` for the arguments.
+    """
+    from .config import single_sweep_config
+
+    cfg = single_sweep_config(envs, policies, subjects=subjects, tasks=tasks, seeds=seeds,
+                              model_subjects=model_subjects, env_kwargs=env_kwargs, ss_window=ss_window,
+                              name=name, **experiment)
+    return run_experiment(cfg, out_dir, force=force, keep_going=keep_going, progress=progress, plots=plots, log=log)
