@@ -1,0 +1,484 @@
+"""Train an SB3 agent on a knee env from a :mod:`agents.config` YAML file.
+
+Output folder (``out_dir``):
+
+| file | content |
+|---|---|
+| ``model.zip`` | the final SB3 model |
+| ``vecnormalize.pkl`` | observation/reward normalization statistics (when ``normalize`` is on) |
+| ``config.yaml`` | the resolved configuration (defaults filled, CLI overrides applied) |
+| ``progress.csv`` | SB3 logger: rollout and training statistics, ``eval/*`` rows |
+| ``monitor.csv`` | one row per training episode (return, length, wall time) |
+| ``eval.csv`` | held-out evaluations: reward, tracking RMSE, final fatigue, FES torque share |
+| ``training_curves.png`` | episode return and held-out evaluation over timesteps |
+| ``best_model.zip``, ``best_vecnormalize.pkl`` | the model with the best held-out reward |
+| ``checkpoints/`` | periodic checkpoints (``checkpoint_freq``), with normalization and replay buffer |
+| ``train_info.json`` | command, seed, wall time of ``learn`` (periodic evaluations included), timesteps, throughput, versions, final evaluation |
+
+Domain randomization: ``domain_randomization.subjects`` builds a
+:class:`fes_gym.subjects.SubjectSampler` (a new virtual subject every episode) and
+``domain_randomization.initial_fatigue`` draws ``mu0`` per episode. Held-out evaluation runs one
+deterministic episode per subject of :func:`fes_gym.subjects.held_out_subjects` (or the listed
+``evaluation.subjects``) at ``evaluation.initial_fatigue``.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import importlib.util
+import json
+import math
+import platform
+import re
+import shlex
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping, Optional, Union
+
+import numpy as np
+import yaml
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
+from stable_baselines3.common.logger import configure
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+from stable_baselines3.common.utils import set_random_seed
+from stable_baselines3.common.vec_env import VecEnv, VecMonitor, VecNormalize
+
+from fes_gym.errors import ConfigError
+from fes_gym.subjects import SubjectSampler, held_out_subjects, load_subject
+
+from .config import TrainConfig, algo_class, load_config
+from .vec_env import KneeSB3VecEnv
+
+MODEL_FILE, VECNORM_FILE, CONFIG_FILE, INFO_FILE = "model.zip", "vecnormalize.pkl", "config.yaml", "train_info.json"
+REPLAY_FILE = "replay_buffer.pkl"
+ConfigLike = Union[str, Path, Mapping[str, Any], TrainConfig]
+
+
+# --- environments -------------------------------------------------------------------------
+def env_kwargs_for(cfg: TrainConfig) -> dict[str, Any]:
+    """The env's keyword arguments with the subject sampler of ``domain_randomization``."""
+    kwargs = copy.deepcopy(cfg.env_kwargs)
+    sampler_args = cfg.domain_randomization["subjects"]
+    if sampler_args is not None:
+        kwargs["subject"] = subject_sampler(cfg)
+    return kwargs
+
+
+def subject_sampler(cfg: TrainConfig) -> Optional[SubjectSampler]:
+    args = cfg.domain_randomization["subjects"]
+    if args is None:
+        return None
+    args = dict(args)
+    if "bases" in args:
+        args["bases"] = tuple(args["bases"])
+    try:
+        return SubjectSampler(**args)
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"domain_randomization.subjects: {exc}") from exc
+
+
+def make_train_venv(cfg: TrainConfig) -> KneeSB3VecEnv:
+    """The adapter over ``n_envs`` training episodes (randomized subjects and fatigue)."""
+    try:
+        return KneeSB3VecEnv(cfg.env_id, cfg.n_envs, env_kwargs_for(cfg), cfg.allocation,
+                             cfg.domain_randomization["initial_fatigue"])
+    except ConfigError as exc:
+        raise ConfigError(f"env_kwargs: {exc}") from exc
+
+
+def evaluation_subjects(cfg: TrainConfig) -> Optional[list]:
+    """Held-out subjects of the evaluation, or ``None`` for the env's own fixed subject."""
+    ev = cfg.evaluation
+    if ev["subjects"] is not None:
+        return [load_subject(s) for s in ev["subjects"]]
+    sampler = subject_sampler(cfg)
+    if sampler is None:
+        return None
+    return held_out_subjects(ev["n_subjects"], ev["seed"], sampler)
+
+
+def make_eval_venv(cfg: TrainConfig) -> KneeSB3VecEnv:
+    """One sub-env per held-out subject, at the evaluation's fixed initial fatigue."""
+    subjects = evaluation_subjects(cfg)
+    kwargs = copy.deepcopy(cfg.env_kwargs)
+    return KneeSB3VecEnv(cfg.env_id, 1 if subjects is None else len(subjects), kwargs, cfg.allocation,
+                         cfg.evaluation["initial_fatigue"], subjects)
+
+
+def _unwrap_adapter(venv: VecEnv) -> KneeSB3VecEnv:
+    while not isinstance(venv, KneeSB3VecEnv):
+        venv = venv.venv
+    return venv
+
+
+def evaluate(model: BaseAlgorithm, venv: VecEnv, seed: int) -> dict[str, Any]:
+    """One deterministic episode per sub-env of ``venv``; tracking and actuation metrics.
+
+    RMSE is over the task's steady-state window (clipped to the episode; the whole episode if
+    the window starts after it ends). ``fes_share`` is ``sum|tau_fes| / (sum|tau_fes| + sum|tau_motor|)``.
+    The plant's true fatigue is read here for the *metric* only, never by the controller.
+    """
+    adapter = _unwrap_adapter(venv)
+    task = adapter.native.config.task_obj
+    lo, hi = task.ss_window
+    if lo >= task.duration:
+        lo = 0.0
+    n = adapter.num_envs
+    venv.seed(seed)
+    obs = venv.reset()
+    active = np.ones(n, dtype=bool)
+    ret, sq, cnt = np.zeros(n), np.zeros(n), np.zeros(n)
+    fes, motor = np.zeros(n), np.zeros(n)
+    final_mu, terminated = np.full(n, np.nan), np.zeros(n, dtype=bool)
+    while active.any():
+        action, _ = model.predict(obs, deterministic=True)
+        obs, reward, dones, infos = venv.step(action)
+        info = adapter.step_info
+        ret += np.where(active, reward, 0.0)
+        window = active & (info["time"] >= lo) & (info["time"] <= hi)
+        sq += np.where(window, info["error"] ** 2, 0.0)
+        cnt += window
+        fes += np.where(active, np.abs(info["fes_torque"]), 0.0)
+        motor += np.where(active, np.abs(info["motor_torque"]), 0.0)
+        ending = active & dones
+        final_mu = np.where(ending, info["fatigue"], final_mu)
+        terminated |= ending & np.array(["TimeLimit.truncated" in i and not i["TimeLimit.truncated"]
+                                         for i in infos])
+        active &= ~dones
+    rmse = np.degrees(np.sqrt(sq / np.maximum(cnt, 1)))
+    rmse[cnt == 0] = np.nan
+    total = fes + motor
+    return {
+        "mean_reward": float(ret.mean()),
+        "rmse_deg": float(np.nanmean(rmse)) if np.isfinite(rmse).any() else math.nan,
+        "final_fatigue": float(final_mu.mean()),
+        "fes_share": float(np.sum(fes) / np.sum(total)) if total.sum() > 0 else 0.0,
+        "n_terminated": int(terminated.sum()),
+        "per_subject_rmse_deg": [float(v) for v in rmse],
+        "subjects": [str(s) for s in adapter.step_info["subject"]],
+    }
+
+
+# --- callbacks ----------------------------------------------------------------------------
+class ProgressCallback(BaseCallback):
+    """A tqdm bar over timesteps (SB3's own bar needs ``rich``, which fes-gym does not require)."""
+
+    def __init__(self, total: int) -> None:
+        super().__init__()
+        self.total = total
+        self.bar = None
+
+    def _on_training_start(self) -> None:
+        from tqdm.auto import tqdm
+
+        self.bar = tqdm(total=self.total, unit="step", dynamic_ncols=True)
+
+    def _on_step(self) -> bool:
+        self.bar.update(self.training_env.num_envs)
+        return True
+
+    def _on_training_end(self) -> None:
+        self.bar.close()
+
+
+class HeldOutEvalCallback(BaseCallback):
+    """Every ``freq`` timesteps: :func:`evaluate` on held-out subjects, log, keep the best model."""
+
+    FIELDS = ("timesteps", "mean_reward", "rmse_deg", "final_fatigue", "fes_share", "n_terminated")
+
+    def __init__(self, eval_venv: VecEnv, freq: int, seed: int, out_dir: Path) -> None:
+        super().__init__()
+        self.eval_venv, self.freq, self.seed, self.out_dir = eval_venv, freq, seed, out_dir
+        self.best = -math.inf
+        self._last = 0
+        self.last_result: Optional[dict] = None
+
+    def _on_training_start(self) -> None:
+        self._last = self.model.num_timesteps
+        path = self.out_dir / "eval.csv"
+        if path.exists():  # resumed into the same folder: the best model so far stays the bar
+            with path.open() as fh:
+                self.best = max([float(r["mean_reward"]) for r in csv.DictReader(fh)], default=-math.inf)
+
+    def _on_step(self) -> bool:
+        if self.freq > 0 and self.model.num_timesteps - self._last >= self.freq:
+            self._last = self.model.num_timesteps
+            self.run()
+        return True
+
+    def run(self) -> dict[str, Any]:
+        """Evaluate now (also called once after training)."""
+        if isinstance(self.eval_venv, VecNormalize):
+            self.eval_venv.obs_rms = copy.deepcopy(self.model.get_env().obs_rms)
+        result = evaluate(self.model, self.eval_venv, self.seed)
+        steps = int(self.model.num_timesteps)
+        result["timesteps"] = steps
+        for key in self.FIELDS[1:]:
+            self.logger.record(f"eval/{key}", result[key])
+        self.logger.record("time/total_timesteps", steps)
+        self.logger.dump(steps)
+        path = self.out_dir / "eval.csv"
+        new = not path.exists()
+        with path.open("a", newline="") as fh:
+            writer = csv.writer(fh)
+            if new:
+                writer.writerow(self.FIELDS)
+            writer.writerow([result[k] for k in self.FIELDS])
+        if result["mean_reward"] > self.best:
+            self.best = result["mean_reward"]
+            self.model.save(self.out_dir / "best_model.zip")
+            env = self.model.get_env()
+            if isinstance(env, VecNormalize):
+                env.save(str(self.out_dir / "best_vecnormalize.pkl"))
+        self.last_result = result
+        return result
+
+
+# --- resume -------------------------------------------------------------------------------
+_CHECKPOINT = re.compile(r"(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip")
+
+
+def companion_files(model: Path) -> tuple[Path, Path]:
+    """Normalization and replay-buffer files that belong to a saved model file.
+
+    ``model.zip`` -> ``vecnormalize.pkl``; ``best_model.zip`` -> ``best_vecnormalize.pkl``;
+    checkpoints ``P_N_steps.zip`` -> ``P_vecnormalize_N_steps.pkl``, ``P_replay_buffer_N_steps.pkl``.
+    """
+    match = _CHECKPOINT.fullmatch(model.name)
+    if match:
+        prefix, steps = match["prefix"], match["steps"]
+        return (model.with_name(f"{prefix}_vecnormalize_{steps}_steps.pkl"),
+                model.with_name(f"{prefix}_replay_buffer_{steps}_steps.pkl"))
+    stem = model.name[:-len(".zip")] if model.name.endswith(".zip") else model.name
+    tag = stem[:-len("model")] if stem.endswith("model") else f"{stem}_"
+    return model.with_name(f"{tag}{VECNORM_FILE}"), model.with_name(f"{tag}{REPLAY_FILE}")
+
+
+def resume_files(path: Union[str, Path]) -> tuple[Path, Optional[Path], Optional[Path]]:
+    """Model, normalization and replay-buffer files of an output folder or a saved model zip."""
+    path = Path(path)
+    model = path / MODEL_FILE if path.is_dir() else path
+    vecnorm, replay = companion_files(model)
+    if not model.is_file():
+        raise ConfigError(f"--resume: no model at {model} (give an output folder or a checkpoint .zip)")
+    return model, (vecnorm if vecnorm.is_file() else None), (replay if replay.is_file() else None)
+
+
+def _keep_previous(out_dir: Path, timesteps: int) -> None:
+    """Resuming into the same folder: keep the earlier logs instead of overwriting them."""
+    for name in ("progress.csv", "monitor.csv"):
+        f = out_dir / name
+        if f.exists():
+            f.rename(out_dir / f"{f.stem}_until_{timesteps}{f.suffix}")
+
+
+# --- training -----------------------------------------------------------------------------
+@dataclass
+class TrainResult:
+    """Where a run wrote its files and how long it took."""
+
+    out_dir: Path
+    model_path: Path
+    vecnormalize_path: Optional[Path]
+    timesteps: int
+    wall_s: float
+    steps_per_s: float
+    evaluation: Optional[dict]
+
+
+def train(config: ConfigLike, out_dir: Union[str, Path], *, seed: Optional[int] = None,
+          n_timesteps: Optional[int] = None, resume: Optional[Union[str, Path]] = None,
+          progress: bool = False, verbose: int = 0, command: Optional[str] = None) -> TrainResult:
+    """Train as configured; write the output folder described in the module docstring.
+
+    Args:
+        config: YAML path, mapping or :class:`~agents.config.TrainConfig`.
+        out_dir: output folder (created).
+        seed, n_timesteps: override the config's values.
+        resume: an output folder or a checkpoint ``.zip`` to continue from (``n_timesteps`` is the
+            total, including the steps already done). The model keeps its saved hyperparameters;
+            the normalization statistics and (off-policy) the checkpoint's replay buffer are
+            restored. Episodes restart, so a resumed run is not bit-identical to an
+            uninterrupted one.
+        progress: show a tqdm progress bar.
+        verbose: SB3 verbosity (1 also prints the logger to stdout).
+        command: the command line recorded in ``train_info.json`` (default ``sys.argv``).
+    """
+    cfg = load_config(config)
+    overrides = {}
+    if seed is not None:
+        overrides["seed"] = seed
+    if n_timesteps is not None:
+        overrides["n_timesteps"] = n_timesteps
+    if overrides:
+        cfg = TrainConfig.from_mapping({**cfg.to_dict(), **overrides})
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    with (out / CONFIG_FILE).open("w") as fh:
+        yaml.safe_dump(cfg.to_dict(), fh, sort_keys=False)
+
+    import torch
+
+    torch.set_num_threads(cfg.torch_threads)
+    set_random_seed(cfg.seed)
+    algo = algo_class(cfg.algo)
+    adapter = make_train_venv(cfg)
+    resume_from = resume_files(resume) if resume is not None else None
+    if resume_from is not None:
+        done_before = int(algo.load(resume_from[0], device="cpu").num_timesteps)
+        _keep_previous(out, done_before)
+    venv: VecEnv = VecMonitor(adapter, str(out / "monitor.csv"))
+    norm = cfg.normalize
+    use_norm = norm["norm_obs"] or norm["norm_reward"]
+    if use_norm and resume_from is not None and resume_from[1] is not None:
+        venv = VecNormalize.load(str(resume_from[1]), venv)
+        venv.training = True
+    elif use_norm:
+        venv = VecNormalize(venv, **norm)
+    venv.seed(cfg.seed)
+
+    if resume_from is not None:
+        model = algo.load(resume_from[0], env=venv, device=cfg.device)
+        if resume_from[2] is not None and isinstance(model, OffPolicyAlgorithm):
+            model.load_replay_buffer(resume_from[2])
+    else:
+        model = algo(cfg.policy, venv, seed=cfg.seed, verbose=verbose, device=cfg.device, **cfg.algo_kwargs())
+    formats = ["csv"] + (["stdout"] if verbose else [])
+    if importlib.util.find_spec("tensorboard") is not None:
+        formats.append("tensorboard")
+    model.set_logger(configure(str(out), formats))
+
+    remaining = max(cfg.n_timesteps - model.num_timesteps, 0)
+    callbacks: list[BaseCallback] = []
+    if cfg.checkpoint_freq > 0:
+        callbacks.append(CheckpointCallback(
+            save_freq=max(cfg.checkpoint_freq // cfg.n_envs, 1), save_path=str(out / "checkpoints"),
+            name_prefix="rl_model", save_vecnormalize=use_norm,
+            save_replay_buffer=isinstance(model, OffPolicyAlgorithm)))
+    eval_venv: VecEnv = make_eval_venv(cfg)
+    if use_norm:
+        eval_venv = VecNormalize(eval_venv, training=False, norm_obs=norm["norm_obs"], norm_reward=False,
+                                 clip_obs=norm["clip_obs"], epsilon=norm["epsilon"])
+    evaluator = HeldOutEvalCallback(eval_venv, cfg.evaluation["freq"], cfg.evaluation["seed"], out)
+    callbacks.append(evaluator)
+    if progress:
+        callbacks.append(ProgressCallback(remaining))
+
+    start = time.perf_counter()
+    steps_before = model.num_timesteps
+    if remaining > 0:
+        model.learn(total_timesteps=remaining, callback=CallbackList(callbacks),
+                    reset_num_timesteps=resume_from is None)
+    wall = time.perf_counter() - start
+    steps = model.num_timesteps - steps_before
+
+    model.save(out / MODEL_FILE)
+    vecnorm_path = None
+    if isinstance(venv, VecNormalize):
+        vecnorm_path = out / VECNORM_FILE
+        venv.save(str(vecnorm_path))
+    evaluator.init_callback(model)
+    final_eval = evaluator.run()
+    plot_curves(out)
+    info = {
+        "command": command if command is not None else shlex.join(sys.argv),
+        "seed": cfg.seed,
+        "algo": cfg.algo,
+        "env_id": cfg.env_id,
+        "mode": cfg.mode,
+        "n_envs": cfg.n_envs,
+        "n_timesteps": cfg.n_timesteps,
+        "timesteps": int(model.num_timesteps),
+        "timesteps_this_run": int(steps),
+        "wall_s": wall,
+        "steps_per_s": steps / wall if wall > 0 else math.nan,
+        "resumed_from": str(resume_from[0]) if resume_from is not None else None,
+        "torch_threads": cfg.torch_threads,
+        "final_evaluation": final_eval,
+        "versions": _versions(),
+        "platform": platform.platform(),
+        "cpu_count": _cpu_count(),
+        "git": _git_state(),
+    }
+    with (out / INFO_FILE).open("w") as fh:
+        json.dump(info, fh, indent=2)
+    venv.close()
+    eval_venv.close()
+    return TrainResult(out, out / MODEL_FILE, vecnorm_path, int(model.num_timesteps), wall,
+                       info["steps_per_s"], final_eval)
+
+
+# --- records ------------------------------------------------------------------------------
+def _versions() -> dict[str, str]:
+    out = {"python": platform.python_version()}
+    for name in ("fes_gym", "stable_baselines3", "torch", "gymnasium", "numpy", "numba"):
+        try:
+            out[name] = str(__import__(name).__version__)
+        except Exception:  # an optional package missing must not fail the run record
+            out[name] = "unavailable"
+    return out
+
+
+def _cpu_count() -> int:
+    import os
+
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def _git_state() -> Optional[dict[str, Any]]:
+    root = Path(__file__).resolve().parents[1]
+    try:
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
+                              timeout=5, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain"], capture_output=True, text=True,
+                               timeout=5, check=True).stdout.strip() != ""
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return {"commit": head, "dirty": dirty}
+
+
+def _read_progress(out_dir: Path) -> list[dict[str, str]]:
+    rows: list[dict[str, str]] = []
+    for path in sorted(out_dir.glob("progress*.csv")):
+        with path.open() as fh:
+            rows += list(csv.DictReader(fh))
+    return rows
+
+
+def plot_curves(out_dir: Union[str, Path]) -> Optional[Path]:
+    """``training_curves.png``: training episode return and held-out reward / RMSE over timesteps."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir = Path(out_dir)
+    rows = _read_progress(out_dir)
+
+    def series(key: str) -> tuple[list[float], list[float]]:
+        pts = sorted((float(r["time/total_timesteps"]), float(r[key])) for r in rows
+                     if r.get(key) not in (None, "") and r.get("time/total_timesteps") not in (None, ""))
+        return [p[0] for p in pts], [p[1] for p in pts]
+
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for key, label in (("rollout/ep_rew_mean", "training episodes"), ("eval/mean_reward", "held-out subjects")):
+        x, y = series(key)
+        if x:
+            ax1.plot(x, y, marker="." if len(x) < 30 else None, label=label)
+    ax1.set_ylabel("episode return")
+    ax1.legend(loc="best")
+    x, y = series("eval/rmse_deg")
+    if x:
+        ax2.plot(x, y, marker=".", color="C1")
+    ax2.set_ylabel("held-out tracking RMSE (deg)")
+    ax2.set_xlabel("timesteps")
+    fig.tight_layout()
+    path = out_dir / "training_curves.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path

@@ -1,0 +1,225 @@
+"""Stable-Baselines3 ``VecEnv`` over the native batched knee env, with same-step autoreset.
+
+The native :class:`fes_gym.envs.knee_vector.KneeVectorEnv` autoresets ``NEXT_STEP`` (the step after
+an episode ends resets that sub-env and ignores its action). SB3 expects the ``SAME_STEP``
+convention of its ``DummyVecEnv``: the step that ends an episode already returns the first
+observation of the next one, with the last observation in ``info["terminal_observation"]`` and
+``info["TimeLimit.truncated"]`` set for time-outs (PPO and SAC bootstrap from it). The adapter
+resets finished sub-envs inside the same ``step_wait`` (``KneeVectorEnv._reset_one``, which also
+clears the pending-autoreset flag), so no step is lost and every action acts on the plant.
+Until ``KneeVectorEnv`` offers a public per-sub-env reset, the adapter uses its private
+``_reset_one``, ``_rngs``, ``_observation`` and ``_info``.
+
+Sub-env ``j`` seeded with ``s`` (``venv.seed(s)``, SB3's convention ``s + j``) follows a single
+env ``reset(seed=s + j)`` wrapped the same way (:class:`RandomInitialFatigue`,
+:class:`~agents.allocation.AllocationWrapper`) step for step.
+
+Per-episode options: a random initial fatigue ``mu0 ~ U(low, high)`` (drawn from a per-sub-env
+generator seeded from the sub-env's seed, separate from the env's own ``np_random``) and, for
+evaluation, a fixed subject per sub-env (``subjects``).
+
+``infos`` per sub-env hold only what SB3 reads (``terminal_observation``, ``TimeLimit.truncated``,
+``termination_reason`` when terminated); the native env's full info of the last step (before the
+same-step resets) or reset, arrays over the batch, is :attr:`KneeSB3VecEnv.step_info`, and the allocation diagnostics
+of the last step are :attr:`KneeSB3VecEnv.allocation_info`.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Optional, Sequence, Union
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.utils import seeding
+from stable_baselines3.common.vec_env import VecEnv
+
+import fes_gym  # noqa: F401  (registers the envs)
+from fes_gym.envs.knee_vector import KneeVectorEnv
+from fes_gym.errors import ConfigError
+
+from .allocation import AllocationConfig, TorqueAllocator
+
+FatigueSpec = Union[None, float, Sequence[float]]
+_FATIGUE_STREAM = 0x5EED_FA71  # separates the fatigue draws from the env's own seed stream
+
+
+def parse_initial_fatigue(spec: FatigueSpec, where: str = "initial_fatigue") -> Optional[tuple[float, float]]:
+    """``None``, a value ``mu0`` or a range ``[low, high]`` in (0, 1] -> ``(low, high)`` or ``None``."""
+    if spec is None:
+        return None
+    values = [spec] * 2 if isinstance(spec, (int, float)) and not isinstance(spec, bool) else list(spec)
+    if len(values) != 2 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values):
+        raise ConfigError(f"{where} must be a number or [low, high], got {spec!r}")
+    lo, hi = float(values[0]), float(values[1])
+    if not (0.0 < lo <= hi <= 1.0):
+        raise ConfigError(f"{where} must satisfy 0 < low <= high <= 1, got {spec!r}")
+    return lo, hi
+
+
+def fatigue_rng(seed: Optional[int]) -> np.random.Generator:
+    """Generator of the initial-fatigue draws of an env seeded with ``seed``."""
+    return np.random.default_rng(None if seed is None else [int(seed), _FATIGUE_STREAM])
+
+
+def draw_fatigue(rng: np.random.Generator, bounds: tuple[float, float]) -> float:
+    lo, hi = bounds
+    return lo if lo == hi else float(rng.uniform(lo, hi))
+
+
+class RandomInitialFatigue(gym.Wrapper):
+    """Single-env twin of the adapter's initial fatigue: ``reset`` passes ``fatigue=mu0``.
+
+    ``mu0 ~ U(low, high)`` from :func:`fatigue_rng` of the reset seed; an explicit
+    ``options["fatigue"]`` wins.
+    """
+
+    def __init__(self, env: gym.Env, initial_fatigue: FatigueSpec) -> None:
+        super().__init__(env)
+        bounds = parse_initial_fatigue(initial_fatigue)
+        if bounds is None:
+            raise ConfigError("RandomInitialFatigue needs initial_fatigue (a number or [low, high])")
+        self.bounds = bounds
+        self._rng: Optional[np.random.Generator] = None
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        if seed is not None or self._rng is None:
+            self._rng = fatigue_rng(seed)
+        options = {"fatigue": draw_fatigue(self._rng, self.bounds), **(options or {})}
+        return self.env.reset(seed=seed, options=options)
+
+
+class KneeSB3VecEnv(VecEnv):
+    """SB3 ``VecEnv`` of ``num_envs`` knee episodes in direct or allocation mode.
+
+    Args:
+        env_id: ``fes_gym/KneeFES-v0`` or ``fes_gym/KneeHybrid-v0``.
+        num_envs: batch size.
+        env_kwargs: keyword arguments of the env (``subject`` may be a
+            :class:`~fes_gym.subjects.SubjectSampler` for per-episode subjects).
+        allocation: allocation-mode settings; ``None`` is direct mode.
+        initial_fatigue: ``None`` (the env's ``initial_fatigue``), a value or ``[low, high]``.
+        subjects: one fixed subject per sub-env (evaluation on held-out subjects).
+    """
+
+    def __init__(self, env_id: str, num_envs: int = 1, env_kwargs: Optional[dict] = None,
+                 allocation: Optional[AllocationConfig] = None, initial_fatigue: FatigueSpec = None,
+                 subjects: Optional[Sequence[Any]] = None) -> None:
+        native = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
+                              **dict(env_kwargs or {})).unwrapped
+        if not isinstance(native, KneeVectorEnv):
+            raise ConfigError(f"env_id {env_id!r}: the SB3 adapter supports the native knee vector envs only")
+        self.native = native
+        self.env_id = env_id
+        self.fatigue_bounds = parse_initial_fatigue(initial_fatigue)
+        if subjects is not None and len(subjects) != num_envs:
+            raise ConfigError(f"subjects: got {len(subjects)} subjects for {num_envs} envs")
+        self.subjects = list(subjects) if subjects is not None else None
+        self.allocator = (TorqueAllocator(allocation, native.description, num_envs)
+                          if allocation is not None else None)
+        if self.allocator is not None:
+            obs_space = self.allocator.observation_space(native.single_observation_space)
+            act_space = self.allocator.action_space
+        else:
+            obs_space, act_space = native.single_observation_space, native.single_action_space
+        self.render_mode = None
+        super().__init__(num_envs, obs_space, act_space)
+        self._fatigue_rngs = [fatigue_rng(None) for _ in range(num_envs)]
+        self._actions: Optional[np.ndarray] = None
+        self.step_info: dict[str, Any] = {}
+        self.allocation_info: dict[str, np.ndarray] = {}
+
+    @property
+    def description(self) -> Any:
+        """The env's :class:`~fes_gym.envs.EnvDescription` (plant side, not the agent's spaces)."""
+        return self.native.description
+
+    # --- episodes ---------------------------------------------------------------------------
+    def _reset_options(self, j: int) -> dict:
+        opts: dict[str, Any] = {}
+        if self.subjects is not None:
+            opts["subject"] = self.subjects[j]
+        if self.fatigue_bounds is not None:
+            opts["fatigue"] = draw_fatigue(self._fatigue_rngs[j], self.fatigue_bounds)
+        return opts
+
+    def reset(self) -> np.ndarray:
+        if any(self._options):
+            raise NotImplementedError("KneeSB3VecEnv takes its reset options from its constructor")
+        seeds = self._seeds
+        if seeds[0] is not None:
+            # What KneeVectorEnv.reset(seed=...) does, but with per-sub-env options below.
+            self.native._rngs = [seeding.np_random(int(s))[0] for s in seeds]
+            self._fatigue_rngs = [fatigue_rng(s) for s in seeds]
+        self._reset_seeds()
+        for j in range(self.num_envs):
+            self.native._reset_one(j, self._reset_options(j))
+        obs, info = self.native._observation(), self.native._info()
+        self.step_info = info
+        return self.allocator.start(obs, info) if self.allocator is not None else obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.asarray(actions)
+
+    def step_wait(self):
+        if self.allocator is not None:
+            env_actions, self.allocation_info = self.allocator.command(self._actions)
+        else:
+            env_actions = self._actions
+        obs, reward, terminated, truncated, info = self.native.step(env_actions)
+        self.step_info = info
+        if self.allocator is not None:
+            obs = self.allocator.update(obs, info)
+        dones = terminated | truncated
+        infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
+        ended = np.flatnonzero(dones)
+        for j in ended:
+            infos[j]["terminal_observation"] = obs[j].copy()
+            infos[j]["TimeLimit.truncated"] = bool(truncated[j] and not terminated[j])
+            if terminated[j]:
+                infos[j]["termination_reason"] = info["termination_reason"][j]
+            self.native._reset_one(j, self._reset_options(j))  # same-step reset; clears _done[j]
+        if len(ended):
+            new_obs, new_info = self.native._observation(), self.native._info()
+            if self.allocator is not None:
+                new_obs = self.allocator.start(new_obs, new_info, ended)
+            obs[ended] = new_obs[ended]
+        return obs, reward.astype(np.float32), dones, infos
+
+    def close(self) -> None:
+        self.native.close()
+
+    # --- attribute access (SB3 API) ---------------------------------------------------------
+    def _indices(self, indices: Any) -> list[int]:
+        if indices is None:
+            return list(range(self.num_envs))
+        return [indices] if isinstance(indices, int) else list(indices)
+
+    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+        """Attributes are shared by all sub-envs (one native env): the same value for each index."""
+        value = self.render_mode if attr_name == "render_mode" else getattr(self.native, attr_name)
+        return [value for _ in self._indices(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+        raise NotImplementedError("KneeSB3VecEnv: sub-envs share one native env; set attributes on .native")
+
+    def env_method(self, method_name: str, *method_args, indices: Any = None, **method_kwargs) -> list[Any]:
+        raise NotImplementedError("KneeSB3VecEnv: sub-envs share one native env; call methods on .native")
+
+    def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
+        return [False for _ in self._indices(indices)]
+
+
+def make_single_env(env_id: str, env_kwargs: Optional[dict] = None, allocation: Optional[AllocationConfig] = None,
+                    initial_fatigue: FatigueSpec = None) -> gym.Env:
+    """The single-env equivalent of one :class:`KneeSB3VecEnv` sub-env (for tests and inspection)."""
+    from .allocation import AllocationWrapper
+
+    env = gym.make(env_id, **dict(env_kwargs or {}))
+    if parse_initial_fatigue(initial_fatigue) is not None:
+        env = RandomInitialFatigue(env, initial_fatigue)
+    if allocation is not None:
+        env = AllocationWrapper(env, allocation)
+    return env
+
+
+__all__ = ["KneeSB3VecEnv", "RandomInitialFatigue", "make_single_env", "parse_initial_fatigue"]
