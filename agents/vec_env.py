@@ -5,10 +5,8 @@ an episode ends resets that sub-env and ignores its action). SB3 expects the ``S
 convention of its ``DummyVecEnv``: the step that ends an episode already returns the first
 observation of the next one, with the last observation in ``info["terminal_observation"]`` and
 ``info["TimeLimit.truncated"]`` set for time-outs (PPO and SAC bootstrap from it). The adapter
-resets finished sub-envs inside the same ``step_wait`` (``KneeVectorEnv._reset_one``, which also
+resets finished sub-envs inside the same ``step_wait`` (``KneeVectorEnv.reset_at``, which also
 clears the pending-autoreset flag), so no step is lost and every action acts on the plant.
-Until ``KneeVectorEnv`` offers a public per-sub-env reset, the adapter uses its private
-``_reset_one``, ``_rngs``, ``_observation`` and ``_info``.
 
 Sub-env ``j`` seeded with ``s`` (``venv.seed(s)``, SB3's convention ``s + j``) follows a single
 env ``reset(seed=s + j)`` wrapped the same way (:class:`RandomInitialFatigue`,
@@ -30,7 +28,6 @@ from typing import Any, Optional, Sequence, Union
 
 import gymnasium as gym
 import numpy as np
-from gymnasium.utils import seeding
 from stable_baselines3.common.vec_env import VecEnv
 
 import fes_gym  # noqa: F401  (registers the envs)
@@ -146,14 +143,13 @@ class KneeSB3VecEnv(VecEnv):
         if any(self._options):
             raise NotImplementedError("KneeSB3VecEnv takes its reset options from its constructor")
         seeds = self._seeds
-        if seeds[0] is not None:
-            # What KneeVectorEnv.reset(seed=...) does, but with per-sub-env options below.
-            self.native._rngs = [seeding.np_random(int(s))[0] for s in seeds]
+        reseed = seeds[0] is not None
+        if reseed:
             self._fatigue_rngs = [fatigue_rng(s) for s in seeds]
         self._reset_seeds()
-        for j in range(self.num_envs):
-            self.native._reset_one(j, self._reset_options(j))
-        obs, info = self.native._observation(), self.native._info()
+        indices = list(range(self.num_envs))
+        obs, info = self.native.reset_at(indices, [self._reset_options(j) for j in indices],
+                                         seeds=[int(s) for s in seeds] if reseed else None)
         self.step_info = info
         return self.allocator.start(obs, info) if self.allocator is not None else obs
 
@@ -177,9 +173,8 @@ class KneeSB3VecEnv(VecEnv):
             infos[j]["TimeLimit.truncated"] = bool(truncated[j] and not terminated[j])
             if terminated[j]:
                 infos[j]["termination_reason"] = info["termination_reason"][j]
-            self.native._reset_one(j, self._reset_options(j))  # same-step reset; clears _done[j]
         if len(ended):
-            new_obs, new_info = self.native._observation(), self.native._info()
+            new_obs, new_info = self.native.reset_at(ended, [self._reset_options(j) for j in ended])
             if self.allocator is not None:
                 new_obs = self.allocator.start(new_obs, new_info, ended)
             obs[ended] = new_obs[ended]

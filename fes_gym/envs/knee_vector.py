@@ -110,6 +110,24 @@ class KneeVectorEnv(VectorEnv):
             self._reset_one(j, options or {})
         return self._observation(), self._info()
 
+    def reset_at(self, indices: Any, options: Optional[dict | list[dict]] = None,
+                 seeds: Optional[list[int]] = None):
+        """Reset the sub-environments ``indices`` now (same-step autoreset for wrappers).
+
+        ``options`` is one dict for all or a list with one per index; ``seeds`` reseeds their
+        generators first. Their pending ``NEXT_STEP`` autoreset is cleared. Returns the whole
+        batch's ``(obs, info)``.
+        """
+        indices = [int(j) for j in np.atleast_1d(indices)]
+        opts = options if isinstance(options, list) else [options or {}] * len(indices)
+        if len(opts) != len(indices) or (seeds is not None and len(seeds) != len(indices)):
+            raise ConfigError("reset_at: options and seeds need one entry per index")
+        for n, j in enumerate(indices):
+            if seeds is not None:
+                self._rngs[j] = seeding.np_random(int(seeds[n]))[0]
+            self._reset_one(j, opts[n])
+        return self._observation(), self._info()
+
     # --- stepping --------------------------------------------------------------------------
     def step(self, actions: Any):
         if self._form is None:
