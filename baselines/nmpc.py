@@ -1,0 +1,324 @@
+"""Gradient-projection NMPC of knee-extension FES (seed 000, ch. 4) and its casadi-solver twin.
+
+Optimal control problem (4.7)-(4.8): at every control step minimize
+
+    J = (x(T) - x_des)' P (x(T) - x_des) + int_0^T (x - x_des)' Q (x - x_des) + (u - u_des)' R (u - u_des) dt
+
+over the horizon ``T = 0.5 s`` (50 intervals at 100 Hz) subject to the model dynamics and the box
+``u in [0, 1]``, apply the first input, repeat (ch. 4.3). The problem is discretized with Heun's
+method and the trapezoidal rule and solved by the gradient projection algorithm of ch. 4.2.2
+(:mod:`baselines._gradient_projection`), warm-started with the shifted previous solution;
+:class:`CasadiNMPC` solves the same discretized problem with a casadi NLP solver.
+
+Prediction model. Built from the model instance's own casadi dynamics
+(:meth:`fes_gym.plants.KneePlant.casadi_rhs`, never re-typed), in one of three forms:
+
+* ``fes`` (ch. 4.1, eq. 4.6): state ``[theta, theta_dot, a]``, input ``[u]``; ch. 4 assumes a
+  time-invariant plant, so the fatigue factor is held at ``mu = 1``.
+* ``fes_fatigue`` (ch. 6.3, the FES-only comparison): state ``[theta, theta_dot, a, mu]`` with the
+  fatigue dynamics (6.6), input ``[u]``.
+* ``hybrid`` (ch. 6.1, eq. 6.7, used by :mod:`baselines.dca`): state ``[theta, theta_dot, a, mu]``,
+  inputs ``[tau_m (N m), u]`` in the text's order; the motor current sent to the rig is
+  ``tau_m / K_m`` with the model's ``K_m``.
+
+The fatigue forms always integrate (6.6), whatever the ``fatigue`` flag of the model instance.
+All parameters are the model's, e.g. ``T_a = 0.18 s`` for P1 (Table 2.1; the printed ch. 4
+linearization 4.19 implies 0.16 s).
+
+Discretization and solver (:mod:`baselines._gradient_projection`): inputs held over each control
+period, Heun steps of one period, trapezoidal cost, exact discrete costates; GRAMPC's adaptive
+line search with a no-increase safeguard; inputs scaled by their box widths in the search
+direction (GRAMPC's input scaling, which the text does not mention; it matters for ``[tau_m, u]``).
+
+Target (4.17)/(6.11). ``x_des`` follows the task's current reference ``theta_r``: ``x_des =
+[theta_r, 0, a_eq(, 1)]`` and ``u_des`` the input that makes ``theta_r`` an equilibrium with a
+rested muscle (``model.equilibrium_input``; ``mu_des = 1``, see spec section 6 on the printed 0).
+The terminal weight ``P`` solves the Riccati equation (4.12) of the Jacobian linearization (4.13)
+at ``(x_des, u_des)``; targets are cached per distinct reference value. A reference that the
+actuators cannot hold (e.g. one below the passive rest angle, which the quadriceps cannot pull
+down to) keeps the nearest input at its bound; ``(x_des, u_des)`` is then not an equilibrium and the
+terminal cost is merely a weight.
+
+State estimate (ch. 4.3). ``theta`` is ``info["angle"]``; ``theta_dot`` is
+``info["angular_velocity"]`` (the rig differentiates its encoder); the activation ``a`` and the
+fatigue ``mu`` are not measured: open-loop observers integrate the model's activation (2.6) and
+fatigue (6.6) dynamics driven by the applied stimulation ``info["stimulation"]``, starting from a
+rested, inactive muscle (``a = 0``, ``mu = 1``). The controllers never read ``info["activation"]``
+or ``info["fatigue"]``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any, ClassVar, Mapping, Optional
+
+import casadi as ca
+import numpy as np
+
+from fes_gym.plants import InfeasibleTargetError, KneePlant
+from fes_gym.plants.knee import DEFAULT_K_M, FATIGUE_ON, K_M, N_PARAMS
+
+from ._gradient_projection import (
+    GradientProjectionSolver, HorizonProblem, ShootingNLPSolver, Solution, Target, weight_matrix,
+)
+from .base import Policy
+
+PREDICTION_FORMS = ("fes", "fes_fatigue", "hybrid")
+OBSERVER_SUBSTEPS = 2  # RK4 substeps per control period for the activation/fatigue observers
+
+# Default weights: (4.18) for ch. 4, and (6.11) ff. for ch. 6 (the FES-only NMPC of ch. 6.3 uses
+# the same Q and R = 20, the stimulation weight of the DCA).
+CH4_Q, CH4_R = (10.0, 5.0, 1.0), 1.0
+CH6_Q, CH6_R_DCA, CH6_R_FES = (200.0, 20.0, 20.0, 50.0), (1.0, 20.0), 20.0
+
+_PROBLEMS: dict[tuple, HorizonProblem] = {}
+
+
+def prediction_dynamics(model: KneePlant, form: str) -> ca.Function:
+    """``f(x, u, p)`` of the prediction model ``form`` from the model's casadi dynamics.
+
+    ``p`` is the knee parameter vector (``N_PARAMS``); see the module docstring for the forms.
+    """
+    p = ca.SX.sym("p", N_PARAMS)
+    if form == "fes":
+        x, u = ca.SX.sym("x", 3), ca.SX.sym("u", 1)
+        xdot = model.casadi_rhs(ca.vertcat(x, 1.0), ca.vertcat(u, 0.0), 0.0, p)[:3]
+    elif form == "fes_fatigue":
+        x, u = ca.SX.sym("x", 4), ca.SX.sym("u", 1)
+        xdot = model.casadi_rhs(x, ca.vertcat(u, 0.0), 0.0, p)
+    elif form == "hybrid":
+        x, u = ca.SX.sym("x", 4), ca.SX.sym("u", 2)  # u = [tau_m, stimulation] as in (6.7)
+        xdot = model.casadi_rhs(x, ca.vertcat(u[1], u[0] / p[K_M]), 0.0, p)
+    else:
+        raise ValueError(f"prediction form must be one of {PREDICTION_FORMS}, got {form!r}")
+    return ca.Function(f"knee_{form}", [x, u, p], [xdot], ["x", "u", "p"], ["x_dot"])
+
+
+def horizon_problem(model: KneePlant, form: str, Q: np.ndarray, R: np.ndarray, n_steps: int,
+                    h: float) -> HorizonProblem:
+    """The discretized problem for ``form``, shared by every model of the same muscle form.
+
+    Model parameters are inputs of the problem's expressions, so the graph (built once, ~0.5 s)
+    depends only on the muscle form, the prediction form, the weights and the grid.
+    """
+    key = (model.form, form, Q.tobytes(), R.tobytes(), n_steps, h)
+    if key not in _PROBLEMS:
+        _PROBLEMS[key] = HorizonProblem(prediction_dynamics(model, form), Q, R, n_steps, h)
+    return _PROBLEMS[key]
+
+
+class KneeMPC(Policy):
+    """Shared NMPC machinery for the knee rig: prediction model, targets, observers, warm start.
+
+    Args:
+        horizon: prediction horizon ``T`` (s), split into ``round(T / dt)`` control periods.
+        Q: state weight (diagonal or matrix); default (4.18) ``diag(10, 5, 1)``, or
+            ``diag(200, 20, 20, 50)`` (6.11) for fatigue-aware and hybrid prediction.
+        R: input weight; default 1 (4.18), 20 (FES-only NMPC of ch. 6.3) or ``diag(1, 20)``
+            for ``[tau_m, u]`` (6.11).
+        fatigue_model: predict fatigue (state ``[theta, theta_dot, a, mu]``), as the FES-only NMPC
+            of ch. 6.3; ``False`` is the time-invariant model of ch. 4.
+
+    Subclasses choose the solver (:meth:`_make_solver`). ``stats`` holds per-step ``solve_ms``
+    (wall time of :meth:`act`: observer, target, solve), ``iterations`` and ``cost``; the last
+    step's state estimate, target and solution are kept as ``last_state``, ``last_target`` and
+    ``last_solution``.
+    """
+
+    name = "knee_mpc"
+    model_based = True
+    env_ids: ClassVar[tuple[str, ...]] = ("fes_gym/KneeFES-v0", "fes_gym/KneeHybrid-v0")
+    hybrid: ClassVar[bool] = False
+    """Allocate between the motor and FES (inputs ``[tau_m, u]``, ch. 6) instead of FES only."""
+
+    fes_share: float = 0.5
+    """Share of the holding torque assigned to FES in the hybrid target ``u_des`` (6.11)."""
+
+    def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False) -> None:
+        if not (isinstance(horizon, (int, float)) and math.isfinite(horizon) and horizon > 0):
+            raise ValueError(f"horizon must be a positive time in s, got {horizon!r}")
+        if not isinstance(fatigue_model, bool):
+            raise ValueError(f"fatigue_model must be True or False, got {fatigue_model!r}")
+        self.horizon = float(horizon)
+        self.form = "hybrid" if self.hybrid else ("fes_fatigue" if fatigue_model else "fes")
+        nx, nu = (3, 1) if self.form == "fes" else ((4, 2) if self.hybrid else (4, 1))
+        default_Q, default_R = {"fes": (CH4_Q, CH4_R), "fes_fatigue": (CH6_Q, CH6_R_FES),
+                                "hybrid": (CH6_Q, CH6_R_DCA)}[self.form]
+        self.Q = weight_matrix(default_Q if Q is None else Q, nx, "Q", definite=False)
+        self.R = weight_matrix(default_R if R is None else R, nu, "R", definite=True)
+
+    # --- solver hook -------------------------------------------------------------------------
+    def _make_solver(self, problem: HorizonProblem, params: np.ndarray, u_lb: np.ndarray,
+                     u_ub: np.ndarray) -> Any:
+        """The solver, an object with ``solve(x0, target, U0) -> Solution`` (built at every reset)."""
+        raise NotImplementedError
+
+    # --- episode -----------------------------------------------------------------------------
+    def reset(self, description: Any, model: Optional[KneePlant] = None) -> None:
+        """Build (or fetch) the horizon problem for the env and model; reset observers.
+
+        Without a model the controller uses the exact model of the env's subject.
+        """
+        if self.hybrid and not description.hybrid:
+            raise ValueError(f"{type(self).__name__} allocates between motor and FES: use fes_gym/KneeHybrid-v0, "
+                             f"got {description.env_id}")
+        if model is None:
+            model = KneePlant(description.subject, K_m=description.K_m or DEFAULT_K_M)
+        super().reset(description, model)
+        dt = float(description.dt)
+        n_steps = max(1, int(round(self.horizon / dt)))
+        self._problem = horizon_problem(model, self.form, self.Q, self.R, n_steps, dt)
+        self._params = model.p.copy()
+        if self.form != "fes":
+            self._params[FATIGUE_ON] = 1.0
+        # The observers integrate the same activation/fatigue dynamics as the prediction.
+        self._observer = model if (model.fatigue or self.form == "fes") else KneePlant(
+            model.subject, K_m=model.K_m, fatigue=True)
+        if self.hybrid:
+            self._i_max = next(a.high for a in description.actuators if a.kind == "motor")
+            tau_max = model.K_m * self._i_max
+            u_lb, u_ub = np.array([-tau_max, 0.0]), np.array([tau_max, 1.0])
+        else:
+            u_lb, u_ub = np.array([0.0]), np.array([1.0])
+        self._solver = self._make_solver(self._problem, self._params, u_lb, u_ub)
+        self._targets: dict[float, Target] = {}
+        self.last_state: Optional[np.ndarray] = None
+        self.last_target: Optional[Target] = None
+        self.last_solution: Optional[Solution] = None
+        self._a_hat, self._mu_hat = 0.0, 1.0
+        self._last_time: Optional[float] = None
+        self._log: dict[str, list] = {"solve_ms": [], "iterations": [], "cost": []}
+
+    def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
+        start = time.perf_counter()
+        theta, theta_dot = float(info["angle"]), float(info["angular_velocity"])
+        self._observe(theta, theta_dot, info)
+        x0 = np.array([theta, theta_dot, self._a_hat] + ([] if self.form == "fes" else [self._mu_hat]))
+        target = self.target(float(info["reference"]))
+        if self.last_solution is None:
+            U0 = np.repeat(target.u_des[:, None], self._problem.N, axis=1)
+        else:
+            U0 = self._problem.shift(self.last_solution.U)
+        sol: Solution = self._solver.solve(x0, target, U0)
+        self.last_state, self.last_target, self.last_solution = x0, target, sol
+        if self.hybrid:
+            action = self.to_action(stimulation=sol.U[1, 0], motor_current=sol.U[0, 0] / self.model.K_m)
+        else:
+            action = self.to_action(stimulation=sol.U[0, 0])
+        self._log["solve_ms"].append(1e3 * (time.perf_counter() - start))
+        self._log["iterations"].append(sol.iterations)
+        self._log["cost"].append(sol.cost)
+        return action
+
+    def _observe(self, theta: float, theta_dot: float, info: Mapping[str, Any]) -> None:
+        """Advance the activation and fatigue estimates over the last control period."""
+        t = float(info["time"])
+        if self._last_time is not None and t > self._last_time:
+            u_applied = float(info["stimulation"])
+            x = self._observer.step([theta, theta_dot, self._a_hat, self._mu_hat], [u_applied, 0.0],
+                                    t - self._last_time, OBSERVER_SUBSTEPS)
+            self._a_hat, self._mu_hat = float(x[2]), float(x[3])
+        self._last_time = t
+
+    # --- targets -----------------------------------------------------------------------------
+    def target(self, theta_ref: float) -> Target:
+        """``(x_des, u_des, P)`` for the reference angle ``theta_ref`` (rad), cached."""
+        key = round(theta_ref, 9)
+        if key not in self._targets:
+            x_des, u_des = self._desired(theta_ref)
+            self._targets[key] = self._problem.target(x_des, u_des, self._params)
+        return self._targets[key]
+
+    def _desired(self, theta: float) -> tuple[list[float], list[float]]:
+        model = self.model
+        if self.hybrid:
+            stim, current = self._hybrid_hold(theta)
+            return [theta, 0.0, stim, 1.0], [model.K_m * current, stim]
+        try:
+            stim = model.equilibrium_input(theta)[0]
+        except InfeasibleTargetError:
+            stim = 0.0 if model.holding_torque(theta) <= 0 else 1.0
+        return [theta, 0.0, stim] + ([] if self.form == "fes" else [1.0]), [stim]
+
+    def _hybrid_hold(self, theta: float) -> tuple[float, float]:
+        """Stimulation and current holding ``theta``.
+
+        ``fes_share`` of the holding torque by FES (6.11); where that needs more current than
+        ``i_max``, the motor at its limit and FES the rest; where FES cannot help (a flexing
+        torque, or more than full stimulation), the motor alone; else both at their limits.
+        """
+        model = self.model
+        tau = model.holding_torque(theta)
+        # The smallest FES share that keeps the motor within its limit (1e-9: clear of rounding).
+        motor_limited = 1.0 - model.K_m * self._i_max / abs(tau) + 1e-9 if tau != 0 else 0.0
+        for share in (self.fes_share, min(max(motor_limited, 0.0), 1.0), 0.0):
+            try:
+                return model.equilibrium_input(theta, fes_share=share, i_max=self._i_max)
+            except InfeasibleTargetError:
+                continue
+        current = float(np.clip(tau / model.K_m, -self._i_max, self._i_max))
+        return (1.0 if tau > 0 else 0.0), current
+
+    @property
+    def stats(self) -> dict[str, Any]:
+        """Per-step ``solve_ms`` (ms), solver ``iterations`` and ``cost`` of the episode so far."""
+        return {k: list(v) for k, v in getattr(self, "_log", {}).items()}
+
+
+class GradientProjectionNMPC(KneeMPC):
+    """NMPC of FES solved by the gradient projection algorithm (seed 000, ch. 4.2, GRAMPC-style).
+
+    Args:
+        horizon, Q, R, fatigue_model: see :class:`KneeMPC` (``fatigue_model=True`` with the
+            default weights is the FES-only NMPC of ch. 6.3).
+        max_iterations: gradient iterations per control step (the cut-off ``N`` of step 2f).
+        tolerance: relative change of the cost that ends the iteration early (step 2f).
+        step_init: initial centre of the adaptive line-search interval.
+    """
+
+    name = "nmpc"
+
+    def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
+                 max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05) -> None:
+        super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model)
+        if not (isinstance(max_iterations, int) and max_iterations >= 1):
+            raise ValueError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
+        if not (isinstance(tolerance, (int, float)) and tolerance >= 0):
+            raise ValueError(f"tolerance must be >= 0, got {tolerance!r}")
+        if not (isinstance(step_init, (int, float)) and step_init > 0):
+            raise ValueError(f"step_init must be > 0, got {step_init!r}")
+        self.solver_options = {"max_iterations": max_iterations, "tolerance": float(tolerance),
+                               "step_init": float(step_init)}
+
+    def _make_solver(self, problem: HorizonProblem, params: np.ndarray, u_lb: np.ndarray,
+                     u_ub: np.ndarray) -> GradientProjectionSolver:
+        return GradientProjectionSolver(problem, params, u_lb, u_ub, **self.solver_options)
+
+
+class CasadiNMPC(KneeMPC):
+    """The same NMPC problem solved by a casadi NLP solver (single shooting, warm-started).
+
+    Args:
+        horizon, Q, R, fatigue_model: see :class:`KneeMPC`.
+        solver: ``"sqpmethod"`` (SQP, Gauss-Newton Hessian, ``qrqp``) or ``"ipopt"``.
+        tolerance: solver optimality tolerance.
+        max_iterations: solver iteration limit per control step.
+    """
+
+    name = "nmpc_casadi"
+
+    def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
+                 solver: str = "sqpmethod", tolerance: float = 1e-8, max_iterations: int = 100) -> None:
+        super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model)
+        if solver not in ShootingNLPSolver.SOLVERS:
+            raise ValueError(f"solver must be one of {ShootingNLPSolver.SOLVERS}, got {solver!r}")
+        if not (isinstance(max_iterations, int) and max_iterations >= 1):
+            raise ValueError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
+        if not (isinstance(tolerance, (int, float)) and tolerance > 0):
+            raise ValueError(f"tolerance must be > 0, got {tolerance!r}")
+        self.solver_options = {"solver": solver, "tolerance": float(tolerance), "max_iterations": max_iterations}
+
+    def _make_solver(self, problem: HorizonProblem, params: np.ndarray, u_lb: np.ndarray,
+                     u_ub: np.ndarray) -> ShootingNLPSolver:
+        return ShootingNLPSolver(problem, params, u_lb, u_ub, **self.solver_options)
