@@ -46,5 +46,5 @@ sweeps:
     envs: fes_gym/KneeFES-v0
     subjects: kirsch2016/SCI
     tasks: ch6_step
-    policies: [nmpc]
+    policies: [{name: nmpc, config: {fatigue_model: true}, label: NMPC FES-only}]
     quick: {env_kwargs: {duration: 20}}
