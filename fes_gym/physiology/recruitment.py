@@ -9,13 +9,20 @@ a saturation level and flat outside:
 (2.7) and (6.5) print the middle branch as ``(I_s - I) / (I_s - I_t)``, which would make recruitment
 fall as current rises; (7.3) and the inverse map (4.5) show the intended form used here. The same
 functions serve pulse-width control with ``(pw_t, pw_s)`` in place of ``(I_t, I_s)``.
+
+For pulse-width control at fixed amplitude the cycle (seed 001, ``shared/spec/cycle.md`` sec. 7)
+uses the saturating exponential of Ding et al. 2007 (:func:`ding_recruitment`).
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Callable
 
 from .backend import MATH, Ops
+
+
+def _identity(f: Callable) -> Callable:
+    return f
 
 
 def recruitment(level: Any, threshold: Any, saturation: Any, ops: Ops = MATH) -> Any:
@@ -26,3 +33,27 @@ def recruitment(level: Any, threshold: Any, saturation: Any, ops: Ops = MATH) ->
 def stimulation_level(u: Any, threshold: Any, saturation: Any) -> Any:
     """Inverse of :func:`recruitment` on [0, 1] (eq. 4.5): ``I = I_t + u (I_s - I_t)``."""
     return threshold + u * (saturation - threshold)
+
+
+def make_ding_recruitment(ops: Ops = MATH, compile: Callable = _identity) -> Callable[[Any, Any, Any], Any]:
+    """``r(pw, pd0, pdt)`` of :func:`ding_recruitment` closed over backend ``ops``.
+
+    ``compile`` is applied to the function (identity, or ``numba.njit``), which lets compiled plant
+    kernels call it.
+    """
+    exp, fmax = ops.exp, ops.fmax
+
+    def ding(pw, pd0, pdt):
+        return 1.0 - exp(-fmax(pw - pd0, 0.0) / pdt)
+
+    return compile(ding)
+
+
+def ding_recruitment(pw: Any, pd0: Any, pdt: Any, ops: Ops = MATH) -> Any:
+    """Recruitment in [0, 1) for pulse width ``pw`` (Ding et al. 2007; spec cycle.md sec. 7).
+
+    ``r = 1 - exp(-(pw - pd0) / pdt)`` above the threshold ``pd0`` and 0 at or below it, with the
+    pulse widths ``pw``, ``pd0`` and the scale ``pdt`` in the same unit (us). Written as
+    ``1 - exp(-max(pw - pd0, 0) / pdt)``: continuous at ``pd0`` and branch-free on every backend.
+    """
+    return make_ding_recruitment(ops)(pw, pd0, pdt)

@@ -3,6 +3,10 @@
 A subject is data: a mapping of named parameters, each with a value, unit and source (dissertation,
 table, row) or an explicit ``assumed:`` note. :func:`validate_knee_parameters` rejects anything a
 plant could not simulate meaningfully, naming the field and the allowed range.
+
+Two plants are known: ``"knee"`` (seed 000, :func:`validate_knee_parameters`) and ``"cycle"``
+(seed 001 and ``shared/spec/cycle.md``, :func:`validate_cycle_parameters`), whose rider geometry
+is also checked so that the leg chain closes over the whole crank revolution.
 """
 
 from __future__ import annotations
@@ -63,20 +67,11 @@ def _check_range(where: str, name: str, value: float, rng: tuple) -> None:
                          f"{_range_text(*rng)}")
 
 
-def required_knee_parameters(muscle_form: str) -> tuple[str, ...]:
-    """Names a knee subject of the given muscle form must define, in canonical order."""
-    if muscle_form not in KNEE_MUSCLE:
-        raise ValueError(f"muscle_form must be one of {MUSCLE_FORMS}, got {muscle_form!r}")
-    return KNEE_COMMON[:10] + KNEE_MUSCLE[muscle_form] + KNEE_COMMON[10:]
-
-
-def validate_knee_parameters(values: Mapping[str, Any], muscle_form: str, where: str) -> dict[str, float]:
-    """Check names, types and physical ranges; return the values as floats in canonical order."""
-    required = required_knee_parameters(muscle_form)
+def _numbers(values: Mapping[str, Any], required: tuple[str, ...], where: str, what: str) -> dict[str, float]:
+    """Exactly the ``required`` names, each a finite number; floats in canonical order."""
     unknown = sorted(set(values) - set(required))
     if unknown:
-        raise ValueError(f"{where}: unknown parameter(s) {unknown} for muscle_form "
-                         f"'{muscle_form}'; allowed: {list(required)}")
+        raise ValueError(f"{where}: unknown parameter(s) {unknown} for {what}; allowed: {list(required)}")
     missing = [k for k in required if k not in values]
     if missing:
         raise ValueError(f"{where}: missing parameter(s) {missing}")
@@ -90,6 +85,19 @@ def validate_knee_parameters(values: Mapping[str, Any], muscle_form: str, where:
         if not math.isfinite(v):
             raise ValueError(f"{where}: parameter '{name}' must be finite, got {v!r}")
         out[name] = v
+    return out
+
+
+def required_knee_parameters(muscle_form: str) -> tuple[str, ...]:
+    """Names a knee subject of the given muscle form must define, in canonical order."""
+    if muscle_form not in KNEE_MUSCLE:
+        raise ValueError(f"muscle_form must be one of {MUSCLE_FORMS}, got {muscle_form!r}")
+    return KNEE_COMMON[:10] + KNEE_MUSCLE[muscle_form] + KNEE_COMMON[10:]
+
+
+def validate_knee_parameters(values: Mapping[str, Any], muscle_form: str, where: str) -> dict[str, float]:
+    """Check names, types and physical ranges; return the values as floats in canonical order."""
+    out = _numbers(values, required_knee_parameters(muscle_form), where, f"muscle_form '{muscle_form}'")
     for name, rng in _RANGES.items():
         _check_range(where, name, out[name], rng)
     if muscle_form == "gaussian":
@@ -101,15 +109,111 @@ def validate_knee_parameters(values: Mapping[str, Any], muscle_form: str, where:
     return out
 
 
+# --- the FES cycle (seed 001 ch. 2, shared/spec/cycle.md sections 2-13) ----------------------------
+PLANTS = ("knee", "cycle")
+CYCLE_MUSCLE_FORMS = ("gaussian_linear",)
+"""Cycle muscle family: Gaussian torque-angle and piecewise-linear torque-velocity (spec sec. 7)."""
+
+CYCLE_PARAMETERS = (
+    # rider geometry (spec sec. 3, 13): hip at the origin, x forward, y up
+    "l_t", "l_s", "l_c", "x_c", "y_c", "psi",
+    # segments: thigh and shank + foot (spec sec. 5)
+    "m_t", "r_t", "I_t", "m_s", "r_s", "I_s",
+    # cycle side (spec sec. 9)
+    "J_c", "b_c", "b_e",
+    # passive rider (spec sec. 6)
+    "b_h", "b_k", "k_P",
+    # muscles (spec sec. 4, 7): per-leg strength of Q/H/G, left-side scale, hamstring hip share
+    "tau_max_Q", "tau_max_H", "tau_max_G", "strength_L", "kappa_H",
+    "pd0", "pdt",
+    "theta_opt_Q", "width_Q", "theta_opt_H", "width_H", "theta_opt_G", "width_G",
+    "c_v", "f_v_max",
+    # activation, electromechanical delay, fatigue (spec sec. 7, 12)
+    "T_act", "T_deact", "t_emd", "T_f", "T_r", "mu_min",
+)
+
+_POS = (0.0, None, False, False)
+_NONNEG = (0.0, None, True, False)
+_CYCLE_RANGES: dict[str, tuple[float | None, float | None, bool, bool]] = {
+    "l_t": _POS, "l_s": _POS, "l_c": _POS,
+    "psi": (0.0, math.pi / 2, True, True),
+    "m_t": _POS, "I_t": _NONNEG, "m_s": _POS, "I_s": _NONNEG,
+    "J_c": _POS, "b_c": _NONNEG, "b_e": _POS,
+    "b_h": _NONNEG, "b_k": _NONNEG, "k_P": _NONNEG,
+    "tau_max_Q": _NONNEG, "tau_max_H": _NONNEG, "tau_max_G": _NONNEG, "strength_L": _NONNEG,
+    "kappa_H": _NONNEG, "pd0": _NONNEG, "pdt": _POS,
+    "theta_opt_Q": (0.0, math.pi, True, True), "theta_opt_H": (0.0, math.pi, True, True),
+    "theta_opt_G": (0.0, math.pi, True, True),
+    "width_Q": _POS, "width_H": _POS, "width_G": _POS,
+    "c_v": _NONNEG, "f_v_max": (1.0, None, True, False),
+    "T_act": _POS, "T_deact": _POS, "t_emd": _NONNEG, "T_f": _POS, "T_r": _POS,
+    "mu_min": (0.0, 1.0, True, False),
+}
+MIN_KNEE_FLEXION_DEG = 15.0
+"""Seat rule of seed 001 sec. 3.3.2 (lines 752-753): the knee keeps at least a 15 deg bend."""
+
+
+def cycle_geometry_limits(l_t: float, l_s: float, l_c: float, x_c: float, y_c: float) -> tuple[float, float]:
+    """Knee flexion range (rad) over a crank revolution, or ``ValueError`` if the chain opens.
+
+    Spec sec. 3: with ``D = |C|`` the hip-pedal distance ranges over ``[D - l_c, D + l_c]``; the
+    chain (thigh ``l_t``, knee-to-pedal ``l_s``) closes for every crank angle iff
+    ``D + l_c < l_t + l_s`` and ``D - l_c > |l_t - l_s|``. Returns ``(min, max)`` knee flexion.
+    """
+    D = math.hypot(x_c, y_c)
+    fields = "'l_t', 'l_s', 'l_c', 'x_c', 'y_c'"
+    if not D + l_c < l_t + l_s:
+        raise ValueError(f"rider geometry ({fields}): the leg cannot reach the far pedal position: "
+                         f"|C| + l_c = {D + l_c:.4f} m must be below l_t + l_s = {l_t + l_s:.4f} m")
+    if not D - l_c > abs(l_t - l_s):
+        raise ValueError(f"rider geometry ({fields}): the knee folds through at the near pedal "
+                         f"position: |C| - l_c = {D - l_c:.4f} m must exceed |l_t - l_s| = "
+                         f"{abs(l_t - l_s):.4f} m")
+
+    def flexion(rho: float) -> float:
+        return math.pi - math.acos((l_t**2 + l_s**2 - rho**2) / (2.0 * l_t * l_s))
+
+    return flexion(D + l_c), flexion(D - l_c)
+
+
+def validate_cycle_parameters(values: Mapping[str, Any], where: str) -> dict[str, float]:
+    """Check names, types, ranges and the rider geometry; return floats in canonical order.
+
+    Beyond the per-field ranges: segment centres of mass lie on their segments
+    (``0 < r_t <= l_t``, ``0 < r_s <= l_s``), ``T_deact``/``T_act`` are positive, the chain closes
+    over the whole revolution (:func:`cycle_geometry_limits`) and the knee keeps at least
+    :data:`MIN_KNEE_FLEXION_DEG` of flexion at the far dead centre (seed 001 lines 752-753).
+    """
+    out = _numbers(values, CYCLE_PARAMETERS, where, "plant 'cycle'")
+    for name, rng in _CYCLE_RANGES.items():
+        _check_range(where, name, out[name], rng)
+    for com, seg in (("r_t", "l_t"), ("r_s", "l_s")):
+        if not 0.0 < out[com] <= out[seg]:
+            raise ValueError(f"{where}: parameter '{com}' = {out[com]!r} must be in (0, {seg} = "
+                             f"{out[seg]!r}] (centre of mass on the segment)")
+    try:
+        knee_min, _ = cycle_geometry_limits(out["l_t"], out["l_s"], out["l_c"], out["x_c"], out["y_c"])
+    except ValueError as exc:
+        raise ValueError(f"{where}: {exc}") from None
+    if math.degrees(knee_min) < MIN_KNEE_FLEXION_DEG:
+        raise ValueError(
+            f"{where}: rider geometry ('l_t', 'l_s', 'l_c', 'x_c', 'y_c') extends the knee to "
+            f"{math.degrees(knee_min):.2f} deg flexion at the far dead centre; the seat rule needs "
+            f">= {MIN_KNEE_FLEXION_DEG:g} deg (move the seat closer: reduce |(x_c, y_c)|)")
+    return out
+
+
 @dataclass(frozen=True)
 class Subject:
     """A validated parameter set for one plant.
 
     Attributes:
         id: identifier, e.g. ``"kirsch2016/P1"``.
-        plant: the plant the parameters belong to (``"knee"``).
-        muscle_form: torque-length/velocity family (see :mod:`fes_gym.physiology.torque`).
-        values: parameter name -> value (SI units except currents in mA).
+        plant: the plant the parameters belong to (one of :data:`PLANTS`).
+        muscle_form: torque-length/velocity family: for ``"knee"`` see
+            :mod:`fes_gym.physiology.torque`; for ``"cycle"`` one of :data:`CYCLE_MUSCLE_FORMS`.
+        values: parameter name -> value (SI units and rad, except currents in mA and pulse
+            widths in us).
         sources: parameter name -> provenance (table and row, or ``assumed: ...``).
         description: who or what the subject is.
         assumptions: statements the data rests on that the source does not make.
@@ -124,10 +228,17 @@ class Subject:
     assumptions: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
-        if self.plant != "knee":
-            raise ValueError(f"subject {self.id!r}: field 'plant' must be 'knee', got {self.plant!r}")
-        object.__setattr__(self, "values",
-                           validate_knee_parameters(self.values, self.muscle_form, f"subject {self.id!r}"))
+        where = f"subject {self.id!r}"
+        if self.plant == "knee":
+            values = validate_knee_parameters(self.values, self.muscle_form, where)
+        elif self.plant == "cycle":
+            if self.muscle_form not in CYCLE_MUSCLE_FORMS:
+                raise ValueError(f"{where}: field 'muscle_form' must be one of {CYCLE_MUSCLE_FORMS} "
+                                 f"for plant 'cycle', got {self.muscle_form!r}")
+            values = validate_cycle_parameters(self.values, where)
+        else:
+            raise ValueError(f"{where}: field 'plant' must be one of {PLANTS}, got {self.plant!r}")
+        object.__setattr__(self, "values", values)
 
     def __getitem__(self, name: str) -> float:
         return self.values[name]
