@@ -19,7 +19,7 @@ from fes_gym.subjects import list_subjects, load_subject
 
 P1, SCI = "kirsch2016/P1", "kirsch2016/SCI"
 DEG40 = math.radians(40.0)
-ALL = list_subjects()
+ALL = list_subjects(plant="knee")
 
 
 def _simulate(plant, x0, u, t_end, dt=0.01, substeps=1):

@@ -19,9 +19,12 @@ SHIPPED = ("kirsch2016/P1", "kirsch2016/P2", "kirsch2016/P3", "kirsch2016/SCI", 
 
 def test_shipped_ids_are_listed():
     assert set(SHIPPED) <= set(list_subjects())
+    knee = list_subjects(plant="knee")
+    assert set(SHIPPED) <= set(knee) and all(load_subject(s).plant == "knee" for s in knee)
+    assert not set(knee) & set(list_subjects(plant="cycle"))
 
 
-@pytest.mark.parametrize("subject_id", list_subjects())
+@pytest.mark.parametrize("subject_id", list_subjects(plant="knee"))
 def test_every_shipped_subject_loads_with_a_source_per_parameter(subject_id):
     s = load_subject(subject_id)
     assert isinstance(s, Subject) and s.id == subject_id and s.plant == "knee"
@@ -30,7 +33,8 @@ def test_every_shipped_subject_loads_with_a_source_per_parameter(subject_id):
     for name in s.values:
         source = s.sources.get(name, "")
         assert isinstance(source, str) and source.strip(), f"{subject_id}: {name} has no source"
-        assert "seed 000" in source or source.startswith(("assumed:", "derived from")), (subject_id, name, source)
+        assert ("seed 000" in source or source.startswith(("assumed:", "derived from", "sampled around"))), (
+            subject_id, name, source)
     assert s.description
 
 

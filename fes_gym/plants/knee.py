@@ -200,6 +200,9 @@ class KneePlant:
 
     def __post_init__(self) -> None:
         self.subject = load_subject(self.subject)
+        if self.subject.plant != "knee":
+            raise ValueError(f"KneePlant needs a knee subject; {self.subject.id!r} is a "
+                             f"{self.subject.plant!r} subject")
         if not (math.isfinite(self.K_m) and self.K_m > 0):
             raise ValueError(f"K_m must be a finite motor constant > 0 N m/A, got {self.K_m!r}")
         self.form = self.subject.muscle_form

@@ -35,9 +35,10 @@ def _registered() -> dict[str, Path]:
     return {f"{p.parent.name}/{p.stem}": p for p in sorted(DATA_DIR.glob("*/*.yaml"))}
 
 
-def list_subjects() -> list[str]:
-    """Ids of the subjects shipped with fes-gym (``kirsch2016/P1`` ...)."""
-    return list(_registered())
+def list_subjects(plant: str | None = None) -> list[str]:
+    """Ids of the subjects shipped with fes-gym (``kirsch2016/P1`` ...), optionally of one plant."""
+    ids = list(_registered())
+    return ids if plant is None else [i for i in ids if _load_registered(i).plant == plant]
 
 
 def subject_from_mapping(data: Mapping[str, Any], where: str = "subject mapping") -> Subject:
