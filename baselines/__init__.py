@@ -24,6 +24,13 @@ POLICIES: dict[str, str] = {
     "dca": "baselines.dca:GradientProjectionDCA",
     "dca_casadi": "baselines.dca:CasadiDCA",
     "switching_stsmc": "baselines.switching_stsmc:SwitchingSTSMC",
+    # FES cycling (seed 001, Cousin 2019)
+    "cadence_power_a": "baselines.cadence_power:CadencePowerA",
+    "cadence_power_b": "baselines.cadence_power:CadencePowerB",
+    "cadence_power_c": "baselines.cadence_power:CadencePowerC",
+    "admittance": "baselines.admittance:AdmittanceController",
+    "adaptive_admittance": "baselines.adaptive_admittance:AdaptiveAdmittance",
+    "neuroadaptive_admittance": "baselines.neuroadaptive_admittance:NeuroadaptiveAdmittance",
 }
 
 
