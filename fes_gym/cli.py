@@ -1,4 +1,4 @@
-"""The ``fes-gym`` command line: ``list``, ``evaluate``, ``benchmark`` (and ``train`` from :mod:`agents`).
+"""The ``fes-gym`` command line: ``list``, ``evaluate``, ``benchmark``, ``reproduce`` (and ``train`` from :mod:`agents`).
 
 ::
 
@@ -7,9 +7,11 @@
         --task ch4_step --seeds 0 1 --model-subject same kirsch2016/P2 --out results/step
     fes-gym evaluate --config configs/examples/mismatch.yaml --out results/mismatch
     fes-gym benchmark [--out DIR] [--config configs/benchmark.yaml] [--quick]
+    fes-gym reproduce [--only NAME ...] [--out DIR] [--force]
 
 Bad arguments exit with status 2 and a message naming the problem and the allowed values; runs
-that fail under ``--keep-going`` (always for ``benchmark``) make the status 1.
+that fail under ``--keep-going`` (always for ``benchmark`` and ``reproduce``) make the status 1, as
+does an acceptance claim of a reproduce config that the results do not meet.
 """
 
 from __future__ import annotations
@@ -146,6 +148,30 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
                                        progress=not args.no_progress))
 
 
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    import time
+
+    from .evaluation.reproduce import run_reproduction
+
+    start = time.perf_counter()
+    result = run_reproduction(args.out, configs=args.configs, only=args.only, force=args.force,
+                              progress=not args.no_progress, plots=not args.no_plots)
+    for report in result.reports:
+        status = f"{len(report.ran)} simulated, {len(report.records) - len(report.ran)} reused"
+        if report.missing:
+            status += f", {len(report.missing)} missing"
+        if report.failed:
+            status += f", {len(report.failed)} failed"
+        print(f"{report.name}: {len(report.records)} runs ({status})")
+    failed = result.checks(False)
+    for check in failed:
+        print(f"acceptance not met: {check}")
+    for check in result.checks(None):
+        print(f"acceptance not checked (no results yet): {check}")
+    print(f"wall time {time.perf_counter() - start:.1f} s; report: {', '.join(str(p) for p in result.report_paths)}")
+    return 1 if failed or any(r.failed for r in result.reports) else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="fes-gym", description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -183,6 +209,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="shortened episodes (each sweep's quick overrides)")
     _common(p, plots=False)
     p.set_defaults(func=cmd_benchmark)
+
+    p = sub.add_parser("reproduce", help="the dissertation's knee experiments beside its numbers (REPRODUCTION.md)")
+    p.add_argument("--only", nargs="+", metavar="NAME",
+                   help="experiments to run (config file stems); the report still covers all, from stored runs")
+    p.add_argument("--out", help="results folder (default: results/reproduce)")
+    p.add_argument("--configs", help="folder of reproduce configs (default: configs/reproduce; the report then "
+                                     "goes to the repository root too)")
+    _common(p)
+    p.set_defaults(func=cmd_reproduce)
     _add_provided_subcommands(sub)
     return parser
 

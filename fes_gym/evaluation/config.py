@@ -29,6 +29,11 @@ An experiment is a list of *sweeps*; each sweep is the cross product
         failure_bound_deg: 5       # override the experiment's value for this sweep
         failure_hold_s: 2
         quick: {env_kwargs: {duration: 10}, ss_window: [5, 10]}  # overrides under --quick
+    paper: {title: ..., source: ..., kind: experiment, rows: [...]}  # optional: the published numbers
+
+``paper`` (optional) holds the numbers a dissertation prints for this experiment and the
+explanations of where ours differ; ``fes-gym reproduce`` renders them beside the results (schema:
+:mod:`fes_gym.evaluation.reproduce`). It does not change what is simulated.
 
 Unknown keys and bad values raise :class:`~fes_gym.errors.ConfigError` naming the field and the
 allowed values.
@@ -48,7 +53,7 @@ from .metrics import HEADLINE_METRICS, check_metric_names, list_metrics
 from .policies import PolicySpec, parse_policy_spec
 
 EXPERIMENT_KEYS = ("name", "description", "seeds", "metrics", "summary_metrics", "failure_bound_deg",
-                   "failure_hold_s", "sweeps")
+                   "failure_hold_s", "sweeps", "paper")
 SWEEP_KEYS = ("name", "envs", "subjects", "tasks", "policies", "seeds", "model_subjects", "model_kwargs",
               "env_kwargs", "ss_window", "failure_bound_deg", "failure_hold_s", "quick")
 QUICK_KEYS = tuple(k for k in SWEEP_KEYS if k not in ("name", "quick"))
@@ -166,7 +171,10 @@ class SweepConfig:
 
 @dataclass(frozen=True)
 class ExperimentConfig:
-    """A validated experiment: sweeps plus the metric choices."""
+    """A validated experiment: sweeps plus the metric choices (and, optionally, the paper's numbers).
+
+    ``paper`` is a :class:`~fes_gym.evaluation.reproduce.PaperSection` or ``None``.
+    """
 
     sweeps: tuple[SweepConfig, ...]
     name: str = "experiment"
@@ -175,6 +183,7 @@ class ExperimentConfig:
     summary_metrics: tuple[str, ...] = HEADLINE_METRICS
     failure_bound_deg: float = 5.0
     failure_hold_s: float = 2.0
+    paper: Optional[Any] = None
 
     def quick(self) -> "ExperimentConfig":
         """The config with every sweep's ``quick`` overrides applied (``env_kwargs`` merged)."""
@@ -187,12 +196,17 @@ class ExperimentConfig:
         raw = {"name": self.name, "description": self.description, "metrics": list(self.metrics),
                "summary_metrics": list(self.summary_metrics), "failure_bound_deg": self.failure_bound_deg,
                "failure_hold_s": self.failure_hold_s, "sweeps": sweeps}
+        if self.paper is not None:
+            raw["paper"] = self.paper.to_dict()
         return config_from_mapping(raw, where="quick config")
 
     def to_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "description": self.description, "metrics": list(self.metrics),
-                "summary_metrics": list(self.summary_metrics), "failure_bound_deg": self.failure_bound_deg,
-                "failure_hold_s": self.failure_hold_s, "sweeps": [s.to_dict() for s in self.sweeps]}
+        out = {"name": self.name, "description": self.description, "metrics": list(self.metrics),
+               "summary_metrics": list(self.summary_metrics), "failure_bound_deg": self.failure_bound_deg,
+               "failure_hold_s": self.failure_hold_s, "sweeps": [s.to_dict() for s in self.sweeps]}
+        if self.paper is not None:
+            out["paper"] = self.paper.to_dict()
+        return out
 
 
 def _sweep(data: Mapping[str, Any], index: int, defaults: Mapping[str, Any]) -> SweepConfig:
@@ -289,9 +303,14 @@ def config_from_mapping(data: Mapping[str, Any], where: str = "config") -> Exper
     description = data.get("description", "")
     if not isinstance(description, str):
         raise ConfigError(f"{where}.description must be a string")
+    paper = None
+    if data.get("paper") is not None:
+        from .reproduce import parse_paper_section
+
+        paper = parse_paper_section(data["paper"], sweeps, where)
     return ExperimentConfig(sweeps=sweeps, name=name, description=description, metrics=metrics,
                             summary_metrics=summary, failure_bound_deg=defaults["failure_bound_deg"],
-                            failure_hold_s=defaults["failure_hold_s"])
+                            failure_hold_s=defaults["failure_hold_s"], paper=paper)
 
 
 def load_config(path: Union[str, Path]) -> ExperimentConfig:
