@@ -86,9 +86,10 @@ KNEE_TASKS: dict[str, Task] = {
         Task("ch4_step", _step(5.0, 40.0), 30.0, ss_window=(10.0, 30.0), chapter="4.3",
              notes="Step 0 -> 40 deg at t = 5 s (4.17); SSRMS 10-30 s (Table 4.1)."),
         Task("ch4_setpoints", Setpoints((5.0, 15.0, 25.0), (0.0, 40 * DEG, 20 * DEG, 60 * DEG)), 35.0,
-             ss_window=(10.0, 15.0), chapter="4.3",
+             ss_window=(10.0, 14.99), chapter="4.3",
              notes="40/20/60 deg for 10 s each from t = 5 s (Fig. 4.3); SSRMS windows 10-15, 20-25, "
-                   "30-35 s (Table 4.2); ss_window holds the first."),
+                   "30-35 s (Table 4.2); ss_window holds the first, ending before the sample at 15 s "
+                   "where the reference already steps to 20 deg."),
         Task("ch4_disturbance", _step(5.0, 40.0), 30.0,
              impulses=(Impulse(15.0, 10.0), Impulse(25.0, 10.0)), ss_window=(10.0, 30.0), chapter="4.3",
              notes="Taps of about 10 N m at about 15 s and 25 s (Table 4.3); pulse length 0.1 s and "
