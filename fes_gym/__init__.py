@@ -12,6 +12,11 @@ ENVIRONMENTS = {
                            "Seated knee-extension rig, quadriceps FES only (seed 000 ch. 2-4)."),
     "fes_gym/KneeHybrid-v0": ("fes_gym.envs.knee:KneeHybridEnv", "fes_gym.envs.knee_vector:KneeHybridVectorEnv",
                               "Knee rig with quadriceps FES and a knee motor (seed 000 ch. 5-6)."),
+    "fes_gym/Cycle-v0": ("fes_gym.envs.cycle:CycleEnv", "fes_gym.envs.cycle_vector:CycleVectorEnv",
+                         "Motorized FES tricycle, coupled crank, 6 muscle groups and a motor (seed 001 ch. 2-4, 6)."),
+    "fes_gym/SplitCrankCycle-v0": ("fes_gym.envs.cycle:SplitCrankCycleEnv",
+                                   "fes_gym.envs.cycle_vector:SplitCrankCycleVectorEnv",
+                                   "FES tricycle with split cranks, a motor and power meter per side (seed 001 ch. 5)."),
 }
 
 for _id, (_entry, _vector_entry, _) in ENVIRONMENTS.items():

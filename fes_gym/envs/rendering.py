@@ -378,3 +378,121 @@ def render_knee(theta: float, reference: float, theta_eq: float, stimulation: fl
     finally:
         del pix
     return out
+
+
+# --------------------------------------------------------------------------------------------
+# FES cycle (seed 001): crank, both legs from the plant's closed-chain kinematics.
+# --------------------------------------------------------------------------------------------
+__all__ += ["render_cycle"]
+
+_CYCLE_VIEW = (-0.45, 1.05, -0.55, 0.85)  # x_min, x_max, y_min, y_max (m, hip at the origin)
+CRANK = (90, 90, 90)
+LEFT_LIMB = (150, 158, 200)  # the far (left) leg, drawn behind in a lighter shade
+_cycle_frame_cache: dict[int, object] = {}
+
+
+def render_cycle(hip_to_knee: "np.ndarray", hip_to_pedal: "np.ndarray", crank_centre: tuple[float, float],
+                 trunk_angle: float, stimulation: "np.ndarray", fatigue: "np.ndarray",
+                 motor_currents: "np.ndarray", i_max: float, time: float, size: int = 400) -> np.ndarray:
+    """Draw one frame of the rider on the recumbent FES cycle as an RGB image.
+
+    Seen from the rider's right (x forward, y up, hip at the origin, as in ``shared/spec/cycle.md``
+    sec. 2). Each leg is the closed chain hip - knee - pedal spindle; the crank arms join the pedals
+    to the crank centre.
+
+    Parameters
+    ----------
+    hip_to_knee, hip_to_pedal : array (2, 2)
+        Knee and pedal positions (m) of the right (row 0) and left (row 1) leg.
+    crank_centre : (float, float)
+        Crank axle position (m).
+    trunk_angle : float
+        Trunk recline above the horizontal (rad); the trunk leans back from the hip.
+    stimulation : array (6,)
+        Emitted pulse width / pw_max per muscle (order RQ, RH, RG, LQ, LH, LG), clipped to [0, 1]:
+        each muscle is drawn from grey (0) to red (1): quadriceps on the front of the thigh,
+        hamstrings behind it, gluteals as a disc at the hip.
+    fatigue : array (6,)
+        mu per muscle (1 = rested); printed as the mean of each leg.
+    motor_currents : array (1,) or (2,)
+        Motor current(s) (A); the crank axle is tinted blue (forward) or purple (backward).
+    i_max : float
+        Current limit for the tint (A).
+    time : float
+        Simulation time (s), printed with pygame's font module where available.
+    size : int, default 400
+        Width and height of the image in pixels.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(size, size, 3)`` ``uint8`` RGB array.
+    """
+    pygame, gfx = _import_pygame()
+    s = float(size)
+    x0, x1, y0, y1 = _CYCLE_VIEW
+    scale = s / max(x1 - x0, y1 - y0)
+
+    def px(p) -> tuple[float, float]:
+        return ((p[0] - x0) * scale, (y1 - p[1]) * scale)
+
+    surf = _cycle_frame_cache.get(size)
+    if surf is None:
+        surf = _cycle_frame_cache[size] = pygame.Surface((size, size), 0, 32)
+    surf.fill(BACKGROUND)
+    knees, pedals = np.asarray(hip_to_knee, float), np.asarray(hip_to_pedal, float)
+    stim = [_unit(v) for v in np.asarray(stimulation, float)]
+    hip, centre = px((0.0, 0.0)), px(crank_centre)
+
+    # Seat and trunk.
+    back = (-math.cos(trunk_angle), math.sin(trunk_angle))
+    shoulder = px((0.45 * back[0], 0.45 * back[1]))
+    _segment(gfx, surf, px((-0.05, -0.06)), px((-0.05 + 0.5 * back[0], -0.06 + 0.5 * back[1])), 0.03 * s, SEAT)
+    _segment(gfx, surf, px((-0.15, -0.07)), px((0.12, -0.07)), 0.03 * s, SEAT)
+    _segment(gfx, surf, hip, shoulder, 0.07 * s, LIMB)
+    _disc(gfx, surf, px((0.53 * back[0], 0.53 * back[1] + 0.05)), 0.04 * s, LIMB)
+    _segment(gfx, surf, centre, px((crank_centre[0], y0 + 0.05)), 0.012 * s, SEAT_FRAME)
+    gfx.hline(surf, 0, size - 1, int(px((0.0, y0 + 0.05))[1]), FLOOR)
+
+    # Legs: left (far) first, then the crank, then the right (near) leg on top.
+    def leg(side: int, colour) -> None:
+        knee, pedal = px(knees[side]), px(pedals[side])
+        thigh = np.subtract(knee, hip)
+        normal = np.array([thigh[1], -thigh[0]]) / max(float(np.hypot(*thigh)), 1e-9)  # up/front of the thigh
+        off = 0.022 * s
+        m = 3 * side
+        for k, sign in ((0, 1.0), (1, -1.0)):  # quadriceps above, hamstrings below
+            a = np.add(hip, 0.25 * thigh) + sign * off * normal
+            b = np.add(hip, 0.85 * thigh) + sign * off * normal
+            _segment(gfx, surf, a, b, 0.018 * s, _lerp(STIM_COLOR_OFF, STIM_COLOR_ON, stim[m + k]))
+        _segment(gfx, surf, hip, knee, 0.035 * s, colour)
+        _segment(gfx, surf, knee, pedal, 0.028 * s, colour)
+        _disc(gfx, surf, np.add(hip, (-0.03 * s, 0.02 * s)), 0.025 * s,
+              _lerp(STIM_COLOR_OFF, STIM_COLOR_ON, stim[m + 2]))
+        _disc(gfx, surf, knee, 0.01 * s, JOINT)
+
+    leg(1, LEFT_LIMB)
+    gfx.aacircle(surf, int(round(centre[0])), int(round(centre[1])), int(round(0.2 * scale)), CRANK)
+    for side in (1, 0):
+        _segment(gfx, surf, centre, px(pedals[side]), 0.012 * s, CRANK)
+        _disc(gfx, surf, px(pedals[side]), 0.012 * s, JOINT)
+    leg(0, LIMB)
+    _disc(gfx, surf, hip, 0.012 * s, JOINT)
+
+    currents = np.atleast_1d(np.asarray(motor_currents, float))
+    frac = float(np.clip(np.mean(currents) / i_max, -1.0, 1.0)) if i_max > 0 and np.all(np.isfinite(currents)) else 0.0
+    _disc(gfx, surf, centre, 0.03 * s, _lerp(SEAT_FRAME, MOTOR_POS if frac >= 0 else MOTOR_NEG, abs(frac)))
+
+    font = _font(size)
+    if font is not None:
+        mu = np.asarray(fatigue, float)
+        txt = f"t = {float(time):6.2f} s   mu R {np.mean(mu[:3]):.2f} L {np.mean(mu[3:]):.2f}"
+        txt += "   i " + " ".join(f"{v:+.1f}" for v in currents) + " A"
+        surf.blit(font.render(txt, True, TEXT), (int(0.02 * s), int(0.015 * s)))
+
+    pix = pygame.surfarray.pixels3d(surf)
+    try:
+        out = np.array(np.transpose(pix, (1, 0, 2)), dtype=np.uint8, order="C", copy=True)
+    finally:
+        del pix
+    return out

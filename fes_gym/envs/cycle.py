@@ -1,0 +1,646 @@
+"""FES-cycling environments: ``fes_gym/Cycle-v0`` (coupled crank) and ``fes_gym/SplitCrankCycle-v0``.
+
+Both envs and the native vector env (:mod:`fes_gym.envs.cycle_vector`) run one shared batch core,
+:class:`CycleBatch`, that holds ``N`` cycles as columns (the single env is ``N = 1``): gating by
+the stimulation regions, the electromechanical delay line, the compiled RK4 step, the power meter
+and the region masks of the new state, rewards, terminations, observations and info, all written
+elementwise so a sub-environment of a batch computes bit for bit what a single env computes.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from typing import Any, Callable, Optional
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from ..errors import ConfigError
+from ..plants.cycle import (
+    B_E, MUSCLES, N_PARAMS, CyclePlant, DelayLine, cycle_model, cycle_step_kernel,
+)
+from ..subjects import Subject, load_subject
+from ..tasks.cycle import RPM
+from .actuators import Actuator, EnvDescription
+from .cycle_config import (
+    ELECTRODE_RESISTANCE_OHM, MAX_CADENCE, STIM_AMPLITUDE_MA, STIM_FREQUENCY_HZ, CycleConfig,
+)
+from .knee import check_action
+
+RESET_OPTIONS = ("subject", "fatigue", "state")
+MAX_RIDER_TORQUE = 500.0  # N m: observation bound of the power-meter torque
+MAX_POWER_TARGET = 500.0  # W: observation bound of a rider power target
+MAX_TORQUE_TARGET = 50.0  # N m: observation bound of a desired interaction torque
+_FES_POWER_GAIN = (STIM_FREQUENCY_HZ * 1e-6 * STIM_AMPLITUDE_MA * 1e-3) ** 2 * ELECTRODE_RESISTANCE_OHM  # W/us^2
+
+
+def default_backend() -> str:
+    """``"numba"`` where numba imports, else ``"numpy"``."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return "numpy"
+    return "numba"
+
+
+def _sum6(v: Any) -> Any:
+    """``v[0] + ... + v[5]`` in a fixed order (same rounding for one env and for a batch)."""
+    return ((((v[0] + v[1]) + v[2]) + v[3]) + v[4]) + v[5]
+
+
+@lru_cache(maxsize=None)
+def cycle_env_kernels(split: bool, backend: str) -> tuple[Callable, Callable]:
+    """``(advance, measure)`` over a batch of cycles for ``backend`` in {"numba", "numpy"}.
+
+    ``advance(X, U, TAU, P, h, n) -> (X_next, M)`` integrates every column with RK4 (``n``
+    substeps of ``h``, inputs held) and returns the measurements ``M`` of the new state under the
+    same inputs; ``measure(X, U, TAU, P) -> M`` only measures. Shapes: ``X (n_x, N)``, ``U (n_u,
+    N)``, ``TAU (N,)`` (split ``(2, N)``); ``P`` is ``(N, N_PARAMS)`` row-wise for numba and
+    ``(N_PARAMS, N)`` for numpy. ``M`` rows: coupled ``[tau_pm, cos q, sin q, sigma_1..6]``;
+    split ``[tau_pm_R, tau_pm_L, cos q_R, sin q_R, cos q_L, sin q_L, sigma_1..6]``.
+    """
+    n_m = 12 if split else 9
+    if backend == "numpy":
+        model, step = cycle_model("numpy", split), cycle_step_kernel(split, "numpy")
+
+        def measure(X, U, TAU, P):
+            pm = model.power_meter(X, U, TAU, P)
+            if split:
+                sig = model.sigma(X[0], X[1], X[2], X[3], P)
+                rows = [pm[0], pm[1], np.cos(X[0]), np.sin(X[0]), np.cos(X[2]), np.sin(X[2]), *sig]
+            else:
+                sig = model.sigma(X[0], X[1], P)
+                rows = [pm, np.cos(X[0]), np.sin(X[0]), *sig]
+            return np.array(np.broadcast_arrays(*rows), dtype=np.float64)
+
+        def advance(X, U, TAU, P, h, n):
+            Xn = np.array(step(X, U, TAU, P, h, n), dtype=np.float64)
+            return Xn, measure(Xn, U, TAU, P)
+
+        return advance, measure
+    if backend != "numba":
+        raise ConfigError(f"backend must be 'numba' or 'numpy', got {backend!r}")
+    from ..plants._jit import njit
+
+    model, step = cycle_model("numba", split), cycle_step_kernel(split, "numba")
+    pm_f, sig_f = model.power_meter, model.sigma
+
+    if split:
+        def measure_one(x, u, tau, p, out):
+            pm = pm_f(x, u, tau, p)
+            s = sig_f(x[0], x[1], x[2], x[3], p)
+            out[0], out[1] = pm[0], pm[1]
+            out[2], out[3], out[4], out[5] = math.cos(x[0]), math.sin(x[0]), math.cos(x[2]), math.sin(x[2])
+            out[6], out[7], out[8], out[9], out[10], out[11] = s[0], s[1], s[2], s[3], s[4], s[5]
+
+        measure_one = njit(measure_one)
+
+        def measure(X, U, TAU, P):
+            M = np.empty((n_m, X.shape[1]))
+            for j in range(X.shape[1]):
+                measure_one(X[:, j], U[:, j], TAU[:, j], P[j], M[:, j])
+            return M
+
+        def advance(X, U, TAU, P, h, n):
+            Xn, M = np.empty_like(X), np.empty((n_m, X.shape[1]))
+            for j in range(X.shape[1]):
+                Xn[:, j] = step(X[:, j], U[:, j], TAU[:, j], P[j], h, n)
+                measure_one(Xn[:, j], U[:, j], TAU[:, j], P[j], M[:, j])
+            return Xn, M
+    else:
+        def measure_one(x, u, tau, p, out):
+            s = sig_f(x[0], x[1], p)
+            out[0] = pm_f(x, u, tau, p)
+            out[1], out[2] = math.cos(x[0]), math.sin(x[0])
+            out[3], out[4], out[5], out[6], out[7], out[8] = s[0], s[1], s[2], s[3], s[4], s[5]
+
+        measure_one = njit(measure_one)
+
+        def measure(X, U, TAU, P):
+            M = np.empty((n_m, X.shape[1]))
+            for j in range(X.shape[1]):
+                measure_one(X[:, j], U[:, j], TAU[j], P[j], M[:, j])
+            return M
+
+        def advance(X, U, TAU, P, h, n):
+            Xn, M = np.empty_like(X), np.empty((n_m, X.shape[1]))
+            for j in range(X.shape[1]):
+                Xn[:, j] = step(X[:, j], U[:, j], TAU[j], P[j], h, n)
+                measure_one(Xn[:, j], U[:, j], TAU[j], P[j], M[:, j])
+            return Xn, M
+
+    return njit(advance), njit(measure)
+
+
+class CycleBatch:
+    """``N`` cycles stepped together: the computation shared by the single and vector envs.
+
+    Holds the states ``X (n_x, N)``, parameters, the delay line of the gated pulse widths and the
+    last inputs and measurements. :meth:`step` takes normalized actions ``(N, n_act)`` and the
+    disturbance torques of the step; :meth:`info`, :meth:`observation` read the current values.
+    """
+
+    def __init__(self, config: CycleConfig, n: int, backend: str, times: np.ndarray,
+                 observation_names: tuple[str, ...]) -> None:
+        cfg = self.config = config
+        self.split, self.n = cfg.split, n
+        self.backend = backend
+        self._advance, self._measure = cycle_env_kernels(self.split, backend)
+        self.n_s = 2 if self.split else 1  # cranks (and motors)
+        self.n_x = 16 if self.split else 14
+        self.a0 = 4 if self.split else 2
+        self.times = times
+        self.n_steps = len(times) - 1
+        task = cfg.task_obj
+        self.q_ref, self.qd_ref, self.qdd_ref = (np.asarray(v, dtype=float) for v in task.reference(times))
+        self.fes_on = task.fes_enabled(times)
+        self.power_ref = task.rider_power_reference(times)
+        self.torque_ref = task.interaction_torque_reference(times)
+        self.tau_grid = cfg.disturbance_grid(times)
+        self.half_pw = 0.5 * cfg.pw_max_us[:, None]
+        self.observation_names = observation_names
+        self.X = np.zeros((self.n_x, n))
+        self.P = np.zeros((N_PARAMS, n))
+        self.P_rows = np.zeros((n, N_PARAMS))
+        self.k = np.zeros(n, dtype=np.int64)
+        self.cmd = np.zeros((6, n))       # commanded pulse widths (us)
+        self.applied = np.zeros((6, n))   # after the regions and fes_start (us)
+        self.muscle = np.zeros((6, n))    # out of the delay line: what the muscles receive (us)
+        self.I = np.zeros((self.n_s, n))  # motor currents (A)
+        self.tau = np.zeros((self.n_s, n))
+        self.M = np.zeros((12 if self.split else 9, n))
+        self.delay: Optional[DelayLine] = None
+
+    # --- per-column setup ------------------------------------------------------------------
+    def set_column(self, j: int, p: np.ndarray, x0: np.ndarray, delay_steps: int) -> None:
+        """Start column ``j`` from state ``x0`` with parameter vector ``p`` and zero inputs."""
+        if self.delay is None or (self.n == 1 and self.delay.steps != delay_steps):
+            self.delay = DelayLine(delay_steps, (6, self.n))
+        elif self.delay.steps != delay_steps:
+            raise ConfigError("all sub-environments must share one electromechanical delay "
+                              f"({self.delay.steps} steps); got {delay_steps} steps")
+        self.delay.reset(index=j)
+        self.P[:, j] = p
+        self.P_rows[j] = p
+        self.X[:, j] = x0
+        self.k[j] = 0
+        for arr in (self.cmd, self.applied, self.muscle, self.I, self.tau):
+            arr[:, j] = 0.0
+        U = np.zeros((6 + self.n_s, 1))
+        tau = np.zeros((2, 1)) if self.split else np.zeros(1)
+        P = self.P_rows[j:j + 1] if self.backend == "numba" else self.P[:, j:j + 1]
+        self.M[:, j] = self._measure(self.X[:, j:j + 1].copy(), U, tau, np.ascontiguousarray(P))[:, 0]
+
+    # --- one control step --------------------------------------------------------------------
+    def step(self, A: np.ndarray, tau: np.ndarray, active: Optional[np.ndarray] = None) -> None:
+        """Apply validated normalized actions ``A (N, n_act)`` with disturbances ``tau (n_s, N)``.
+
+        Columns where ``active`` is False are left as they are (their delay line receives zeros).
+        """
+        cfg = self.config
+        k = self.k
+        cmd = (A[:, :6].T + 1.0) * self.half_pw
+        gated = cmd * self.M[-6:] if cfg.stimulation_regions else cmd
+        applied = np.where(self.fes_on[k], gated, 0.0)
+        if active is not None:
+            applied = np.where(active, applied, 0.0)
+        muscle = self.delay.push(applied)
+        current = A[:, 6:].T * cfg.i_max
+        U = np.concatenate((muscle, current), axis=0)
+        TAU = tau if self.split else np.ascontiguousarray(tau[0])
+        P = self.P_rows if self.backend == "numba" else self.P
+        X, M = self._advance(self.X, U, TAU, P, cfg.dt / cfg.substeps, cfg.substeps)
+        if active is None:
+            self.X, self.M, self.k = X, M, k + 1
+            self.cmd, self.applied, self.muscle, self.I, self.tau = cmd, applied, muscle, current, tau
+        else:
+            self.X = np.where(active, X, self.X)
+            self.M = np.where(active, M, self.M)
+            self.k = np.where(active, k + 1, k)
+            self.cmd = np.where(active, cmd, self.cmd)
+            self.applied, self.muscle = applied, np.where(active, muscle, self.muscle)
+            self.I = np.where(active, current, self.I)
+            self.tau = np.where(active, tau, self.tau)
+
+    # --- read-outs -----------------------------------------------------------------------------
+    def sides(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Crank angles, cadences and power-meter torques per crank, each ``(n_s, N)``."""
+        X, M = self.X, self.M
+        if self.split:
+            return X[[0, 2]], X[[1, 3]], M[:2]
+        return X[:1], X[1:2], M[:1]
+
+    def motor_power(self) -> np.ndarray:
+        """Electrical input power of each motor ``R i^2 + b_e i q_dot`` (W), ``(n_s, N)``."""
+        _, qd, _ = self.sides()
+        return self.config.motor_resistance * self.I * self.I + self.P[B_E] * self.I * qd
+
+    def reward(self) -> np.ndarray:
+        """``-(w_c e^2 + w_s mean (pw/pw_max)^2 + w_m sum max(P_m, 0) + w_f mean (1 - mu) + w_P e_P^2 +
+        w_tau e_tau^2)`` per column (see the env docstring)."""
+        cfg, w, k = self.config, self.config.weights, self.k
+        _, qd, pm = self.sides()
+        e = self.qd_ref[k] - qd
+        mu = self.X[self.a0 + 6:]
+        stim = self.applied / cfg.pw_max_us[:, None]
+        p_motor = np.maximum(self.motor_power(), 0.0)
+        if self.split:
+            e2, pm_err = 0.5 * (e[0] * e[0] + e[1] * e[1]), pm - self.torque_ref[k]
+            p_m, rider = p_motor[0] + p_motor[1], pm[0] * qd[0] + pm[1] * qd[1]
+            tau_err2 = 0.5 * (pm_err[0] * pm_err[0] + pm_err[1] * pm_err[1])
+        else:
+            e2, p_m, rider = e[0] * e[0], p_motor[0], pm[0] * qd[0]
+            tau_err2 = (pm[0] - self.torque_ref[k]) ** 2
+        r = (w["cadence"] * e2 + w["stimulation"] * (_sum6(stim * stim) / 6.0) + w["motor_power"] * p_m
+             + w["fatigue"] * (_sum6(1.0 - mu) / 6.0))
+        fes = self.fes_on[k]
+        if cfg.task_obj.rider_power_W is not None:
+            r = r + np.where(fes, w["rider_power"] * (rider - self.power_ref[k]) ** 2, 0.0)
+        if cfg.task_obj.interaction_torque is not None:
+            r = r + np.where(fes, w["interaction_torque"] * tau_err2, 0.0)
+        return -r
+
+    def terminations(self) -> tuple[np.ndarray, list[str]]:
+        """Unsafe cadence on any crank, or a non-finite state: flags and reasons (``""`` if none)."""
+        lo, hi = self.config.safe_cadence
+        _, qd, _ = self.sides()
+        finite = np.all(np.isfinite(self.X), axis=0)
+        slow, fast = np.any(qd < lo, axis=0), np.any(qd > hi, axis=0)
+        bad = ~finite | slow | fast
+        reasons = [""] * self.n
+        for j in np.flatnonzero(bad):
+            rpm = ", ".join(f"{v / RPM:.1f}" for v in qd[:, j])
+            if not finite[j]:
+                reasons[j] = "the state is not finite"
+            elif slow[j]:
+                reasons[j] = f"cadence {rpm} RPM runs backwards faster than {lo / RPM:.1f} RPM"
+            else:
+                reasons[j] = f"cadence {rpm} RPM beyond the safe {hi / RPM:.1f} RPM"
+        return bad, reasons
+
+    def observation(self) -> np.ndarray:
+        """Observations ``(N, n_obs)`` in float32 (see the env docstring for the layout)."""
+        k, X, M = self.k, self.X, self.M
+        cfg = self.config
+        pw = self.applied / cfg.pw_max_us[:, None]
+        if self.split:
+            rows = [M[2], M[3], X[1], M[0], M[4], M[5], X[3], M[1], self.qd_ref[k], *pw, self.I[0] / cfg.i_max,
+                    self.I[1] / cfg.i_max]
+        else:
+            rows = [M[1], M[2], X[1], self.qd_ref[k], M[0], *pw, self.I[0] / cfg.i_max]
+        if cfg.task_obj.rider_power_W is not None:
+            rows.append(self.power_ref[k])
+        if cfg.task_obj.interaction_torque is not None:
+            rows.append(self.torque_ref[k])
+        if cfg.observe == "full":
+            rows += list(X[self.a0:])
+        return np.stack(rows, axis=1).astype(np.float32)
+
+    def info(self) -> dict[str, np.ndarray]:
+        """Info arrays with the batch on the last axis (per-muscle keys ``(6, N)``)."""
+        k, X = self.k, self.X
+        q, qd, pm = self.sides()
+        b_e = self.P[B_E]
+        p_motor = self.motor_power()
+        rider = pm * qd
+        fes_power = _sum6(_FES_POWER_GAIN[:, None] * self.applied * self.applied)
+        out = {"time": self.times[k]}
+        if self.split:
+            angle = 0.5 * (q[0] + q[1] - math.pi)  # mean phase in the right arm's convention
+            cad = 0.5 * (qd[0] + qd[1])
+        else:
+            angle, cad = q[0], qd[0]
+        out.update({
+            "crank_angle": angle, "cadence": cad, "cadence_rpm": cad / RPM,
+            "cadence_reference": self.qd_ref[k], "cadence_reference_dot": self.qdd_ref[k],
+            "cadence_error_rpm": (self.qd_ref[k] - cad) / RPM, "crank_angle_reference": self.q_ref[k],
+            "pulse_width": self.applied, "pulse_width_commanded": self.cmd, "pulse_width_muscle": self.muscle,
+            "stimulation_region": self.M[-6:] > 0.5, "fes_enabled": self.fes_on[k],
+            "activation": X[self.a0:self.a0 + 6], "fatigue": X[self.a0 + 6:],
+        })
+        if self.split:
+            out.update({
+                "crank_angle_R": q[0], "crank_angle_L": q[1], "cadence_R": qd[0], "cadence_L": qd[1],
+                "phase_difference": q[1] - q[0],
+                "rider_torque_R": pm[0], "rider_torque_L": pm[1],
+                "rider_power_W": rider[0] + rider[1], "rider_power_R_W": rider[0], "rider_power_L_W": rider[1],
+                "motor_current_R": self.I[0], "motor_current_L": self.I[1],
+                "motor_torque_R": b_e * self.I[0], "motor_torque_L": b_e * self.I[1],
+                "motor_power_W": p_motor[0] + p_motor[1], "disturbance_torque": self.tau,
+            })
+        else:
+            out.update({
+                "rider_torque": pm[0], "rider_power_W": rider[0], "motor_current": self.I[0],
+                "motor_torque": b_e * self.I[0], "motor_power_W": p_motor[0], "disturbance_torque": self.tau[0],
+            })
+        # present only for tasks with that target (a NaN would break Gymnasium's determinism check)
+        if self.config.task_obj.rider_power_W is not None:
+            out["rider_power_reference_W"] = self.power_ref[k]
+        if self.config.task_obj.interaction_torque is not None:
+            out["interaction_torque_reference"] = self.torque_ref[k]
+        out["fes_power_W"] = fes_power
+        return out
+
+
+def observation_names(config: CycleConfig) -> tuple[str, ...]:
+    """Names of the observation entries for ``config`` (see the env docstring)."""
+    pw = tuple(f"pulse_width_{m}" for m in MUSCLES)
+    if config.split:
+        names = ("cos_q_R", "sin_q_R", "cadence_R", "rider_torque_R", "cos_q_L", "sin_q_L", "cadence_L",
+                 "rider_torque_L", "cadence_reference", *pw, "motor_R", "motor_L")
+    else:
+        names = ("cos_q", "sin_q", "cadence", "cadence_reference", "rider_torque", *pw, "motor")
+    if config.task_obj.rider_power_W is not None:
+        names += ("rider_power_reference",)
+    if config.task_obj.interaction_torque is not None:
+        names += ("interaction_torque_reference",)
+    if config.observe == "full":
+        names += tuple(f"activation_{m}" for m in MUSCLES) + tuple(f"fatigue_{m}" for m in MUSCLES)
+    return names
+
+
+def _observation_space(names: tuple[str, ...]) -> spaces.Box:
+    def bound(name: str) -> tuple[float, float]:
+        if name.startswith(("cos_", "sin_", "motor")):
+            return -1.0, 1.0
+        if name.startswith(("pulse_width_", "activation_", "fatigue_")):
+            return 0.0, 1.0
+        if name.startswith("cadence"):
+            return -MAX_CADENCE, MAX_CADENCE
+        if name.startswith("rider_torque"):
+            return -MAX_RIDER_TORQUE, MAX_RIDER_TORQUE
+        if name == "rider_power_reference":
+            return -MAX_POWER_TARGET, MAX_POWER_TARGET
+        return -MAX_TORQUE_TARGET, MAX_TORQUE_TARGET  # interaction_torque_reference
+
+    lo, hi = np.array([bound(n) for n in names], dtype=np.float32).T
+    return spaces.Box(lo, hi, dtype=np.float32)
+
+
+class CycleEnv(gym.Env):
+    """Motorized recumbent FES tricycle: six stimulated muscle groups and a crank motor.
+
+    The plant is :class:`fes_gym.plants.cycle.CyclePlant` (seed 001, Cousin 2019, ch. 2, eq. 2-1,
+    in the form of ``shared/spec/cycle.md``): the rider's legs on a coupled crank
+    (``fes_gym/Cycle-v0``, ch. 3, 4, 6) or on two independent cranks with a motor and a power meter
+    each (``fes_gym/SplitCrankCycle-v0``, ch. 5, seed 001 line 279). Muscle order ``RQ, RH, RG, LQ,
+    LH, LG``. Crank angle ``q = 0`` with the right crank arm up, growing with forward pedalling; the
+    left arm of the coupled crank is at ``q + pi``; each split crank has its own angle (in phase:
+    ``q_L = q_R + pi``).
+
+    ## Action Space
+    ``Box(-1, 1, (7,))`` (coupled) or ``Box(-1, 1, (8,))`` (split), published as
+    ``env.unwrapped.actuators``:
+
+    | index | actuator | physical range | map |
+    |---|---|---|---|
+    | 0-5 | pulse width of RQ, RH, RG, LQ, LH, LG | [0, pw_max_m] us | ``pw = (a + 1) / 2 * pw_max_m`` |
+    | 6 | motor current (split: right motor) | [-i_max, i_max] A | ``i = a * i_max`` (crank torque ``b_e i``) |
+    | 7 | split only: left motor current | [-i_max, i_max] A | ``i = a * i_max`` |
+
+    The commanded pulse width passes the stimulation regions (seed 001 eqs. 2-4, 2-7): the
+    stimulator emits ``sigma_m(q_stim) pw_m`` with ``q_stim = q + t_lead q_dot`` (line 760) evaluated
+    at the state in which the action is taken (the ``stimulation_region`` of the preceding info),
+    and nothing before the task's ``fes_start`` (motor-only ramp). The emitted pulse width then
+    reaches the muscle after the electromechanical delay ``t_emd`` of the subject (rounded to whole
+    control periods; spec sec. 7). Actions that are NaN, infinite, of the wrong shape or outside
+    [-1, 1] raise ``ValueError``; nothing is clipped.
+
+    ## Observation Space
+    ``Box`` of float32, ``"measured"`` mode (what the trike senses or the controller knows):
+
+    | entries | coupled | split | unit |
+    |---|---|---|---|
+    | crank | cos q, sin q, q_dot, cadence reference, power-meter torque | per side R then L: cos q_s, sin q_s, q_dot_s, power-meter torque_s; then the cadence reference | 1, rad/s, N m |
+    | stimulation | 6 pulse widths emitted over the last step / pw_max_m | same | 1 |
+    | motor | last motor command (normalized) | motor_R, motor_L | 1 |
+    | target | ``cycle_power``: rider power target (W); admittance tasks: desired interaction torque (N m) | same | |
+
+    ``observe="full"`` appends the hidden muscle states: 6 activations, then 6 fatigue states.
+    ``env.unwrapped.observation_names`` names every entry. Cadences are bounded by 30 rad/s and
+    power-meter torques by 500 N m (observations are clipped to the bounds).
+
+    ## Rewards
+    ``r = -(w_cadence e^2 + w_stimulation mean_m (pw_m / pw_max_m)^2 + w_motor_power sum_s max(P_s, 0)
+    + w_fatigue mean_m (1 - mu_m) + w_rider_power (P_rider - P_d)^2 + w_interaction_torque (tau_pm -
+    tau_d)^2)`` per step, with ``e = q_dot_d - q_dot`` (rad/s; split: mean of both sides' squares),
+    ``pw_m`` the emitted pulse widths, ``P_s = R i_s^2 + b_e i_s q_dot_s`` the motor's electrical
+    input power (W) and ``1 - mu_m`` the lost force capacity. The last two terms count only for tasks
+    with that target and only from ``fes_start`` (split: mean of both sides' squared torque errors).
+    Defaults ``reward_weights = {"cadence": 1.0, "stimulation": 0.05, "motor_power": 0.002,
+    "fatigue": 0.1, "rider_power": 0.001, "interaction_torque": 0.01}``: 1 (rad/s)^2 (9.5 RPM rms) of
+    cadence error costs as much as 500 W of motor power.
+
+    ## Starting State
+    At rest (``q_dot = 0``, ``a = 0``) at ``initial_crank_angle`` (rad, default 0) plus a uniform
+    offset in ``[-initial_angle_noise, initial_angle_noise]`` drawn from the env's ``np_random``
+    (split: the left crank half a turn ahead), ``mu = initial_fatigue``. ``reset(options=...)``
+    accepts ``subject`` (id, path, mapping, Subject), ``fatigue`` (initial mu, one value or six)
+    and ``state`` (a full plant state, ``CyclePlant.state_names``).
+
+    ## Episode End
+    | condition | signal |
+    |---|---|
+    | a cadence leaves ``safe_cadence_rpm`` (default -20 to 100 RPM: running backwards faster than 20 RPM or forwards faster than 100 RPM), or the state is not finite | ``terminated``, ``info["termination_reason"]`` |
+    | the task duration elapses | ``truncated`` |
+
+    ## Arguments
+    | name | default | meaning |
+    |---|---|---|
+    | ``subject`` | ``"cousin2019/AB"`` | rider (id, path, mapping, Subject) or a callable ``rng -> Subject`` for per-episode riders |
+    | ``task`` | ``"cycle_cadence"`` (split: ``"split_admittance"``) | name in :data:`fes_gym.tasks.CYCLE_TASKS`, a CycleTask or a mapping |
+    | ``duration`` | task's | episode length (s) |
+    | ``dt``, ``substeps`` | 0.002 s, 2 | control period (500 Hz, seed 001 line 277), RK4 substeps |
+    | ``observe`` | ``"measured"`` | or ``"full"`` |
+    | ``reward_weights`` | see Rewards | |
+    | ``pw_max`` | 500 us | per-muscle pulse-width limit (one value or six; comfort saturations) |
+    | ``i_max``, ``motor_resistance`` | 10 A, 0.3 ohm | motor current limit, armature resistance (assumed) |
+    | ``stimulation_regions`` | True | False passes the commanded pulse width at every crank angle |
+    | ``t_lead``, ``region_fraction`` | 0.1 s, 0.6 | region lead and ``eps_m / max T_m`` (spec sec. 8) |
+    | ``fatigue``, ``initial_fatigue`` | True, 1.0 | integrate mu; its initial value(s) |
+    | ``initial_crank_angle``, ``initial_angle_noise`` | 0, 0 rad | starting angle and its random spread |
+    | ``disturbance`` | None | constant torque (N m) or ``t -> N m`` (split: ``-> (tau_R, tau_L)``) on the cycle |
+    | ``disturbance_noise`` | 0 N m | rms of white torque noise per control step (spec sec. 9), from ``np_random`` |
+    | ``safe_cadence_rpm`` | (-20, 100) | termination bounds (RPM) |
+    | ``render_mode`` | None | ``"rgb_array"`` |
+
+    Unknown names raise :class:`~fes_gym.errors.ConfigError` with the allowed list.
+
+    ## Info
+    Every ``reset``/``step`` returns, in SI units (angles in rad, unwrapped): ``time``,
+    ``crank_angle``, ``cadence``, ``cadence_rpm``, ``cadence_reference``, ``cadence_reference_dot``,
+    ``cadence_error_rpm`` (reference - cadence), ``crank_angle_reference`` (integral of the cadence
+    reference), ``pulse_width`` (6, us, emitted over the last step after regions and fes_start,
+    before the delay), ``pulse_width_commanded`` (6), ``pulse_width_muscle`` (6, what reached the
+    muscles over the last step, after the delay), ``stimulation_region`` (6 bool, ``sigma_m(q_stim)``
+    at the current state: the gate of the next action), ``fes_enabled`` (stimulation allowed for the
+    next action), ``activation`` (6), ``fatigue`` (6), ``rider_power_W`` (power-meter torque times
+    cadence), ``rider_power_reference_W`` (W, only for tasks with a power target: ``cycle_power``),
+    ``interaction_torque_reference`` (N m, only for the admittance tasks), ``motor_power_W`` (electrical, all motors), ``fes_power_W``
+    (``sum_m (f_s pw_m I_m)^2 R_s`` with 60 Hz, 90/80/70 mA, 1 kohm assumed),
+    ``disturbance_torque``, ``subject``. Coupled: ``rider_torque`` (power-meter torque, N m),
+    ``motor_current`` (A), ``motor_torque`` (N m). Split: ``rider_torque_R/_L``,
+    ``motor_current_R/_L``, ``motor_torque_R/_L``, ``rider_power_R_W/_L_W``, ``crank_angle_R/_L``,
+    ``cadence_R/_L``, ``phase_difference`` (``q_L - q_R``, pi in phase), ``disturbance_torque`` as
+    ``[R, L]``; there ``crank_angle`` is the mean phase ``(q_R + q_L - pi) / 2`` and ``cadence`` the
+    mean cadence. The power-meter torque is the plant's ``power_meter`` at the new state with the
+    inputs of the step. On termination ``termination_reason`` says why.
+
+    ## Version History
+    * v0: initial release.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
+    split = False
+    env_id = "fes_gym/Cycle-v0"
+
+    def __init__(self, render_mode: Optional[str] = None, backend: Optional[str] = None, **kwargs: Any) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ConfigError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        self.render_mode = render_mode
+        self.config = cfg = CycleConfig.from_kwargs(self.split, kwargs)
+        self.actuators = self._make_actuators(cfg)
+        self.n_act = len(self.actuators)
+        self.observation_names = observation_names(cfg)
+        self.action_space = spaces.Box(-1.0, 1.0, (self.n_act,), dtype=np.float32)
+        self.observation_space = _observation_space(self.observation_names)
+        self._times = cfg.time_grid()
+        self._backend = backend or default_backend()
+        self._core = CycleBatch(cfg, 1, self._backend, self._times, self.observation_names)
+        self._plant: Optional[CyclePlant] = None
+        self._plant_subject: Optional[Subject] = None
+
+    @staticmethod
+    def _make_actuators(cfg: CycleConfig) -> tuple[Actuator, ...]:
+        acts = tuple(Actuator(f"pw_{m}", "stimulation", "us", 0.0, float(pw)) for m, pw in zip(MUSCLES, cfg.pw_max_us))
+        motors = ("motor_R", "motor_L") if cfg.split else ("motor",)
+        return acts + tuple(Actuator(name, "motor", "A", -cfg.i_max, cfg.i_max) for name in motors)
+
+    @property
+    def description(self) -> EnvDescription:
+        """What a policy may know before acting (see :mod:`baselines.base`); ``K_m`` is ``b_e``."""
+        subject = self._plant_subject or self.config.fixed_subject
+        return EnvDescription(
+            env_id=self.env_id, dt=self.config.dt, actuators=self.actuators,
+            observation_names=self.observation_names, observe=self.config.observe,
+            subject=subject, task=self.config.task_obj,
+            K_m=float(subject["b_e"]) if subject is not None else None,
+        )
+
+    @property
+    def plant(self) -> CyclePlant:
+        """The simulated plant of the current episode."""
+        if self._plant is None:
+            raise gym.error.ResetNeeded("call reset() before using the plant")
+        return self._plant
+
+    def _use_subject(self, subject: Subject) -> None:
+        if subject is not self._plant_subject:
+            if subject.plant != "cycle":
+                raise ConfigError(f"subject {subject.id!r} is a {subject.plant!r} subject; the cycle needs plant 'cycle'")
+            self._plant_subject = subject
+            self._plant = self.config.plant_for(subject)
+            self._delay_steps = int(round(self._plant.emd / self.config.dt))
+
+    def initial_state(self, options: dict) -> np.ndarray:
+        """Resolve the subject and the starting state of an episode (draws from ``np_random``)."""
+        unknown = sorted(set(options) - set(RESET_OPTIONS))
+        if unknown:
+            raise ConfigError(f"reset options: unknown key(s) {unknown}; allowed: {list(RESET_OPTIONS)}")
+        cfg = self.config
+        if "subject" in options:
+            self._use_subject(load_subject(options["subject"]))
+        elif cfg.sampler is not None:
+            self._use_subject(load_subject(cfg.sampler(self.np_random)))
+        else:
+            self._use_subject(cfg.fixed_subject)
+        mu0 = cfg.mu0 if "fatigue" not in options else CycleConfig.parse_fatigue(options["fatigue"], "reset option 'fatigue'")
+        q0 = float(cfg.initial_crank_angle)
+        if cfg.initial_angle_noise > 0:
+            q0 += float(self.np_random.uniform(-cfg.initial_angle_noise, cfg.initial_angle_noise))
+        x = self._plant.initial_state(q0)
+        x[self._plant.mu0:] = mu0
+        if "state" in options:
+            x = np.asarray(options["state"], dtype=float)
+            lo, hi = cfg.safe_cadence
+            a0, mu = self._plant.a0, self._plant.mu0
+            qd = x[[1, 3]] if self.split and x.shape == (16,) else x[1:2]
+            if (x.shape != (self._plant.n_x,) or not np.all(np.isfinite(x)) or not np.all((qd >= lo) & (qd <= hi))
+                    or not np.all((x[a0:mu] >= 0) & (x[a0:mu] <= 1)) or not np.all((x[mu:] > 0) & (x[mu:] <= 1))):
+                raise ConfigError(f"reset option 'state' must be {self._plant.n_x} finite values "
+                                  f"{list(self._plant.state_names)} with cadences in safe_cadence_rpm "
+                                  f"{cfg.safe_cadence_rpm}, activations in [0, 1] and fatigue in (0, 1]")
+            x = x.copy()
+        return x
+
+    def disturbance(self, k: int) -> np.ndarray:
+        """Disturbance torques ``(n_s,)`` of step ``k`` (grid plus noise from ``np_random``)."""
+        tau = np.atleast_1d(self._core.tau_grid[k]).astype(float)
+        if self.config.disturbance_noise > 0:
+            tau = tau + self.config.disturbance_noise * self.np_random.standard_normal(tau.shape)
+        return tau
+
+    # --- Gymnasium API ---------------------------------------------------------------------
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        super().reset(seed=seed)
+        x0 = self.initial_state(dict(options or {}))
+        self._core.set_column(0, self._plant.p, x0, self._delay_steps)
+        return self._observation(), self._info()
+
+    def step(self, action: Any):
+        if self._plant is None:
+            raise gym.error.ResetNeeded("call reset() before step()")
+        a = np.array([check_action(action, self.n_act)])
+        core = self._core
+        core.step(a, self.disturbance(int(core.k[0]))[:, None])
+        bad, reasons = core.terminations()
+        info = self._info()
+        if bad[0]:
+            info["termination_reason"] = reasons[0]
+        truncated = bool(core.k[0] >= core.n_steps)
+        return self._observation(), float(core.reward()[0]), bool(bad[0]), truncated, info
+
+    def _observation(self) -> np.ndarray:
+        obs = self._core.observation()[0]
+        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+
+    def _info(self) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key, v in self._core.info().items():
+            v = np.asarray(v)
+            if v.ndim == 2:
+                out[key] = v[:, 0].copy()
+            elif v.dtype == bool:
+                out[key] = bool(v[0])
+            else:
+                out[key] = float(v[0])
+        out["subject"] = self._plant_subject.id
+        return out
+
+    def render(self) -> Optional[np.ndarray]:
+        if self.render_mode != "rgb_array":
+            return None
+        from .rendering import render_cycle
+
+        core, v = self._core, self._plant.subject
+        X = core.X[:, 0]
+        angles = (X[0], X[2]) if self.split else (X[0], X[0] + math.pi)
+        centre = (v["x_c"], v["y_c"])
+        knees, pedals = np.zeros((2, 2)), np.zeros((2, 2))
+        for side, th in enumerate(angles):
+            phi_t = float(self._plant.leg_kinematics(th)["hip_flexion"]) - v["psi"]  # thigh angle from +x
+            knees[side] = v["l_t"] * math.cos(phi_t), v["l_t"] * math.sin(phi_t)
+            pedals[side] = centre[0] + v["l_c"] * math.sin(th), centre[1] + v["l_c"] * math.cos(th)
+        return render_cycle(
+            hip_to_knee=knees, hip_to_pedal=pedals, crank_centre=centre, trunk_angle=v["psi"],
+            stimulation=core.applied[:, 0] / self.config.pw_max_us, fatigue=X[core.a0 + 6:],
+            motor_currents=core.I[:, 0], i_max=self.config.i_max, time=float(core.times[core.k[0]]),
+        )
+
+
+class SplitCrankCycleEnv(CycleEnv):
+    __doc__ = CycleEnv.__doc__
+    split = True
+    env_id = "fes_gym/SplitCrankCycle-v0"

@@ -1,0 +1,179 @@
+"""Keyword arguments of the cycling environments, parsed and validated once for single and vector envs."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Any, Callable, Mapping, Optional
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..plants.cycle import DEFAULT_REGION_FRACTION, DEFAULT_T_LEAD, MUSCLES, PW_LIMIT, CyclePlant
+from ..subjects import Subject, load_subject
+from ..tasks.cycle import RPM, CycleTask, make_cycle_task
+
+REWARD_TERMS = ("cadence", "stimulation", "motor_power", "fatigue", "rider_power", "interaction_torque")
+DEFAULT_REWARD_WEIGHTS = {"cadence": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1,
+                          "rider_power": 0.001, "interaction_torque": 0.01}
+
+# Rehastim pulse train of seed 001 (lines 277-279): 60 Hz, amplitude fixed at 90 / 80 / 70 mA for
+# quadriceps / hamstrings / gluteals (order MUSCLES), and an assumed skin-electrode load, for the
+# FES power P = (f_s w_p I)^2 R_s of shared/design.md ("Metrics the field reports").
+STIM_FREQUENCY_HZ = 60.0
+STIM_AMPLITUDE_MA = np.array([90.0, 80.0, 70.0, 90.0, 80.0, 70.0])
+ELECTRODE_RESISTANCE_OHM = 1000.0  # assumed, as for the knee env
+
+MAX_CADENCE = 30.0  # rad/s (286 RPM): observation bound of cadences and their reference
+MAX_SAFE_CADENCE_RPM = 250.0  # safe_cadence_rpm must lie inside, so one step cannot pass MAX_CADENCE
+
+
+@dataclass
+class CycleConfig:
+    """Validated cycling-environment settings (see the env docstring for meanings)."""
+
+    split: bool
+    subject: Any = "cousin2019/AB"
+    task: Any = None
+    duration: Optional[float] = None
+    dt: float = 0.002
+    substeps: int = 2
+    observe: str = "measured"
+    reward_weights: Mapping[str, float] = field(default_factory=dict)
+    pw_max: Any = PW_LIMIT
+    i_max: float = 10.0
+    motor_resistance: float = 0.3
+    stimulation_regions: bool = True
+    t_lead: float = DEFAULT_T_LEAD
+    region_fraction: float = DEFAULT_REGION_FRACTION
+    fatigue: bool = True
+    initial_fatigue: Any = 1.0
+    initial_crank_angle: float = 0.0
+    initial_angle_noise: float = 0.0
+    disturbance: Any = None
+    disturbance_noise: float = 0.0
+    safe_cadence_rpm: tuple[float, float] = (-20.0, 100.0)
+
+    # Derived in __post_init__.
+    task_obj: CycleTask = field(init=False)
+    weights: dict = field(init=False)
+    pw_max_us: np.ndarray = field(init=False)
+    mu0: np.ndarray = field(init=False)
+    safe_cadence: tuple[float, float] = field(init=False)
+    sampler: Optional[Callable] = field(init=False, default=None)
+    fixed_subject: Optional[Subject] = field(init=False, default=None)
+
+    def __post_init__(self) -> None:
+        if self.task is None:
+            self.task = "split_admittance" if self.split else "cycle_cadence"
+        if callable(self.subject) and not isinstance(self.subject, (str, Subject)):
+            self.sampler = self.subject
+        else:
+            try:
+                self.fixed_subject = load_subject(self.subject)
+            except ValueError as exc:
+                raise ConfigError(f"subject: {exc}") from exc
+            if self.fixed_subject.plant != "cycle":
+                raise ConfigError(f"subject: {self.fixed_subject.id!r} is a {self.fixed_subject.plant!r} subject; "
+                                  "the cycle needs plant 'cycle' (e.g. 'cousin2019/AB', 'cousin2019/SCI')")
+        if self.duration is not None and not (isinstance(self.duration, (int, float)) and self.duration > 0):
+            raise ConfigError(f"duration must be a positive number of seconds, got {self.duration!r}")
+        try:
+            self.task_obj = make_cycle_task(self.task, self.duration)
+        except ValueError as exc:
+            raise ConfigError(str(exc)) from exc
+        if self.task_obj.split and not self.split:
+            raise ConfigError(f"task {self.task_obj.name!r} needs the split crank: use fes_gym/SplitCrankCycle-v0")
+        if not (isinstance(self.dt, (int, float)) and 1e-4 <= self.dt <= 0.05):
+            raise ConfigError(f"dt must be in [0.0001, 0.05] s, got {self.dt!r}")
+        if not (isinstance(self.substeps, int) and 1 <= self.substeps <= 100):
+            raise ConfigError(f"substeps must be an integer in [1, 100], got {self.substeps!r}")
+        if self.observe not in ("measured", "full"):
+            raise ConfigError(f"observe must be 'measured' or 'full', got {self.observe!r}")
+        unknown = sorted(set(self.reward_weights) - set(REWARD_TERMS))
+        if unknown:
+            raise ConfigError(f"reward_weights: unknown term(s) {unknown}; allowed: {list(REWARD_TERMS)}")
+        self.weights = {**DEFAULT_REWARD_WEIGHTS, **{k: float(v) for k, v in self.reward_weights.items()}}
+        if any(not (math.isfinite(w) and w >= 0) for w in self.weights.values()):
+            raise ConfigError(f"reward_weights must be finite and >= 0, got {self.weights}")
+        pw = np.broadcast_to(np.asarray(self.pw_max, dtype=float), (6,)) if np.ndim(self.pw_max) == 0 \
+            else np.asarray(self.pw_max, dtype=float)
+        if pw.shape != (6,) or not np.all((pw > 0) & (pw <= PW_LIMIT)):
+            raise ConfigError(f"pw_max must be one value or 6 values (order {list(MUSCLES)}) in (0, {PW_LIMIT:g}] us, "
+                              f"got {self.pw_max!r}")
+        self.pw_max_us = pw.copy()
+        if not (isinstance(self.i_max, (int, float)) and math.isfinite(self.i_max) and 0 < self.i_max <= 50):
+            raise ConfigError(f"i_max must be a motor current limit in (0, 50] A, got {self.i_max!r}")
+        if not (isinstance(self.motor_resistance, (int, float)) and math.isfinite(self.motor_resistance)
+                and self.motor_resistance >= 0):
+            raise ConfigError(f"motor_resistance must be >= 0 ohm, got {self.motor_resistance!r}")
+        if not isinstance(self.stimulation_regions, bool):
+            raise ConfigError(f"stimulation_regions must be True or False, got {self.stimulation_regions!r}")
+        if not (isinstance(self.t_lead, (int, float)) and 0.0 <= self.t_lead <= 0.5):
+            raise ConfigError(f"t_lead must be a lead time in [0, 0.5] s, got {self.t_lead!r}")
+        if not (isinstance(self.region_fraction, (int, float)) and 0.0 < self.region_fraction <= 1.0):
+            raise ConfigError(f"region_fraction must be in (0, 1], got {self.region_fraction!r}")
+        self.mu0 = self.parse_fatigue(self.initial_fatigue, "initial_fatigue")
+        if not (isinstance(self.initial_crank_angle, (int, float)) and math.isfinite(self.initial_crank_angle)):
+            raise ConfigError(f"initial_crank_angle must be a finite angle (rad), got {self.initial_crank_angle!r}")
+        if not (isinstance(self.initial_angle_noise, (int, float)) and 0.0 <= self.initial_angle_noise <= math.pi):
+            raise ConfigError(f"initial_angle_noise must be in [0, pi] rad, got {self.initial_angle_noise!r}")
+        if not (self.disturbance is None or callable(self.disturbance) or isinstance(self.disturbance, (int, float))):
+            raise ConfigError("disturbance must be None, a constant torque (N m) or a function t -> N m "
+                              f"(split: -> (tau_R, tau_L)), got {type(self.disturbance).__name__}")
+        if not (isinstance(self.disturbance_noise, (int, float)) and 0.0 <= self.disturbance_noise <= 10.0):
+            raise ConfigError(f"disturbance_noise must be an rms torque in [0, 10] N m, got {self.disturbance_noise!r}")
+        try:
+            lo, hi = (float(v) for v in self.safe_cadence_rpm)
+        except (TypeError, ValueError) as exc:
+            raise ConfigError(f"safe_cadence_rpm must be (low, high) in RPM, got {self.safe_cadence_rpm!r}") from exc
+        if not (-MAX_SAFE_CADENCE_RPM <= lo < 0.0 < hi <= MAX_SAFE_CADENCE_RPM):
+            raise ConfigError(f"safe_cadence_rpm must be (low, high) with -{MAX_SAFE_CADENCE_RPM:g} <= low < 0 < "
+                              f"high <= {MAX_SAFE_CADENCE_RPM:g} RPM, got {self.safe_cadence_rpm!r}")
+        self.safe_cadence = (lo * RPM, hi * RPM)
+
+    @staticmethod
+    def parse_fatigue(value: Any, where: str) -> np.ndarray:
+        """Initial fatigue ``mu`` (one value or 6, each in (0, 1]) as 6 floats."""
+        mu = np.asarray(value, dtype=float) if not isinstance(value, str) else np.array([np.nan])
+        if mu.ndim == 0:
+            mu = np.full(6, float(mu))
+        if mu.shape != (6,) or not np.all((mu > 0.0) & (mu <= 1.0)):
+            raise ConfigError(f"{where} must be one value or 6 values (order {list(MUSCLES)}) in (0, 1], got {value!r}")
+        return mu
+
+    @classmethod
+    def from_kwargs(cls, split: bool, kwargs: Mapping[str, Any]) -> "CycleConfig":
+        allowed = [f.name for f in fields(cls) if f.init and f.name != "split"]
+        unknown = sorted(set(kwargs) - set(allowed))
+        if unknown:
+            raise ConfigError(f"unknown keyword argument(s) {unknown} for the {'split-crank ' if split else ''}"
+                              f"cycle env; allowed: {allowed + ['render_mode']}")
+        return cls(split=split, **kwargs)
+
+    # --- per-episode pieces ----------------------------------------------------------------
+    def plant_for(self, subject: Subject) -> CyclePlant:
+        """The simulated plant for ``subject`` with this env's lead, regions and fatigue switch."""
+        return CyclePlant(subject, split=self.split, fatigue=self.fatigue, t_lead=float(self.t_lead),
+                          region_fraction=float(self.region_fraction), pw_max=float(self.pw_max_us.max()))
+
+    def time_grid(self) -> np.ndarray:
+        n = int(round(self.task_obj.duration / self.dt))
+        return np.arange(n + 1) * self.dt
+
+    def disturbance_grid(self, times: np.ndarray) -> np.ndarray:
+        """The deterministic disturbance per control step: ``(len(times),)``, split ``(len, 2)``."""
+        shape = (len(times), 2) if self.split else (len(times),)
+        spec = self.disturbance
+        if spec is None:
+            return np.zeros(shape)
+        if not callable(spec):
+            return np.full(shape, float(spec))
+        try:
+            tau = np.array([np.broadcast_to(np.asarray(spec(float(t)), dtype=float), shape[1:]) for t in times])
+        except ValueError as exc:
+            raise ConfigError(f"disturbance: the function must return a torque (N m)"
+                              f"{' or (tau_R, tau_L)' if self.split else ''}: {exc}") from exc
+        if not np.all(np.isfinite(tau)):
+            raise ConfigError("disturbance: the function returned a non-finite torque")
+        return tau
