@@ -172,6 +172,11 @@ class CycleBatch:
         self.tau = np.zeros((self.n_s, n))
         self.M = np.zeros((12 if self.split else 9, n))
         self.delay: Optional[DelayLine] = None
+        self._inv_pw = 1.0 / cfg.pw_max_us[:, None]
+        self._fes_gain = _FES_POWER_GAIN[:, None]
+        self._obs = np.zeros((len(observation_names), n))
+        space = _observation_space(observation_names)
+        self._obs_low, self._obs_high = space.low, space.high
 
     # --- per-column setup ------------------------------------------------------------------
     def set_column(self, j: int, p: np.ndarray, x0: np.ndarray, delay_steps: int) -> None:
@@ -203,13 +208,12 @@ class CycleBatch:
         k = self.k
         cmd = (A[:, :6].T + 1.0) * self.half_pw
         gated = cmd * self.M[-6:] if cfg.stimulation_regions else cmd
-        applied = np.where(self.fes_on[k], gated, 0.0)
-        if active is not None:
-            applied = np.where(active, applied, 0.0)
+        on = self.fes_on[k] if active is None else self.fes_on[k] & active
+        applied = np.where(on, gated, 0.0)
         muscle = self.delay.push(applied)
         current = A[:, 6:].T * cfg.i_max
         U = np.concatenate((muscle, current), axis=0)
-        TAU = tau if self.split else np.ascontiguousarray(tau[0])
+        TAU = np.ascontiguousarray(tau if self.split else tau[0])
         P = self.P_rows if self.backend == "numba" else self.P
         X, M = self._advance(self.X, U, TAU, P, cfg.dt / cfg.substeps, cfg.substeps)
         if active is None:
@@ -229,119 +233,131 @@ class CycleBatch:
         """Crank angles, cadences and power-meter torques per crank, each ``(n_s, N)``."""
         X, M = self.X, self.M
         if self.split:
-            return X[[0, 2]], X[[1, 3]], M[:2]
+            return X[0:4:2], X[1:4:2], M[:2]
         return X[:1], X[1:2], M[:1]
 
-    def motor_power(self) -> np.ndarray:
+    def motor_power(self, qd: np.ndarray) -> np.ndarray:
         """Electrical input power of each motor ``R i^2 + b_e i q_dot`` (W), ``(n_s, N)``."""
-        _, qd, _ = self.sides()
-        return self.config.motor_resistance * self.I * self.I + self.P[B_E] * self.I * qd
+        I = self.I
+        return (self.config.motor_resistance * I + self.P[B_E] * qd) * I
 
     def reward(self) -> np.ndarray:
         """``-(w_c e^2 + w_s mean (pw/pw_max)^2 + w_m sum max(P_m, 0) + w_f mean (1 - mu) + w_P e_P^2 +
         w_tau e_tau^2)`` per column (see the env docstring)."""
         cfg, w, k = self.config, self.config.weights, self.k
+        task = cfg.task_obj
         _, qd, pm = self.sides()
         e = self.qd_ref[k] - qd
-        mu = self.X[self.a0 + 6:]
-        stim = self.applied / cfg.pw_max_us[:, None]
-        p_motor = np.maximum(self.motor_power(), 0.0)
+        stim = self.applied * self._inv_pw
+        p_motor = np.maximum(self.motor_power(qd), 0.0)
         if self.split:
-            e2, pm_err = 0.5 * (e[0] * e[0] + e[1] * e[1]), pm - self.torque_ref[k]
-            p_m, rider = p_motor[0] + p_motor[1], pm[0] * qd[0] + pm[1] * qd[1]
-            tau_err2 = 0.5 * (pm_err[0] * pm_err[0] + pm_err[1] * pm_err[1])
+            e2, p_m = 0.5 * (e[0] * e[0] + e[1] * e[1]), p_motor[0] + p_motor[1]
         else:
-            e2, p_m, rider = e[0] * e[0], p_motor[0], pm[0] * qd[0]
-            tau_err2 = (pm[0] - self.torque_ref[k]) ** 2
+            e2, p_m = e[0] * e[0], p_motor[0]
         r = (w["cadence"] * e2 + w["stimulation"] * (_sum6(stim * stim) / 6.0) + w["motor_power"] * p_m
-             + w["fatigue"] * (_sum6(1.0 - mu) / 6.0))
-        fes = self.fes_on[k]
-        if cfg.task_obj.rider_power_W is not None:
-            r = r + np.where(fes, w["rider_power"] * (rider - self.power_ref[k]) ** 2, 0.0)
-        if cfg.task_obj.interaction_torque is not None:
-            r = r + np.where(fes, w["interaction_torque"] * tau_err2, 0.0)
+             + w["fatigue"] * (_sum6(1.0 - self.X[self.a0 + 6:]) / 6.0))
+        if task.rider_power_W is not None:
+            rider = pm[0] * qd[0] + pm[1] * qd[1] if self.split else pm[0] * qd[0]
+            r = r + np.where(self.fes_on[k], w["rider_power"] * (rider - self.power_ref[k]) ** 2, 0.0)
+        if task.interaction_torque is not None:
+            err = pm - task.interaction_torque
+            err2 = 0.5 * (err[0] * err[0] + err[1] * err[1]) if self.split else err[0] * err[0]
+            r = r + np.where(self.fes_on[k], w["interaction_torque"] * err2, 0.0)
         return -r
 
     def terminations(self) -> tuple[np.ndarray, list[str]]:
         """Unsafe cadence on any crank, or a non-finite state: flags and reasons (``""`` if none)."""
         lo, hi = self.config.safe_cadence
         _, qd, _ = self.sides()
-        finite = np.all(np.isfinite(self.X), axis=0)
-        slow, fast = np.any(qd < lo, axis=0), np.any(qd > hi, axis=0)
-        bad = ~finite | slow | fast
+        bad = ~np.isfinite(self.X.sum(axis=0)) | (qd.min(axis=0) < lo) | (qd.max(axis=0) > hi)
         reasons = [""] * self.n
         for j in np.flatnonzero(bad):
             rpm = ", ".join(f"{v / RPM:.1f}" for v in qd[:, j])
-            if not finite[j]:
+            if not np.all(np.isfinite(self.X[:, j])):
                 reasons[j] = "the state is not finite"
-            elif slow[j]:
+            elif qd[:, j].min() < lo:
                 reasons[j] = f"cadence {rpm} RPM runs backwards faster than {lo / RPM:.1f} RPM"
             else:
                 reasons[j] = f"cadence {rpm} RPM beyond the safe {hi / RPM:.1f} RPM"
         return bad, reasons
 
     def observation(self) -> np.ndarray:
-        """Observations ``(N, n_obs)`` in float32 (see the env docstring for the layout)."""
-        k, X, M = self.k, self.X, self.M
-        cfg = self.config
-        pw = self.applied / cfg.pw_max_us[:, None]
+        """Observations ``(N, n_obs)`` in float32, clipped to the bounds (layout: env docstring)."""
+        k, X, M, obs = self.k, self.X, self.M, self._obs
         if self.split:
-            rows = [M[2], M[3], X[1], M[0], M[4], M[5], X[3], M[1], self.qd_ref[k], *pw, self.I[0] / cfg.i_max,
-                    self.I[1] / cfg.i_max]
+            obs[0:2], obs[2], obs[3] = M[2:4], X[1], M[0]
+            obs[4:6], obs[6], obs[7] = M[4:6], X[3], M[1]
+            obs[8] = self.qd_ref[k]
+            i = 9
         else:
-            rows = [M[1], M[2], X[1], self.qd_ref[k], M[0], *pw, self.I[0] / cfg.i_max]
-        if cfg.task_obj.rider_power_W is not None:
-            rows.append(self.power_ref[k])
-        if cfg.task_obj.interaction_torque is not None:
-            rows.append(self.torque_ref[k])
-        if cfg.observe == "full":
-            rows += list(X[self.a0:])
-        return np.stack(rows, axis=1).astype(np.float32)
+            obs[0:2], obs[2], obs[3], obs[4] = M[1:3], X[1], self.qd_ref[k], M[0]
+            i = 5
+        obs[i:i + 6] = self.applied * self._inv_pw
+        i += 6
+        obs[i:i + self.n_s] = self.I * (1.0 / self.config.i_max)
+        i += self.n_s
+        if self.config.task_obj.rider_power_W is not None:
+            obs[i] = self.power_ref[k]
+            i += 1
+        if self.config.task_obj.interaction_torque is not None:
+            obs[i] = self.torque_ref[k]
+            i += 1
+        if i < len(obs):  # observe == "full"
+            obs[i:] = X[self.a0:]
+        out = obs.T.astype(np.float32)
+        return np.clip(out, self._obs_low, self._obs_high, out=out)
 
-    def info(self) -> dict[str, np.ndarray]:
-        """Info arrays with the batch on the last axis (per-muscle keys ``(6, N)``)."""
-        k, X = self.k, self.X
+    def info(self) -> tuple[dict[str, np.ndarray], list[str], np.ndarray]:
+        """Info arrays with the batch on the last axis: ``(arrays, names, S)`` where ``arrays`` holds
+        the per-muscle ``(6, N)`` and boolean keys and the float keys ``names`` are the rows of
+        ``S (len(names), N)`` (one array, so a single env converts them in one ``tolist``)."""
+        k, X, a0 = self.k, self.X, self.a0
         q, qd, pm = self.sides()
+        I = self.I
         b_e = self.P[B_E]
-        p_motor = self.motor_power()
+        p_motor = self.motor_power(qd)
         rider = pm * qd
-        fes_power = _sum6(_FES_POWER_GAIN[:, None] * self.applied * self.applied)
-        out = {"time": self.times[k]}
+        qd_ref = self.qd_ref[k]
         if self.split:
             angle = 0.5 * (q[0] + q[1] - math.pi)  # mean phase in the right arm's convention
             cad = 0.5 * (qd[0] + qd[1])
         else:
             angle, cad = q[0], qd[0]
-        out.update({
-            "crank_angle": angle, "cadence": cad, "cadence_rpm": cad / RPM,
-            "cadence_reference": self.qd_ref[k], "cadence_reference_dot": self.qdd_ref[k],
-            "cadence_error_rpm": (self.qd_ref[k] - cad) / RPM, "crank_angle_reference": self.q_ref[k],
-            "pulse_width": self.applied, "pulse_width_commanded": self.cmd, "pulse_width_muscle": self.muscle,
-            "stimulation_region": self.M[-6:] > 0.5, "fes_enabled": self.fes_on[k],
-            "activation": X[self.a0:self.a0 + 6], "fatigue": X[self.a0 + 6:],
-        })
+        rows = {
+            "time": self.times[k],
+            "crank_angle": angle, "cadence": cad, "cadence_rpm": cad * (1.0 / RPM),
+            "cadence_reference": qd_ref, "cadence_reference_dot": self.qdd_ref[k],
+            "cadence_error_rpm": (qd_ref - cad) * (1.0 / RPM), "crank_angle_reference": self.q_ref[k],
+        }
         if self.split:
-            out.update({
+            rows.update({
                 "crank_angle_R": q[0], "crank_angle_L": q[1], "cadence_R": qd[0], "cadence_L": qd[1],
                 "phase_difference": q[1] - q[0],
                 "rider_torque_R": pm[0], "rider_torque_L": pm[1],
                 "rider_power_W": rider[0] + rider[1], "rider_power_R_W": rider[0], "rider_power_L_W": rider[1],
-                "motor_current_R": self.I[0], "motor_current_L": self.I[1],
-                "motor_torque_R": b_e * self.I[0], "motor_torque_L": b_e * self.I[1],
-                "motor_power_W": p_motor[0] + p_motor[1], "disturbance_torque": self.tau,
+                "motor_current_R": I[0], "motor_current_L": I[1],
+                "motor_torque_R": b_e * I[0], "motor_torque_L": b_e * I[1],
+                "motor_power_W": p_motor[0] + p_motor[1],
             })
         else:
-            out.update({
-                "rider_torque": pm[0], "rider_power_W": rider[0], "motor_current": self.I[0],
-                "motor_torque": b_e * self.I[0], "motor_power_W": p_motor[0], "disturbance_torque": self.tau[0],
+            rows.update({
+                "rider_torque": pm[0], "rider_power_W": rider[0], "motor_current": I[0],
+                "motor_torque": b_e * I[0], "motor_power_W": p_motor[0], "disturbance_torque": self.tau[0],
             })
         # present only for tasks with that target (a NaN would break Gymnasium's determinism check)
         if self.config.task_obj.rider_power_W is not None:
-            out["rider_power_reference_W"] = self.power_ref[k]
+            rows["rider_power_reference_W"] = self.power_ref[k]
         if self.config.task_obj.interaction_torque is not None:
-            out["interaction_torque_reference"] = self.torque_ref[k]
-        out["fes_power_W"] = fes_power
-        return out
+            rows["interaction_torque_reference"] = self.torque_ref[k]
+        rows["fes_power_W"] = _sum6(self._fes_gain * self.applied * self.applied)
+        arrays = {
+            "pulse_width": self.applied, "pulse_width_commanded": self.cmd, "pulse_width_muscle": self.muscle,
+            "stimulation_region": self.M[-6:] > 0.5, "fes_enabled": self.fes_on[k],
+            "activation": X[a0:a0 + 6], "fatigue": X[a0 + 6:],
+        }
+        if self.split:
+            arrays["disturbance_torque"] = self.tau
+        return arrays, list(rows), np.array(list(rows.values()), dtype=np.float64)
 
 
 def observation_names(config: CycleConfig) -> tuple[str, ...]:
@@ -603,19 +619,13 @@ class CycleEnv(gym.Env):
         return self._observation(), float(core.reward()[0]), bool(bad[0]), truncated, info
 
     def _observation(self) -> np.ndarray:
-        obs = self._core.observation()[0]
-        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+        return self._core.observation()[0]
 
     def _info(self) -> dict[str, Any]:
-        out: dict[str, Any] = {}
-        for key, v in self._core.info().items():
-            v = np.asarray(v)
-            if v.ndim == 2:
-                out[key] = v[:, 0].copy()
-            elif v.dtype == bool:
-                out[key] = bool(v[0])
-            else:
-                out[key] = float(v[0])
+        arrays, names, S = self._core.info()
+        out: dict[str, Any] = dict(zip(names, S[:, 0].tolist()))
+        for key, v in arrays.items():
+            out[key] = v[:, 0].copy() if v.ndim == 2 else v[0].item()
         out["subject"] = self._plant_subject.id
         return out
 

@@ -146,13 +146,12 @@ class CycleVectorEnv(VectorEnv):
         return self._observation(), reward, terminated, truncated, info
 
     def _observation(self) -> np.ndarray:
-        space = self.single_observation_space
-        return np.clip(self._core.observation(), space.low, space.high)
+        return self._core.observation()
 
     def _info(self) -> dict[str, Any]:
-        out = {}
-        for key, v in self._core.info().items():
-            v = np.asarray(v)
+        arrays, names, S = self._core.info()
+        out: dict[str, Any] = dict(zip(names, S))
+        for key, v in arrays.items():
             out[key] = v.T.copy() if v.ndim == 2 else v.copy()
         out["subject"] = self._ids.copy()
         return out

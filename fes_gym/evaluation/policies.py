@@ -210,9 +210,29 @@ def knee_model(subject: Any, description: Any, env_kwargs: Mapping[str, Any], K_
     return KneePlant(subject, K_m=float(K_m), fatigue=bool(fatigue))
 
 
+def cycle_model(subject: Any, description: Any, env_kwargs: Mapping[str, Any], fatigue: Optional[bool] = None,
+                t_lead: Optional[float] = None, region_fraction: Optional[float] = None) -> Any:
+    """The controller's :class:`~fes_gym.plants.cycle.CyclePlant` of ``subject`` (seed 001 ch. 2).
+
+    Split crank for ``fes_gym/SplitCrankCycle-v0``; ``fatigue``, ``t_lead`` and ``region_fraction``
+    default to the env's settings (``env_kwargs``, else the plant defaults), so the model's
+    stimulation regions match the env's unless the config asks for a mismatch.
+    """
+    from ..plants.cycle import DEFAULT_REGION_FRACTION, DEFAULT_T_LEAD, CyclePlant
+
+    def pick(value: Any, key: str, default: Any) -> Any:
+        return value if value is not None else env_kwargs.get(key, default)
+
+    return CyclePlant(subject, split=description.env_id == "fes_gym/SplitCrankCycle-v0",
+                      fatigue=bool(pick(fatigue, "fatigue", True)), t_lead=float(pick(t_lead, "t_lead", DEFAULT_T_LEAD)),
+                      region_fraction=float(pick(region_fraction, "region_fraction", DEFAULT_REGION_FRACTION)))
+
+
 MODEL_FACTORIES: dict[str, ModelFactory] = {
     "fes_gym/KneeFES-v0": knee_model,
     "fes_gym/KneeHybrid-v0": knee_model,
+    "fes_gym/Cycle-v0": cycle_model,
+    "fes_gym/SplitCrankCycle-v0": cycle_model,
 }
 """Env id -> factory of the model instance given to model-based policies."""
 
