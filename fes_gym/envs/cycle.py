@@ -158,7 +158,7 @@ class CycleBatch:
         self.fes_on = task.fes_enabled(times)
         self.power_ref = task.rider_power_reference(times)
         self.torque_ref = task.interaction_torque_reference(times)
-        self.tau_grid = cfg.disturbance_grid(times)
+        self.tau_grid = cfg.disturbance_grid(times).reshape(len(times), -1)  # (steps + 1, n_s)
         self.half_pw = 0.5 * cfg.pw_max_us[:, None]
         self.observation_names = observation_names
         self.X = np.zeros((self.n_x, n))
@@ -271,7 +271,7 @@ class CycleBatch:
         _, qd, _ = self.sides()
         bad = ~np.isfinite(self.X.sum(axis=0)) | (qd.min(axis=0) < lo) | (qd.max(axis=0) > hi)
         reasons = [""] * self.n
-        for j in np.flatnonzero(bad):
+        for j in (np.flatnonzero(bad) if bad.any() else ()):
             rpm = ", ".join(f"{v / RPM:.1f}" for v in qd[:, j])
             if not np.all(np.isfinite(self.X[:, j])):
                 reasons[j] = "the state is not finite"
@@ -593,7 +593,7 @@ class CycleEnv(gym.Env):
 
     def disturbance(self, k: int) -> np.ndarray:
         """Disturbance torques ``(n_s,)`` of step ``k`` (grid plus noise from ``np_random``)."""
-        tau = np.atleast_1d(self._core.tau_grid[k]).astype(float)
+        tau = self._core.tau_grid[k]
         if self.config.disturbance_noise > 0:
             tau = tau + self.config.disturbance_noise * self.np_random.standard_normal(tau.shape)
         return tau

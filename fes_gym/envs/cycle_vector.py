@@ -127,9 +127,9 @@ class CycleVectorEnv(VectorEnv):
         for j in np.flatnonzero(pending):
             self._reset_one(j, {})
         active = ~pending
-        tau = np.zeros((core.n_s, self.num_envs))
-        for j in range(self.num_envs):
-            if active[j]:
+        tau = core.tau_grid[core.k].T
+        if self.config.disturbance_noise > 0:  # drawn from each sub-env's rng, as the single env does
+            for j in np.flatnonzero(active):
                 self._template.np_random = self._rngs[j]
                 tau[:, j] = self._template.disturbance(int(core.k[j]))
         A = np.where(active[:, None], A, 0.0)
