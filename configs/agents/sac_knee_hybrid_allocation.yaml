@@ -2,17 +2,18 @@
 # theta = 40 deg at t = 2 s, held for 60 s). Same task, outer law, model and randomization as
 # ppo_knee_hybrid_allocation.yaml (see there); only the learner differs.
 #
-# Reward: the env's default weights (tracking 1, stimulation 0.05, motor_power 0.002, fatigue 0.1).
-# With them a constant share 0 (motor only) scores -140 per 60 s episode on the 4 held-out
-# subjects and a constant share 0.5 scores -430 (the fatigue and stimulation terms: these
-# SCI-like muscles end the 60 s at mu = 0.00-0.20 with share 0.5), so expect the agent to learn
-# little FES; set env_kwargs.reward_weights to study other trade-offs.
+# Reward and gamma: the same weights as ppo_knee_hybrid_allocation.yaml, for the reasons given
+# there (battery cost 0.2 per J of motor energy; muscle cost 0.03 per step of lost capacity plus
+# 0.5 u^2 as its immediate side; tracking 10 per rad^2; gamma 0.999 for the ~30 s fatigue recovery).
+# Subjects: trained on the sampler only (sub-env j seeded seed + j); validation seed 20161; the
+# test set heldout/SCI-01..08 (seed 602016) is never seen in training.
 #
-# Budget: < 30 min wall on 2 CPU cores. Measured with exactly these settings (4 envs, 2 gradient
-# steps of batch 256 per vector step; learning phase, shared 2-core dev machine, load average
-# 1.3): 310 env steps/s, so 300k steps take ~17 min (50 episodes of 60 s) plus 6 held-out
-# evaluations of ~8 s. Under load ~4 from other jobs a gradient step took 15 ms instead of ~6 ms:
-# there the run would take ~40 min; lower n_timesteps or gradient_steps on a busy machine.
+# Budget: < 30 min wall on 2 CPU cores, and this is at its edge. The shipped run
+# (models/sac_knee_hybrid_allocation, train_info.json): 300,000 steps (50 episodes of 60 s over
+# the 4 sub-envs), 1735 s in learn (incl. 7 held-out evaluations), 1752 s end to end,
+# 173 steps/s, concurrently with the PPO run on a shared 2-core machine at load average 2.4-5.9
+# (the author measured 310 steps/s at load 1.3, ~17 min). On a busier machine lower n_timesteps
+# or gradient_steps.
 env_id: fes_gym/KneeHybrid-v0
 algo: sac
 policy: MlpPolicy
@@ -32,6 +33,7 @@ allocation:
   initial_fatigue_estimate: 1.0
 env_kwargs:
   task: ch6_step
+  reward_weights: {tracking: 10.0, stimulation: 0.5, motor_power: 0.002, fatigue: 0.03}
 domain_randomization:
   subjects:
     bases: [kirsch2016/SCI]
@@ -52,7 +54,7 @@ buffer_size: 300000
 learning_starts: 10000
 batch_size: 256
 tau: 0.005
-gamma: 0.995
+gamma: 0.999
 train_freq: 1
 gradient_steps: 2
 ent_coef: auto
