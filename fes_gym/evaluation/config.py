@@ -8,8 +8,8 @@ An experiment is a list of *sweeps*; each sweep is the cross product
     name: my_experiment            # output folder name and report title (default "experiment")
     description: free text shown in summary.md
     seeds: [0, 1]                  # default seeds of every sweep (default [0])
-    metrics: [rmse_deg, ...]       # metrics to compute (default: all, see fes-gym list)
-    summary_metrics: [rmse_deg]    # columns of summary.md (default: the headline metrics)
+    metrics: [rmse_deg, ...]       # metrics to compute (default: all of the envs' kinds, see fes-gym list)
+    summary_metrics: [rmse_deg]    # columns of summary.md (default: the headline metrics of those kinds)
     failure_bound_deg: 5           # time_to_failure_s: error bound (deg) ...
     failure_hold_s: 2              # ... held for at least this long (s)
     sweeps:
@@ -31,6 +31,13 @@ An experiment is a list of *sweeps*; each sweep is the cross product
         quick: {env_kwargs: {duration: 10}, ss_window: [5, 10]}  # overrides under --quick
     paper: {title: ..., source: ..., kind: experiment, rows: [...]}  # optional: the published numbers
 
+Metrics depend on the env's plant (:func:`~fes_gym.evaluation.metrics.env_metric_kind`): knee envs
+get the knee metrics (angle errors in deg), the cycle envs the cycling metrics (cadence in RPM,
+power, motor current, six muscles; split crank also per side). Each run computes the listed
+metrics of its own kind; a listed metric that applies to none of the experiment's envs is an
+error. Tasks are validated against the tasks of the sweep's envs (knee: ``KNEE_TASKS``, cycle:
+``CYCLE_TASKS``, or a task mapping of that plant).
+
 ``paper`` (optional) holds the numbers a dissertation prints for this experiment and the
 explanations of where ours differ; ``fes-gym reproduce`` renders them beside the results (schema:
 :mod:`fes_gym.evaluation.reproduce`). It does not change what is simulated.
@@ -49,7 +56,9 @@ from typing import Any, Mapping, Optional, Sequence, Union
 import yaml
 
 from ..errors import ConfigError
-from .metrics import HEADLINE_METRICS, check_metric_names, list_metrics
+from .metrics import (
+    HEADLINE_BY_KIND, HEADLINE_METRICS, METRICS_BY_KIND, check_metric_names, env_metric_kind, list_metrics,
+)
 from .policies import PolicySpec, parse_policy_spec
 
 EXPERIMENT_KEYS = ("name", "description", "seeds", "metrics", "summary_metrics", "failure_bound_deg",
@@ -114,22 +123,36 @@ def _subject(value: Any, where: str) -> Optional[str]:
     return value
 
 
-def _task(value: Any, where: str, duration: Optional[float]) -> Union[None, str, dict]:
+def _task_registry(plant: str) -> tuple[list[str], Any]:
+    """Task names and the task factory of a plant (``"knee"`` or ``"cycle"``)."""
+    from ..tasks import list_cycle_tasks, list_tasks, make_cycle_task, make_task
+
+    return (list_cycle_tasks(), make_cycle_task) if plant == "cycle" else (list_tasks(), make_task)
+
+
+def _task(value: Any, where: str, duration: Optional[float], plants: Sequence[str] = ("knee",)) -> Union[None, str, dict]:
+    """Validate a task spec for every plant of the sweep's envs (``"knee"``, ``"cycle"``)."""
     if value is None:
         return None
-    from ..tasks import list_tasks, make_task
+    for plant in dict.fromkeys(plants):
+        names, make = _task_registry(plant)
+        if isinstance(value, str):
+            if value not in names:
+                raise ConfigError(f"{where}: unknown task {value!r}; built-in tasks: {names} "
+                                  f"(or a {plant} task mapping)")
+        elif isinstance(value, Mapping):
+            try:
+                make(value, duration)
+            except (ValueError, TypeError) as exc:
+                raise ConfigError(f"{where}: {exc}") from exc
+        else:
+            raise ConfigError(f"{where}: a task is a name of {names} or a task mapping, got {value!r}")
+    return dict(value) if isinstance(value, Mapping) else value
 
-    if isinstance(value, str):
-        if value not in list_tasks():
-            raise ConfigError(f"{where}: unknown task {value!r}; built-in tasks: {list_tasks()} (or a task mapping)")
-        return value
-    if isinstance(value, Mapping):
-        try:
-            make_task(value, duration)
-        except (ValueError, TypeError) as exc:
-            raise ConfigError(f"{where}: {exc}") from exc
-        return dict(value)
-    raise ConfigError(f"{where}: a task is a name of {list_tasks()} or a task mapping, got {value!r}")
+
+def _plant(kind: str) -> str:
+    """The task family of a metric kind (both cycle kinds take cycling tasks)."""
+    return "cycle" if kind in ("cycle", "split_cycle") else "knee"
 
 
 def task_label(task: Union[None, str, Mapping[str, Any]]) -> Optional[str]:
@@ -240,7 +263,8 @@ def _sweep(data: Mapping[str, Any], index: int, defaults: Mapping[str, Any]) -> 
     if reserved:
         raise ConfigError(f"{where}.env_kwargs: {reserved} are set by the sweep's 'subjects'/'tasks', not env_kwargs")
     duration = env_kwargs.get("duration")
-    tasks = tuple(_task(t, f"{where}.tasks", duration) for t in _as_list(data.get("tasks"), f"{where}.tasks"))
+    plants = [_plant(env_metric_kind(env)) for env in envs]
+    tasks = tuple(_task(t, f"{where}.tasks", duration, plants) for t in _as_list(data.get("tasks"), f"{where}.tasks"))
     names = [task_label(t) for t in tasks]
     if len(set(names)) != len(names):
         raise ConfigError(f"{where}.tasks: duplicate task names {names}; name each task mapping")
@@ -275,6 +299,45 @@ def _sweep(data: Mapping[str, Any], index: int, defaults: Mapping[str, Any]) -> 
     )
 
 
+def experiment_kinds(sweeps: Sequence[SweepConfig]) -> list[str]:
+    """The metric kinds of the sweeps' envs, in order of first appearance."""
+    return list(dict.fromkeys(env_metric_kind(env) for sw in sweeps for env in sw.envs))
+
+
+def run_metrics(metrics: Sequence[str], kind: str) -> tuple[str, ...]:
+    """The experiment's metrics that a run of ``kind`` computes (in the experiment's order)."""
+    return tuple(m for m in metrics if m in METRICS_BY_KIND[kind])
+
+
+def _metric_choices(data: Mapping[str, Any], sweeps: Sequence[SweepConfig],
+                    where: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """``(metrics, summary_metrics)``: the given ones checked against the experiment's metric kinds,
+    else every metric / the headline metrics of those kinds."""
+    kinds = experiment_kinds(sweeps)
+    applicable = list(dict.fromkeys(m for k in kinds for m in METRICS_BY_KIND[k]))
+    if "metrics" in data:
+        metrics = tuple(data["metrics"])
+        foreign = [m for m in metrics if m not in applicable]
+        if foreign:
+            raise ConfigError(f"{where}.metrics: {foreign} apply to none of the experiment's envs (metric kinds "
+                              f"{kinds}); allowed: {applicable}")
+        for sw in sweeps:
+            for env in sw.envs:
+                if not run_metrics(metrics, env_metric_kind(env)):
+                    kind = env_metric_kind(env)
+                    raise ConfigError(f"{where}.metrics: none applies to env {env!r} of sweep {sw.name!r} "
+                                      f"({kind} metrics: {list(METRICS_BY_KIND[kind])})")
+    else:
+        metrics = tuple(applicable)
+    headline = [m for k in kinds for m in HEADLINE_BY_KIND[k]]
+    summary = tuple(data["summary_metrics"]) if "summary_metrics" in data else \
+        tuple(dict.fromkeys(m for m in headline if m in metrics))
+    missing = [m for m in summary if m not in metrics]
+    if missing:
+        raise ConfigError(f"{where}.summary_metrics {missing} are not among the computed metrics {list(metrics)}")
+    return metrics, summary
+
+
 def config_from_mapping(data: Mapping[str, Any], where: str = "config") -> ExperimentConfig:
     """Validate a parsed YAML mapping (see the module docstring for the schema)."""
     _check_unknown(data, EXPERIMENT_KEYS, where)
@@ -286,16 +349,15 @@ def config_from_mapping(data: Mapping[str, Any], where: str = "config") -> Exper
         "failure_bound_deg": _positive(data.get("failure_bound_deg", 5.0), f"{where}.failure_bound_deg"),
         "failure_hold_s": _positive(data.get("failure_hold_s", 2.0), f"{where}.failure_hold_s", allow_zero=True),
     }
-    metrics = check_metric_names(data.get("metrics", list_metrics()), f"{where}.metrics")
-    summary = check_metric_names(data.get("summary_metrics", [m for m in HEADLINE_METRICS if m in metrics]),
-                                 f"{where}.summary_metrics")
-    missing = [m for m in summary if m not in metrics]
-    if missing:
-        raise ConfigError(f"{where}.summary_metrics {missing} are not among the computed metrics {list(metrics)}")
+    if "metrics" in data:
+        check_metric_names(data["metrics"], f"{where}.metrics")
+    if "summary_metrics" in data:
+        check_metric_names(data["summary_metrics"], f"{where}.summary_metrics")
     raw_sweeps = data.get("sweeps")
     if not isinstance(raw_sweeps, (list, tuple)) or not raw_sweeps:
         raise ConfigError(f"{where}.sweeps must be a non-empty list of sweeps (keys: {list(SWEEP_KEYS)})")
     sweeps = tuple(_sweep(s, i, defaults) for i, s in enumerate(raw_sweeps))
+    metrics, summary = _metric_choices(data, sweeps, where)
     names = [s.name for s in sweeps]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
@@ -350,5 +412,5 @@ def single_sweep_config(envs: Any, policies: Any, *, subjects: Any = None, tasks
 
 __all__ = [
     "EXPERIMENT_KEYS", "SWEEP_KEYS", "ExperimentConfig", "SweepConfig", "config_from_mapping",
-    "load_config", "single_sweep_config", "task_label",
+    "experiment_kinds", "load_config", "run_metrics", "single_sweep_config", "task_label",
 ]

@@ -50,7 +50,11 @@ def _window(params: Mapping[str, Any]) -> str:
 
 
 def summary_table(records: Sequence[Mapping[str, Any]], metric_names: Sequence[str]) -> list[str]:
-    """Markdown lines: one table per task, one row per env x subject x model subject x policy."""
+    """Markdown lines: one table per task, one row per env x subject x model subject x policy.
+
+    A task's columns are the ``metric_names`` its runs computed (knee and cycle runs compute the
+    metrics of their own kind, :mod:`.metrics`).
+    """
     groups: dict[tuple, list[Mapping[str, Any]]] = defaultdict(list)
     for rec in records:
         spec = rec["spec"]
@@ -61,13 +65,14 @@ def summary_table(records: Sequence[Mapping[str, Any]], metric_names: Sequence[s
         keys = [k for k in groups if k[0] == task]
         windows = sorted({_window(r["metric_params"]) for k in keys for r in groups[k]})
         lines += [f"### {task}", "", f"Steady-state window: {', '.join(windows)}.", ""]
-        header = ["env", "subject", "model subject", "policy", "seeds"] + list(metric_names)
+        columns = [m for m in metric_names if any(m in r["metrics"] for k in keys for r in groups[k])]
+        header = ["env", "subject", "model subject", "policy", "seeds"] + columns
         lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
         for key in keys:
             recs = groups[key]
             _, env, subject, model, label, _ = key
             cells = [env.split("/")[-1], subject, model or "same", label, str(len(recs))]
-            cells += [aggregate([r["metrics"].get(m) for r in recs]) for m in metric_names]
+            cells += [aggregate([r["metrics"].get(m) for r in recs]) for m in columns]
             lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
     return lines

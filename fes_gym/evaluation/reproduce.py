@@ -1,11 +1,16 @@
-"""Reproduction of the dissertation's knee experiments (seed 000, Kirsch 2016, ch. 3-6).
+"""Reproduction of the dissertations' experiments: seed 000 (Kirsch 2016, knee, ch. 3-6) and seed
+001 (Cousin 2019, FES cycling, ch. 3-6).
 
-``fes-gym reproduce`` runs every experiment config in ``configs/reproduce/`` through the harness
+``fes-gym reproduce`` runs every experiment config of the reproduce folder through the harness
 (:func:`~fes_gym.evaluation.run_experiment`, so finished runs are reused) and writes
 ``REPRODUCTION.md``: per experiment, the dissertation's printed number (marked experiment or
 simulation, with its table or figure) beside ours, the difference, and an explanation for each
 difference. The printed numbers and the explanations live in each config's ``paper`` section;
 our numbers are read from the run results only.
+
+The report has one part per dissertation (:data:`PARTS`): the knee configs are the ``*.yaml``
+files of ``configs/reproduce/`` itself, the cycling configs those of ``configs/reproduce/cousin2019/``.
+Experiment names (file stems) are unique across parts: each names its results folder.
 
 The ``paper`` section of an experiment config::
 
@@ -35,6 +40,9 @@ The ``paper`` section of an experiment config::
           paper: 5.44
           note: ...
 
+Rows may use any metric of their sweeps' envs (knee or cycle, :mod:`.metrics`); ``window`` only
+recomputes the knee's ``ss_rmse_deg``.
+
 Values: per subject, the mean over seeds; the headline ("mean") is the mean over subjects of
 those means. A ratio row divides per subject and averages the ratios. ``approx`` renders the
 printed value as ``~x``. Relative subject-file paths in a reproduce config (a controller model
@@ -56,11 +64,58 @@ import yaml
 
 from ..errors import ConfigError
 from . import results as rs
-from .metrics import METRICS, MetricParams, compute_metrics
+from .metrics import METRICS_BY_KIND, MetricParams, all_metrics, compute_metrics, env_metric_kind
 from .report import aggregate, format_value
 
 REPRODUCE_DIR = "configs/reproduce"
 REPORT_FILE = "REPRODUCTION.md"
+
+
+@dataclass(frozen=True)
+class ReproductionPart:
+    """One dissertation's part of ``REPRODUCTION.md``.
+
+    Attributes:
+        key: short name (``kirsch2016``).
+        folder: its configs' folder inside the reproduce folder (``""``: the folder itself).
+        heading: the part's top-level heading.
+        intro: paragraphs after the heading, before the overview table.
+    """
+
+    key: str
+    folder: str
+    heading: str
+    intro: tuple[str, ...]
+
+
+PARTS: tuple[ReproductionPart, ...] = (
+    ReproductionPart(
+        key="kirsch2016", folder="", heading="Reproduction of Kirsch (2016), ch. 3-6, on the fes-gym knee rig",
+        intro=("Reading the tables: *dissertation* is the number printed in the seed text, marked *experiment* "
+               "(measured on people) or *simulation*, with its table or figure; *ours* is our simulation, the mean "
+               "over seeds per subject and, in the first line of a row, the mean over subjects; the difference is "
+               "ours minus the dissertation's. `~` marks a number read off a figure or the prose; `–` means none "
+               "is printed or none applies. Every run is a simulation; unless a row names another model subject, "
+               "each controller's model is the plant's own subject (exact model knowledge).",)),
+    ReproductionPart(
+        key="cousin2019", folder="cousin2019",
+        heading="Cousin (2019), ch. 3-6, on the fes-gym FES cycle",
+        intro=("Seed 001 (Cousin 2019) reports experiments on people only: able-bodied riders and riders with "
+               "neurological conditions on a motorized recumbent tricycle (coupled crank, ch. 3, 4, 6; split crank, "
+               "ch. 5). Ours are simulations of the rider model of `shared/spec/cycle.md`, whose geometry, "
+               "passive-leg, muscle, recruitment and fatigue parameters are marked there as stated [S], derived "
+               "[D] or assumed [A]; two riders stand in for the participants: `cousin2019/AB` (sensate, "
+               "comfort-limited) for the able-bodied means and `cousin2019/SCI` (atrophied) for the participant "
+               "with a spinal cord injury where the text has one. No rider in the simulation is volitional, "
+               "spastic or hemiparetic, and the controllers' gains are picked from the text's ranges, not tuned "
+               "per rider as in the experiments.",
+               "Reading the tables: as in the first part. *ours* is the mean over seeds of a statistic over the "
+               "steady-state window of each run (the task's window after the motor-only ramp, stated per "
+               "experiment); the text's *mean ± std* columns are split into a mean row and a std row. "
+               "Cousin's std is over the samples of one trial; ours is the same statistic of one simulated trial, "
+               "and the `±` in *ours* is the spread over seeds.")),
+)
+"""The report's parts, in order (each experiment config belongs to the part of its folder)."""
 KINDS = ("experiment", "simulation")
 OPERATORS: dict[str, Callable[[float, float], bool]] = {
     "<": lambda a, b: a < b, "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b,
@@ -281,9 +336,16 @@ def _parse_row(data: Any, index: int, sweeps: Mapping[str, Any], ids: Mapping[st
         if policy not in labels:
             raise ConfigError(f"{where}.policy must be a policy label of sweep {name!r}: {labels}, got {policy!r}")
     metric = data.get("metric")
-    if metric not in METRICS and metric not in DERIVED_METRICS:
+    if metric not in all_metrics() and metric not in DERIVED_METRICS:
         raise ConfigError(f"{where}.metric: unknown metric {metric!r}; "
-                          f"allowed: {list(METRICS) + list(DERIVED_METRICS)}")
+                          f"allowed: {all_metrics() + list(DERIVED_METRICS)}")
+    if metric not in DERIVED_METRICS:
+        for name in names:
+            for env in sweeps[name].envs:
+                kind = env_metric_kind(env)
+                if metric not in METRICS_BY_KIND[kind]:
+                    raise ConfigError(f"{where}.metric {metric!r} does not apply to env {env!r} of sweep {name!r}; "
+                                      f"its {kind} metrics: {list(METRICS_BY_KIND[kind])}")
     window = data.get("window")
     if window is not None:
         if metric != "ss_rmse_deg":
@@ -365,12 +427,44 @@ def default_reproduce_dir() -> Path:
 
 
 def reproduce_configs(directory: Union[str, Path, None] = None) -> dict[str, Path]:
-    """Experiment name (file stem) -> config file of every ``*.yaml`` in ``directory``, sorted."""
+    """Experiment name (file stem) -> config file of every ``*.yaml`` in ``directory``, sorted.
+
+    Only the folder itself (the knee part); :func:`reproduction_configs` adds the other parts.
+    """
     directory = Path(directory) if directory is not None else default_reproduce_dir()
     files = sorted(directory.glob("*.yaml"))
     if not files:
         raise ConfigError(f"no *.yaml experiment configs in {directory}")
     return {f.stem: f for f in files}
+
+
+def reproduction_configs(directory: Union[str, Path, None] = None) -> dict[str, tuple[str, Path]]:
+    """Experiment name -> ``(part key, config file)`` over every part of :data:`PARTS`.
+
+    A part's folder may be missing or empty; no config at all, or a name used by two parts,
+    raises :class:`ConfigError`.
+    """
+    directory = Path(directory) if directory is not None else default_reproduce_dir()
+    out: dict[str, tuple[str, Path]] = {}
+    for part in PARTS:
+        for f in sorted((directory / part.folder).glob("*.yaml")):
+            if f.stem in out:
+                raise ConfigError(f"experiment name {f.stem!r} is used by {out[f.stem][1]} and {f}; "
+                                  "names must be unique across parts (they name the results folders)")
+            out[f.stem] = (part.key, f)
+    if not out:
+        raise ConfigError(f"no *.yaml experiment configs in {directory} or its part folders "
+                          f"{[p.folder for p in PARTS if p.folder]}")
+    return out
+
+
+def _repository_root(path: Path) -> Path:
+    """The folder holding ``configs/`` above a config file (else the file's grandparent)."""
+    resolved = path.resolve()
+    for parent in resolved.parents:
+        if parent.name == "configs":
+            return parent.parent
+    return resolved.parents[2] if len(resolved.parents) > 2 else resolved.parent
 
 
 def _resolve_paths(data: Any, root: Path) -> Any:
@@ -411,9 +505,7 @@ def load_reproduction(path: Union[str, Path]) -> Any:
     if not isinstance(data, Mapping) or "paper" not in data:
         raise ConfigError(f"config {path.name}: a reproduce config needs a 'paper' section (see "
                           "fes_gym.evaluation.reproduce)")
-    # configs/reproduce/<name>.yaml: the repository root is two levels up
-    root = path.resolve().parents[2] if len(path.resolve().parents) > 2 else path.resolve().parent
-    cfg = config_from_mapping(_resolve_paths(data, root), where=f"config {path.name}")
+    cfg = config_from_mapping(_resolve_paths(data, _repository_root(path)), where=f"config {path.name}")
     if cfg.name != path.stem:
         raise ConfigError(f"config {path.name}: name must equal the file stem {path.stem!r} (the results folder), "
                           f"got {cfg.name!r}")
@@ -519,6 +611,7 @@ class ExperimentReport:
         missing: planned runs without a finished record (not run yet).
         failed: runs that raised.
         ran: runs simulated by this call.
+        part: the key of its part of the report (:data:`PARTS`).
     """
 
     name: str
@@ -530,6 +623,7 @@ class ExperimentReport:
     missing: list[str] = field(default_factory=list)
     failed: list[dict[str, Any]] = field(default_factory=list)
     ran: list[str] = field(default_factory=list)
+    part: str = PARTS[0].key
 
     @property
     def wall_s(self) -> float:
@@ -677,26 +771,23 @@ def render_experiment(report: ExperimentReport) -> list[str]:
     return lines
 
 
-def render_reproduction(reports: Sequence[ExperimentReport], results_dir: Optional[str] = None) -> str:
-    """``REPRODUCTION.md``: an overview and one section per experiment."""
+def _render_part(part: ReproductionPart, reports: Sequence[ExperimentReport], results_dir: Optional[str]) -> list[str]:
+    """One part of ``REPRODUCTION.md``: heading, how to read it, overview table, the experiments."""
     from .. import __version__
 
     checks = [(r.name, c) for r in reports for c in r.acceptance()]
     passed = sum(1 for _, c in checks if c[1] is True)
-    lines = ["# Reproduction of Kirsch (2016), ch. 3-6, on the fes-gym knee rig", "",
-             f"Generated by `fes-gym reproduce` (fes-gym {__version__}) from `{REPRODUCE_DIR}/*.yaml`"
+    folder = f"{REPRODUCE_DIR}/{part.folder}" if part.folder else REPRODUCE_DIR
+    lines = [f"# {part.heading}", "",
+             f"Generated by `fes-gym reproduce` (fes-gym {__version__}) from `{folder}/*.yaml`"
              + (f"; run files in `{results_dir}`" if results_dir else "") + ". Do not edit by hand: the "
              "dissertation's numbers and the explanations are the `paper` sections of the configs, our numbers "
-             "come from the run results.", "",
-             "Reading the tables: *dissertation* is the number printed in the seed text, marked *experiment* "
-             "(measured on people) or *simulation*, with its table or figure; *ours* is our simulation, the mean "
-             "over seeds per subject and, in the first line of a row, the mean over subjects; the difference is "
-             "ours minus the dissertation's. `~` marks a number read off a figure or the prose; `–` means none "
-             "is printed or none applies. Every run is a simulation; unless a row names another model subject, "
-             "each controller's model is the plant's own subject (exact model knowledge).", "",
-             f"Acceptance claims: {passed} of {len(checks)} pass.", "",
-             "| experiment | dissertation source | runs | simulated wall time (s) | acceptance |",
-             "|---|---|---|---|---|"]
+             "come from the run results.", ""]
+    for paragraph in part.intro:
+        lines += [paragraph, ""]
+    lines += [f"Acceptance claims: {passed} of {len(checks)} pass.", "",
+              "| experiment | dissertation source | runs | simulated wall time (s) | acceptance |",
+              "|---|---|---|---|---|"]
     for r in reports:
         own = [c for name, c in checks if name == r.name]
         acc = f"{sum(1 for c in own if c[1] is True)}/{len(own)}" if own else "–"
@@ -706,6 +797,16 @@ def render_reproduction(reports: Sequence[ExperimentReport], results_dir: Option
     lines.append("")
     for r in reports:
         lines += render_experiment(r)
+    return lines
+
+
+def render_reproduction(reports: Sequence[ExperimentReport], results_dir: Optional[str] = None) -> str:
+    """``REPRODUCTION.md``: per part of :data:`PARTS` with reports, an overview and one section per experiment."""
+    lines: list[str] = []
+    for part in PARTS:
+        own = [r for r in reports if r.part == part.key]
+        if own:
+            lines += _render_part(part, own, results_dir)
     return "\n".join(lines)
 
 
@@ -730,7 +831,7 @@ class ReproductionResult:
         return [f"{r.name}: {row.quantity}" for r in self.reports for row, ok, _ in r.acceptance() if ok is outcome]
 
 
-def _stored_report(name: str, cfg: Any, path: Path, out: Path) -> ExperimentReport:
+def _stored_report(name: str, cfg: Any, path: Path, out: Path, part: str) -> ExperimentReport:
     """The report of an experiment from its stored runs (nothing is simulated)."""
     from .runner import plan
 
@@ -743,7 +844,8 @@ def _stored_report(name: str, cfg: Any, path: Path, out: Path) -> ExperimentRepo
             records.append(record)
         else:
             missing.append(spec.run_id)
-    return ExperimentReport(name=name, config=cfg, records=records, config_path=path, out_dir=out, missing=missing)
+    return ExperimentReport(name=name, config=cfg, records=records, config_path=path, out_dir=out, missing=missing,
+                            part=part)
 
 
 def _with_derived(report: ExperimentReport) -> ExperimentReport:
@@ -778,7 +880,8 @@ def run_reproduction(out_dir: Union[str, Path, None] = None, *, configs: Union[s
 
     log = log or _default_log
     config_dir = Path(configs) if configs is not None else default_reproduce_dir()
-    files = reproduce_configs(config_dir)
+    parts = reproduction_configs(config_dir)
+    files = {name: path for name, (_, path) in parts.items()}
     selected = list(files) if not only else list(dict.fromkeys(only))
     unknown = [n for n in selected if n not in files]
     if unknown:
@@ -793,9 +896,9 @@ def run_reproduction(out_dir: Union[str, Path, None] = None, *, configs: Union[s
             res = run_experiment(loaded[name], exp_out, force=force, keep_going=True, progress=progress,
                                  plots=plots, log=log)
             report = ExperimentReport(name=name, config=loaded[name], records=res.records, config_path=path,
-                                      out_dir=exp_out, failed=res.failed, ran=res.ran)
+                                      out_dir=exp_out, failed=res.failed, ran=res.ran, part=parts[name][0])
         else:
-            report = _stored_report(name, loaded[name], path, exp_out)
+            report = _stored_report(name, loaded[name], path, exp_out, parts[name][0])
         reports.append(_with_derived(report))
     wall = time.perf_counter() - start
     targets = [out / REPORT_FILE]
@@ -824,7 +927,8 @@ def _display_path(path: Path) -> str:
 
 
 __all__ = [
-    "DERIVED_METRICS", "ExperimentReport", "PaperRow", "PaperSection", "ReproductionResult", "check_acceptance",
-    "default_reproduce_dir", "derived_values", "load_reproduction", "parse_paper_section", "render_experiment",
-    "render_reproduction", "reproduce_configs", "row_values", "run_reproduction", "subject_means",
+    "DERIVED_METRICS", "PARTS", "ExperimentReport", "PaperRow", "PaperSection", "ReproductionPart",
+    "ReproductionResult", "check_acceptance", "default_reproduce_dir", "derived_values", "load_reproduction",
+    "parse_paper_section", "render_experiment", "render_reproduction", "reproduce_configs", "reproduction_configs",
+    "row_values", "run_reproduction", "subject_means",
 ]

@@ -23,8 +23,8 @@ import numpy as np
 
 from ..errors import ConfigError
 from . import results as rs
-from .config import ExperimentConfig, load_config, task_label
-from .metrics import MetricParams, compute_metrics
+from .config import ExperimentConfig, experiment_kinds, load_config, run_metrics, task_label
+from .metrics import MetricParams, compute_metrics, env_metric_kind
 from .policies import (
     PolicySpec, applies_to, build_policy, make_model, policy_class, unavailable_reason,
 )
@@ -44,6 +44,7 @@ class RunSpec:
 
     ``subject``/``task``/``model_subject`` are the config values (``None``: env default / same as the
     plant); ``subject_id``, ``task_name`` and ``model_subject_id`` are the resolved names results use.
+    ``metrics`` are the experiment's metrics of the env's ``metric_kind`` (knee, cycle, split_cycle).
     """
 
     sweep: str
@@ -60,6 +61,7 @@ class RunSpec:
     seed: int
     metric_params: MetricParams
     metrics: tuple[str, ...]
+    metric_kind: str = "knee"
 
     @property
     def run_id(self) -> str:
@@ -152,6 +154,7 @@ def plan(config: ExperimentConfig, log: Log = _default_log, envs: Optional[EnvCa
                                   f"not to {list(sw.envs)}")
             available.append(spec)
         for env_id in sw.envs:
+            kind = env_metric_kind(env_id)
             for spec in available:
                 if not applies_to(spec, env_id):
                     reason = f"declares env_ids {list(policy_class(spec).env_ids)}"
@@ -168,8 +171,9 @@ def plan(config: ExperimentConfig, log: Log = _default_log, envs: Optional[EnvCa
                     if start < duration:  # state the window actually evaluated (episode may be shortened)
                         end = min(end, duration)
                     else:
+                        windowed = "ss_rmse_deg" if kind == "knee" else "the cycle window statistics"
                         log(f"[fes-gym] {where}: steady-state window [{start}, {end}] s lies beyond the "
-                            f"{duration:g} s episode of {getattr(task_obj, 'name', task)!r}; ss_rmse_deg will "
+                            f"{duration:g} s episode of {getattr(task_obj, 'name', task)!r}; {windowed} will "
                             "be None (set the sweep's ss_window)")
                     params = MetricParams(ss_window=(start, end), failure_bound_deg=sw.failure_bound_deg,
                                           failure_hold_s=sw.failure_hold_s)
@@ -188,7 +192,7 @@ def plan(config: ExperimentConfig, log: Log = _default_log, envs: Optional[EnvCa
                                     model_subject_id=(load_subject(model_subject).id
                                                       if model_subject is not None else None),
                                     model_kwargs=dict(sw.model_kwargs), seed=seed, metric_params=params,
-                                    metrics=config.metrics))
+                                    metrics=run_metrics(config.metrics, kind), metric_kind=kind))
     ids = [r.run_id for r in runs]
     dup = sorted({i for i in ids if ids.count(i) > 1})
     if dup:
@@ -275,7 +279,7 @@ def _record(spec: RunSpec, traj: Mapping[str, Any], extras: Mapping[str, Any], w
     return {
         "run_id": spec.run_id, "spec": spec.sim_spec(), "metric_params": spec.metric_params.to_dict(),
         "subject": spec.subject_id, "model_subject": spec.model_subject_id, "task": spec.task_name,
-        "metrics": compute_metrics(traj, spec.metric_params, spec.metrics),
+        "metrics": compute_metrics(traj, spec.metric_params, spec.metrics, kind=spec.metric_kind),
         "termination_reason": extras.get("termination_reason"), "policy_stats": extras.get("policy_stats", {}),
         "steps": int(len(traj["reward"])), "wall_s": wall_s,
     }
@@ -335,18 +339,43 @@ class ExperimentResult:
 
 
 def conventions(config: ExperimentConfig) -> dict[str, Any]:
-    """The stated sample and aggregation conventions (written to results.json and summary.md)."""
-    return {
-        "samples": "metrics use the step samples k = 1..N (state after each action; reset sample excluded)",
-        "error": "e_k = reference_k - angle_k (theta, rad), reported in deg",
-        "integrals": "rectangle rule: dt * sum_{k=1..N} x_k",
-        "ss_window": "steady-state RMSE over samples with start <= t_k <= end (per run: metric_params)",
-        "time_to_failure": (f"first t_k after which |e| > failure_bound_deg for at least failure_hold_s "
-                            f"(or until a terminated episode ends); experiment default "
-                            f"{config.failure_bound_deg} deg for {config.failure_hold_s} s"),
-        "solve_ms": "from policy.stats['solve_ms'] (optimizing controllers only); act_ms times policy.act",
-        "aggregation": "mean +/- sample std (ddof = 1) over seeds",
-    }
+    """The stated sample and aggregation conventions (written to results.json and summary.md).
+
+    The knee entries (angle error, window, time to failure) are stated for experiments with a knee
+    env, :data:`CYCLE_CONVENTIONS` for those with a cycle env.
+    """
+    kinds = experiment_kinds(config.sweeps)
+    knee = "knee" in kinds
+    out: dict[str, Any] = {
+        "samples": "metrics use the step samples k = 1..N (state after each action; reset sample excluded)"}
+    if knee:
+        out["error"] = "e_k = reference_k - angle_k (theta, rad), reported in deg"
+    out["integrals"] = "rectangle rule: dt * sum_{k=1..N} x_k"
+    if knee:
+        out["ss_window"] = "steady-state RMSE over samples with start <= t_k <= end (per run: metric_params)"
+        out["time_to_failure"] = (f"first t_k after which |e| > failure_bound_deg for at least failure_hold_s "
+                                  f"(or until a terminated episode ends); experiment default "
+                                  f"{config.failure_bound_deg} deg for {config.failure_hold_s} s")
+    if "cycle" in kinds or "split_cycle" in kinds:
+        out.update(CYCLE_CONVENTIONS)
+    out["solve_ms"] = "from policy.stats['solve_ms'] (optimizing controllers only); act_ms times policy.act"
+    out["aggregation"] = "mean +/- sample std (ddof = 1) over seeds"
+    return out
+
+
+CYCLE_CONVENTIONS: dict[str, str] = {
+    "cycle_window": ("cycle tracking, power, torque, current and pulse-width statistics use the samples with "
+                     "start <= t_k <= end of the steady-state window (default: the task's, after the motor-only "
+                     "ramp and fes_start; per run: metric_params); energies and final fatigue cover the episode"),
+    "cycle_errors": ("errors are target - measurement: cadence error q_dot_d - q_dot (RPM), power error "
+                     "P_d - P (W), interaction torque error tau_int - tau_d (N m); split crank: un-suffixed "
+                     "metrics pool or average both sides, _R/_L are per side"),
+    "cycle_statistics": "window mean and population std (ddof = 0) of the samples",
+    "cycle_admitted": ("admitted cadence metrics come from the controller's stats (one sample per act call, "
+                       "windowed by stats__time); None for controllers that do not report them"),
+    "fes_energy": "dt * sum_k sum_m (f_s pw_m I_m)^2 R_s with 60 Hz, 90/80/70 mA (Q/H/G), R_s = 1 kohm (assumed)",
+}
+"""The cycling metrics' conventions (details: the "Cycling metrics" section of :mod:`.metrics`)."""
 
 
 def _load_or_reuse(spec: RunSpec, run_dir: Path, force: bool) -> Optional[dict[str, Any]]:
@@ -361,7 +390,7 @@ def _load_or_reuse(spec: RunSpec, run_dir: Path, force: bool) -> Optional[dict[s
         # Same episode, other metric choices: recompute from the stored trajectory.
         traj = rs.load_trajectory(run_dir)
         record["metric_params"] = params
-        record["metrics"] = compute_metrics(traj, spec.metric_params, spec.metrics)
+        record["metrics"] = compute_metrics(traj, spec.metric_params, spec.metrics, kind=spec.metric_kind)
         rs.write_json(run_dir / rs.RECORD_FILE, record)
         record = rs.jsonable(record)
     return record
