@@ -42,6 +42,19 @@ sweeps:
     policies: [dca, motor_only]
     quick: {env_kwargs: {duration: 20}}
 
+  # Learned allocation (LEARNED.md): the shipped PPO/SAC agents choose the FES share of an outer
+  # PD + I torque demand. Paths are relative to the repository root (run the benchmark from there).
+  - name: ch6_step_learned
+    envs: fes_gym/KneeHybrid-v0
+    subjects: kirsch2016/SCI
+    tasks: ch6_step
+    policies:
+      - {name: "ppo:models/ppo_knee_hybrid_allocation", label: ppo_allocation}
+      - {name: "sac:models/sac_knee_hybrid_allocation", label: sac_allocation}
+      - dca
+      - motor_only
+    quick: {env_kwargs: {duration: 20}}
+
   - name: ch6_step_fes_only
     envs: fes_gym/KneeFES-v0
     subjects: kirsch2016/SCI
