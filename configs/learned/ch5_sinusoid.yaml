@@ -8,6 +8,9 @@
 # nominal kirsch2016/SCI for the held-out subjects heldout/SCI-01..08 (the exact-model condition is
 # in ch6_step.yaml only: with 90 s episodes and ~10-50 s per learned or DCA episode on the shared
 # 2-core machine, doubling this sweep is not worth the ~30 min).
+# Harness limitation (LEARNED.md): plan() applies model_subjects only to registered classes with
+# model_based = True, so the prefixed ppo:/sac: specs run with the plant's own subject as model
+# only; LEARNED.md gives their nominal-model rows from run_episode with the nominal model.
 name: learned_ch5_sinusoid
 description: >
   PPO and SAC allocation agents (trained on the ch. 6 step) vs dca, switching_stsmc and motor-only

@@ -10,6 +10,9 @@
 #   plant's own subject (exact model), to separate model mismatch from the allocation itself.
 # The learned agents build their outer PD + I law, observers and FES/motor split from that model
 # (agents.policy.TrainedPolicy); their training config is in models/*/config.yaml.
+# Harness limitation (LEARNED.md): plan() applies model_subjects only to registered classes with
+# model_based = True, so the prefixed ppo:/sac: specs run with the plant's own subject as model
+# only; LEARNED.md gives their nominal-model rows from run_episode with the nominal model.
 name: learned_ch6_step
 description: >
   PPO and SAC allocation agents (outer PD + I law, learned FES share) vs dynamic control allocation
