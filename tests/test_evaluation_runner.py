@@ -26,6 +26,9 @@ def quiet(msg):
     """Log sink for skip/failure messages."""
 
 
+AGENT_PREFIX_PROVIDERS = list(policies.PREFIX_PROVIDERS)
+
+
 @pytest.fixture(autouse=True)
 def no_prefix_providers(monkeypatch):
     """Keep these tests independent of the agents package (which registers ppo:, sac:, ...)."""
@@ -177,7 +180,8 @@ def test_policy_whose_module_is_missing_is_skipped_with_a_message(tmp_path, monk
     assert "skipped `not_written`" in (tmp_path / "summary.md").read_text()
 
 
-def test_benchmark_and_example_configs_are_valid_and_skip_only_unwritten_controllers():
+def test_benchmark_and_example_configs_are_valid_and_skip_only_unwritten_controllers(monkeypatch):
+    monkeypatch.setattr(policies, "PREFIX_PROVIDERS", AGENT_PREFIX_PROVIDERS)  # the benchmark ships ppo:/sac: models
     paths = [REPO / "configs" / "benchmark.yaml"] + sorted((REPO / "configs" / "examples").glob("*.yaml"))
     assert len(paths) >= 3
     for path in paths:
@@ -266,7 +270,8 @@ def test_model_based_policies_get_a_model_of_the_requested_subject(tmp_path, mon
     cfg = experiment(policies=["motor_only", {"name": "rec:x", "config": {"kp": 50}}],
                      model_subjects=["same", "kirsch2016/P3"], model_kwargs={"K_m": 5.0})
     res = run_experiment(cfg, tmp_path, progress=False, plots=False, log=quiet)
-    # motor_only: one run per model subject; the prefixed policy runs once with the plant's model.
+    # One run per model subject for both: a prefixed (trained) policy that declares model_based
+    # gets the requested model too.
     assert sorted(r["model_subject"] or "same" for r in res.records if r["spec"]["policy"]["label"] == "motor_only") \
         == ["kirsch2016/P3", "same"]
-    assert seen == [(SCI, 5.0, SCI)]
+    assert sorted(seen) == sorted([(SCI, 5.0, SCI), ("kirsch2016/P3", 5.0, SCI)])

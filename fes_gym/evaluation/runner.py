@@ -180,8 +180,9 @@ def plan(config: ExperimentConfig, log: Log = _default_log, envs: Optional[EnvCa
                     for spec in available:
                         if not applies_to(spec, env_id):
                             continue
-                        cls = policy_class(spec)
-                        model_based = bool(getattr(cls, "model_based", False))
+                        cls = policy_class(spec)  # None for prefixed (trained) policies: load to ask
+                        model_based = bool(getattr(cls if cls is not None else build_policy(spec),
+                                                   "model_based", False))
                         for model_subject in (sw.model_subjects if model_based else (None,)):
                             for seed in sw.seeds:
                                 runs.append(RunSpec(
