@@ -119,7 +119,8 @@ def test_spaces_and_observation_names(env_id, task, n_obs, observe):
     assert env.observation_space.shape == (n_obs + extra,) == (len(env.observation_names),)
     assert [a.kind for a in env.actuators] == ["stimulation"] * 6 + ["motor"] * (n_act - 6)
     assert [a.name for a in env.actuators][:6] == [f"pw_{m}" for m in ("RQ", "RH", "RG", "LQ", "LH", "LG")]
-    assert env.actuators[0].to_physical(1.0) == 500.0 and env.actuators[6].to_physical(-1.0) == -10.0
+    i_max = 20.0 if env_id == SPLIT else 10.0  # the split crank's motors each carry one unbalanced leg
+    assert env.actuators[0].to_physical(1.0) == 500.0 and env.actuators[6].to_physical(-1.0) == -i_max
     names = env.observation_names
     assert names[:2] == (("cos_q_R", "sin_q_R") if env_id == SPLIT else ("cos_q", "sin_q"))
     assert (names[-1] == "fatigue_LG") == (observe == "full")
@@ -390,8 +391,8 @@ def test_split_crank_has_a_motor_and_a_power_meter_per_side():
                 u = np.r_[info["pulse_width_muscle"], info["motor_current_R"], info["motor_current_L"]]
                 assert np.allclose([info["rider_torque_R"], info["rider_torque_L"]], plant.power_meter(x, u),
                                    rtol=1e-9, atol=1e-9)
-        assert info["motor_current_R"] == pytest.approx(10 * right_motor) and info["motor_current_L"] == pytest.approx(2.0)
-        assert info["motor_torque_R"] == pytest.approx(9.3 * right_motor)
+        assert info["motor_current_R"] == pytest.approx(20 * right_motor) and info["motor_current_L"] == pytest.approx(4.0)
+        assert info["motor_torque_R"] == pytest.approx(18.6 * right_motor)
         assert info["rider_power_W"] == pytest.approx(info["rider_power_R_W"] + info["rider_power_L_W"])
         runs.append(infos)
     for key in ("crank_angle_L", "cadence_L", "rider_torque_L", "rider_power_L_W", "motor_torque_L"):

@@ -472,7 +472,7 @@ class CycleEnv(gym.Env):
     | ``observe`` | ``"measured"`` | or ``"full"`` |
     | ``reward_weights`` | see Rewards | |
     | ``pw_max`` | 500 us | per-muscle pulse-width limit (one value or six; comfort saturations) |
-    | ``i_max``, ``motor_resistance`` | 10 A, 0.3 ohm | motor current limit, armature resistance (assumed) |
+    | ``i_max``, ``motor_resistance`` | 10 A (split crank 20 A), 0.3 ohm | motor current limit (per motor; one unbalanced leg needs up to 12.9 N m, beyond 10 A x b_e), armature resistance (assumed) |
     | ``stimulation_regions`` | True | False passes the commanded pulse width at every crank angle |
     | ``t_lead``, ``region_fraction`` | 0.1 s, 0.6 | region lead and ``eps_m / max T_m`` (spec sec. 8) |
     | ``fatigue``, ``initial_fatigue`` | True, 1.0 | integrate mu; its initial value(s) |

@@ -41,7 +41,7 @@ class CycleConfig:
     observe: str = "measured"
     reward_weights: Mapping[str, float] = field(default_factory=dict)
     pw_max: Any = PW_LIMIT
-    i_max: float = 10.0
+    i_max: Optional[float] = None  # 10 A coupled, 20 A split (see __post_init__)
     motor_resistance: float = 0.3
     stimulation_regions: bool = True
     t_lead: float = DEFAULT_T_LEAD
@@ -102,6 +102,10 @@ class CycleConfig:
             raise ConfigError(f"pw_max must be one value or 6 values (order {list(MUSCLES)}) in (0, {PW_LIMIT:g}] us, "
                               f"got {self.pw_max!r}")
         self.pw_max_us = pw.copy()
+        if self.i_max is None:
+            # Split crank: one unbalanced leg needs up to 12.9 N m against gravity (spec sec. 14),
+            # more than 10 A x 0.93 N m/A; with 10 A both cranks stall at the bottom.
+            self.i_max = 20.0 if self.split else 10.0
         if not (isinstance(self.i_max, (int, float)) and math.isfinite(self.i_max) and 0 < self.i_max <= 50):
             raise ConfigError(f"i_max must be a motor current limit in (0, 50] A, got {self.i_max!r}")
         if not (isinstance(self.motor_resistance, (int, float)) and math.isfinite(self.motor_resistance)
