@@ -75,7 +75,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, fields
-from typing import Any, Mapping, Optional
+from typing import TYPE_CHECKING, Any, Mapping, Optional, Union
 
 import gymnasium as gym
 import numpy as np
@@ -86,6 +86,9 @@ from fes_gym.physiology import NUMPY, activation_rate, fatigue_rate
 from fes_gym.plants.knee import (
     ALPHA, FATIGUE_ON, M0, MU_MIN, T_A, T_F, T_R, KneePlant, knee_gain_kernel, make_knee_rhs,
 )
+
+if TYPE_CHECKING:
+    from .cycle_allocation import CycleAllocationConfig
 
 OUTER_LAWS = ("feedback_linearization", "pd")
 LAG_COMPENSATIONS = ("invert", "none")
@@ -409,3 +412,38 @@ class AllocationWrapper(gym.Wrapper):
     def _add_estimates(self, info: dict) -> None:
         info["fatigue_estimate"] = float(self.allocator.mu_hat[0])
         info["activation_estimate"] = float(self.allocator.a_hat[0])
+
+
+# --- allocation mode of any env -------------------------------------------------------------
+AnyAllocationConfig = Union[AllocationConfig, "CycleAllocationConfig"]
+CYCLE_ENV_IDS = ("fes_gym/Cycle-v0", "fes_gym/SplitCrankCycle-v0")
+
+
+def allocation_config_for(env_id: str, values: Optional[Mapping[str, Any]]) -> AnyAllocationConfig:
+    """The allocation settings of ``env_id`` from a YAML mapping: the cycle's
+    (:class:`~agents.cycle_allocation.CycleAllocationConfig`) or the knee's (:class:`AllocationConfig`)."""
+    if env_id in CYCLE_ENV_IDS:
+        from .cycle_allocation import CycleAllocationConfig
+
+        return CycleAllocationConfig.from_mapping(values)
+    return AllocationConfig.from_mapping(values)
+
+
+def make_allocator(config: AnyAllocationConfig, description: Any, num_envs: int = 1, model: Any = None) -> Any:
+    """The allocator of ``config``'s kind for the env ``description`` (knee or cycle)."""
+    if isinstance(config, AllocationConfig):
+        return TorqueAllocator(config, description, num_envs, model)
+    from .cycle_allocation import CycleAllocationConfig, CycleTorqueAllocator
+
+    if not isinstance(config, CycleAllocationConfig):
+        raise ConfigError(f"allocation must be an AllocationConfig or a CycleAllocationConfig, got {config!r}")
+    return CycleTorqueAllocator(config, description, num_envs, model)
+
+
+def make_allocation_wrapper(env: gym.Env, config: AnyAllocationConfig, model: Any = None) -> gym.Wrapper:
+    """The single-env allocation wrapper of ``config``'s kind."""
+    if isinstance(config, AllocationConfig):
+        return AllocationWrapper(env, config, model)
+    from .cycle_allocation import CycleAllocationWrapper
+
+    return CycleAllocationWrapper(env, config, model)

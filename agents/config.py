@@ -5,14 +5,17 @@ Keys (``n_timesteps`` and ``algo`` and ``env_id`` required; everything else has 
     env_id: fes_gym/KneeHybrid-v0
     algo: ppo                      # ppo | a2c | sac | td3
     policy: MlpPolicy
-    n_timesteps: 1000000
+    n_timesteps: 1000000           # agent decisions (env steps / action_repeat)
     n_envs: 8
     seed: 0
     mode: allocation               # direct | allocation
     allocation: {outer_law: feedback_linearization, kp: 100, kd: 20, model_subject: kirsch2016/SCI}
-    env_kwargs: {task: ch6_step}   # keyword arguments of the env
+    action_repeat: 1               # env steps per agent decision (10 on the 500 Hz cycle: 50 Hz)
+    env_kwargs: {task: ch6_step}   # keyword arguments of the env (training and evaluation)
+    train_env_kwargs: {}           # overrides for the training episodes only (e.g. a shorter duration)
     domain_randomization:
-      subjects: {bases: [kirsch2016/SCI], spread: {}}   # SubjectSampler arguments, or null
+      subjects: {bases: [kirsch2016/SCI], spread: {}}   # SubjectSampler arguments (knee), or
+                                                        # {choice: [cousin2019/AB, cousin2019/SCI]}, or null
       initial_fatigue: [0.5, 1.0]                       # number or [low, high], or null
     normalize: {norm_obs: true, norm_reward: true}      # or true / false (VecNormalize; default false)
     evaluation: {freq: 50000, n_subjects: 4, seed: 20161, initial_fatigue: 1.0}
@@ -23,6 +26,11 @@ Keys (``n_timesteps`` and ``algo`` and ``env_id`` required; everything else has 
     learning_rate: 3.0e-4          # or "lin_3e-4" (linear decay to 0, as the Zoo)
     batch_size: 256
     policy_kwargs: {net_arch: [64, 64], activation_fn: tanh}
+
+``allocation`` takes the keys of :class:`agents.allocation.AllocationConfig` on the knee envs and of
+:class:`agents.cycle_allocation.CycleAllocationConfig` on ``fes_gym/Cycle-v0``. There is no
+perturbing sampler for cycle riders, so cycle domain randomization draws one of the listed
+registered riders per episode (``choice``, uniformly from the env's ``np_random``).
 
 Bad values raise :class:`fes_gym.errors.ConfigError` (a ``ValueError``) naming the field.
 """
@@ -40,8 +48,8 @@ import yaml
 
 from fes_gym.errors import ConfigError
 
-from .allocation import AllocationConfig
-from .vec_env import parse_initial_fatigue
+from .allocation import CYCLE_ENV_IDS, AnyAllocationConfig, allocation_config_for
+from .vec_env import check_action_repeat, parse_initial_fatigue
 
 MODES = ("direct", "allocation")
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu", "silu")
@@ -49,6 +57,7 @@ NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma",
 EVALUATION_KEYS = ("freq", "n_subjects", "seed", "subjects", "initial_fatigue")
 RANDOMIZATION_KEYS = ("subjects", "initial_fatigue")
 SAMPLER_KEYS = ("bases", "spread", "hold_angle", "max_hold_stimulation", "max_tries")
+CHOICE_KEY = "choice"  # domain_randomization.subjects: {choice: [ids]} (a rider drawn per episode)
 # Arguments of the SB3 constructors that the trainer sets itself.
 _RESERVED = ("self", "policy", "env", "seed", "verbose", "device", "tensorboard_log", "_init_setup_model")
 
@@ -90,8 +99,10 @@ class TrainConfig:
     n_envs: int = 1
     seed: int = 0
     mode: str = "direct"
-    allocation: Optional[AllocationConfig] = None
+    allocation: Optional[AnyAllocationConfig] = None
+    action_repeat: int = 1
     env_kwargs: dict = field(default_factory=dict)
+    train_env_kwargs: dict = field(default_factory=dict)
     domain_randomization: dict = field(default_factory=dict)
     normalize: Any = False
     evaluation: dict = field(default_factory=dict)
@@ -125,7 +136,8 @@ class TrainConfig:
         alloc_values = values.pop("allocation", None)
         if mode == "direct" and alloc_values:
             raise ConfigError("allocation: settings given but mode is 'direct' (set mode: allocation)")
-        allocation = AllocationConfig.from_mapping(alloc_values) if mode == "allocation" else None
+        env_id = values.get("env_id")
+        allocation = allocation_config_for(env_id, alloc_values) if mode == "allocation" else None
         cfg = cls(algo=algo, mode=mode, allocation=allocation, hyperparams=hyper, **values)
         cfg._validate()
         return cfg
@@ -140,6 +152,7 @@ class TrainConfig:
         self.seed = _positive_int(self.seed, "seed", 0)
         self.checkpoint_freq = _positive_int(self.checkpoint_freq, "checkpoint_freq", 0)
         self.torch_threads = _positive_int(self.torch_threads, "torch_threads")
+        self.action_repeat = check_action_repeat(self.action_repeat)
         if not isinstance(self.policy, str):
             raise ConfigError(f"policy must be an SB3 policy name such as 'MlpPolicy', got {self.policy!r}")
         if self.device not in ("cpu", "cuda", "auto"):
@@ -147,7 +160,13 @@ class TrainConfig:
         if not isinstance(self.env_kwargs, Mapping):
             raise ConfigError("env_kwargs must be a mapping of env keyword arguments")
         self.env_kwargs = dict(self.env_kwargs)
-        if "subject" in self.env_kwargs and self.domain_randomization.get("subjects"):
+        if not isinstance(self.train_env_kwargs, Mapping):
+            raise ConfigError("train_env_kwargs must be a mapping of env keyword arguments")
+        self.train_env_kwargs = dict(self.train_env_kwargs)
+        if self.domain_randomization is not None and not isinstance(self.domain_randomization, Mapping):
+            raise ConfigError(f"domain_randomization must be a mapping with keys {list(RANDOMIZATION_KEYS)}")
+        subject_given = "subject" in self.env_kwargs or "subject" in self.train_env_kwargs
+        if subject_given and (self.domain_randomization or {}).get("subjects"):
             raise ConfigError("env_kwargs.subject and domain_randomization.subjects are exclusive")
         self.domain_randomization = self._check_keys(self.domain_randomization, RANDOMIZATION_KEYS,
                                                      "domain_randomization")
@@ -155,7 +174,7 @@ class TrainConfig:
         dr.setdefault("subjects", None)
         dr.setdefault("initial_fatigue", None)
         if dr["subjects"] is not None:
-            dr["subjects"] = self._check_keys(dr["subjects"], SAMPLER_KEYS, "domain_randomization.subjects")
+            dr["subjects"] = self._parse_subjects(dr["subjects"])
         parse_initial_fatigue(dr["initial_fatigue"], "domain_randomization.initial_fatigue")
         self.normalize = self._parse_normalize(self.normalize)
         self.evaluation = self._parse_evaluation(self.evaluation)
@@ -171,6 +190,19 @@ class TrainConfig:
                 _schedule(value, key)  # validates the "lin_<value>" form
         if "policy_kwargs" in self.hyperparams:
             _policy_kwargs(self.hyperparams["policy_kwargs"])
+
+    def _parse_subjects(self, spec: Any) -> dict:
+        where = "domain_randomization.subjects"
+        if isinstance(spec, Mapping) and CHOICE_KEY in spec:
+            spec = self._check_keys(spec, (CHOICE_KEY,), where)
+            ids = spec[CHOICE_KEY]
+            if isinstance(ids, str) or not isinstance(ids, (list, tuple)) or not ids:
+                raise ConfigError(f"{where}.choice must be a non-empty list of subject ids, got {ids!r}")
+            return {CHOICE_KEY: list(ids)}
+        if self.env_id in CYCLE_ENV_IDS:
+            raise ConfigError(f"{where}: the subject sampler draws knee subjects; for {self.env_id} give "
+                              "{choice: [cousin2019/AB, cousin2019/SCI]} (riders drawn per episode)")
+        return self._check_keys(spec, SAMPLER_KEYS, where)
 
     @staticmethod
     def _check_keys(values: Any, allowed: tuple[str, ...], where: str) -> dict:
@@ -221,7 +253,9 @@ class TrainConfig:
         if self.allocation is not None:
             out["allocation"] = self.allocation.to_dict()
         out.update({
+            "action_repeat": self.action_repeat,
             "env_kwargs": copy.deepcopy(self.env_kwargs),
+            "train_env_kwargs": copy.deepcopy(self.train_env_kwargs),
             "domain_randomization": copy.deepcopy(self.domain_randomization),
             "normalize": dict(self.normalize), "evaluation": copy.deepcopy(self.evaluation),
             "checkpoint_freq": self.checkpoint_freq, "torch_threads": self.torch_threads, "device": self.device,

@@ -4,14 +4,20 @@
 training output folder (:mod:`agents.train`) and acts deterministically on the *plain* env:
 
 * direct mode: ``action = model.predict(normalize(obs))``;
-* allocation mode: the policy carries its own :class:`~agents.allocation.TorqueAllocator` (the
-  same object the training wrapper used), so from ``(obs, info)`` of the plain
-  ``fes_gym/KneeHybrid-v0`` it builds the wrapper observation (observers, outer-law demand),
-  asks the agent for the FES share and returns the normalized ``[stimulation, motor]``.
+* allocation mode: the policy carries its own allocator (:class:`~agents.allocation.TorqueAllocator`
+  on the knee, :class:`~agents.cycle_allocation.CycleTorqueAllocator` on ``fes_gym/Cycle-v0``: the
+  same object the training wrapper used), so from ``(obs, info)`` of the plain env it builds the
+  wrapper observation (observers, outer-law or cadence-loop demand), asks the agent for the FES
+  share and returns the normalized env action.
+
+Decision interval: a policy trained with ``action_repeat = n`` asks the agent every ``n`` env
+steps from the episode start and holds the answer in between, as in training; in allocation mode
+the allocator still runs every step (observers, demand and split at the env's rate).
 
 The allocator's model is the model instance the harness passes to :meth:`TrainedPolicy.reset`
 when it passes one (so plant-model mismatch studies treat learned and paper allocation alike),
-else the training config's ``allocation.model_subject``. Direct-mode policies ignore the model.
+else the training config's ``allocation.model_subject`` (cycle: ``None`` is the episode's rider).
+Direct-mode policies ignore the model.
 
 ``load_trained_policy("ppo:PATH")`` / ``"sac:PATH"`` (also ``a2c:``, ``td3:``) is the loader the
 harness registers through :func:`register_with_harness`.
@@ -30,7 +36,7 @@ import yaml
 from baselines.base import Policy
 from fes_gym.errors import ConfigError
 
-from .allocation import TorqueAllocator
+from .allocation import make_allocator
 from .config import TrainConfig, algo_class, algorithms
 from .train import CONFIG_FILE, MODEL_FILE, companion_files
 
@@ -77,8 +83,10 @@ class TrainedPolicy(Policy):
             self.obs_normalizer = normalizer if normalizer.norm_obs else None
         self.env_ids = (self.config.env_id,)
         self.needs_full_state = self.config.env_kwargs.get("observe", "measured") == "full"
-        self.allocator: Optional[TorqueAllocator] = None
+        self.allocator: Optional[Any] = None
         self._fresh = True
+        self._step = 0
+        self._held: Optional[np.ndarray] = None
         self._counts: dict[str, Any] = {}
 
     @property
@@ -90,8 +98,17 @@ class TrainedPolicy(Policy):
         if description.env_id != self.config.env_id:
             raise ConfigError(f"trained policy for {self.config.env_id} cannot act on {description.env_id}")
         if self.config.mode == "allocation":
-            self.allocator = TorqueAllocator(self.config.allocation, description, 1, model)
+            self.allocator = make_allocator(self.config.allocation, description, 1, model)
+            n_obs = len(self.allocator.observation_names)
+        else:
+            n_obs = len(description.observation_names)
+        if (n_obs,) != self.agent.observation_space.shape:
+            raise ConfigError(f"trained policy {self.path}: the agent observes {self.agent.observation_space.shape[0]} "
+                              f"entries but this env gives {n_obs} ({list(description.observation_names)}); was it "
+                              f"trained on another task (training env_kwargs {self.config.env_kwargs})?")
         self._fresh = True
+        self._step = 0
+        self._held = None
         self._counts = {"steps": 0, "fes_share_sum": 0.0, "limits": {}}
 
     def agent_observation(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
@@ -112,7 +129,10 @@ class TrainedPolicy(Policy):
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         agent_obs = self.agent_observation(obs, info)
         self._fresh = False
-        action = self.predict(agent_obs)
+        if self._step % self.config.action_repeat == 0:
+            self._held = self.predict(agent_obs)
+        self._step += 1
+        action = self._held
         self._counts["steps"] += 1
         if self.allocator is None:
             return action[0]

@@ -1,4 +1,4 @@
-"""Train an SB3 agent on a knee env from a :mod:`agents.config` YAML file.
+"""Train an SB3 agent on a knee or cycle env from a :mod:`agents.config` YAML file.
 
 Output folder (``out_dir``):
 
@@ -9,17 +9,19 @@ Output folder (``out_dir``):
 | ``config.yaml`` | the resolved configuration (defaults filled, CLI overrides applied) |
 | ``progress.csv`` | SB3 logger: rollout and training statistics, ``eval/*`` rows |
 | ``monitor.csv`` | one row per training episode (return, length, wall time) |
-| ``eval.csv`` | held-out evaluations: reward, tracking RMSE, final fatigue, FES torque share |
+| ``eval.csv`` | held-out evaluations: reward, tracking RMSE (knee: deg; cycle: cadence RPM), final fatigue, FES share; cycle also rider power and motor energy |
 | ``training_curves.png`` | episode return and held-out evaluation over timesteps |
 | ``best_model.zip``, ``best_vecnormalize.pkl`` | the model with the best held-out reward |
 | ``checkpoints/`` | periodic checkpoints (``checkpoint_freq``), with normalization and replay buffer |
 | ``train_info.json`` | command, seed, wall time of ``learn`` (periodic evaluations included), timesteps, throughput, versions, final evaluation |
 
 Domain randomization: ``domain_randomization.subjects`` builds a
-:class:`fes_gym.subjects.SubjectSampler` (a new virtual subject every episode) and
+:class:`fes_gym.subjects.SubjectSampler` (a new virtual subject every episode) or, with
+``choice``, a :class:`SubjectChoice` (one of the listed riders per episode), and
 ``domain_randomization.initial_fatigue`` draws ``mu0`` per episode. Held-out evaluation runs one
 deterministic episode per subject of :func:`fes_gym.subjects.held_out_subjects` (or the listed
-``evaluation.subjects``) at ``evaluation.initial_fatigue``.
+``evaluation.subjects``; for ``choice`` the listed riders) at ``evaluation.initial_fatigue``, on
+``env_kwargs`` (training episodes also apply ``train_env_kwargs``, e.g. a shorter duration).
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping, Optional, Union
+from typing import Any, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import yaml
@@ -51,8 +53,9 @@ from stable_baselines3.common.vec_env import VecEnv, VecMonitor, VecNormalize
 from fes_gym.errors import ConfigError
 from fes_gym.subjects import SubjectSampler, held_out_subjects, load_subject
 
-from .config import TrainConfig, algo_class, load_config
-from .vec_env import KneeSB3VecEnv
+from .allocation import CYCLE_ENV_IDS
+from .config import CHOICE_KEY, TrainConfig, algo_class, load_config
+from .vec_env import FesSB3VecEnv
 
 MODEL_FILE, VECNORM_FILE, CONFIG_FILE, INFO_FILE = "model.zip", "vecnormalize.pkl", "config.yaml", "train_info.json"
 REPLAY_FILE = "replay_buffer.pkl"
@@ -60,19 +63,45 @@ ConfigLike = Union[str, Path, Mapping[str, Any], TrainConfig]
 
 
 # --- environments -------------------------------------------------------------------------
+class SubjectChoice:
+    """Per-episode rider: one of ``subjects`` drawn uniformly from the env's generator.
+
+    The cycle's domain randomization (no perturbing sampler exists for cycle riders): e.g. the
+    two presets ``cousin2019/AB`` and ``cousin2019/SCI`` in equal proportion.
+    """
+
+    def __init__(self, subjects: Sequence[Any]) -> None:
+        try:
+            self.subjects = [load_subject(s) for s in subjects]
+        except ValueError as exc:
+            raise ConfigError(f"domain_randomization.subjects.choice: {exc}") from exc
+
+    def __call__(self, rng: np.random.Generator) -> Any:
+        return self.subjects[int(rng.integers(len(self.subjects)))]
+
+
+def plant_kind(env_id: str) -> str:
+    """``"cycle"`` or ``"knee"``: which metrics and allocation an env id gets."""
+    return "cycle" if env_id in CYCLE_ENV_IDS else "knee"
+
+
 def env_kwargs_for(cfg: TrainConfig) -> dict[str, Any]:
-    """The env's keyword arguments with the subject sampler of ``domain_randomization``."""
+    """The training env's keyword arguments: ``env_kwargs`` updated by ``train_env_kwargs``, with
+    the subject sampler of ``domain_randomization``."""
     kwargs = copy.deepcopy(cfg.env_kwargs)
-    sampler_args = cfg.domain_randomization["subjects"]
-    if sampler_args is not None:
-        kwargs["subject"] = subject_sampler(cfg)
+    kwargs.update(copy.deepcopy(cfg.train_env_kwargs))
+    sampler = subject_sampler(cfg)
+    if sampler is not None:
+        kwargs["subject"] = sampler
     return kwargs
 
 
-def subject_sampler(cfg: TrainConfig) -> Optional[SubjectSampler]:
+def subject_sampler(cfg: TrainConfig) -> Optional[Union[SubjectSampler, SubjectChoice]]:
     args = cfg.domain_randomization["subjects"]
     if args is None:
         return None
+    if CHOICE_KEY in args:
+        return SubjectChoice(args[CHOICE_KEY])
     args = dict(args)
     if "bases" in args:
         args["bases"] = tuple(args["bases"])
@@ -82,11 +111,11 @@ def subject_sampler(cfg: TrainConfig) -> Optional[SubjectSampler]:
         raise ConfigError(f"domain_randomization.subjects: {exc}") from exc
 
 
-def make_train_venv(cfg: TrainConfig) -> KneeSB3VecEnv:
+def make_train_venv(cfg: TrainConfig) -> FesSB3VecEnv:
     """The adapter over ``n_envs`` training episodes (randomized subjects and fatigue)."""
     try:
-        return KneeSB3VecEnv(cfg.env_id, cfg.n_envs, env_kwargs_for(cfg), cfg.allocation,
-                             cfg.domain_randomization["initial_fatigue"])
+        return FesSB3VecEnv(cfg.env_id, cfg.n_envs, env_kwargs_for(cfg), cfg.allocation,
+                            cfg.domain_randomization["initial_fatigue"], action_repeat=cfg.action_repeat)
     except ConfigError as exc:
         raise ConfigError(f"env_kwargs: {exc}") from exc
 
@@ -99,69 +128,111 @@ def evaluation_subjects(cfg: TrainConfig) -> Optional[list]:
     sampler = subject_sampler(cfg)
     if sampler is None:
         return None
+    if isinstance(sampler, SubjectChoice):
+        return list(sampler.subjects)
     return held_out_subjects(ev["n_subjects"], ev["seed"], sampler)
 
 
-def make_eval_venv(cfg: TrainConfig) -> KneeSB3VecEnv:
-    """One sub-env per held-out subject, at the evaluation's fixed initial fatigue."""
+def make_eval_venv(cfg: TrainConfig) -> FesSB3VecEnv:
+    """One sub-env per held-out subject, at the evaluation's fixed initial fatigue (``env_kwargs``)."""
     subjects = evaluation_subjects(cfg)
     kwargs = copy.deepcopy(cfg.env_kwargs)
-    return KneeSB3VecEnv(cfg.env_id, 1 if subjects is None else len(subjects), kwargs, cfg.allocation,
-                         cfg.evaluation["initial_fatigue"], subjects)
+    return FesSB3VecEnv(cfg.env_id, 1 if subjects is None else len(subjects), kwargs, cfg.allocation,
+                        cfg.evaluation["initial_fatigue"], subjects, action_repeat=cfg.action_repeat)
 
 
-def _unwrap_adapter(venv: VecEnv) -> KneeSB3VecEnv:
-    while not isinstance(venv, KneeSB3VecEnv):
+def _unwrap_adapter(venv: VecEnv) -> FesSB3VecEnv:
+    while not isinstance(venv, FesSB3VecEnv):
         venv = venv.venv
     return venv
+
+
+EVAL_METRICS = {
+    "knee": ("rmse_deg", "final_fatigue", "fes_share", "n_terminated"),
+    "cycle": ("cadence_rmse_rpm", "rider_power_W", "motor_energy_J", "final_fatigue", "fes_share", "n_terminated"),
+}
+"""Per plant kind: the metrics of :func:`evaluate` that ``eval.csv`` and the logger record."""
+TRACKING_METRIC = {"knee": "rmse_deg", "cycle": "cadence_rmse_rpm"}
 
 
 def evaluate(model: BaseAlgorithm, venv: VecEnv, seed: int) -> dict[str, Any]:
     """One deterministic episode per sub-env of ``venv``; tracking and actuation metrics.
 
-    RMSE is over the task's steady-state window (clipped to the episode; the whole episode if
-    the window starts after it ends). ``fes_share`` is ``sum|tau_fes| / (sum|tau_fes| + sum|tau_motor|)``.
-    The plant's true fatigue is read here for the *metric* only, never by the controller.
+    Every env step counts (also inside a decision interval); ``window`` is the task's steady-state
+    window (clipped to the episode; the whole episode if the window starts after it ends).
+
+    * knee: ``rmse_deg`` over the window; ``fes_share = sum|tau_fes| / (sum|tau_fes| + sum|tau_motor|)``.
+    * cycle: ``cadence_rmse_rpm`` and the mean ``rider_power_W`` over the window, ``motor_energy_J``
+      (electrical energy the motor draws, ``integral max(P_motor, 0) dt``, whole episode) and, in
+      allocation mode, ``fes_share`` (the mean commanded FES share while stimulation is enabled;
+      NaN in direct mode).
+
+    ``final_fatigue`` is the plant's true fatigue at the end (mean over the muscles): it is read
+    here for the *metric* only, never by the controller.
     """
     adapter = _unwrap_adapter(venv)
+    kind = plant_kind(adapter.env_id)
     task = adapter.native.config.task_obj
     lo, hi = task.ss_window
     if lo >= task.duration:
         lo = 0.0
     n = adapter.num_envs
+    dt = float(adapter.native.config.dt)
     venv.seed(seed)
     obs = venv.reset()
     active = np.ones(n, dtype=bool)
     ret, sq, cnt = np.zeros(n), np.zeros(n), np.zeros(n)
-    fes, motor = np.zeros(n), np.zeros(n)
+    a1, a2, share, share_cnt = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
     final_mu, terminated = np.full(n, np.nan), np.zeros(n, dtype=bool)
-    while active.any():
-        action, _ = model.predict(obs, deterministic=True)
-        obs, reward, dones, infos = venv.step(action)
-        info = adapter.step_info
-        ret += np.where(active, reward, 0.0)
-        window = active & (info["time"] >= lo) & (info["time"] <= hi)
-        sq += np.where(window, info["error"] ** 2, 0.0)
-        cnt += window
-        fes += np.where(active, np.abs(info["fes_torque"]), 0.0)
-        motor += np.where(active, np.abs(info["motor_torque"]), 0.0)
-        ending = active & dones
-        final_mu = np.where(ending, info["fatigue"], final_mu)
-        terminated |= ending & np.array(["TimeLimit.truncated" in i and not i["TimeLimit.truncated"]
-                                         for i in infos])
-        active &= ~dones
-    rmse = np.degrees(np.sqrt(sq / np.maximum(cnt, 1)))
+    adapter.record_steps = True
+    try:
+        while active.any():
+            action, _ = model.predict(obs, deterministic=True)
+            obs, reward, dones, infos = venv.step(action)
+            ret += np.where(active, reward, 0.0)
+            for info, alloc, _, counts in adapter.env_steps:
+                live = active & counts
+                window = live & (info["time"] >= lo) & (info["time"] <= hi)
+                cnt += window
+                if kind == "knee":
+                    sq += np.where(window, info["error"] ** 2, 0.0)
+                    a1 += np.where(live, np.abs(info["fes_torque"]), 0.0)
+                    a2 += np.where(live, np.abs(info["motor_torque"]), 0.0)
+                    mu = info["fatigue"]
+                else:
+                    sq += np.where(window, info["cadence_error_rpm"] ** 2, 0.0)
+                    a1 += np.where(window, info["rider_power_W"], 0.0)
+                    a2 += np.where(live, np.maximum(info["motor_power_W"], 0.0) * dt, 0.0)
+                    if alloc:
+                        fes_on = live & info["fes_enabled"]
+                        share += np.where(fes_on, alloc["fes_share"], 0.0)
+                        share_cnt += fes_on
+                    mu = np.mean(info["fatigue"], axis=1)
+                final_mu = np.where(live, mu, final_mu)
+            ending = active & dones
+            terminated |= ending & np.array(["TimeLimit.truncated" in i and not i["TimeLimit.truncated"]
+                                             for i in infos])
+            active &= ~dones
+    finally:
+        adapter.record_steps = False
+        adapter.env_steps = []
+    rmse = np.sqrt(sq / np.maximum(cnt, 1))
     rmse[cnt == 0] = np.nan
-    total = fes + motor
-    return {
-        "mean_reward": float(ret.mean()),
-        "rmse_deg": float(np.nanmean(rmse)) if np.isfinite(rmse).any() else math.nan,
-        "final_fatigue": float(final_mu.mean()),
-        "fes_share": float(np.sum(fes) / np.sum(total)) if total.sum() > 0 else 0.0,
-        "n_terminated": int(terminated.sum()),
-        "per_subject_rmse_deg": [float(v) for v in rmse],
-        "subjects": [str(s) for s in adapter.step_info["subject"]],
-    }
+    out: dict[str, Any] = {"mean_reward": float(ret.mean())}
+    tracking = TRACKING_METRIC[kind]
+    out[tracking] = float(np.nanmean(rmse)) if np.isfinite(rmse).any() else math.nan
+    if kind == "knee":
+        total = a1 + a2
+        out["fes_share"] = float(np.sum(a1) / np.sum(total)) if total.sum() > 0 else 0.0
+    else:
+        out["rider_power_W"] = float(np.mean(a1 / np.maximum(cnt, 1)))
+        out["motor_energy_J"] = float(a2.mean())
+        out["fes_share"] = float(share.sum() / share_cnt.sum()) if share_cnt.sum() > 0 else math.nan
+    out["final_fatigue"] = float(final_mu.mean())
+    out["n_terminated"] = int(terminated.sum())
+    out[f"per_subject_{tracking}"] = [float(v) for v in rmse]
+    out["subjects"] = [str(s) for s in adapter.step_info["subject"]]
+    return out
 
 
 # --- callbacks ----------------------------------------------------------------------------
@@ -189,11 +260,10 @@ class ProgressCallback(BaseCallback):
 class HeldOutEvalCallback(BaseCallback):
     """Every ``freq`` timesteps: :func:`evaluate` on held-out subjects, log, keep the best model."""
 
-    FIELDS = ("timesteps", "mean_reward", "rmse_deg", "final_fatigue", "fes_share", "n_terminated")
-
     def __init__(self, eval_venv: VecEnv, freq: int, seed: int, out_dir: Path) -> None:
         super().__init__()
         self.eval_venv, self.freq, self.seed, self.out_dir = eval_venv, freq, seed, out_dir
+        self.FIELDS = ("timesteps", "mean_reward", *EVAL_METRICS[plant_kind(_unwrap_adapter(eval_venv).env_id)])
         self.best = -math.inf
         self._last = 0
         self.last_result: Optional[dict] = None
@@ -392,11 +462,13 @@ def train(config: ConfigLike, out_dir: Union[str, Path], *, seed: Optional[int] 
         "env_id": cfg.env_id,
         "mode": cfg.mode,
         "n_envs": cfg.n_envs,
+        "action_repeat": cfg.action_repeat,
         "n_timesteps": cfg.n_timesteps,
         "timesteps": int(model.num_timesteps),
         "timesteps_this_run": int(steps),
         "wall_s": wall,
         "steps_per_s": steps / wall if wall > 0 else math.nan,
+        "env_steps_per_s": steps * cfg.action_repeat / wall if wall > 0 else math.nan,
         "resumed_from": str(resume_from[0]) if resume_from is not None else None,
         "torch_threads": cfg.torch_threads,
         "final_evaluation": final_eval,
@@ -451,7 +523,7 @@ def _read_progress(out_dir: Path) -> list[dict[str, str]]:
 
 
 def plot_curves(out_dir: Union[str, Path]) -> Optional[Path]:
-    """``training_curves.png``: training episode return and held-out reward / RMSE over timesteps."""
+    """``training_curves.png``: training episode return and held-out reward / tracking RMSE over timesteps."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -472,10 +544,12 @@ def plot_curves(out_dir: Union[str, Path]) -> Optional[Path]:
             ax1.plot(x, y, marker="." if len(x) < 30 else None, label=label)
     ax1.set_ylabel("episode return")
     ax1.legend(loc="best")
-    x, y = series("eval/rmse_deg")
+    labels = {"eval/rmse_deg": "held-out tracking RMSE (deg)", "eval/cadence_rmse_rpm": "held-out cadence RMSE (RPM)"}
+    key = next((k for k in labels if any(r.get(k) not in (None, "") for r in rows)), "eval/rmse_deg")
+    x, y = series(key)
     if x:
         ax2.plot(x, y, marker=".", color="C1")
-    ax2.set_ylabel("held-out tracking RMSE (deg)")
+    ax2.set_ylabel(labels[key])
     ax2.set_xlabel("timesteps")
     fig.tight_layout()
     path = out_dir / "training_curves.png"

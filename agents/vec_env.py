@@ -1,6 +1,7 @@
-"""Stable-Baselines3 ``VecEnv`` over the native batched knee env, with same-step autoreset.
+"""Stable-Baselines3 ``VecEnv`` over the native batched knee and cycle envs, with same-step autoreset.
 
-The native :class:`fes_gym.envs.knee_vector.KneeVectorEnv` autoresets ``NEXT_STEP`` (the step after
+The native vector envs (:class:`fes_gym.envs.knee_vector.KneeVectorEnv`,
+:class:`fes_gym.envs.cycle_vector.CycleVectorEnv`) autoreset ``NEXT_STEP`` (the step after
 an episode ends resets that sub-env and ignores its action). SB3 expects the ``SAME_STEP``
 convention of its ``DummyVecEnv``: the step that ends an episode already returns the first
 observation of the next one, with the last observation in ``info["terminal_observation"]`` and
@@ -8,18 +9,31 @@ observation of the next one, with the last observation in ``info["terminal_obser
 resets finished sub-envs inside the same ``step_wait`` (``KneeVectorEnv.reset_at``, which also
 clears the pending-autoreset flag), so no step is lost and every action acts on the plant.
 
+Decision interval (``action_repeat = n``): the agent decides every ``n`` env steps and its action
+is held over them (e.g. ``n = 10`` on the 500 Hz cycle: the agent acts at 50 Hz). In allocation
+mode the held action is the FES share and the allocator still runs every env step (cadence loop,
+observers and split at 500 Hz). The reward of a decision is the sum of the env's rewards over its
+steps. A sub-env whose episode ends inside a decision reports the end at once (``terminal_observation``
+is the observation at its last step) and is reset at once; for the rest of that decision it runs
+its new episode under the idle action (allocation: share 0, the cadence loop with the motor alone;
+direct: no stimulation, motor off) and the agent's first decision there sees the state that
+follows. Those few steps' rewards belong to no decision and are dropped. With an episode length a
+multiple of ``n`` (validated) this only happens after a termination.
+
 Sub-env ``j`` seeded with ``s`` (``venv.seed(s)``, SB3's convention ``s + j``) follows a single
-env ``reset(seed=s + j)`` wrapped the same way (:class:`RandomInitialFatigue`,
-:class:`~agents.allocation.AllocationWrapper`) step for step.
+env ``reset(seed=s + j)`` wrapped the same way (:func:`make_single_env`: :class:`RandomInitialFatigue`,
+the allocation wrapper, :class:`ActionRepeat`) step for step, as long as no episode ends inside a
+decision.
 
 Per-episode options: a random initial fatigue ``mu0 ~ U(low, high)`` (drawn from a per-sub-env
 generator seeded from the sub-env's seed, separate from the env's own ``np_random``) and, for
 evaluation, a fixed subject per sub-env (``subjects``).
 
 ``infos`` per sub-env hold only what SB3 reads (``terminal_observation``, ``TimeLimit.truncated``,
-``termination_reason`` when terminated); the native env's full info of the last step (before the
-same-step resets) or reset, arrays over the batch, is :attr:`KneeSB3VecEnv.step_info`, and the allocation diagnostics
-of the last step are :attr:`KneeSB3VecEnv.allocation_info`.
+``termination_reason`` when terminated); the native env's full info of the last env step (before the
+same-step resets) or reset, arrays over the batch, is :attr:`FesSB3VecEnv.step_info`, and the allocation diagnostics
+of the last env step are :attr:`FesSB3VecEnv.allocation_info`. With ``record_steps = True`` the adapter
+also keeps every env step of the last decision in :attr:`FesSB3VecEnv.env_steps` (for evaluation).
 """
 
 from __future__ import annotations
@@ -31,12 +45,14 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
 import fes_gym  # noqa: F401  (registers the envs)
+from fes_gym.envs.cycle_vector import CycleVectorEnv
 from fes_gym.envs.knee_vector import KneeVectorEnv
 from fes_gym.errors import ConfigError
 
-from .allocation import AllocationConfig, TorqueAllocator
+from .allocation import AnyAllocationConfig, make_allocator
 
 FatigueSpec = Union[None, float, Sequence[float]]
+MAX_ACTION_REPEAT = 1000
 _FATIGUE_STREAM = 0x5EED_FA71  # separates the fatigue draws from the env's own seed stream
 
 
@@ -85,45 +101,77 @@ class RandomInitialFatigue(gym.Wrapper):
         return self.env.reset(seed=seed, options=options)
 
 
-class KneeSB3VecEnv(VecEnv):
-    """SB3 ``VecEnv`` of ``num_envs`` knee episodes in direct or allocation mode.
+def check_action_repeat(value: Any, where: str = "action_repeat") -> int:
+    """``action_repeat`` must be an integer in [1, MAX_ACTION_REPEAT]."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 1 <= value <= MAX_ACTION_REPEAT:
+        raise ConfigError(f"{where} must be an integer in [1, {MAX_ACTION_REPEAT}] (env steps per agent decision), "
+                          f"got {value!r}")
+    return int(value)
+
+
+def idle_action(action_space: Any, description: Any, allocation: bool) -> np.ndarray:
+    """The action of a sub-env between an episode end and the next decision (module docstring)."""
+    if allocation:
+        return -np.ones(action_space.shape, dtype=np.float32)  # FES share 0
+    return np.array([-1.0 if a.kind == "stimulation" else 0.0 for a in description.actuators], dtype=np.float32)
+
+
+class FesSB3VecEnv(VecEnv):
+    """SB3 ``VecEnv`` of ``num_envs`` knee or cycle episodes in direct or allocation mode.
 
     Args:
-        env_id: ``fes_gym/KneeFES-v0`` or ``fes_gym/KneeHybrid-v0``.
+        env_id: ``fes_gym/KneeFES-v0``, ``fes_gym/KneeHybrid-v0``, ``fes_gym/Cycle-v0`` or
+            ``fes_gym/SplitCrankCycle-v0`` (direct mode only).
         num_envs: batch size.
-        env_kwargs: keyword arguments of the env (``subject`` may be a
-            :class:`~fes_gym.subjects.SubjectSampler` for per-episode subjects).
-        allocation: allocation-mode settings; ``None`` is direct mode.
+        env_kwargs: keyword arguments of the env (``subject`` may be a callable ``rng -> subject``
+            such as a :class:`~fes_gym.subjects.SubjectSampler` for per-episode subjects).
+        allocation: allocation-mode settings (:class:`~agents.allocation.AllocationConfig` for the
+            knee, :class:`~agents.cycle_allocation.CycleAllocationConfig` for the cycle); ``None``
+            is direct mode.
         initial_fatigue: ``None`` (the env's ``initial_fatigue``), a value or ``[low, high]``.
         subjects: one fixed subject per sub-env (evaluation on held-out subjects).
+        action_repeat: env steps per agent decision (module docstring).
     """
 
     def __init__(self, env_id: str, num_envs: int = 1, env_kwargs: Optional[dict] = None,
-                 allocation: Optional[AllocationConfig] = None, initial_fatigue: FatigueSpec = None,
-                 subjects: Optional[Sequence[Any]] = None) -> None:
+                 allocation: Optional[AnyAllocationConfig] = None, initial_fatigue: FatigueSpec = None,
+                 subjects: Optional[Sequence[Any]] = None, action_repeat: int = 1) -> None:
         native = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
                               **dict(env_kwargs or {})).unwrapped
-        if not isinstance(native, KneeVectorEnv):
-            raise ConfigError(f"env_id {env_id!r}: the SB3 adapter supports the native knee vector envs only")
+        if not isinstance(native, (KneeVectorEnv, CycleVectorEnv)):
+            raise ConfigError(f"env_id {env_id!r}: the SB3 adapter supports the native knee and cycle vector envs only")
+        if isinstance(native, CycleVectorEnv):
+            native.reset()  # its reset_at needs one reset first; reset() below reseeds and redraws
         self.native = native
         self.env_id = env_id
+        self.action_repeat = check_action_repeat(action_repeat)
+        n_steps = len(native.config.time_grid()) - 1
+        if n_steps % self.action_repeat:
+            raise ConfigError(f"action_repeat {self.action_repeat} must divide the episode's {n_steps} env steps "
+                              "(choose duration or action_repeat accordingly)")
         self.fatigue_bounds = parse_initial_fatigue(initial_fatigue)
         if subjects is not None and len(subjects) != num_envs:
             raise ConfigError(f"subjects: got {len(subjects)} subjects for {num_envs} envs")
         self.subjects = list(subjects) if subjects is not None else None
-        self.allocator = (TorqueAllocator(allocation, native.description, num_envs)
-                          if allocation is not None else None)
+        self.allocator = make_allocator(allocation, native.description, num_envs) if allocation is not None else None
         if self.allocator is not None:
             obs_space = self.allocator.observation_space(native.single_observation_space)
             act_space = self.allocator.action_space
         else:
             obs_space, act_space = native.single_observation_space, native.single_action_space
+        self.idle_action = idle_action(act_space, native.description, self.allocator is not None)
         self.render_mode = None
         super().__init__(num_envs, obs_space, act_space)
         self._fatigue_rngs = [fatigue_rng(None) for _ in range(num_envs)]
         self._actions: Optional[np.ndarray] = None
         self.step_info: dict[str, Any] = {}
         self.allocation_info: dict[str, np.ndarray] = {}
+        self.record_steps = False
+        """Keep every env step of a decision in :attr:`env_steps` (evaluation)."""
+        self.env_steps: list[tuple[dict[str, Any], dict[str, np.ndarray], np.ndarray, np.ndarray]] = []
+        """With :attr:`record_steps`: per env step of the last decision ``(info, allocation_info,
+        reward, counts)``; ``counts`` marks the sub-envs whose step belongs to the decision's
+        episode (not to an episode begun inside the decision)."""
 
     @property
     def description(self) -> Any:
@@ -141,7 +189,7 @@ class KneeSB3VecEnv(VecEnv):
 
     def reset(self) -> np.ndarray:
         if any(self._options):
-            raise NotImplementedError("KneeSB3VecEnv takes its reset options from its constructor")
+            raise NotImplementedError("FesSB3VecEnv takes its reset options from its constructor")
         seeds = self._seeds
         reseed = seeds[0] is not None
         if reseed:
@@ -157,28 +205,40 @@ class KneeSB3VecEnv(VecEnv):
         self._actions = np.asarray(actions)
 
     def step_wait(self):
-        if self.allocator is not None:
-            env_actions, self.allocation_info = self.allocator.command(self._actions)
-        else:
-            env_actions = self._actions
-        obs, reward, terminated, truncated, info = self.native.step(env_actions)
-        self.step_info = info
-        if self.allocator is not None:
-            obs = self.allocator.update(obs, info)
-        dones = terminated | truncated
-        infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
-        ended = np.flatnonzero(dones)
-        for j in ended:
-            infos[j]["terminal_observation"] = obs[j].copy()
-            infos[j]["TimeLimit.truncated"] = bool(truncated[j] and not terminated[j])
-            if terminated[j]:
-                infos[j]["termination_reason"] = info["termination_reason"][j]
-        if len(ended):
-            new_obs, new_info = self.native.reset_at(ended, [self._reset_options(j) for j in ended])
+        held = np.array(self._actions).reshape(self.num_envs, -1)  # a copy in the agent's dtype
+        n = self.num_envs
+        rewards = np.zeros(n)
+        dones = np.zeros(n, dtype=bool)
+        infos: list[dict[str, Any]] = [{} for _ in range(n)]
+        self.env_steps = []
+        for _ in range(self.action_repeat):
             if self.allocator is not None:
-                new_obs = self.allocator.start(new_obs, new_info, ended)
-            obs[ended] = new_obs[ended]
-        return obs, reward.astype(np.float32), dones, infos
+                env_actions, self.allocation_info = self.allocator.command(held)
+            else:
+                env_actions = held
+            obs, reward, terminated, truncated, info = self.native.step(env_actions)
+            self.step_info = info
+            if self.allocator is not None:
+                obs = self.allocator.update(obs, info)
+            counts = ~dones
+            rewards += np.where(counts, reward, 0.0)
+            if self.record_steps:
+                self.env_steps.append((info, self.allocation_info, reward, counts))
+            ending = terminated | truncated
+            for j in np.flatnonzero(ending & counts):
+                infos[j]["terminal_observation"] = obs[j].copy()
+                infos[j]["TimeLimit.truncated"] = bool(truncated[j] and not terminated[j])
+                if terminated[j]:
+                    infos[j]["termination_reason"] = info["termination_reason"][j]
+            dones |= ending
+            ended = np.flatnonzero(ending)
+            if len(ended):
+                new_obs, new_info = self.native.reset_at(ended, [self._reset_options(j) for j in ended])
+                if self.allocator is not None:
+                    new_obs = self.allocator.start(new_obs, new_info, ended)
+                obs[ended] = new_obs[ended]
+                held[ended] = self.idle_action
+        return obs, rewards.astype(np.float32), dones, infos
 
     def close(self) -> None:
         self.native.close()
@@ -195,26 +255,54 @@ class KneeSB3VecEnv(VecEnv):
         return [value for _ in self._indices(indices)]
 
     def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
-        raise NotImplementedError("KneeSB3VecEnv: sub-envs share one native env; set attributes on .native")
+        raise NotImplementedError("FesSB3VecEnv: sub-envs share one native env; set attributes on .native")
 
     def env_method(self, method_name: str, *method_args, indices: Any = None, **method_kwargs) -> list[Any]:
-        raise NotImplementedError("KneeSB3VecEnv: sub-envs share one native env; call methods on .native")
+        raise NotImplementedError("FesSB3VecEnv: sub-envs share one native env; call methods on .native")
 
     def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
         return [False for _ in self._indices(indices)]
 
 
-def make_single_env(env_id: str, env_kwargs: Optional[dict] = None, allocation: Optional[AllocationConfig] = None,
-                    initial_fatigue: FatigueSpec = None) -> gym.Env:
-    """The single-env equivalent of one :class:`KneeSB3VecEnv` sub-env (for tests and inspection)."""
-    from .allocation import AllocationWrapper
+KneeSB3VecEnv = FesSB3VecEnv
+"""The adapter's earlier name (it served the knee envs only)."""
+
+
+class ActionRepeat(gym.Wrapper):
+    """Single-env twin of the adapter's decision interval: each action is held for ``n`` env steps.
+
+    The reward is the sum over the steps; the info is the last step's. The episode's end stops the
+    repeat (the caller resets).
+    """
+
+    def __init__(self, env: gym.Env, n: int) -> None:
+        super().__init__(env)
+        self.n = check_action_repeat(n)
+
+    def step(self, action: Any):
+        total = 0.0
+        for _ in range(self.n):
+            obs, reward, terminated, truncated, info = self.env.step(action)
+            total += reward
+            if terminated or truncated:
+                break
+        return obs, total, terminated, truncated, info
+
+
+def make_single_env(env_id: str, env_kwargs: Optional[dict] = None, allocation: Optional[AnyAllocationConfig] = None,
+                    initial_fatigue: FatigueSpec = None, action_repeat: int = 1) -> gym.Env:
+    """The single-env equivalent of one :class:`FesSB3VecEnv` sub-env (for tests and inspection)."""
+    from .allocation import make_allocation_wrapper
 
     env = gym.make(env_id, **dict(env_kwargs or {}))
     if parse_initial_fatigue(initial_fatigue) is not None:
         env = RandomInitialFatigue(env, initial_fatigue)
     if allocation is not None:
-        env = AllocationWrapper(env, allocation)
+        env = make_allocation_wrapper(env, allocation)
+    if action_repeat != 1:
+        env = ActionRepeat(env, action_repeat)
     return env
 
 
-__all__ = ["KneeSB3VecEnv", "RandomInitialFatigue", "make_single_env", "parse_initial_fatigue"]
+__all__ = ["ActionRepeat", "FesSB3VecEnv", "KneeSB3VecEnv", "RandomInitialFatigue", "make_single_env",
+           "parse_initial_fatigue"]
