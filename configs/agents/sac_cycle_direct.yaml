@@ -1,0 +1,46 @@
+# SAC drives the six pulse widths and the motor current of fes_gym/Cycle-v0 directly (direct
+# mode, as ppo_cycle_direct.yaml: task cycle_power, agent at 50 Hz with action_repeat 10, the
+# stimulator gating with the regions, riders cousin2019/AB or /SCI per episode with a random
+# initial fatigue, 60 s training episodes, full 180 s held-out evaluation, the env's reward).
+#
+# Budget: measured ~190 decisions/s once the updates run (4 sub-envs, train_freq 1,
+# gradient_steps 1; fes-gym train --n-timesteps 5000 with learning_starts 1000, shared 2-core
+# machine, load ~2), so 150k decisions take ~14 min plus the held-out evaluations (~35 s each).
+# Untrained here: provided, not shipped.
+env_id: fes_gym/Cycle-v0
+algo: sac
+policy: MlpPolicy
+n_timesteps: 150000
+n_envs: 4
+seed: 0
+mode: direct
+action_repeat: 10
+env_kwargs:
+  task: cycle_power
+train_env_kwargs:
+  duration: 60.0
+domain_randomization:
+  subjects:
+    choice: [cousin2019/AB, cousin2019/SCI]
+  initial_fatigue: [0.5, 1.0]
+normalize:
+  norm_obs: true
+  norm_reward: true
+evaluation:
+  freq: 50000
+  subjects: [cousin2019/AB, cousin2019/SCI]
+  seed: 20191
+  initial_fatigue: 1.0
+checkpoint_freq: 100000
+torch_threads: 1
+learning_rate: 3.0e-4
+buffer_size: 150000
+learning_starts: 5000
+batch_size: 256
+tau: 0.005
+gamma: 0.99
+train_freq: 1
+gradient_steps: 1
+ent_coef: auto
+policy_kwargs:
+  net_arch: [64, 64]
