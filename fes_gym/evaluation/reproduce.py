@@ -33,7 +33,8 @@ The ``paper`` section of an experiment config::
           approx: false                                 # the printed value is read off a figure or prose
           kind: experiment                              # optional, overrides the section's
           ref: Table 4.1                                # optional table/figure of this number
-          acceptance: {op: "<", value: 2, subjects: [kirsch2016/P1]}   # optional check (default: all subjects)
+          acceptance: {op: "<", value: 2, subjects: [kirsch2016/P1]}   # optional check (default: all subjects;
+                                                                       # op: < <= > >= or abs<, |ours| < value)
           note: why ours differs                        # required
         - quantity: FES-only / DCA SS-RMS
           ratio: [fes_only, dca]                        # ours = value of row a / value of row b, per subject
@@ -119,7 +120,9 @@ PARTS: tuple[ReproductionPart, ...] = (
 KINDS = ("experiment", "simulation")
 OPERATORS: dict[str, Callable[[float, float], bool]] = {
     "<": lambda a, b: a < b, "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b,
+    "abs<": lambda a, b: abs(a) < b,
 }
+"""Acceptance operators: ``ours op value``; ``abs<`` is ``|ours| < value`` (a mean error near zero)."""
 DERIVED_METRICS: dict[str, str] = {
     "switches_to_motor": "number of FES -> motor switches (policy stats 'modes', ch. 5 switching)",
     "switches_to_fes": "number of motor -> FES switches (policy stats 'modes')",
@@ -146,6 +149,8 @@ class Acceptance:
         return {"op": self.op, "value": self.value, **({"subjects": list(self.subjects)} if self.subjects else {})}
 
     def describe(self) -> str:
+        if self.op == "abs<":
+            return f"|value| < {format_value(self.value)}"
         return f"{self.op} {format_value(self.value)}"
 
 
