@@ -45,10 +45,12 @@ def _list_lines(section: str) -> list[str]:
         return [f"  {sid:24s} {(load_subject(sid).description.strip().splitlines() or [''])[0]}"
                 for sid in list_subjects()]
     if section == "tasks":
-        from .tasks import KNEE_TASKS
+        from .tasks import CYCLE_TASKS, KNEE_TASKS
 
-        return [f"  {name:24s} {task.duration:g} s, ch. {task.chapter}{' (hybrid only)' if task.hybrid_only else ''}"
-                for name, task in KNEE_TASKS.items()]
+        lines = [f"  {name:24s} knee, {task.duration:g} s, seed 000 ch. {task.chapter}"
+                 f"{' (hybrid only)' if task.hybrid_only else ''}" for name, task in KNEE_TASKS.items()]
+        return lines + [f"  {name:24s} cycle, {task.duration:g} s, seed 001 ch. {task.chapter}"
+                        for name, task in CYCLE_TASKS.items()]
     if section == "policies":
         from baselines import POLICIES, policy_class
 
@@ -68,9 +70,10 @@ def _list_lines(section: str) -> list[str]:
         lines += [f"  {prefix + ':PATH':24s} trained agent, loaded by {getattr(loader, '__module__', '?')}"
                   for prefix, loader in sorted(POLICY_PREFIXES.items())]
         return lines
-    from .evaluation.metrics import METRICS
+    from .evaluation.metrics import METRICS_BY_KIND
 
-    return [f"  {name:24s} {_first_line(fn)}" for name, fn in METRICS.items()]
+    return [f"  {name:24s} [{kind}] {_first_line(fn)}"
+            for kind, metrics in METRICS_BY_KIND.items() for name, fn in metrics.items()]
 
 
 def cmd_list(args: argparse.Namespace) -> int:
@@ -203,14 +206,14 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
     p.set_defaults(func=cmd_evaluate)
 
-    p = sub.add_parser("benchmark", help="the paper controllers on the knee tasks (configs/benchmark.yaml)")
+    p = sub.add_parser("benchmark", help="the paper controllers on the knee tasks (configs/benchmark.yaml; cycling: --config configs/benchmark_cycle.yaml)")
     p.add_argument("--config", help="benchmark config (default: configs/benchmark.yaml)")
     p.add_argument("--out", help="output folder (default: results/benchmark[-quick])")
     p.add_argument("--quick", action="store_true", help="shortened episodes (each sweep's quick overrides)")
     _common(p, plots=False)
     p.set_defaults(func=cmd_benchmark)
 
-    p = sub.add_parser("reproduce", help="the dissertation's knee experiments beside its numbers (REPRODUCTION.md)")
+    p = sub.add_parser("reproduce", help="the dissertations' knee and cycling experiments beside their numbers (REPRODUCTION.md)")
     p.add_argument("--only", nargs="+", metavar="NAME",
                    help="experiments to run (config file stems); the report still covers all, from stored runs")
     p.add_argument("--out", help="results folder (default: results/reproduce)")
