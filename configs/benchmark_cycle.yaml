@@ -8,7 +8,8 @@ description: >
   Seed 001 (Cousin 2019) cycling controllers on fes_gym/Cycle-v0 and SplitCrankCycle-v0, riders
   cousin2019/AB and cousin2019/SCI: ch. 3 cadence and power tracking (Controllers A, B, C), ch. 4
   admittance with low / medium / high damping, ch. 5 split-crank adaptive admittance with and
-  without adaptation, ch. 6 neuroadaptive admittance with and without feedforward. A zero policy
+  without adaptation, ch. 6 neuroadaptive admittance with and without feedforward; the shipped PPO
+  allocation agent (models/ppo_cycle_allocation) beside Controllers A-C. A zero policy
   (passive rider, no motor) is the floor of each coupled-crank task.
 seeds: [0]
 sweeps:
@@ -20,6 +21,7 @@ sweeps:
       - {name: cadence_power_a, label: A}
       - {name: cadence_power_b, label: B}
       - {name: cadence_power_c, label: C}
+      - {name: "ppo:models/ppo_cycle_allocation", label: PPO allocation}
       - zero
     quick: {env_kwargs: {duration: 40.0}}
   - name: ch4_admittance
