@@ -9,6 +9,7 @@ from typing import Any, Callable, Mapping, Optional
 import numpy as np
 
 from ..errors import ConfigError
+from ._checks import check_timing_and_reward
 from ..plants.cycle import DEFAULT_REGION_FRACTION, DEFAULT_T_LEAD, MUSCLES, PW_LIMIT, CyclePlant
 from ..subjects import Subject, load_subject
 from ..tasks.cycle import RPM, CycleTask, make_cycle_task
@@ -76,26 +77,14 @@ class CycleConfig:
             if self.fixed_subject.plant != "cycle":
                 raise ConfigError(f"subject: {self.fixed_subject.id!r} is a {self.fixed_subject.plant!r} subject; "
                                   "the cycle needs plant 'cycle' (e.g. 'cousin2019/AB', 'cousin2019/SCI')")
-        if self.duration is not None and not (isinstance(self.duration, (int, float)) and self.duration > 0):
-            raise ConfigError(f"duration must be a positive number of seconds, got {self.duration!r}")
+        self.weights = check_timing_and_reward(self.duration, self.dt, 0.05, self.substeps, self.observe,
+                                               self.reward_weights, REWARD_TERMS, DEFAULT_REWARD_WEIGHTS)
         try:
             self.task_obj = make_cycle_task(self.task, self.duration)
         except ValueError as exc:
             raise ConfigError(str(exc)) from exc
         if self.task_obj.split and not self.split:
             raise ConfigError(f"task {self.task_obj.name!r} needs the split crank: use fes_gym/SplitCrankCycle-v0")
-        if not (isinstance(self.dt, (int, float)) and 1e-4 <= self.dt <= 0.05):
-            raise ConfigError(f"dt must be in [0.0001, 0.05] s, got {self.dt!r}")
-        if not (isinstance(self.substeps, int) and 1 <= self.substeps <= 100):
-            raise ConfigError(f"substeps must be an integer in [1, 100], got {self.substeps!r}")
-        if self.observe not in ("measured", "full"):
-            raise ConfigError(f"observe must be 'measured' or 'full', got {self.observe!r}")
-        unknown = sorted(set(self.reward_weights) - set(REWARD_TERMS))
-        if unknown:
-            raise ConfigError(f"reward_weights: unknown term(s) {unknown}; allowed: {list(REWARD_TERMS)}")
-        self.weights = {**DEFAULT_REWARD_WEIGHTS, **{k: float(v) for k, v in self.reward_weights.items()}}
-        if any(not (math.isfinite(w) and w >= 0) for w in self.weights.values()):
-            raise ConfigError(f"reward_weights must be finite and >= 0, got {self.weights}")
         pw = np.broadcast_to(np.asarray(self.pw_max, dtype=float), (6,)) if np.ndim(self.pw_max) == 0 \
             else np.asarray(self.pw_max, dtype=float)
         if pw.shape != (6,) or not np.all((pw > 0) & (pw <= PW_LIMIT)):

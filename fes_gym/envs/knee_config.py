@@ -9,6 +9,7 @@ from typing import Any, Callable, Mapping, Optional
 import numpy as np
 
 from ..errors import ConfigError
+from ._checks import check_timing_and_reward
 from ..plants.knee import DEFAULT_K_M, KneePlant
 from ..subjects import Subject, load_subject
 from ..tasks import AddedLoad, Impulse, Task, make_task
@@ -65,26 +66,14 @@ class KneeConfig:
                 self.fixed_subject = load_subject(self.subject)
             except ValueError as exc:
                 raise ConfigError(f"subject: {exc}") from exc
-        if self.duration is not None and not (isinstance(self.duration, (int, float)) and self.duration > 0):
-            raise ConfigError(f"duration must be a positive number of seconds, got {self.duration!r}")
+        self.weights = check_timing_and_reward(self.duration, self.dt, 0.1, self.substeps, self.observe,
+                                               self.reward_weights, REWARD_TERMS, DEFAULT_REWARD_WEIGHTS)
         try:
             self.task_obj = make_task(self.task, self.duration)
         except ValueError as exc:
             raise ConfigError(str(exc)) from exc
         if self.task_obj.hybrid_only and not self.hybrid:
             raise ConfigError(f"task {self.task_obj.name!r} needs the knee motor: use fes_gym/KneeHybrid-v0")
-        if not (isinstance(self.dt, (int, float)) and 1e-4 <= self.dt <= 0.1):
-            raise ConfigError(f"dt must be in [0.0001, 0.1] s, got {self.dt!r}")
-        if not (isinstance(self.substeps, int) and 1 <= self.substeps <= 100):
-            raise ConfigError(f"substeps must be an integer in [1, 100], got {self.substeps!r}")
-        if self.observe not in ("measured", "full"):
-            raise ConfigError(f"observe must be 'measured' or 'full', got {self.observe!r}")
-        unknown = sorted(set(self.reward_weights) - set(REWARD_TERMS))
-        if unknown:
-            raise ConfigError(f"reward_weights: unknown term(s) {unknown}; allowed: {list(REWARD_TERMS)}")
-        self.weights = {**DEFAULT_REWARD_WEIGHTS, **{k: float(v) for k, v in self.reward_weights.items()}}
-        if any(not (math.isfinite(w) and w >= 0) for w in self.weights.values()):
-            raise ConfigError(f"reward_weights must be finite and >= 0, got {self.weights}")
         self.extra_disturbance = self._parse_disturbance(self.disturbance)
         self.load = self.task_obj.added_load
         if self.added_load is not None and not isinstance(self.added_load, AddedLoad):
