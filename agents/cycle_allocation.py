@@ -17,10 +17,14 @@ that the integral term stays within ``+-integral_limit`` N m, anti-windup):
   A/C's motor gains of seed 001 sec. 3.3.2 written as a PI: ``k1 e2`` with ``e2 = e1_dot + alpha e1``
   (3-2) and ``e1 = q_d - q`` gives ``kp = k1 = 15``, ``ki = k1 alpha = 90`` for ``alpha = 6``
   (``baselines/cadence_power.py`` found the stiff ``k1 = 15`` necessary on the simulated rider).
-* ``"inverse_dynamics"``: (2-1) solved for the actuator torque with the model's ``M, V, G, P, b_c``
-  (muscle torques left out, they are what the split supplies):
+* ``"inverse_dynamics"`` (default): (2-1) solved for the actuator torque with the model's ``M, V,
+  G, P, b_c`` (muscle torques left out, they are what the split supplies):
   ``tau_d = M(q) v + V(q, q_dot) q_dot + G(q) + P(q, q_dot) + b_c q_dot`` with
-  ``v = q_ddot_d + kp e + ki E`` (gains in 1/s and 1/s^2; default 20, 100).
+  ``v = q_ddot_d + kp e + ki E`` (gains in 1/s and 1/s^2; default 20, 100). Its feedforward
+  carries the legs' gravity and inertia ripple, so the FES part of the demand is mostly
+  feedforward: on ``cycle_power`` (``cousin2019/AB``, 40 s) share 1 kept the cadence RMSE at
+  0.19 RPM, while with the PI law the EMD and activation lag in the FES path gave 9.7 RPM and
+  the motor at its limit in 48 % of the steps (share 0: 0.04 RPM inverse dynamics, 2.9 RPM PI).
 
 Split of ``tau_d`` for FES shares ``s_m`` (one share for all muscles, or one per group Q/H/G,
 ``shares``). Everything comes from the model and the observers, never from the plant's hidden

@@ -24,7 +24,7 @@ from fes_gym.tasks.cycle import RPM
 
 ROOT = Path(__file__).resolve().parents[1]
 CYCLE = "fes_gym/Cycle-v0"
-SHIPPED = ROOT / "models" / "ppo_cycle_allocation"
+SHIPPED = {"ppo": ROOT / "models" / "ppo_cycle_allocation", "sac": ROOT / "models" / "sac_cycle_allocation"}
 # At cadence from t = 0 with stimulation enabled at once: FES acts in the first steps.
 FAST_TASK = {"name": "fast_power", "duration": 2.0, "ramp_time": 0.0, "fes_start": 0.0, "rider_power_W": 10.0}
 B_E, I_MAX = 0.93, 10.0
@@ -298,23 +298,26 @@ def test_tiny_ppo_run_saves_and_reloads_with_identical_actions(tmp_path):
 
 
 # --- the shipped model ------------------------------------------------------------------------
-def test_shipped_model_folder_is_complete_and_small():
+@pytest.mark.parametrize("algo", sorted(SHIPPED))
+def test_shipped_model_folder_is_complete_and_small(algo):
+    folder = SHIPPED[algo]
     for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "train_info.json", "training_curves.png",
                  "progress.csv", "eval.csv"):
-        assert (SHIPPED / name).is_file(), name
-    assert sum(f.stat().st_size for f in SHIPPED.iterdir()) < 2_000_000
-    info = json.loads((SHIPPED / "train_info.json").read_text())
-    assert info["algo"] == "ppo" and info["mode"] == "allocation" and info["env_id"] == CYCLE
+        assert (folder / name).is_file(), name
+    assert sum(f.stat().st_size for f in folder.iterdir()) < 2_000_000
+    info = json.loads((folder / "train_info.json").read_text())
+    assert info["algo"] == algo and info["mode"] == "allocation" and info["env_id"] == CYCLE
     assert "fes-gym train" in info["command"] and isinstance(info["seed"], int)
     assert 0 < info["wall_s"] < 20 * 60 and info["timesteps"] >= info["n_timesteps"]
 
 
-def test_shipped_model_cycles_one_second_in_the_harness(monkeypatch):
+@pytest.mark.parametrize("algo", sorted(SHIPPED))
+def test_shipped_model_cycles_one_second_in_the_harness(algo, monkeypatch):
     monkeypatch.chdir(ROOT)
     from fes_gym.evaluation.policies import build_policy, make_model, parse_policy_spec
     from fes_gym.evaluation.runner import run_episode
 
-    policy = build_policy(parse_policy_spec("ppo:models/ppo_cycle_allocation"))
+    policy = build_policy(parse_policy_spec(f"{algo}:models/{SHIPPED[algo].name}"))
     env = gym.make(CYCLE, subject="cousin2019/AB", task="cycle_power", duration=1.0)
     traj, _ = run_episode(env, policy, seed=0,
                           model_factory=lambda d: make_model(CYCLE, "cousin2019/AB", d, {}, {}))
@@ -326,6 +329,7 @@ def test_shipped_model_cycles_one_second_in_the_harness(monkeypatch):
     fast = gym.make(CYCLE, subject="cousin2019/AB", task={**FAST_TASK, "duration": 1.0})
     traj, _ = run_episode(fast, policy, seed=0, model_factory=lambda d: make_model(CYCLE, "cousin2019/AB", d, {}, {}))
     assert np.all(np.isfinite(traj["action"])) and 0.0 <= policy.stats["fes_share_mean"] <= 1.0
+    assert traj["pulse_width"].max() > 0.0
 
 
 def test_fixed_share_baseline_in_the_harness():

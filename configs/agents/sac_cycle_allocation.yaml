@@ -5,6 +5,7 @@
 # Budget: measured ~180 decisions/s once the updates run (4 sub-envs, train_freq 1,
 # gradient_steps 1; fes-gym train --n-timesteps 5000 with learning_starts 1000, shared 2-core
 # machine, load ~2), so 150k decisions take ~14 min plus the held-out evaluations (~35 s each).
+# The shipped run (models/sac_cycle_allocation): 150000 decisions in 609 s including 3 evaluations.
 env_id: fes_gym/Cycle-v0
 algo: sac
 policy: MlpPolicy
