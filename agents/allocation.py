@@ -388,10 +388,13 @@ class AllocationWrapper(gym.Wrapper):
     ``fatigue_estimate`` and ``activation_estimate`` after the step.
     """
 
+    allocator_class: type = TorqueAllocator
+    config_class: type = AllocationConfig
+
     def __init__(self, env: gym.Env, config: Optional[AllocationConfig] = None,
                  model: Optional[KneePlant] = None) -> None:
         super().__init__(env)
-        self.allocator = TorqueAllocator(config or AllocationConfig(), env.unwrapped.description, 1, model)
+        self.allocator = self.allocator_class(config or self.config_class(), env.unwrapped.description, 1, model)
         self.action_space = self.allocator.action_space
         self.observation_space = self.allocator.observation_space(env.observation_space)
 

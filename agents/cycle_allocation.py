@@ -86,7 +86,6 @@ from dataclasses import asdict, dataclass, fields
 from functools import lru_cache
 from typing import Any, Callable, Mapping, Optional
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
@@ -98,7 +97,7 @@ from fes_gym.plants.cycle import (
 )
 from fes_gym.subjects import load_subject
 
-from .allocation import LIMIT_MOTOR, LIMIT_STIM
+from .allocation import LIMIT_MOTOR, LIMIT_STIM, AllocationWrapper
 
 CYCLE_ENV_ID = "fes_gym/Cycle-v0"
 CADENCE_LAWS = ("pi", "inverse_dynamics")
@@ -547,7 +546,7 @@ class CycleTorqueAllocator:
         return np.clip(env_action, -1.0, 1.0), diag
 
 
-class CycleAllocationWrapper(gym.Wrapper):
+class CycleAllocationWrapper(AllocationWrapper):
     """Allocation mode for one ``fes_gym/Cycle-v0`` env (see the module docstring).
 
     ``info`` of ``step`` gains the diagnostics of :meth:`CycleTorqueAllocator.command` (scalars;
@@ -555,26 +554,8 @@ class CycleAllocationWrapper(gym.Wrapper):
     and ``activation_estimate`` (6 each) after the step.
     """
 
-    def __init__(self, env: gym.Env, config: Optional[CycleAllocationConfig] = None,
-                 model: Optional[CyclePlant] = None) -> None:
-        super().__init__(env)
-        self.allocator = CycleTorqueAllocator(config or CycleAllocationConfig(), env.unwrapped.description, 1, model)
-        self.action_space = self.allocator.action_space
-        self.observation_space = self.allocator.observation_space(env.observation_space)
-
-    def reset(self, **kwargs: Any):
-        obs, info = self.env.reset(**kwargs)
-        aug = self.allocator.start(obs[None], info)
-        self._add_estimates(info)
-        return aug[0], info
-
-    def step(self, action: Any):
-        env_action, diag = self.allocator.command(np.asarray(action)[None])
-        obs, reward, terminated, truncated, info = self.env.step(env_action[0])
-        aug = self.allocator.update(obs[None], info)
-        info.update({k: (v[0] if k == "allocation_limit" else float(v[0])) for k, v in diag.items()})
-        self._add_estimates(info)
-        return aug[0], reward, terminated, truncated, info
+    allocator_class = CycleTorqueAllocator
+    config_class = CycleAllocationConfig
 
     def _add_estimates(self, info: dict) -> None:
         info["fatigue_estimate"] = self.allocator.mu_hat[:, 0].copy()
