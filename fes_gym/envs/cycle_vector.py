@@ -25,7 +25,7 @@ from gymnasium.vector.utils import batch_space
 
 from ..errors import ConfigError
 from .cycle import CycleBatch, CycleEnv, SplitCrankCycleEnv, default_backend
-from .knee import check_action
+from .knee import check_batch_action
 
 
 class CycleVectorEnv(VectorEnv):
@@ -115,11 +115,7 @@ class CycleVectorEnv(VectorEnv):
     def step(self, actions: Any):
         if not self._started:
             raise gym.error.ResetNeeded("call reset() before step()")
-        A = np.asarray(actions, dtype=np.float64)
-        if A.shape != (self.num_envs, self.n_act):
-            raise ValueError(f"actions must have shape ({self.num_envs}, {self.n_act}), got {A.shape}")
-        if not np.all(np.abs(A) <= 1.0):  # also false for NaN
-            check_action(A.reshape(-1), A.size)  # raises with the offending values
+        A = check_batch_action(actions, self.num_envs, self.n_act)
         core = self._core
         # NEXT_STEP autoreset: sub-envs that ended on the previous step start over now and
         # ignore their action (their columns are not stepped).

@@ -40,6 +40,16 @@ def check_action(action: Any, n: int) -> list[float]:
     return values
 
 
+def check_batch_action(actions: Any, num_envs: int, n: int) -> np.ndarray:
+    """Validate a batch of normalized actions, shape ``(num_envs, n)``; return it as float64."""
+    A = np.asarray(actions, dtype=np.float64)
+    if A.shape != (num_envs, n):
+        raise ValueError(f"actions must have shape ({num_envs}, {n}), got {A.shape}")
+    if not np.all(np.abs(A) <= 1.0):  # also false for NaN
+        check_action(A.reshape(-1), A.size)  # raises with the offending values
+    return A
+
+
 _FES_POWER_GAIN = (STIM_FREQUENCY_HZ * PULSE_WIDTH_S * 1e-3) ** 2 * ELECTRODE_RESISTANCE_OHM
 MAX_ANGULAR_VELOCITY = 50.0  # rad/s: observation bound; faster motion terminates the episode
 MAX_REFERENCE_ACCEL = 1000.0  # rad/s^2: observation bound of reference_ddot

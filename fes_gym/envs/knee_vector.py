@@ -26,7 +26,7 @@ from ..errors import ConfigError
 from ..plants.knee import (
     HALF_PI, M0, N_PARAMS, THETA_EQ, default_backend, knee_batch_kernel, knee_gain_kernel, knee_step_kernel,
 )
-from .knee import MAX_ANGULAR_VELOCITY, KneeFESEnv, KneeHybridEnv, check_action, fes_power
+from .knee import MAX_ANGULAR_VELOCITY, KneeFESEnv, KneeHybridEnv, check_batch_action, fes_power
 
 
 class KneeVectorEnv(VectorEnv):
@@ -132,11 +132,7 @@ class KneeVectorEnv(VectorEnv):
     def step(self, actions: Any):
         if self._form is None:
             raise gym.error.ResetNeeded("call reset() before step()")
-        A = np.asarray(actions, dtype=np.float64)
-        if A.shape != (self.num_envs, self.n_act):
-            raise ValueError(f"actions must have shape ({self.num_envs}, {self.n_act}), got {A.shape}")
-        if not np.all(np.abs(A) <= 1.0):  # also false for NaN
-            check_action(A.reshape(-1), A.size)  # raises with the offending values
+        A = check_batch_action(actions, self.num_envs, self.n_act)
         cfg = self.config
         # NEXT_STEP autoreset: sub-envs that ended on the previous step start over now and
         # ignore their action (their integration below is discarded).
