@@ -38,7 +38,7 @@ def _list_lines(section: str) -> list[str]:
     if section == "envs":
         import fes_gym
 
-        return [f"  {env_id:24s} {desc}" for env_id, (_, _, desc) in fes_gym.ENVIRONMENTS.items()]
+        return [f"  {env_id:24s} {desc}" for env_id, desc in fes_gym.ENVIRONMENTS.items()]
     if section == "subjects":
         from .subjects import list_subjects, load_subject
 

@@ -1,0 +1,28 @@
+"""Registry record of the seated knee-extension rig (seed 000, spec knee.md)."""
+
+from ..registry import EnvVariant, PlantRecord, register_plant
+
+RECORD = register_plant(PlantRecord(
+    name="knee",
+    summary="Seated knee-extension rig: quadriceps FES, optional knee motor (seed 000 ch. 2-6).",
+    env="fes_gym.envs.knee:KneeEnv",
+    vector_env="fes_gym.envs.knee_vector:KneeVectorEnv",
+    variants=(
+        EnvVariant("fes_gym/KneeFES-v0", "Seated knee-extension rig, quadriceps FES only (seed 000 ch. 2-4).",
+                   metric_kind="knee", env="fes_gym.envs.knee:KneeFESEnv",
+                   vector_env="fes_gym.envs.knee_vector:KneeFESVectorEnv"),
+        EnvVariant("fes_gym/KneeHybrid-v0", "Knee rig with quadriceps FES and a knee motor (seed 000 ch. 5-6).",
+                   metric_kind="knee", env="fes_gym.envs.knee:KneeHybridEnv",
+                   vector_env="fes_gym.envs.knee_vector:KneeHybridVectorEnv"),
+    ),
+    tasks="fes_gym.tasks.knee:KNEE_TASKS",
+    make_task="fes_gym.tasks.knee:make_task",
+    metric_sets={"knee": "fes_gym.evaluation.metrics:METRICS"},
+    headline_metrics={"knee": "fes_gym.evaluation.metrics:HEADLINE_METRICS"},
+    model_factory="fes_gym.evaluation.policies:knee_model",
+    allocator="agents.allocation:AllocationConfig",
+    plots="fes_gym.evaluation.plots:plot_group",
+    conventions={"angle": "theta of seed 000 ch. 4-6 (rad): shank angle from the passive rest offset theta_eq, "
+                          "extension positive; knee_angle phi = pi/2 - theta - theta_eq (0 = full extension)",
+                 "torque": "N m", "stimulation": "normalized [0, 1] (mA in stimulation_mA)"},
+))
