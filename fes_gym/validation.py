@@ -1,0 +1,85 @@
+"""Checks of user-supplied values: one place that says what a field accepts.
+
+Every check raises :class:`~fes_gym.errors.ConfigError` naming the field and the allowed range or
+form. Numbers may be Python or numpy scalars; ``bool`` is not a number here (``duration=True`` is
+a typo, not one second) and strings are never converted (``fatigue="false"`` is refused, not read
+as true).
+"""
+
+from __future__ import annotations
+
+import math
+from numbers import Integral, Real
+from typing import Any, Iterable, Optional
+
+import numpy as np
+
+from .errors import ConfigError
+
+
+def _is_bool(value: Any) -> bool:
+    return isinstance(value, (bool, np.bool_))
+
+
+def _range_text(low: Optional[float], high: Optional[float], low_open: bool, high_open: bool) -> str:
+    lo = "(-inf" if low is None else f"{'(' if low_open else '['}{low:g}"
+    hi = "inf)" if high is None else f"{high:g}{')' if high_open else ']'}"
+    return f"{lo}, {hi}"
+
+
+def check_number(value: Any, name: str, low: Optional[float] = None, high: Optional[float] = None, *,
+                 low_open: bool = False, high_open: bool = False, unit: str = "") -> float:
+    """``value`` as a finite float inside the range; else ``ConfigError`` naming ``name``.
+
+    ``low``/``high`` are inclusive unless ``low_open``/``high_open``; ``None`` leaves a side open.
+    ``unit`` is only for the message.
+    """
+    rng = _range_text(low, high, low_open, high_open)
+    where = f"{name} must be a number in {rng}{' ' + unit if unit else ''}"
+    if _is_bool(value) or not isinstance(value, Real):
+        raise ConfigError(f"{where}, got {value!r} ({type(value).__name__})")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ConfigError(f"{where}, got {value!r}")
+    if low is not None and (v < low or (low_open and v == low)):
+        raise ConfigError(f"{where}, got {value!r}")
+    if high is not None and (v > high or (high_open and v == high)):
+        raise ConfigError(f"{where}, got {value!r}")
+    return v
+
+
+def check_int(value: Any, name: str, low: Optional[int] = None, high: Optional[int] = None) -> int:
+    """``value`` as an int inside ``[low, high]`` (Python or numpy integers; no bool, no float)."""
+    where = f"{name} must be an integer in {_range_text(low, high, False, False)}"
+    if _is_bool(value) or not isinstance(value, Integral):
+        raise ConfigError(f"{where}, got {value!r} ({type(value).__name__})")
+    v = int(value)
+    if (low is not None and v < low) or (high is not None and v > high):
+        raise ConfigError(f"{where}, got {value!r}")
+    return v
+
+
+def check_bool(value: Any, name: str) -> bool:
+    """``value`` as a bool (Python or numpy bool only: ``"false"`` and ``0`` are refused)."""
+    if not _is_bool(value):
+        raise ConfigError(f"{name} must be True or False, got {value!r} ({type(value).__name__})")
+    return bool(value)
+
+
+def check_choice(value: Any, name: str, choices: Iterable[Any]) -> Any:
+    """``value`` if it is one of ``choices``; else ``ConfigError`` listing them."""
+    allowed = list(choices)
+    if not any(value is c or (type(value) is type(c) and value == c) for c in allowed):
+        raise ConfigError(f"{name} must be one of {allowed}, got {value!r}")
+    return value
+
+
+def check_keys(mapping: Any, name: str, allowed: Iterable[str]) -> dict[str, Any]:
+    """``mapping`` as a dict whose keys are all in ``allowed``; else ``ConfigError`` listing them."""
+    allowed = list(allowed)
+    if not isinstance(mapping, dict) and not hasattr(mapping, "keys"):
+        raise ConfigError(f"{name} must be a mapping with keys from {allowed}, got {mapping!r}")
+    unknown = sorted(str(k) for k in mapping if k not in allowed)
+    if unknown:
+        raise ConfigError(f"{name}: unknown key(s) {unknown}; allowed: {allowed}")
+    return dict(mapping)
