@@ -35,16 +35,12 @@ class EnvVariant:
         summary: one line for listings.
         kwargs: the registry kwargs that choose this variant (``{"hybrid": True}``).
         metric_kind: the metric set of this variant (a key of :attr:`PlantRecord.metric_sets`).
-        env, vector_env: entry points where this variant needs classes of its own ("" = the
-            plant's).
     """
 
     id: str
     summary: str
     kwargs: Mapping[str, Any] = field(default_factory=dict)
     metric_kind: str = ""
-    env: str = ""
-    vector_env: str = ""
 
 
 @dataclass(frozen=True)
@@ -124,7 +120,7 @@ def register_plant(record: PlantRecord) -> PlantRecord:
     for v in record.variants:
         _ENV_PLANT[v.id] = record.name
         if v.id not in registry:
-            register(id=v.id, entry_point=v.env or record.env, vector_entry_point=v.vector_env or record.vector_env,
+            register(id=v.id, entry_point=record.env, vector_entry_point=record.vector_env,
                      kwargs=dict(v.kwargs), disable_env_checker=False)
     return record
 
@@ -146,6 +142,19 @@ def plant_of_env(env_id: str) -> PlantRecord:
 def env_variant(env_id: str) -> EnvVariant:
     """The variant record of a registered env id."""
     return plant_of_env(env_id).variant(env_id)
+
+
+def variant_with(plant_name: str, flags: Mapping[str, Any]) -> EnvVariant:
+    """The variant of plant ``plant_name`` whose registry kwargs hold ``flags`` (``{"hybrid": True}``).
+
+    An env class built from variant flags finds its env id this way.
+    """
+    record = plant(plant_name)
+    for v in record.variants:
+        if all(k in v.kwargs and v.kwargs[k] == value for k, value in flags.items()):
+            return v
+    raise ConfigError(f"plant {plant_name!r} registers no env with {dict(flags)}; "
+                      f"its envs: {[(v.id, dict(v.kwargs)) for v in record.variants]}")
 
 
 def env_ids() -> list[str]:

@@ -441,5 +441,7 @@ def test_model_factory_builds_the_controllers_cycle_plant():
 
 
 def test_classes_behind_the_ids():
-    assert type(gym.make(CYCLE).unwrapped) is CycleEnv
-    assert type(gym.make(SPLIT).unwrapped) is SplitCrankCycleEnv
+    # one class per plant; the registry kwargs choose the variant
+    assert type(gym.make(CYCLE).unwrapped) is CycleEnv and not gym.make(CYCLE).unwrapped.split
+    assert type(gym.make(SPLIT).unwrapped) is CycleEnv and gym.make(SPLIT).unwrapped.split
+    assert SplitCrankCycleEnv().split and SplitCrankCycleEnv().env_id == SPLIT

@@ -15,7 +15,7 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import fes_gym  # noqa: F401  (registers the ids)
-from fes_gym.envs import CycleVectorEnv, SplitCrankCycleVectorEnv
+from fes_gym.envs import CycleVectorEnv
 from fes_gym.errors import ConfigError
 from fes_gym.subjects import load_subject
 
@@ -89,10 +89,11 @@ def compare_with_single_envs(env_id, n, steps, seed, kwargs, policy, backend="nu
     return n_term, n_trunc
 
 
-@pytest.mark.parametrize("env_id, cls", [(CYCLE, CycleVectorEnv), (SPLIT, SplitCrankCycleVectorEnv)])
-def test_make_vec_gives_the_native_vector_env(env_id, cls):
+@pytest.mark.parametrize("env_id, split", [(CYCLE, False), (SPLIT, True)])
+def test_make_vec_gives_the_native_vector_env(env_id, split):
     venv = make_vec(env_id, 3, observe="full")
-    assert type(venv) is cls and venv.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    assert type(venv) is CycleVectorEnv and venv.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    assert venv.split == split and venv.env_id == env_id
     single = gym.make(env_id, observe="full")
     assert venv.single_observation_space == single.observation_space
     assert venv.single_action_space == single.action_space

@@ -15,7 +15,7 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import fes_gym  # noqa: F401  (registers the ids)
-from fes_gym.envs import KneeFESVectorEnv, KneeHybridVectorEnv
+from fes_gym.envs import KneeFESVectorEnv, KneeVectorEnv
 from fes_gym.errors import ConfigError
 from fes_gym.subjects import SubjectSampler
 
@@ -86,10 +86,10 @@ def uniform_actions(n, n_act, low=-1.0, seed=0):
 
 
 # --- construction ----------------------------------------------------------------------------------
-@pytest.mark.parametrize("env_id, cls, n_act", [(FES, KneeFESVectorEnv, 1), (HYBRID, KneeHybridVectorEnv, 2)])
-def test_make_vec_gives_the_native_vector_env(env_id, cls, n_act):
+@pytest.mark.parametrize("env_id, n_act", [(FES, 1), (HYBRID, 2)])
+def test_make_vec_gives_the_native_vector_env(env_id, n_act):
     venv = make_vec(env_id, 5, observe="full")
-    assert type(venv) is cls
+    assert type(venv) is KneeVectorEnv and venv.hybrid == (n_act == 2) and venv.env_id == env_id
     assert venv.num_envs == 5 and venv.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
     single = gym.make(env_id, observe="full")
     assert venv.single_action_space == single.action_space

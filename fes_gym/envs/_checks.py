@@ -1,29 +1,37 @@
-"""Validation shared by the environments' configurations (knee and cycle)."""
+"""Validation shared by the environments' configurations (every plant)."""
 
 from __future__ import annotations
 
-import math
-from typing import Any, Mapping
+from typing import Any, Mapping, Optional
 
 from ..errors import ConfigError
+from ..validation import check_choice, check_int, check_keys, check_number
 
 
 def check_timing_and_reward(duration: Any, dt: Any, dt_max: float, substeps: Any, observe: Any,
                             reward_weights: Mapping[str, Any], terms: tuple[str, ...],
-                            defaults: Mapping[str, float]) -> dict[str, float]:
-    """Check the settings every env shares; return the reward weights merged over the defaults."""
-    if duration is not None and not (isinstance(duration, (int, float)) and duration > 0):
-        raise ConfigError(f"duration must be a positive number of seconds, got {duration!r}")
-    if not (isinstance(dt, (int, float)) and 1e-4 <= dt <= dt_max):
-        raise ConfigError(f"dt must be in [0.0001, {dt_max:g}] s, got {dt!r}")
-    if not (isinstance(substeps, int) and 1 <= substeps <= 100):
-        raise ConfigError(f"substeps must be an integer in [1, 100], got {substeps!r}")
-    if observe not in ("measured", "full"):
-        raise ConfigError(f"observe must be 'measured' or 'full', got {observe!r}")
-    unknown = sorted(set(reward_weights) - set(terms))
-    if unknown:
-        raise ConfigError(f"reward_weights: unknown term(s) {unknown}; allowed: {list(terms)}")
-    weights = {**defaults, **{k: float(v) for k, v in reward_weights.items()}}
-    if any(not (math.isfinite(w) and w >= 0) for w in weights.values()):
-        raise ConfigError(f"reward_weights must be finite and >= 0, got {weights}")
-    return weights
+                            defaults: Mapping[str, float]) -> tuple[Optional[float], float, int, dict[str, float]]:
+    """Check the settings every env shares; return ``(duration, dt, substeps, weights)`` as Python
+    numbers, the reward weights merged over the defaults."""
+    if duration is not None:
+        duration = check_number(duration, "duration", 0.0, low_open=True, unit="s")
+    dt = check_number(dt, "dt", 1e-4, dt_max, unit="s")
+    if duration is not None and duration < dt:
+        raise ConfigError(f"duration must be at least one control step dt = {dt:g} s, got {duration!r}")
+    substeps = check_int(substeps, "substeps", 1, 100)
+    check_choice(observe, "observe", ("measured", "full"))
+    given = check_keys(reward_weights, "reward_weights", terms)
+    weights = {**defaults, **{k: check_number(v, f"reward_weights[{k!r}]", 0.0) for k, v in given.items()}}
+    return duration, dt, substeps, weights
+
+
+def check_interval(value: Any, name: str, unit: str) -> tuple[float, float]:
+    """``(low, high)`` with ``low < high``, both finite numbers; else ``ConfigError`` naming ``name``."""
+    try:
+        lo, hi = value
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"{name} must be (low, high) in {unit}, got {value!r}") from exc
+    lo, hi = check_number(lo, f"{name} low", unit=unit), check_number(hi, f"{name} high", unit=unit)
+    if not lo < hi:
+        raise ConfigError(f"{name} must be (low, high) with low < high ({unit}), got {value!r}")
+    return lo, hi

@@ -13,7 +13,6 @@ import math
 from functools import lru_cache
 from typing import Any, Callable, Optional
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
@@ -21,28 +20,18 @@ from ..errors import ConfigError
 from ..plants.cycle import (
     B_E, MUSCLES, N_PARAMS, CyclePlant, DelayLine, cycle_model, cycle_step_kernel,
 )
-from ..subjects import Subject, load_subject
-from ..tasks.cycle import RPM
+from ..subjects import Subject
+from ..units import RPM_PER_RAD_S
+from ..validation import check_bool
 from .actuators import Actuator, EnvDescription
+from .base import PlantEnv
 from .cycle_config import (
     ELECTRODE_RESISTANCE_OHM, MAX_CADENCE, STIM_AMPLITUDE_MA, STIM_FREQUENCY_HZ, CycleConfig,
 )
-from .knee import check_action
-
-RESET_OPTIONS = ("subject", "fatigue", "state")
 MAX_RIDER_TORQUE = 500.0  # N m: observation bound of the power-meter torque
 MAX_POWER_TARGET = 500.0  # W: observation bound of a rider power target
 MAX_TORQUE_TARGET = 50.0  # N m: observation bound of a desired interaction torque
 _FES_POWER_GAIN = (STIM_FREQUENCY_HZ * 1e-6 * STIM_AMPLITUDE_MA * 1e-3) ** 2 * ELECTRODE_RESISTANCE_OHM  # W/us^2
-
-
-def default_backend() -> str:
-    """``"numba"`` where numba imports, else ``"numpy"``."""
-    try:
-        import numba  # noqa: F401
-    except ImportError:
-        return "numpy"
-    return "numba"
 
 
 def _sum6(v: Any) -> Any:
@@ -272,13 +261,13 @@ class CycleBatch:
         bad = ~np.isfinite(self.X.sum(axis=0)) | (qd.min(axis=0) < lo) | (qd.max(axis=0) > hi)
         reasons = [""] * self.n
         for j in (np.flatnonzero(bad) if bad.any() else ()):
-            rpm = ", ".join(f"{v / RPM:.1f}" for v in qd[:, j])
+            rpm = ", ".join(f"{v * RPM_PER_RAD_S:.1f}" for v in qd[:, j])
             if not np.all(np.isfinite(self.X[:, j])):
                 reasons[j] = "the state is not finite"
             elif qd[:, j].min() < lo:
-                reasons[j] = f"cadence {rpm} RPM runs backwards faster than {lo / RPM:.1f} RPM"
+                reasons[j] = f"cadence {rpm} RPM runs backwards faster than {lo * RPM_PER_RAD_S:.1f} RPM"
             else:
-                reasons[j] = f"cadence {rpm} RPM beyond the safe {hi / RPM:.1f} RPM"
+                reasons[j] = f"cadence {rpm} RPM beyond the safe {hi * RPM_PER_RAD_S:.1f} RPM"
         return bad, reasons
 
     def observation(self) -> np.ndarray:
@@ -325,9 +314,9 @@ class CycleBatch:
             angle, cad = q[0], qd[0]
         rows = {
             "time": self.times[k],
-            "crank_angle": angle, "cadence": cad, "cadence_rpm": cad * (1.0 / RPM),
+            "crank_angle": angle, "cadence": cad, "cadence_rpm": cad * RPM_PER_RAD_S,
             "cadence_reference": qd_ref, "cadence_reference_dot": self.qdd_ref[k],
-            "cadence_error_rpm": (qd_ref - cad) * (1.0 / RPM), "crank_angle_reference": self.q_ref[k],
+            "cadence_error_rpm": (qd_ref - cad) * RPM_PER_RAD_S, "crank_angle_reference": self.q_ref[k],
         }
         if self.split:
             rows.update({
@@ -395,7 +384,7 @@ def _observation_space(names: tuple[str, ...]) -> spaces.Box:
     return spaces.Box(lo, hi, dtype=np.float32)
 
 
-class CycleEnv(gym.Env):
+class CycleEnv(PlantEnv):
     """Motorized recumbent FES tricycle: six stimulated muscle groups and a crank motor.
 
     The plant is :class:`fes_gym.plants.cycle.CyclePlant` (seed 001, Cousin 2019, ch. 2, eq. 2-1,
@@ -481,6 +470,8 @@ class CycleEnv(gym.Env):
     | ``disturbance_noise`` | 0 N m | rms of white torque noise per control step (spec sec. 9), from ``np_random`` |
     | ``safe_cadence_rpm`` | (-20, 100) | termination bounds (RPM) |
     | ``render_mode`` | None | ``"rgb_array"`` |
+    | ``backend`` | ``"numba"`` where it imports | or ``"numpy"`` |
+    | ``split`` | set by the registry | False for ``Cycle-v0``, True for ``SplitCrankCycle-v0`` |
 
     Unknown names raise :class:`~fes_gym.errors.ConfigError` with the allowed list.
 
@@ -508,14 +499,13 @@ class CycleEnv(gym.Env):
     * v0: initial release.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
+    plant_name = "cycle"
     split = False
-    env_id = "fes_gym/Cycle-v0"
 
-    def __init__(self, render_mode: Optional[str] = None, backend: Optional[str] = None, **kwargs: Any) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ConfigError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
-        self.render_mode = render_mode
+    def __init__(self, split: bool = False, render_mode: Optional[str] = None, backend: Optional[str] = None,
+                 **kwargs: Any) -> None:
+        self.split = check_bool(split, "split")
+        self._init_template(render_mode, backend, {"split": self.split})
         self.config = cfg = CycleConfig.from_kwargs(self.split, kwargs)
         self.actuators = self._make_actuators(cfg)
         self.n_act = len(self.actuators)
@@ -523,10 +513,7 @@ class CycleEnv(gym.Env):
         self.action_space = spaces.Box(-1.0, 1.0, (self.n_act,), dtype=np.float32)
         self.observation_space = _observation_space(self.observation_names)
         self._times = cfg.time_grid()
-        self._backend = backend or default_backend()
-        self._core = CycleBatch(cfg, 1, self._backend, self._times, self.observation_names)
-        self._plant: Optional[CyclePlant] = None
-        self._plant_subject: Optional[Subject] = None
+        self._core = CycleBatch(cfg, 1, self.backend, self._times, self.observation_names)
 
     @staticmethod
     def _make_actuators(cfg: CycleConfig) -> tuple[Actuator, ...]:
@@ -535,9 +522,14 @@ class CycleEnv(gym.Env):
         return acts + tuple(Actuator(name, "motor", "A", -cfg.i_max, cfg.i_max) for name in motors)
 
     @property
+    def core(self) -> CycleBatch:
+        """The batch core of one column that this env steps."""
+        return self._core
+
+    @property
     def description(self) -> EnvDescription:
         """What a policy may know before acting (see :mod:`baselines.base`); ``K_m`` is ``b_e``."""
-        subject = self._plant_subject or self.config.fixed_subject
+        subject = self.subject
         return EnvDescription(
             env_id=self.env_id, dt=self.config.dt, actuators=self.actuators,
             observation_names=self.observation_names, observe=self.config.observe,
@@ -548,30 +540,16 @@ class CycleEnv(gym.Env):
     @property
     def plant(self) -> CyclePlant:
         """The simulated plant of the current episode."""
-        if self._plant is None:
-            raise gym.error.ResetNeeded("call reset() before using the plant")
-        return self._plant
+        return super().plant
 
+    # --- template hooks ----------------------------------------------------------------------
     def _use_subject(self, subject: Subject) -> None:
-        if subject is not self._plant_subject:
-            if subject.plant != "cycle":
-                raise ConfigError(f"subject {subject.id!r} is a {subject.plant!r} subject; the cycle needs plant 'cycle'")
-            self._plant_subject = subject
-            self._plant = self.config.plant_for(subject)
-            self._delay_steps = int(round(self._plant.emd / self.config.dt))
+        self._plant = self.config.plant_for(subject)
+        self._delay_steps = int(round(self._plant.emd / self.config.dt))
 
-    def initial_state(self, options: dict) -> np.ndarray:
-        """Resolve the subject and the starting state of an episode (draws from ``np_random``)."""
-        unknown = sorted(set(options) - set(RESET_OPTIONS))
-        if unknown:
-            raise ConfigError(f"reset options: unknown key(s) {unknown}; allowed: {list(RESET_OPTIONS)}")
+    def _initial_state(self, options: dict) -> np.ndarray:
+        """The starting state of an episode (draws from ``np_random``)."""
         cfg = self.config
-        if "subject" in options:
-            self._use_subject(load_subject(options["subject"]))
-        elif cfg.sampler is not None:
-            self._use_subject(load_subject(cfg.sampler(self.np_random)))
-        else:
-            self._use_subject(cfg.fixed_subject)
         mu0 = cfg.mu0 if "fatigue" not in options else CycleConfig.parse_fatigue(options["fatigue"], "reset option 'fatigue'")
         q0 = float(cfg.initial_crank_angle)
         if cfg.initial_angle_noise > 0:
@@ -598,19 +576,12 @@ class CycleEnv(gym.Env):
             tau = tau + self.config.disturbance_noise * self.np_random.standard_normal(tau.shape)
         return tau
 
-    # --- Gymnasium API ---------------------------------------------------------------------
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
-        super().reset(seed=seed)
-        x0 = self.initial_state(dict(options or {}))
+    def _start(self, x0: np.ndarray) -> None:
         self._core.set_column(0, self._plant.p, x0, self._delay_steps)
-        return self._observation(), self._info()
 
-    def step(self, action: Any):
-        if self._plant is None:
-            raise gym.error.ResetNeeded("call reset() before step()")
-        a = np.array([check_action(action, self.n_act)])
+    def _step(self, action: list[float]):
         core = self._core
-        core.step(a, self.disturbance(int(core.k[0]))[:, None])
+        core.step(np.array([action]), self.disturbance(int(core.k[0]))[:, None])
         bad, reasons = core.terminations()
         info = self._info()
         if bad[0]:
@@ -630,7 +601,7 @@ class CycleEnv(gym.Env):
         return out
 
     def render(self) -> Optional[np.ndarray]:
-        if self.render_mode != "rgb_array":
+        if not self._check_render():
             return None
         from .rendering import render_cycle
 
@@ -651,6 +622,7 @@ class CycleEnv(gym.Env):
 
 
 class SplitCrankCycleEnv(CycleEnv):
-    __doc__ = CycleEnv.__doc__
-    split = True
-    env_id = "fes_gym/SplitCrankCycle-v0"
+    """``CycleEnv(split=True)``: the class behind ``fes_gym/SplitCrankCycle-v0`` under its old name."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(split=True, **kwargs)

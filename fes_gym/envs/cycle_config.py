@@ -9,10 +9,12 @@ from typing import Any, Callable, Mapping, Optional
 import numpy as np
 
 from ..errors import ConfigError
-from ._checks import check_timing_and_reward
 from ..plants.cycle import DEFAULT_REGION_FRACTION, DEFAULT_T_LEAD, MUSCLES, PW_LIMIT, CyclePlant
 from ..subjects import Subject, load_subject
-from ..tasks.cycle import RPM, CycleTask, make_cycle_task
+from ..tasks.cycle import CycleTask, make_cycle_task
+from ..units import RAD_S_PER_RPM
+from ..validation import check_bool, check_number
+from ._checks import check_interval, check_timing_and_reward
 
 REWARD_TERMS = ("cadence", "stimulation", "motor_power", "fatigue", "rider_power", "interaction_torque")
 DEFAULT_REWARD_WEIGHTS = {"cadence": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1,
@@ -77,8 +79,9 @@ class CycleConfig:
             if self.fixed_subject.plant != "cycle":
                 raise ConfigError(f"subject: {self.fixed_subject.id!r} is a {self.fixed_subject.plant!r} subject; "
                                   "the cycle needs plant 'cycle' (e.g. 'cousin2019/AB', 'cousin2019/SCI')")
-        self.weights = check_timing_and_reward(self.duration, self.dt, 0.05, self.substeps, self.observe,
-                                               self.reward_weights, REWARD_TERMS, DEFAULT_REWARD_WEIGHTS)
+        self.duration, self.dt, self.substeps, self.weights = check_timing_and_reward(
+            self.duration, self.dt, 0.05, self.substeps, self.observe, self.reward_weights, REWARD_TERMS,
+            DEFAULT_REWARD_WEIGHTS)
         try:
             self.task_obj = make_cycle_task(self.task, self.duration)
         except ValueError as exc:
@@ -95,35 +98,28 @@ class CycleConfig:
             # Split crank: one unbalanced leg needs up to 12.9 N m against gravity (spec sec. 14),
             # more than 10 A x 0.93 N m/A; with 10 A both cranks stall at the bottom.
             self.i_max = 20.0 if self.split else 10.0
-        if not (isinstance(self.i_max, (int, float)) and math.isfinite(self.i_max) and 0 < self.i_max <= 50):
-            raise ConfigError(f"i_max must be a motor current limit in (0, 50] A, got {self.i_max!r}")
-        if not (isinstance(self.motor_resistance, (int, float)) and math.isfinite(self.motor_resistance)
-                and self.motor_resistance >= 0):
-            raise ConfigError(f"motor_resistance must be >= 0 ohm, got {self.motor_resistance!r}")
-        if not isinstance(self.stimulation_regions, bool):
-            raise ConfigError(f"stimulation_regions must be True or False, got {self.stimulation_regions!r}")
-        if not (isinstance(self.t_lead, (int, float)) and 0.0 <= self.t_lead <= 0.5):
-            raise ConfigError(f"t_lead must be a lead time in [0, 0.5] s, got {self.t_lead!r}")
-        if not (isinstance(self.region_fraction, (int, float)) and 0.0 < self.region_fraction <= 1.0):
-            raise ConfigError(f"region_fraction must be in (0, 1], got {self.region_fraction!r}")
+        self.i_max = check_number(self.i_max, "i_max", 0.0, 50.0, low_open=True, unit="A")
+        self.motor_resistance = check_number(self.motor_resistance, "motor_resistance", 0.0, unit="ohm")
+        self.stimulation_regions = check_bool(self.stimulation_regions, "stimulation_regions")
+        self.fatigue = check_bool(self.fatigue, "fatigue")
+        self.t_lead = check_number(self.t_lead, "t_lead", 0.0, 0.5, unit="s")
+        self.region_fraction = check_number(self.region_fraction, "region_fraction", 0.0, 1.0, low_open=True)
         self.mu0 = self.parse_fatigue(self.initial_fatigue, "initial_fatigue")
-        if not (isinstance(self.initial_crank_angle, (int, float)) and math.isfinite(self.initial_crank_angle)):
-            raise ConfigError(f"initial_crank_angle must be a finite angle (rad), got {self.initial_crank_angle!r}")
-        if not (isinstance(self.initial_angle_noise, (int, float)) and 0.0 <= self.initial_angle_noise <= math.pi):
-            raise ConfigError(f"initial_angle_noise must be in [0, pi] rad, got {self.initial_angle_noise!r}")
-        if not (self.disturbance is None or callable(self.disturbance) or isinstance(self.disturbance, (int, float))):
-            raise ConfigError("disturbance must be None, a constant torque (N m) or a function t -> N m "
-                              f"(split: -> (tau_R, tau_L)), got {type(self.disturbance).__name__}")
-        if not (isinstance(self.disturbance_noise, (int, float)) and 0.0 <= self.disturbance_noise <= 10.0):
-            raise ConfigError(f"disturbance_noise must be an rms torque in [0, 10] N m, got {self.disturbance_noise!r}")
-        try:
-            lo, hi = (float(v) for v in self.safe_cadence_rpm)
-        except (TypeError, ValueError) as exc:
-            raise ConfigError(f"safe_cadence_rpm must be (low, high) in RPM, got {self.safe_cadence_rpm!r}") from exc
+        self.initial_crank_angle = check_number(self.initial_crank_angle, "initial_crank_angle", unit="rad")
+        self.initial_angle_noise = check_number(self.initial_angle_noise, "initial_angle_noise", 0.0, math.pi,
+                                                unit="rad")
+        if not (self.disturbance is None or callable(self.disturbance)):
+            try:
+                self.disturbance = check_number(self.disturbance, "disturbance", unit="N m")
+            except ConfigError as exc:
+                raise ConfigError("disturbance must be None, a constant torque (N m) or a function t -> N m "
+                                  f"(split: -> (tau_R, tau_L)), got {self.disturbance!r}") from exc
+        self.disturbance_noise = check_number(self.disturbance_noise, "disturbance_noise", 0.0, 10.0, unit="N m")
+        lo, hi = check_interval(self.safe_cadence_rpm, "safe_cadence_rpm", "RPM")
         if not (-MAX_SAFE_CADENCE_RPM <= lo < 0.0 < hi <= MAX_SAFE_CADENCE_RPM):
             raise ConfigError(f"safe_cadence_rpm must be (low, high) with -{MAX_SAFE_CADENCE_RPM:g} <= low < 0 < "
                               f"high <= {MAX_SAFE_CADENCE_RPM:g} RPM, got {self.safe_cadence_rpm!r}")
-        self.safe_cadence = (lo * RPM, hi * RPM)
+        self.safe_cadence = (lo * RAD_S_PER_RPM, hi * RAD_S_PER_RPM)
 
     @staticmethod
     def parse_fatigue(value: Any, where: str) -> np.ndarray:

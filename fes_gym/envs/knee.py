@@ -1,9 +1,14 @@
-"""Knee-extension rig environments: ``fes_gym/KneeFES-v0`` and ``fes_gym/KneeHybrid-v0``."""
+"""Knee-extension rig environments: ``fes_gym/KneeFES-v0`` and ``fes_gym/KneeHybrid-v0`` (``hybrid``).
+
+The per-step computations (reward, termination, observation, info) are module functions written
+on values that may be Python floats (the single env) or arrays over a batch (the vector env,
+:mod:`fes_gym.envs.knee_vector`), so both envs run the same code.
+"""
 
 from __future__ import annotations
 
 import math
-from typing import Any, Optional
+from typing import Any, Callable, Optional
 
 import gymnasium as gym
 import numpy as np
@@ -11,44 +16,21 @@ from gymnasium import spaces
 
 from ..errors import ConfigError
 from ..physiology.recruitment import stimulation_level
-from ..plants.knee import HALF_PI, M0, THETA_EQ, KneePlant, default_backend, knee_gain_kernel, knee_step_kernel
-from ..subjects import Subject, load_subject
+from ..plants.knee import HALF_PI, M0, THETA_EQ, KneePlant, knee_gain_kernel, knee_step_kernel
+from ..subjects import Subject
+from ..units import DEG_PER_RAD
+from ..validation import check_bool
 from .actuators import Actuator, EnvDescription
+from .base import PlantEnv, check_action, check_batch_action
 from .knee_config import (
     ELECTRODE_RESISTANCE_OHM, PULSE_WIDTH_S, STIM_FREQUENCY_HZ, KneeConfig,
 )
 
+__all__ = ["KneeEnv", "KneeFESEnv", "KneeHybridEnv", "check_action", "check_batch_action", "fes_power"]
+
 MEASURED_OBS = ("theta", "theta_dot", "reference", "reference_dot", "reference_ddot", "last_stimulation")
 HYBRID_MEASURED_OBS = MEASURED_OBS + ("last_motor",)
 FULL_EXTRA_OBS = ("activation", "fatigue")
-RESET_OPTIONS = ("subject", "fatigue", "state")
-
-
-def check_action(action: Any, n: int) -> list[float]:
-    """Validate a normalized action: shape ``(n,)``, finite, inside [-1, 1]; else raise.
-
-    Returns the action as Python floats.
-    """
-    a = np.asarray(action, dtype=np.float64)
-    if a.shape != (n,):
-        raise ValueError(f"action must have shape ({n},), got {a.shape}")
-    values = a.tolist()
-    for v in values:
-        if not -1.0 <= v <= 1.0:  # also false for NaN
-            what = "finite" if not math.isfinite(v) else "in [-1, 1] (normalized; not clipped)"
-            raise ValueError(f"action must be {what}, got {values}")
-    return values
-
-
-def check_batch_action(actions: Any, num_envs: int, n: int) -> np.ndarray:
-    """Validate a batch of normalized actions, shape ``(num_envs, n)``; return it as float64."""
-    A = np.asarray(actions, dtype=np.float64)
-    if A.shape != (num_envs, n):
-        raise ValueError(f"actions must have shape ({num_envs}, {n}), got {A.shape}")
-    if not np.all(np.abs(A) <= 1.0):  # also false for NaN
-        check_action(A.reshape(-1), A.size)  # raises with the offending values
-    return A
-
 
 _FES_POWER_GAIN = (STIM_FREQUENCY_HZ * PULSE_WIDTH_S * 1e-3) ** 2 * ELECTRODE_RESISTANCE_OHM
 MAX_ANGULAR_VELOCITY = 50.0  # rad/s: observation bound; faster motion terminates the episode
@@ -60,7 +42,85 @@ def fes_power(stim_mA: Any) -> Any:
     return _FES_POWER_GAIN * stim_mA * stim_mA
 
 
-class KneeEnv(gym.Env):
+# --- the knee's per-step computations, on floats or on batches --------------------------------------
+def motor_power(cfg: KneeConfig, i: Any, thd: Any) -> Any:
+    """Electrical input power of the motor ``R i^2 + K_m i theta_dot`` (W)."""
+    return cfg.motor_resistance * i * i + cfg.K_m * i * thd
+
+
+def knee_reward(cfg: KneeConfig, e: Any, u: Any, p_motor: Any, mu: Any, maximum: Callable = max) -> Any:
+    """``-(w_tracking e^2 + w_stimulation u^2 + w_motor_power max(P_m, 0) + w_fatigue (1 - mu))``."""
+    w = cfg.weights
+    return -(w["tracking"] * e * e + w["stimulation"] * u * u
+             + w["motor_power"] * maximum(p_motor, 0.0) + w["fatigue"] * (1.0 - mu))
+
+
+def termination_reason(cfg: KneeConfig, phi: float, thd: float) -> str:
+    """Why the episode ends in this state (``""``: it goes on); NaN states end it."""
+    lo, hi = cfg.safe_knee_angle
+    if not lo <= phi <= hi:
+        return (f"knee angle {phi * DEG_PER_RAD:.1f} deg left the safe range "
+                f"[{lo * DEG_PER_RAD:.1f}, {hi * DEG_PER_RAD:.1f}] deg")
+    if not abs(thd) <= MAX_ANGULAR_VELOCITY:
+        return f"angular velocity {thd:.1f} rad/s beyond {MAX_ANGULAR_VELOCITY} rad/s"
+    return ""
+
+
+def knee_observation(hybrid: bool, full: bool, th: Any, thd: Any, act: Any, mu: Any, r: Any, rd: Any, rdd: Any,
+                     last_stim: Any, last_motor: Any) -> list:
+    """Observation entries in the order of ``observation_names`` (see the env docstring)."""
+    obs = [th, thd, r, rd, rdd, 0.5 * (last_stim + 1.0)]
+    if hybrid:
+        obs.append(last_motor)
+    if full:
+        obs += [act, mu]
+    return obs
+
+
+def knee_info(cfg: KneeConfig, zero: Any, t: Any, th: Any, thd: Any, act: Any, mu: Any, phi: Any,
+              r: Any, rd: Any, rdd: Any, u: Any, i: Any, stim_mA: Any, gain: Any, tau_d: Any,
+              subject: Any) -> dict[str, Any]:
+    """The info of a state (see the env docstring); ``zero`` is 0 in the values' form."""
+    return {
+        "time": t,
+        "angle": th,
+        "knee_angle": phi,
+        "angular_velocity": thd,
+        "reference": r,
+        "reference_dot": rd,
+        "reference_ddot": rdd,
+        "error": r - th,
+        "stimulation": u,
+        "stimulation_mA": stim_mA,
+        "activation": act,
+        "fatigue": mu,
+        "fes_torque": gain * act * mu,
+        "motor_current": i,
+        "motor_torque": cfg.K_m * i if cfg.hybrid else zero,
+        "motor_power_W": motor_power(cfg, i, thd) if cfg.hybrid else zero,
+        "fes_power_W": fes_power(stim_mA),
+        "disturbance_torque": tau_d,
+        "subject": subject,
+    }
+
+
+def knee_actuators(cfg: KneeConfig) -> tuple[Actuator, ...]:
+    acts = (Actuator("stimulation", "stimulation", "1", 0.0, 1.0),)
+    if cfg.hybrid:
+        acts += (Actuator("motor", "motor", "A", -cfg.i_max, cfg.i_max),)
+    return acts
+
+
+def knee_observation_space(names: tuple[str, ...]) -> spaces.Box:
+    bounds = {"theta": math.pi, "reference": math.pi, "last_stimulation": 1.0, "last_motor": 1.0,
+              "activation": 1.0, "fatigue": 1.0, "theta_dot": MAX_ANGULAR_VELOCITY,
+              "reference_dot": MAX_ANGULAR_VELOCITY, "reference_ddot": MAX_REFERENCE_ACCEL}
+    high = np.array([bounds[n] for n in names], dtype=np.float32)
+    low = np.where(np.isin(names, ("last_stimulation", "activation", "fatigue")), 0.0, -high).astype(np.float32)
+    return spaces.Box(low, high, dtype=np.float32)
+
+
+class KneeEnv(PlantEnv):
     """Seated leg-extension rig with quadriceps FES and, for the hybrid env, a knee motor.
 
     The plant is :class:`fes_gym.plants.KneePlant` (seed 000, ch. 4.1/6.1 with the fatigue state of
@@ -120,7 +180,8 @@ class KneeEnv(gym.Env):
     step, 2), ``observe``, ``reward_weights``, ``disturbance`` (impulses or ``t -> N m``, added to
     the task's), ``added_load`` (``{mass, distance}``), ``fatigue`` (False holds mu),
     ``initial_fatigue``, ``initial_angle_noise``, ``safe_knee_angle`` (rad), ``render_mode``
-    (``"rgb_array"``); hybrid only: ``i_max`` (9 A), ``K_m`` (6 N m/A), ``motor_resistance``
+    (``"rgb_array"``), ``backend`` (``"numba"`` where it imports, or ``"numpy"``), ``hybrid`` (set by
+    the registry: False for ``KneeFES-v0``, True for ``KneeHybrid-v0``); hybrid only: ``i_max`` (9 A), ``K_m`` (6 N m/A), ``motor_resistance``
     (1 ohm, assumed). Unknown names raise with the allowed list.
 
     ## Info
@@ -134,51 +195,32 @@ class KneeEnv(gym.Env):
     * v0: initial release.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
+    plant_name = "knee"
     hybrid = False
-    env_id = "fes_gym/KneeFES-v0"
 
-    def __init__(self, render_mode: Optional[str] = None, **kwargs: Any) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ConfigError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
-        self.render_mode = render_mode
+    def __init__(self, hybrid: bool = False, render_mode: Optional[str] = None, backend: Optional[str] = None,
+                 **kwargs: Any) -> None:
+        self.hybrid = check_bool(hybrid, "hybrid")
+        self._init_template(render_mode, backend, {"hybrid": self.hybrid})
         self.config = cfg = KneeConfig.from_kwargs(self.hybrid, kwargs)
-        self.actuators = self._make_actuators(cfg)
+        self.actuators = knee_actuators(cfg)
         self.n_act = len(self.actuators)
         self._rest_action = [-1.0, 0.0][: self.n_act]  # zero stimulation, zero current
         names = HYBRID_MEASURED_OBS if self.hybrid else MEASURED_OBS
         self.observation_names = names + (FULL_EXTRA_OBS if cfg.observe == "full" else ())
+        self._full = cfg.observe == "full"
         self.action_space = spaces.Box(-1.0, 1.0, (self.n_act,), dtype=np.float32)
-        self.observation_space = self._make_observation_space(self.observation_names)
+        self.observation_space = knee_observation_space(self.observation_names)
         self._times = cfg.time_grid()
         self._n_steps = len(self._times) - 1
         r, rd, rdd = cfg.task_obj.reference(self._times)
         self._ref = (np.asarray(r, float), np.asarray(rd, float), np.asarray(rdd, float))
         self._tau_d = cfg.disturbance_grid(self._times)
-        backend = default_backend()
-        self._backend = backend
-        self._plant: Optional[KneePlant] = None
-        self._plant_subject: Optional[Subject] = None
+        # Python floats through ``math`` are faster than numpy on one env.
+        self._scalar_backend = "numba" if self.backend == "numba" else "math"
         self._x = (0.0, 0.0, 0.0, 1.0)
         self._k = 0
         self._last = self._rest_action
-
-    # --- construction helpers (shared with the vector env) ------------------------------------
-    @staticmethod
-    def _make_actuators(cfg: KneeConfig) -> tuple[Actuator, ...]:
-        acts = (Actuator("stimulation", "stimulation", "1", 0.0, 1.0),)
-        if cfg.hybrid:
-            acts += (Actuator("motor", "motor", "A", -cfg.i_max, cfg.i_max),)
-        return acts
-
-    @staticmethod
-    def _make_observation_space(names: tuple[str, ...]) -> spaces.Box:
-        bounds = {"theta": math.pi, "reference": math.pi, "last_stimulation": 1.0, "last_motor": 1.0,
-                  "activation": 1.0, "fatigue": 1.0, "theta_dot": MAX_ANGULAR_VELOCITY,
-                  "reference_dot": MAX_ANGULAR_VELOCITY, "reference_ddot": MAX_REFERENCE_ACCEL}
-        high = np.array([bounds[n] for n in names], dtype=np.float32)
-        low = np.where(np.isin(names, ("last_stimulation", "activation", "fatigue")), 0.0, -high).astype(np.float32)
-        return spaces.Box(low, high, dtype=np.float32)
 
     @property
     def description(self) -> EnvDescription:
@@ -186,42 +228,27 @@ class KneeEnv(gym.Env):
         return EnvDescription(
             env_id=self.env_id, dt=self.config.dt, actuators=self.actuators,
             observation_names=self.observation_names, observe=self.config.observe,
-            subject=self._plant_subject or self.config.fixed_subject, task=self.config.task_obj,
+            subject=self.subject, task=self.config.task_obj,
             K_m=self.config.K_m if self.hybrid else None,
         )
 
     @property
     def plant(self) -> KneePlant:
         """The simulated plant of the current episode (load included)."""
-        if self._plant is None:
-            raise gym.error.ResetNeeded("call reset() before using the plant")
-        return self._plant
+        return super().plant
 
+    # --- template hooks ----------------------------------------------------------------------
     def _use_subject(self, subject: Subject) -> None:
-        if subject is not self._plant_subject:
-            self._plant_subject = subject
-            self._plant = self.config.plant_for(subject)
-            self._p = self._plant.p.copy() if self._backend == "numba" else self._plant._p_tuple
-            self._c = self._p[M0:M0 + 6]
-            self._theta_eq = float(self._plant.p[THETA_EQ])
-            self._rest = float(self._plant.equilibrium_angle())
-            self._step_kernel = knee_step_kernel(self._plant.form, self._backend)
-            self._gain_kernel = knee_gain_kernel(self._plant.form, self._backend)
+        self._plant = self.config.plant_for(subject)
+        self._p = self._plant.p.copy() if self._scalar_backend == "numba" else self._plant._p_tuple
+        self._c = self._p[M0:M0 + 6]
+        self._theta_eq = float(self._plant.p[THETA_EQ])
+        self._rest = float(self._plant.equilibrium_angle())
+        self._step_kernel = knee_step_kernel(self._plant.form, self._scalar_backend)
+        self._gain_kernel = knee_gain_kernel(self._plant.form, self._scalar_backend)
 
-    # --- Gymnasium API ---------------------------------------------------------------------
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
-        super().reset(seed=seed)
-        options = dict(options or {})
-        unknown = sorted(set(options) - set(RESET_OPTIONS))
-        if unknown:
-            raise ConfigError(f"reset options: unknown key(s) {unknown}; allowed: {list(RESET_OPTIONS)}")
+    def _initial_state(self, options: dict) -> tuple[float, ...]:
         cfg = self.config
-        if "subject" in options:
-            self._use_subject(load_subject(options["subject"]))
-        elif cfg.sampler is not None:
-            self._use_subject(cfg.sampler(self.np_random))
-        else:
-            self._use_subject(cfg.fixed_subject)
         mu0 = float(options.get("fatigue", cfg.initial_fatigue))
         if not 0.0 < mu0 <= 1.0:
             raise ConfigError(f"reset option 'fatigue' must be in (0, 1], got {mu0!r}")
@@ -235,19 +262,18 @@ class KneeEnv(gym.Env):
                     or not (0 <= x[2] <= 1 and 0 < x[3] <= 1)):
                 raise ConfigError("reset option 'state' must be finite [theta, theta_dot (|.| <= "
                                   f"{MAX_ANGULAR_VELOCITY} rad/s), a in [0, 1], mu in (0, 1]], got {x}")
-        self._x = x
+        return x
+
+    def _start(self, x0: tuple[float, ...]) -> None:
+        self._x = x0
         self._k = 0
         self._last = self._rest_action
         self._applied = (0.0, 0.0)
-        return self._observation(), self._info()
 
-    def step(self, action: Any):
-        if self._plant is None:
-            raise gym.error.ResetNeeded("call reset() before step()")
-        a = check_action(action, self.n_act)
-        u = 0.5 * (a[0] + 1.0)  # a is a list of floats
-        i = a[1] * self.config.i_max if self.hybrid else 0.0
+    def _step(self, a: list[float]):
         cfg = self.config
+        u = 0.5 * (a[0] + 1.0)
+        i = a[1] * cfg.i_max if self.hybrid else 0.0
         th, thd, act, mu = self._x
         self._x = self._step_kernel(th, thd, act, mu, u, i, self._tau_d[self._k], self._p,
                                     cfg.dt / cfg.substeps, cfg.substeps)
@@ -255,66 +281,34 @@ class KneeEnv(gym.Env):
         self._last = a
         self._applied = (u, i)
         th, thd, act, mu = self._x
-        e = self._ref[0][self._k] - th
-        p_motor = cfg.motor_resistance * i * i + cfg.K_m * i * thd if self.hybrid else 0.0
-        w = cfg.weights
-        reward = -(w["tracking"] * e * e + w["stimulation"] * u * u
-                   + w["motor_power"] * max(p_motor, 0.0) + w["fatigue"] * (1.0 - mu))
-        phi = HALF_PI - th - self._theta_eq
-        lo, hi = cfg.safe_knee_angle
+        p_motor = motor_power(cfg, i, thd) if self.hybrid else 0.0
+        reward = knee_reward(cfg, self._ref[0][self._k] - th, u, p_motor, mu)
         info = self._info()
-        if not lo <= phi <= hi:  # also catches NaN
-            info["termination_reason"] = (
-                f"knee angle {math.degrees(phi):.1f} deg left the safe range "
-                f"[{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg")
-        elif not abs(thd) <= MAX_ANGULAR_VELOCITY:
-            info["termination_reason"] = f"angular velocity {thd:.1f} rad/s beyond {MAX_ANGULAR_VELOCITY} rad/s"
-        terminated = "termination_reason" in info
-        truncated = self._k >= self._n_steps
-        return self._observation(), float(reward), terminated, truncated, info
+        reason = termination_reason(cfg, info["knee_angle"], thd)
+        if reason:
+            info["termination_reason"] = reason
+        return self._observation(), float(reward), bool(reason), self._k >= self._n_steps, info
 
     def _observation(self) -> np.ndarray:
         th, thd, act, mu = self._x
-        k = self._k
-        obs = [th, thd, self._ref[0][k], self._ref[1][k], self._ref[2][k], 0.5 * (self._last[0] + 1.0)]
-        if self.hybrid:
-            obs.append(self._last[1])
-        if self.config.observe == "full":
-            obs += [act, mu]
-        return np.array(obs, dtype=np.float32)
+        k, ref, last = self._k, self._ref, self._last
+        return np.array(knee_observation(self.hybrid, self._full, th, thd, act, mu, ref[0][k], ref[1][k], ref[2][k],
+                                         last[0], last[-1]), dtype=np.float32)
 
     def _info(self) -> dict[str, Any]:
         th, thd, act, mu = self._x
         k = self._k
         u, i = self._applied if k else (0.0, 0.0)
-        cfg = self.config
         phi = HALF_PI - th - self._theta_eq
         subj = self._plant_subject
         stim_mA = float(stimulation_level(u, subj["I_t"], subj["I_s"])) if u > 0 else 0.0
-        return {
-            "time": float(self._times[k]),
-            "angle": th,
-            "knee_angle": phi,
-            "angular_velocity": thd,
-            "reference": float(self._ref[0][k]),
-            "reference_dot": float(self._ref[1][k]),
-            "reference_ddot": float(self._ref[2][k]),
-            "error": float(self._ref[0][k] - th),
-            "stimulation": u,
-            "stimulation_mA": stim_mA,
-            "activation": act,
-            "fatigue": mu,
-            "fes_torque": self._gain_kernel(phi, -thd, self._c) * act * mu,
-            "motor_current": i,
-            "motor_torque": cfg.K_m * i if self.hybrid else 0.0,
-            "motor_power_W": (cfg.motor_resistance * i * i + cfg.K_m * i * thd) if self.hybrid else 0.0,
-            "fes_power_W": fes_power(stim_mA),
-            "disturbance_torque": float(self._tau_d[k - 1]) if k else 0.0,
-            "subject": subj.id,
-        }
+        ref = self._ref
+        return knee_info(self.config, 0.0, float(self._times[k]), th, thd, act, mu, phi, float(ref[0][k]),
+                         float(ref[1][k]), float(ref[2][k]), u, i, stim_mA, self._gain_kernel(phi, -thd, self._c),
+                         float(self._tau_d[k - 1]) if k else 0.0, subj.id)
 
     def render(self) -> Optional[np.ndarray]:
-        if self.render_mode != "rgb_array":
+        if not self._check_render():
             return None
         from .rendering import render_knee
 
@@ -328,12 +322,14 @@ class KneeEnv(gym.Env):
 
 
 class KneeFESEnv(KneeEnv):
-    __doc__ = KneeEnv.__doc__
-    hybrid = False
-    env_id = "fes_gym/KneeFES-v0"
+    """``KneeEnv(hybrid=False)``: the class behind ``fes_gym/KneeFES-v0`` under its old name."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(hybrid=False, **kwargs)
 
 
 class KneeHybridEnv(KneeEnv):
-    __doc__ = KneeEnv.__doc__
-    hybrid = True
-    env_id = "fes_gym/KneeHybrid-v0"
+    """``KneeEnv(hybrid=True)``: the class behind ``fes_gym/KneeHybrid-v0`` under its old name."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(hybrid=True, **kwargs)

@@ -9,10 +9,11 @@ from typing import Any, Callable, Mapping, Optional
 import numpy as np
 
 from ..errors import ConfigError
-from ._checks import check_timing_and_reward
 from ..plants.knee import DEFAULT_K_M, KneePlant
 from ..subjects import Subject, load_subject
 from ..tasks import AddedLoad, Impulse, Task, make_task
+from ..validation import check_bool, check_number
+from ._checks import check_interval, check_timing_and_reward
 
 REWARD_TERMS = ("tracking", "stimulation", "motor_power", "fatigue")
 DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1}
@@ -66,8 +67,9 @@ class KneeConfig:
                 self.fixed_subject = load_subject(self.subject)
             except ValueError as exc:
                 raise ConfigError(f"subject: {exc}") from exc
-        self.weights = check_timing_and_reward(self.duration, self.dt, 0.1, self.substeps, self.observe,
-                                               self.reward_weights, REWARD_TERMS, DEFAULT_REWARD_WEIGHTS)
+        self.duration, self.dt, self.substeps, self.weights = check_timing_and_reward(
+            self.duration, self.dt, 0.1, self.substeps, self.observe, self.reward_weights, REWARD_TERMS,
+            DEFAULT_REWARD_WEIGHTS)
         try:
             self.task_obj = make_task(self.task, self.duration)
         except ValueError as exc:
@@ -83,19 +85,13 @@ class KneeConfig:
                 raise ConfigError(f"added_load: must be {{mass (kg), distance (m)}} >= 0: {exc}") from exc
         if self.added_load is not None:
             self.load = self.added_load
-        if not (0.0 < self.initial_fatigue <= 1.0):
-            raise ConfigError(f"initial_fatigue must be in (0, 1], got {self.initial_fatigue!r}")
-        if not (0.0 <= self.initial_angle_noise <= 0.5):
-            raise ConfigError(f"initial_angle_noise must be in [0, 0.5] rad, got {self.initial_angle_noise!r}")
-        lo, hi = self.safe_knee_angle
-        if not lo < hi:
-            raise ConfigError(f"safe_knee_angle must be (low, high) with low < high (rad), got {self.safe_knee_angle}")
-        if not (math.isfinite(self.i_max) and self.i_max > 0):
-            raise ConfigError(f"i_max must be a positive current in A, got {self.i_max!r}")
-        if not (math.isfinite(self.K_m) and self.K_m > 0):
-            raise ConfigError(f"K_m must be a positive motor constant in N m/A, got {self.K_m!r}")
-        if not (math.isfinite(self.motor_resistance) and self.motor_resistance >= 0):
-            raise ConfigError(f"motor_resistance must be >= 0 ohm, got {self.motor_resistance!r}")
+        self.fatigue = check_bool(self.fatigue, "fatigue")
+        self.initial_fatigue = check_number(self.initial_fatigue, "initial_fatigue", 0.0, 1.0, low_open=True)
+        self.initial_angle_noise = check_number(self.initial_angle_noise, "initial_angle_noise", 0.0, 0.5, unit="rad")
+        self.safe_knee_angle = check_interval(self.safe_knee_angle, "safe_knee_angle", "rad")
+        self.i_max = check_number(self.i_max, "i_max", 0.0, low_open=True, unit="A")
+        self.K_m = check_number(self.K_m, "K_m", 0.0, low_open=True, unit="N m/A")
+        self.motor_resistance = check_number(self.motor_resistance, "motor_resistance", 0.0, unit="ohm")
 
     @staticmethod
     def _parse_disturbance(spec: Any) -> Optional[Callable[[float], float]]:

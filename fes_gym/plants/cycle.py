@@ -59,6 +59,7 @@ import numpy as np
 from ..physiology import CASADI, MATH, NUMPY, Ops, fatigue_rate
 from ..physiology.recruitment import make_ding_recruitment
 from ..subjects import Subject, SubjectLike, load_subject
+from ..units import DEG_PER_RAD
 
 MUSCLES = ("RQ", "RH", "RG", "LQ", "LH", "LG")
 """Muscle groups: right/left quadriceps, hamstrings, gluteals (seed 001 eq. 2-2's set)."""
@@ -105,7 +106,6 @@ PW_LIMIT = 500.0  # us, Rehastim hard limit (seed 001 lines 1234-1239; spec sec.
 DEFAULT_T_LEAD = 0.1  # s, q_stim = q + 0.1 q_dot (seed 001 line 760)
 DEFAULT_REGION_FRACTION = 0.6  # eps_m = 0.6 max T_m [A] (spec sec. 8)
 PI = math.pi
-DEG = 180.0 / math.pi
 _GRID = 3600  # crank samples per revolution for means, maxima and bounds (0.1 deg)
 
 
@@ -197,7 +197,7 @@ def make_cycle_model(ops: Ops, split: bool = False, compile: Callable = _identit
         G = p[GRAV] * (K1 * etx * dphi_t + K2 * esx * dphi_s)
         U = p[GRAV] * (K1 * ety + K2 * esy)
         # Riener & Edrich 1999 (spec sec. 6.1), degrees in, N m out, flexion positive, ankle locked
-        k, h = th_k * DEG, (p[PSI] + phi_t) * DEG
+        k, h = th_k * DEG_PER_RAD, (p[PSI] + phi_t) * DEG_PER_RAD
         m_hip = exp(1.4655 - 0.0034 * k - 0.0750 * h) - exp(1.3403 - 0.0226 * k + 0.0305 * h) + 8.072
         m_knee = (exp(1.800 - 0.0352 * k + 0.0217 * h) - exp(-3.971 + 0.0495 * k - 0.0128 * h)
                   - 4.820 + exp(2.220 - 0.150 * k))

@@ -168,15 +168,6 @@ def knee_gain_kernel(form: str, backend: str = "math") -> Callable[..., Any]:
     return make_torque_functions(form, NUMPY if backend == "numpy" else MATH).gain
 
 
-def default_backend() -> str:
-    """``"numba"`` where numba imports, else ``"math"`` (same results, ~25x slower steps)."""
-    try:
-        import numba  # noqa: F401
-    except ImportError:
-        return "math"
-    return "numba"
-
-
 class InfeasibleTargetError(ValueError):
     """A requested equilibrium cannot be reached within the actuator ranges."""
 

@@ -10,11 +10,10 @@ RECORD = register_plant(PlantRecord(
     variants=(
         EnvVariant("fes_gym/Cycle-v0",
                    "Motorized FES tricycle, coupled crank, 6 muscle groups and a motor (seed 001 ch. 2-4, 6).",
-                   metric_kind="cycle"),
+                   kwargs={"split": False}, metric_kind="cycle"),
         EnvVariant("fes_gym/SplitCrankCycle-v0",
                    "FES tricycle with split cranks, a motor and power meter per side (seed 001 ch. 5).",
-                   metric_kind="split_cycle", env="fes_gym.envs.cycle:SplitCrankCycleEnv",
-                   vector_env="fes_gym.envs.cycle_vector:SplitCrankCycleVectorEnv"),
+                   kwargs={"split": True}, metric_kind="split_cycle"),
     ),
     tasks="fes_gym.tasks.cycle:CYCLE_TASKS",
     make_task="fes_gym.tasks.cycle:make_cycle_task",

@@ -9,11 +9,9 @@ RECORD = register_plant(PlantRecord(
     vector_env="fes_gym.envs.knee_vector:KneeVectorEnv",
     variants=(
         EnvVariant("fes_gym/KneeFES-v0", "Seated knee-extension rig, quadriceps FES only (seed 000 ch. 2-4).",
-                   metric_kind="knee", env="fes_gym.envs.knee:KneeFESEnv",
-                   vector_env="fes_gym.envs.knee_vector:KneeFESVectorEnv"),
+                   kwargs={"hybrid": False}, metric_kind="knee"),
         EnvVariant("fes_gym/KneeHybrid-v0", "Knee rig with quadriceps FES and a knee motor (seed 000 ch. 5-6).",
-                   metric_kind="knee", env="fes_gym.envs.knee:KneeHybridEnv",
-                   vector_env="fes_gym.envs.knee_vector:KneeHybridVectorEnv"),
+                   kwargs={"hybrid": True}, metric_kind="knee"),
     ),
     tasks="fes_gym.tasks.knee:KNEE_TASKS",
     make_task="fes_gym.tasks.knee:make_task",

@@ -24,7 +24,7 @@ from typing import Any, Mapping, Optional, Union
 
 import numpy as np
 
-RPM = 2.0 * math.pi / 60.0  # rad/s per RPM
+from ..units import RAD_S_PER_RPM
 
 
 @dataclass(frozen=True)
@@ -109,7 +109,7 @@ class CycleTask:
     @property
     def cadence(self) -> float:
         """Nominal cadence (rad/s)."""
-        return self.cadence_rpm * RPM
+        return self.cadence_rpm * RAD_S_PER_RPM
 
     def reference(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(q_d, q_d', q_d'')`` at ``t``: crank-angle reference (rad), cadence reference (rad/s)

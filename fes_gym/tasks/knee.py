@@ -10,9 +10,9 @@ import math
 from dataclasses import dataclass, replace
 from typing import Any, Callable, Mapping, Optional, Union
 
+from ..units import RAD_PER_DEG
 from .references import FunctionReference, Reference, Setpoints, Sinusoid, reference_from_mapping
 
-DEG = math.pi / 180.0
 
 
 @dataclass(frozen=True)
@@ -74,18 +74,18 @@ class Task:
 
 
 def _step(t_step: float, deg: float) -> Setpoints:
-    return Setpoints(times=(t_step,), values=(0.0, deg * DEG))
+    return Setpoints(times=(t_step,), values=(0.0, deg * RAD_PER_DEG))
 
 
 KNEE_TASKS: dict[str, Task] = {
     t.name: t for t in (
-        Task("ch3_sinusoid_30s", Sinusoid(0.0, 45 * DEG, 2.0), 30.0, ss_window=(4.0, 30.0), chapter="3.5",
+        Task("ch3_sinusoid_30s", Sinusoid(0.0, 45 * RAD_PER_DEG, 2.0), 30.0, ss_window=(4.0, 30.0), chapter="3.5",
              notes="Sinusoid 0-45 deg, period 2 s; SSRMS ignores the first two periods (Table 3.2)."),
-        Task("ch3_sinusoid_120s", Sinusoid(0.0, 45 * DEG, 2.0), 120.0, ss_window=(4.0, 120.0), chapter="3.5",
+        Task("ch3_sinusoid_120s", Sinusoid(0.0, 45 * RAD_PER_DEG, 2.0), 120.0, ss_window=(4.0, 120.0), chapter="3.5",
              notes="Two-minute version (Table 3.4)."),
         Task("ch4_step", _step(5.0, 40.0), 30.0, ss_window=(10.0, 30.0), chapter="4.3",
              notes="Step 0 -> 40 deg at t = 5 s (4.17); SSRMS 10-30 s (Table 4.1)."),
-        Task("ch4_setpoints", Setpoints((5.0, 15.0, 25.0), (0.0, 40 * DEG, 20 * DEG, 60 * DEG)), 35.0,
+        Task("ch4_setpoints", Setpoints((5.0, 15.0, 25.0), (0.0, 40 * RAD_PER_DEG, 20 * RAD_PER_DEG, 60 * RAD_PER_DEG)), 35.0,
              ss_window=(10.0, 14.99), chapter="4.3",
              notes="40/20/60 deg for 10 s each from t = 5 s (Fig. 4.3); SSRMS windows 10-15, 20-25, "
                    "30-35 s (Table 4.2); ss_window holds the first, ending before the sample at 15 s "
@@ -98,7 +98,7 @@ KNEE_TASKS: dict[str, Task] = {
              ss_window=(10.0, 60.0), chapter="4.3",
              notes="15 lb (6.80 kg) weight on the machine arm, one minute (Fig. 4.5); lever arm 0.40 m "
                    "assumed; SS window assumed 10-60 s."),
-        Task("ch5_sinusoid", Sinusoid(10 * DEG, 50 * DEG, 4.0), 90.0, ss_window=(4.0, 90.0), chapter="5.4",
+        Task("ch5_sinusoid", Sinusoid(10 * RAD_PER_DEG, 50 * RAD_PER_DEG, 4.0), 90.0, ss_window=(4.0, 90.0), chapter="5.4",
              hybrid_only=True,
              notes="Sinusoid 10-50 deg, period 4 s (Fig. 5.4). Duration not stated; 90 s assumed so the "
                    "fatigue-switched controller can switch FES -> motor and back (recovery 0.5 -> 0.9 "
