@@ -20,7 +20,7 @@ from agents.train import SubjectChoice, train
 from agents.vec_env import FesSB3VecEnv, make_single_env
 from fes_gym.errors import ConfigError
 from fes_gym.plants.cycle import CyclePlant
-from fes_gym.tasks.cycle import RPM
+from fes_gym.units import RAD_S_PER_RPM as RPM
 
 ROOT = Path(__file__).resolve().parents[1]
 CYCLE = "fes_gym/Cycle-v0"
