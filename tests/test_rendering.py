@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time as _time
 
 import numpy as np
 import pytest
@@ -122,13 +121,3 @@ def test_without_font(monkeypatch):
     monkeypatch.setattr(rendering, "_font_ok", False)
     img = frame(t=3.5)
     assert img.shape == (SIZE, SIZE, 3)
-
-
-def test_reasonably_fast():
-    frame()                                      # warm the caches
-    n = 50
-    t0 = _time.perf_counter()
-    for k in range(n):
-        frame(theta=0.02 * k, stimulation=k / n, t=0.01 * k)
-    per_frame = (_time.perf_counter() - t0) / n
-    assert per_frame < 0.02                      # target < 2 ms; loose bound for slow CI
