@@ -1,19 +1,19 @@
-"""Environment steps per second of the knee envs against Gymnasium references.
+"""Environment steps per second of every registered env against Gymnasium references.
 
 Measures, in one process and each after a warm-up (numba compiles on first use):
 
 * Gymnasium ``Pendulum-v1`` through ``gym.make`` (the single-env yardstick),
-* ``fes_gym/KneeFES-v0`` through ``gym.make``,
-* Gymnasium's ``SyncVectorEnv`` of 8 knee envs (``vectorization_mode="sync"``),
-* the native vector env at 256 and 1024 sub-envs (numba backend) and at 1024 (numpy backend),
+* every id of ``fes_gym.registry.env_ids()`` through ``gym.make``,
+* Gymnasium's ``SyncVectorEnv`` of 8 of its envs (``vectorization_mode="sync"``),
+* its native vector env at 1024 sub-envs (numba backend; ``--numpy`` adds the numpy backend),
 
-and checks the project's targets: single knee env / Pendulum >= 1 and native-1024 / sync-8 >= 50
-(in env steps per second, i.e. step calls times sub-envs).
+and reports per id the ratios single / Pendulum (target >= 1) and native-1024 / sync-8 (target
+>= 50), in env steps per second (step calls times sub-envs). Episodes are made long enough that
+no truncation falls inside a measurement; terminations (random actions) reset as they come, so
+resets are part of the figure. Vector configurations run fewer step calls (``--steps`` / 4 for
+sync, / 20 for native) since each call does more work.
 
-Knee episodes are made long enough that no episode ends during a measurement (``--duration``
-default), so every configuration times the same work: the integration step, observation and info.
-
-Usage: ``python benchmarks/env_speed.py [--steps N] [--repeats R] [--quick]``.
+Usage: ``python benchmarks/env_speed.py [--steps N] [--repeats R] [--quick] [--ids ID ...]``.
 """
 
 from __future__ import annotations
@@ -21,17 +21,14 @@ from __future__ import annotations
 import argparse
 import platform
 import time
+
 import gymnasium as gym
 import numpy as np
 
-import fes_gym  # noqa: F401  (registers the ids)
+import fes_gym
 
-KNEE = "fes_gym/KneeFES-v0"
 WARMUP_STEPS = 200
-TARGETS = (  # (numerator, denominator, minimum ratio)
-    ("KneeFES-v0 single", "Pendulum-v1 single", 1.0),
-    ("native vector 1024 (numba)", "SyncVectorEnv 8", 50.0),
-)
+GOALS = {"single": 1.0, "vector": 50.0}  # single / Pendulum, native 1024 / sync 8
 
 
 class Case:
@@ -44,7 +41,7 @@ class Case:
         rng = np.random.default_rng(seed)
         self.actions = rng.uniform(-1, 1, (min(steps, 256),) + env.action_space.shape).astype(np.float32)
         env.reset(seed=seed)
-        self._loop(WARMUP_STEPS)  # numba compiles here, not inside a measurement
+        self._loop(min(WARMUP_STEPS, steps))  # numba compiles here, not inside a measurement
 
     def _loop(self, steps: int) -> None:
         env, actions, m = self.env, self.actions, len(self.actions)
@@ -61,21 +58,22 @@ class Case:
         return self.steps * self.n / (time.perf_counter() - t0)
 
 
-def run(steps: int, repeats: int, duration: float) -> dict[str, float]:
+def run(steps: int, repeats: int, ids: list[str], numpy: bool) -> dict[str, float]:
     """Best-of-``repeats`` env steps per second of every configuration, keyed by its label.
 
     Repeats go round-robin over the configurations, so that load from other processes hits all of
     them alike and the ratios stay meaningful on a shared machine.
     """
-    knee = dict(duration=duration)
-    cases = [
-        Case("Pendulum-v1 single", gym.make("Pendulum-v1"), steps),
-        Case("KneeFES-v0 single", gym.make(KNEE, **knee), steps),
-        Case("SyncVectorEnv 8", gym.make_vec(KNEE, num_envs=8, vectorization_mode="sync", **knee), steps),
-    ]
-    for n, backend in ((256, "numba"), (1024, "numba"), (1024, "numpy")):
-        venv = gym.make_vec(KNEE, num_envs=n, vectorization_mode="vector_entry_point", backend=backend, **knee)
-        cases.append(Case(f"native vector {n} ({backend})", venv, steps))
+    cases = [Case("Pendulum-v1 single", gym.make("Pendulum-v1"), steps)]
+    for env_id in ids:
+        dt = gym.make(env_id).unwrapped.config.dt
+        kw = dict(duration=(steps + WARMUP_STEPS + 1) * dt)  # no truncation inside a measurement
+        cases.append(Case(f"{env_id} single", gym.make(env_id, **kw), steps))
+        cases.append(Case(f"{env_id} sync 8", gym.make_vec(env_id, num_envs=8, vectorization_mode="sync", **kw),
+                          max(steps // 4, 10)))
+        for backend in ("numba", "numpy") if numpy else ("numba",):
+            venv = gym.make_vec(env_id, num_envs=1024, vectorization_mode="vector_entry_point", backend=backend, **kw)
+            cases.append(Case(f"{env_id} native 1024 ({backend})", venv, max(steps // 20, 10)))
     best = {c.label: 0.0 for c in cases}
     for r in range(repeats):
         for c in cases:
@@ -86,33 +84,38 @@ def run(steps: int, repeats: int, duration: float) -> dict[str, float]:
     return best
 
 
-def report(results: dict[str, float]) -> bool:
-    """Print the table and the targets; return whether all targets are met."""
-    print(f"\n| configuration | env steps/s |\n|---|---:|")
+def report(results: dict[str, float], ids: list[str]) -> bool:
+    """Print the table and the ratios per id; return whether all goals are met."""
+    print("\n| configuration | env steps/s |\n|---|---:|")
     for label, sps in results.items():
         print(f"| {label} | {sps:,.0f} |")
-    print("\n| target | ratio | goal | result |\n|---|---:|---:|---|")
+    print("\n| env | single / Pendulum-v1 (goal >= 1) | native 1024 / SyncVectorEnv 8 (goal >= 50) |\n|---|---:|---:|")
     ok = True
-    for num, den, goal in TARGETS:
-        ratio = results[num] / results[den]
-        ok &= ratio >= goal
-        print(f"| {num} / {den} | {ratio:.1f} | >= {goal:g} | {'PASS' if ratio >= goal else 'MISS'} |")
+    pendulum = results["Pendulum-v1 single"]
+    for env_id in ids:
+        single = results[f"{env_id} single"] / pendulum
+        vector = results[f"{env_id} native 1024 (numba)"] / results[f"{env_id} sync 8"]
+        ok &= single >= GOALS["single"] and vector >= GOALS["vector"]
+        print(f"| {env_id} | {single:.2f} {'PASS' if single >= GOALS['single'] else 'MISS'} | "
+              f"{vector:.1f} {'PASS' if vector >= GOALS['vector'] else 'MISS'} |")
     return ok
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--steps", type=int, default=2000, help="step() calls per measurement (default 2000)")
-    parser.add_argument("--repeats", type=int, default=7, help="measurements per configuration, best kept (default 7)")
+    parser.add_argument("--steps", type=int, default=2000, help="single-env step() calls per measurement (default 2000)")
+    parser.add_argument("--repeats", type=int, default=5, help="measurements per configuration, best kept (default 5)")
     parser.add_argument("--quick", action="store_true", help="1000 steps, 2 repeats (a smoke run, noisier)")
+    parser.add_argument("--ids", nargs="*", default=None, help="env ids (default: every registered id)")
+    parser.add_argument("--numpy", action="store_true", help="also time the native vector envs on numpy")
     args = parser.parse_args()
     steps, repeats = (1000, 2) if args.quick else (args.steps, args.repeats)
     if steps < 1 or repeats < 1:
         parser.error("--steps and --repeats must be >= 1")
-    duration = (steps + WARMUP_STEPS + 1) * 0.01  # no knee episode ends inside a measurement
+    ids = args.ids or fes_gym.env_ids()
     print(f"env_speed: {steps} steps x best of {repeats}; Python {platform.python_version()}, "
           f"numpy {np.__version__}, gymnasium {gym.__version__}, {platform.processor() or platform.machine()}")
-    report(run(steps, repeats, duration))
+    report(run(steps, repeats, ids, args.numpy), ids)
 
 
 if __name__ == "__main__":

@@ -5,17 +5,17 @@ muscles, delay line, and agreement of the math/numpy/casadi/numba backends."""
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
 
+from fes_gym.envs.cycle import cycle_env_kernels
 from fes_gym.physiology import NUMPY, fatigue_rate
 from fes_gym.physiology.recruitment import ding_recruitment
 from fes_gym.plants.cycle import (
     A0, MU0, MUSCLES, N_PARAMS, N_U, N_U_SPLIT, N_X, N_X_SPLIT, PARAM_NAMES, CyclePlant,
-    DelayLine, cycle_batch_kernel, cycle_model, cycle_step_kernel,
+    DelayLine, cycle_model, cycle_step_kernel,
 )
 from fes_gym.subjects import load_subject
 
@@ -444,10 +444,11 @@ def test_math_numpy_casadi_numba_agree(split):
         scale = np.maximum(1.0, np.abs(f))
         assert np.all(np.abs(np.array(f_ca(x, u, tau_d, plant.p)).ravel() - f) <= 1e-10 * scale)
         assert np.all(np.abs(F_np[:, j] - f) <= 1e-10 * scale)
-    # one RK4 step on every backend, and the batch kernel
+    # one RK4 step on every backend, and the env's compiled batch kernel
     h, n = 1e-3, 3
     step_np = cycle_step_kernel(split, "numpy")(X, U, TAU, plant.p, h, n)
-    batch = cycle_batch_kernel(split)(X, U, TAU, np.tile(plant.p, (X.shape[1], 1)), h, n)
+    batch, _ = cycle_env_kernels(split, "numba")[0](X, U, np.ascontiguousarray(TAU), np.tile(plant.p, (X.shape[1], 1)),
+                                                    h, n)
     step_ca = plant.casadi_step(h * n, n)
     for j, (x, u, tau_d) in enumerate(cases):
         xm = plant.step(x, u, h * n, substeps=n, tau_d=tau_d)
@@ -486,20 +487,16 @@ def test_casadi_crank_terms_match_numpy(ab, ab_split):
     np.testing.assert_allclose(np.array(out[3]).ravel(), t["P"], atol=1e-12)
 
 
-def test_numba_batch_kernel_speed_sanity(ab):
-    """Not a timed assert: the compiled batch runs and reports its per-env step time."""
+def test_env_batch_kernel_runs_finite(ab):
+    """The env's compiled batch step (speed is measured in benchmarks/, not here)."""
     N = 64
     rng = np.random.default_rng(0)
     X = np.array([_random_state(ab, rng)[0] for _ in range(N)]).T
     U = np.vstack([rng.uniform(0, 500, (6, N)), rng.uniform(-3, 3, (1, N))])
     TAU, P = np.zeros(N), np.tile(ab.p, (N, 1))
-    kernel = cycle_batch_kernel(False)
-    kernel(X, U, TAU, P, 1e-3, 1)
-    t0 = time.perf_counter()
+    advance = cycle_env_kernels(False, "numba")[0]
     for _ in range(20):
-        X = kernel(X, U, TAU, P, 1e-3, 2)
-    per_step = (time.perf_counter() - t0) / (20 * N * 2)
-    print(f"numba cycle RK4 step: {per_step * 1e6:.2f} us per env")
+        X, _ = advance(X, U, TAU, P, 1e-3, 2)
     assert np.all(np.isfinite(X))
 
 

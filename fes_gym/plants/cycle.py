@@ -425,32 +425,6 @@ def cycle_step_kernel(split: bool = False, backend: str = "math") -> Callable[..
     return make_cycle_rk4(rhs, n_x, alloc)
 
 
-@lru_cache(maxsize=None)
-def cycle_batch_kernel(split: bool = False) -> Callable[..., np.ndarray]:
-    """numba loop of the scalar RK4 step over a batch (the vector env's fast path).
-
-    ``batch(X (n_x, N), U (n_u, N), TAU (N,) or (2, N) if split, P_rows (N, N_PARAMS), h, n) ->
-    X_next (n_x, N)``. Each column gets exactly the arithmetic of the ``"numba"`` step kernel.
-    """
-    from ._jit import njit
-
-    step = cycle_step_kernel(split, "numba")
-    if split:
-        def batch(X, U, TAU, P_rows, h, n):
-            out = np.empty_like(X)
-            for j in range(X.shape[1]):
-                out[:, j] = step(X[:, j], U[:, j], TAU[:, j], P_rows[j], h, n)
-            return out
-    else:
-        def batch(X, U, TAU, P_rows, h, n):
-            out = np.empty_like(X)
-            for j in range(X.shape[1]):
-                out[:, j] = step(X[:, j], U[:, j], TAU[j], P_rows[j], h, n)
-            return out
-
-    return njit(batch)
-
-
 def cycle_parameter_vector(subject: Subject, fatigue: bool = True, t_lead: float = DEFAULT_T_LEAD,
                            region_fraction: float = DEFAULT_REGION_FRACTION) -> np.ndarray:
     """Pack a cycle subject into the plant's parameter vector ``p`` (layout :data:`PARAM_NAMES`).
