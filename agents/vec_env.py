@@ -140,8 +140,7 @@ class FesSB3VecEnv(VecEnv):
                               **dict(env_kwargs or {})).unwrapped
         if not isinstance(native, (KneeVectorEnv, CycleVectorEnv)):
             raise ConfigError(f"env_id {env_id!r}: the SB3 adapter supports the native knee and cycle vector envs only")
-        if isinstance(native, CycleVectorEnv):
-            native.reset()  # its reset_at needs one reset first; reset() below reseeds and redraws
+        native.reset()  # reset_at needs one reset first; reset() below reseeds and redraws
         self.native = native
         self.env_id = env_id
         self.action_repeat = check_action_repeat(action_repeat)
