@@ -236,3 +236,6 @@ def test_rendering(env_id):
     plain = gym.make(env_id)
     plain.reset(seed=0)
     assert plain.render() is None
+    # one frame per control step: a recorded video plays in real time
+    assert env.metadata["render_fps"] == 1.0 / env.unwrapped.config.dt
+    assert gym.make(env_id, dt=0.004).metadata["render_fps"] == 250.0

@@ -104,6 +104,10 @@ class PlantEnv(gym.Env):
         self._plant_subject: Optional[Subject] = None
         self._ended = False
 
+    def _set_render_fps(self, dt: float) -> None:
+        """Frames per second of real time: one frame per control step (RecordVideo plays at 1x)."""
+        self.metadata = {**type(self).metadata, "render_fps": 1.0 / dt}
+
     # --- shared pieces -------------------------------------------------------------------------
     @property
     def plant(self) -> Any:
@@ -283,10 +287,10 @@ class PlantVectorEnv(VectorEnv):
         pending = self._done.copy()
         for j in np.flatnonzero(pending):
             self._reset_one(j, None)
-        reward, terminated, truncated, reasons = self._step_batch(A, pending)
+        reward, terminated, truncated, reason = self._step_batch(A, pending)
         reward[pending] = 0.0
         terminated[pending] = truncated[pending] = False
-        reason = np.array([r if not pending[j] else "" for j, r in enumerate(reasons)], dtype=object)
+        reason[pending] = ""
         self._done = terminated | truncated
         info = self._info()
         info["termination_reason"] = reason
@@ -297,6 +301,8 @@ class PlantVectorEnv(VectorEnv):
         raise NotImplementedError
 
     def _step_batch(self, actions: np.ndarray, pending: np.ndarray) -> tuple:
+        """Advance the batch; return ``(reward, terminated, truncated, reason)`` arrays, ``reason``
+        an object array of termination reasons (``""`` where none)."""
         raise NotImplementedError
 
     def _observation(self) -> np.ndarray:

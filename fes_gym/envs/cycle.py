@@ -507,6 +507,7 @@ class CycleEnv(PlantEnv):
         self.split = check_bool(split, "split")
         self._init_template(render_mode, backend, {"split": self.split})
         self.config = cfg = CycleConfig.from_kwargs(self.split, kwargs)
+        self._set_render_fps(cfg.dt)
         self.actuators = self._make_actuators(cfg)
         self.n_act = len(self.actuators)
         self.observation_names = observation_names(cfg)

@@ -51,7 +51,10 @@ class CycleVectorEnv(PlantVectorEnv):
         A = np.where(active[:, None], A, 0.0)
         core.step(A, tau, None if not pending.any() else active)  # reset columns are not stepped
         terminated, reasons = core.terminations()
-        return core.reward(), terminated, core.k >= core.n_steps, reasons
+        reason = np.full(self.num_envs, "", dtype=object)
+        for j in np.flatnonzero(terminated):
+            reason[j] = reasons[j]
+        return core.reward(), terminated, core.k >= core.n_steps, reason
 
     def _observation(self) -> np.ndarray:
         return self._core.observation()

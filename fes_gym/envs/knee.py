@@ -203,6 +203,7 @@ class KneeEnv(PlantEnv):
         self.hybrid = check_bool(hybrid, "hybrid")
         self._init_template(render_mode, backend, {"hybrid": self.hybrid})
         self.config = cfg = KneeConfig.from_kwargs(self.hybrid, kwargs)
+        self._set_render_fps(cfg.dt)
         self.actuators = knee_actuators(cfg)
         self.n_act = len(self.actuators)
         self._rest_action = [-1.0, 0.0][: self.n_act]  # zero stimulation, zero current

@@ -83,10 +83,10 @@ class KneeVectorEnv(PlantVectorEnv):
         phi = HALF_PI - th - self._P[THETA_EQ]
         lo, hi = cfg.safe_knee_angle
         terminated = ~((phi >= lo) & (phi <= hi)) | ~(np.abs(thd) <= MAX_ANGULAR_VELOCITY)
-        reasons = [""] * self.num_envs
+        reason = np.full(self.num_envs, "", dtype=object)
         for j in np.flatnonzero(terminated):
-            reasons[j] = termination_reason(cfg, float(phi[j]), float(thd[j]))
-        return reward, terminated, self._k >= self._n_steps, reasons
+            reason[j] = termination_reason(cfg, float(phi[j]), float(thd[j]))
+        return reward, terminated, self._k >= self._n_steps, reason
 
     def _observation(self) -> np.ndarray:
         th, thd, act, mu = self._X
