@@ -239,3 +239,25 @@ def test_rendering(env_id):
     # one frame per control step: a recorded video plays in real time
     assert env.metadata["render_fps"] == 1.0 / env.unwrapped.config.dt
     assert gym.make(env_id, dt=0.004).metadata["render_fps"] == 250.0
+
+
+def test_without_numba_every_env_falls_back_to_numpy():
+    """One backend resolution for single and vector envs (make_vec once refused the knee's fallback)."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = str(Path(fes_gym.__file__).resolve().parents[1])
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([root, os.environ.get("PYTHONPATH", "")])}
+
+    code = ("import sys; sys.modules['numba'] = None\n"
+            "import gymnasium as gym, numpy as np, fes_gym\n"
+            "for e in fes_gym.env_ids():\n"
+            "    v = gym.make_vec(e, num_envs=2, vectorization_mode='vector_entry_point', duration=0.1)\n"
+            "    v.reset(seed=0); v.step(np.zeros(v.action_space.shape))\n"
+            "    s = gym.make(e); s.reset(seed=0); s.step(np.zeros(s.action_space.shape))\n"
+            "    print(e, v.unwrapped.backend, s.unwrapped.backend)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, env=env)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == [w for e in ENV_IDS for w in (e, "numpy", "numpy")]

@@ -24,7 +24,6 @@ registry kwargs; the env id of a flag set comes from the plant's record
 from __future__ import annotations
 
 import math
-from numbers import Integral
 from typing import Any, ClassVar, Optional, Sequence
 
 import gymnasium as gym

@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 from typing import Any, Callable, Optional
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
