@@ -147,6 +147,7 @@ def test_unknown_kwargs_list_the_allowed_ones(env_id):
         make_vec(env_id, 2, colour="red")
 
 
+@pytest.mark.filterwarnings("ignore:.*render_mode.*:UserWarning")  # Gymnasium's note on the bad mode
 @pytest.mark.parametrize("env_id", ENV_IDS)
 @pytest.mark.parametrize("kwargs, field", [
     ({"render_mode": "ansi"}, "render_mode"), ({"backend": "cuda"}, "backend"),
