@@ -10,21 +10,21 @@ elementwise so a sub-environment of a batch computes bit for bit what a single e
 from __future__ import annotations
 
 import math
-from functools import lru_cache
-from typing import Any, Callable, Optional
+from typing import Any, Optional
 
 import numpy as np
 from gymnasium import spaces
 
 from ..errors import ConfigError
 from ..plants.cycle import (
-    B_E, MUSCLES, N_PARAMS, CyclePlant, DelayLine, cycle_model, cycle_step_kernel,
+    B_E, MUSCLES, N_PARAMS, CyclePlant, DelayLine,
 )
 from ..subjects import Subject
 from ..units import RPM_PER_RAD_S
 from ..validation import check_bool
 from .actuators import Actuator, EnvDescription
 from .base import PlantEnv
+from .cycle_kernels import _sum6, cycle_env_kernels, fused_step_kernel, info_row_names, state_rows
 from .cycle_config import (
     ELECTRODE_RESISTANCE_OHM, MAX_CADENCE, STIM_AMPLITUDE_MA, STIM_FREQUENCY_HZ, CycleConfig,
 )
@@ -32,95 +32,6 @@ MAX_RIDER_TORQUE = 500.0  # N m: observation bound of the power-meter torque
 MAX_POWER_TARGET = 500.0  # W: observation bound of a rider power target
 MAX_TORQUE_TARGET = 50.0  # N m: observation bound of a desired interaction torque
 _FES_POWER_GAIN = (STIM_FREQUENCY_HZ * 1e-6 * STIM_AMPLITUDE_MA * 1e-3) ** 2 * ELECTRODE_RESISTANCE_OHM  # W/us^2
-
-
-def _sum6(v: Any) -> Any:
-    """``v[0] + ... + v[5]`` in a fixed order (same rounding for one env and for a batch)."""
-    return ((((v[0] + v[1]) + v[2]) + v[3]) + v[4]) + v[5]
-
-
-@lru_cache(maxsize=None)
-def cycle_env_kernels(split: bool, backend: str) -> tuple[Callable, Callable]:
-    """``(advance, measure)`` over a batch of cycles for ``backend`` in {"numba", "numpy"}.
-
-    ``advance(X, U, TAU, P, h, n) -> (X_next, M)`` integrates every column with RK4 (``n``
-    substeps of ``h``, inputs held) and returns the measurements ``M`` of the new state under the
-    same inputs; ``measure(X, U, TAU, P) -> M`` only measures. Shapes: ``X (n_x, N)``, ``U (n_u,
-    N)``, ``TAU (N,)`` (split ``(2, N)``); ``P`` is ``(N, N_PARAMS)`` row-wise for numba and
-    ``(N_PARAMS, N)`` for numpy. ``M`` rows: coupled ``[tau_pm, cos q, sin q, sigma_1..6]``;
-    split ``[tau_pm_R, tau_pm_L, cos q_R, sin q_R, cos q_L, sin q_L, sigma_1..6]``.
-    """
-    n_m = 12 if split else 9
-    if backend == "numpy":
-        model, step = cycle_model("numpy", split), cycle_step_kernel(split, "numpy")
-
-        def measure(X, U, TAU, P):
-            pm = model.power_meter(X, U, TAU, P)
-            if split:
-                sig = model.sigma(X[0], X[1], X[2], X[3], P)
-                rows = [pm[0], pm[1], np.cos(X[0]), np.sin(X[0]), np.cos(X[2]), np.sin(X[2]), *sig]
-            else:
-                sig = model.sigma(X[0], X[1], P)
-                rows = [pm, np.cos(X[0]), np.sin(X[0]), *sig]
-            return np.array(np.broadcast_arrays(*rows), dtype=np.float64)
-
-        def advance(X, U, TAU, P, h, n):
-            Xn = np.array(step(X, U, TAU, P, h, n), dtype=np.float64)
-            return Xn, measure(Xn, U, TAU, P)
-
-        return advance, measure
-    if backend != "numba":
-        raise ConfigError(f"backend must be 'numba' or 'numpy', got {backend!r}")
-    from ..plants._jit import njit
-
-    model, step = cycle_model("numba", split), cycle_step_kernel(split, "numba")
-    pm_f, sig_f = model.power_meter, model.sigma
-
-    if split:
-        def measure_one(x, u, tau, p, out):
-            pm = pm_f(x, u, tau, p)
-            s = sig_f(x[0], x[1], x[2], x[3], p)
-            out[0], out[1] = pm[0], pm[1]
-            out[2], out[3], out[4], out[5] = math.cos(x[0]), math.sin(x[0]), math.cos(x[2]), math.sin(x[2])
-            out[6], out[7], out[8], out[9], out[10], out[11] = s[0], s[1], s[2], s[3], s[4], s[5]
-
-        measure_one = njit(measure_one)
-
-        def measure(X, U, TAU, P):
-            M = np.empty((n_m, X.shape[1]))
-            for j in range(X.shape[1]):
-                measure_one(X[:, j], U[:, j], TAU[:, j], P[j], M[:, j])
-            return M
-
-        def advance(X, U, TAU, P, h, n):
-            Xn, M = np.empty_like(X), np.empty((n_m, X.shape[1]))
-            for j in range(X.shape[1]):
-                Xn[:, j] = step(X[:, j], U[:, j], TAU[:, j], P[j], h, n)
-                measure_one(Xn[:, j], U[:, j], TAU[:, j], P[j], M[:, j])
-            return Xn, M
-    else:
-        def measure_one(x, u, tau, p, out):
-            s = sig_f(x[0], x[1], p)
-            out[0] = pm_f(x, u, tau, p)
-            out[1], out[2] = math.cos(x[0]), math.sin(x[0])
-            out[3], out[4], out[5], out[6], out[7], out[8] = s[0], s[1], s[2], s[3], s[4], s[5]
-
-        measure_one = njit(measure_one)
-
-        def measure(X, U, TAU, P):
-            M = np.empty((n_m, X.shape[1]))
-            for j in range(X.shape[1]):
-                measure_one(X[:, j], U[:, j], TAU[j], P[j], M[:, j])
-            return M
-
-        def advance(X, U, TAU, P, h, n):
-            Xn, M = np.empty_like(X), np.empty((n_m, X.shape[1]))
-            for j in range(X.shape[1]):
-                Xn[:, j] = step(X[:, j], U[:, j], TAU[j], P[j], h, n)
-                measure_one(Xn[:, j], U[:, j], TAU[j], P[j], M[:, j])
-            return Xn, M
-
-    return njit(advance), njit(measure)
 
 
 class CycleBatch:
@@ -150,22 +61,51 @@ class CycleBatch:
         self.tau_grid = cfg.disturbance_grid(times).reshape(len(times), -1)  # (steps + 1, n_s)
         self.half_pw = 0.5 * cfg.pw_max_us[:, None]
         self.observation_names = observation_names
-        self.X = np.zeros((self.n_x, n))
+        self._row_names = info_row_names(self.split, task.rider_power_W is not None,
+                                         task.interaction_torque is not None)
+        self.rows = state_rows(self.split)
+        # One float array holds the state blocks (views below) and the fused kernel's read-outs.
+        self.F = np.zeros((self.rows["S"].start + len(self._row_names), n))
+        self.X = self.F[self.rows["X"]]
         self.P = np.zeros((N_PARAMS, n))
         self.P_rows = np.zeros((n, N_PARAMS))
         self.k = np.zeros(n, dtype=np.int64)
-        self.cmd = np.zeros((6, n))       # commanded pulse widths (us)
-        self.applied = np.zeros((6, n))   # after the regions and fes_start (us)
-        self.muscle = np.zeros((6, n))    # out of the delay line: what the muscles receive (us)
-        self.I = np.zeros((self.n_s, n))  # motor currents (A)
-        self.tau = np.zeros((self.n_s, n))
-        self.M = np.zeros((12 if self.split else 9, n))
+        self.cmd = self.F[self.rows["cmd"]]          # commanded pulse widths (us)
+        self.applied = self.F[self.rows["applied"]]  # after the regions and fes_start (us)
+        self.muscle = self.F[self.rows["muscle"]]    # out of the delay line: what the muscles receive (us)
+        self.I = self.F[self.rows["I"]]              # motor currents (A)
+        self.tau = self.F[self.rows["tau"]]
+        self.M = self.F[self.rows["M"]]
+        rows, a = self.rows, self.rows["X"].start + self.a0
+        self._s_rows, self._region_rows = rows["S"], slice(rows["M"].stop - 6, rows["M"].stop)
+        self._array_rows = [("pulse_width", rows["applied"]), ("pulse_width_commanded", rows["cmd"]),
+                            ("pulse_width_muscle", rows["muscle"]), ("activation", slice(a, a + 6)),
+                            ("fatigue", slice(a + 6, a + 12))] + ([("disturbance_torque", rows["tau"])] if self.split else [])
         self.delay: Optional[DelayLine] = None
         self._inv_pw = 1.0 / cfg.pw_max_us[:, None]
         self._fes_gain = _FES_POWER_GAIN[:, None]
         self._obs = np.zeros((len(observation_names), n))
         space = _observation_space(observation_names)
         self._obs_low, self._obs_high = space.low, space.high
+        self._fresh = False  # the fused kernel's read-outs hold the current state
+        self._fused = fused_step_kernel(self.split) if backend == "numba" else None
+        if self._fused is not None:
+            self._init_fused(cfg, times)
+
+    def _init_fused(self, cfg: CycleConfig, times: np.ndarray) -> None:
+        task, w, n = cfg.task_obj, cfg.weights, self.n
+        power, torque = task.rider_power_W is not None, task.interaction_torque is not None
+        self._C = np.concatenate([
+            [cfg.i_max, cfg.motor_resistance, *cfg.safe_cadence, w["cadence"], w["stimulation"], w["motor_power"],
+             w["fatigue"], w["rider_power"], w["interaction_torque"], task.interaction_torque if torque else 0.0,
+             float(cfg.stimulation_regions), float(power), float(torque), float(cfg.observe == "full")],
+            self.half_pw[:, 0], self._inv_pw[:, 0], self._fes_gain[:, 0],
+            self._obs_low.astype(np.float64), self._obs_high.astype(np.float64)])
+        self._T = np.ascontiguousarray(np.stack([
+            self.qd_ref, self.qdd_ref, self.q_ref, self.power_ref if power else np.zeros(len(times)),
+            self.torque_ref if torque else np.zeros(len(times)), self.fes_on.astype(float), times]))
+        self._obs_out = np.zeros((n, len(self.observation_names)), dtype=np.float32)
+        self._all, self._no_delay = np.ones(n, dtype=bool), np.zeros((0, 6, n))
 
     # --- per-column setup ------------------------------------------------------------------
     def set_column(self, j: int, p: np.ndarray, x0: np.ndarray, delay_steps: int) -> None:
@@ -186,6 +126,28 @@ class CycleBatch:
         tau = np.zeros((2, 1)) if self.split else np.zeros(1)
         P = self.P_rows[j:j + 1] if self.backend == "numba" else self.P[:, j:j + 1]
         self.M[:, j] = self._measure(self.X[:, j:j + 1].copy(), U, tau, np.ascontiguousarray(P))[:, 0]
+        self._fresh = False
+
+    # --- one control step with its read-outs ---------------------------------------------------------
+    def advance(self, A: np.ndarray, tau: np.ndarray, active: Optional[np.ndarray] = None
+                ) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`step`, then the rewards and termination flags of the new state (new arrays).
+
+        On numba this is one compiled call (:func:`~fes_gym.envs.cycle_kernels.fused_step_kernel`)
+        that also computes the observation and the float info entries.
+        """
+        if self._fused is None:
+            self.step(A, tau, active)
+            return self.reward(), self.terminations()[0]
+        cfg, d = self.config, self.delay
+        self._fused(self.F, self.k, A, np.ascontiguousarray(tau), self.P_rows, self._all if active is None else active,
+                    active is not None, self._C, self._T, d._buf if d.steps else self._no_delay, d._i,
+                    cfg.dt / cfg.substeps, cfg.substeps, self._obs_out)
+        if d.steps:
+            d._i = (d._i + 1) % d.steps
+        self._fresh = True
+        rows = self.rows
+        return self.F[rows["reward"]][0].copy(), self.F[rows["bad"]][0] > 0.5
 
     # --- one control step --------------------------------------------------------------------
     def step(self, A: np.ndarray, tau: np.ndarray, active: Optional[np.ndarray] = None) -> None:
@@ -272,6 +234,8 @@ class CycleBatch:
 
     def observation(self) -> np.ndarray:
         """Observations ``(N, n_obs)`` in float32, clipped to the bounds (layout: env docstring)."""
+        if self._fresh:
+            return self._obs_out.copy()
         k, X, M, obs = self.k, self.X, self.M, self._obs
         if self.split:
             obs[0:2], obs[2], obs[3] = M[2:4], X[1], M[0]
@@ -300,7 +264,9 @@ class CycleBatch:
         """Info arrays with the batch on the last axis: ``(arrays, names, S)`` where ``arrays`` holds
         the per-muscle ``(6, N)`` and boolean keys and the float keys ``names`` are the rows of
         ``S (len(names), N)`` (one array, so a single env converts them in one ``tolist``)."""
-        k, X, a0 = self.k, self.X, self.a0
+        if self._fresh:
+            return self._info_arrays(), self._row_names, self.F[self.rows["S"]].copy()
+        k = self.k
         q, qd, pm = self.sides()
         I = self.I
         b_e = self.P[B_E]
@@ -339,14 +305,34 @@ class CycleBatch:
         if self.config.task_obj.interaction_torque is not None:
             rows["interaction_torque_reference"] = self.torque_ref[k]
         rows["fes_power_W"] = _sum6(self._fes_gain * self.applied * self.applied)
+        return self._info_arrays(), list(rows), np.array(list(rows.values()), dtype=np.float64)
+
+    def column_info(self, j: int) -> dict[str, Any]:
+        """The info of column ``j`` as a single env returns it (floats, 6-vectors and bools)."""
+        if not self._fresh:
+            arrays, names, S = self.info()
+            out: dict[str, Any] = dict(zip(names, S[:, j].tolist()))
+            for key, v in arrays.items():
+                out[key] = v[:, j].copy() if v.ndim == 2 else v[j].item()
+            return out
+        col = self.F[:, j].copy()  # one copy; the entries are views of it
+        out = dict(zip(self._row_names, col[self._s_rows].tolist()))
+        for key, rows in self._array_rows:
+            out[key] = col[rows]
+        out["stimulation_region"] = col[self._region_rows] > 0.5
+        out["fes_enabled"] = bool(self.fes_on[self.k[j]])
+        return out
+
+    def _info_arrays(self) -> dict[str, np.ndarray]:
+        X, a0 = self.X, self.a0
         arrays = {
             "pulse_width": self.applied, "pulse_width_commanded": self.cmd, "pulse_width_muscle": self.muscle,
-            "stimulation_region": self.M[-6:] > 0.5, "fes_enabled": self.fes_on[k],
+            "stimulation_region": self.M[-6:] > 0.5, "fes_enabled": self.fes_on[self.k],
             "activation": X[a0:a0 + 6], "fatigue": X[a0 + 6:],
         }
         if self.split:
             arrays["disturbance_torque"] = self.tau
-        return arrays, list(rows), np.array(list(rows.values()), dtype=np.float64)
+        return arrays
 
 
 def observation_names(config: CycleConfig) -> tuple[str, ...]:
@@ -582,22 +568,18 @@ class CycleEnv(PlantEnv):
 
     def _step(self, action: list[float]):
         core = self._core
-        core.step(np.array([action]), self.disturbance(int(core.k[0]))[:, None])
-        bad, reasons = core.terminations()
+        reward, bad = core.advance(np.array([action]), self.disturbance(int(core.k[0]))[:, None])
         info = self._info()
         if bad[0]:
-            info["termination_reason"] = reasons[0]
+            info["termination_reason"] = core.terminations()[1][0]
         truncated = bool(core.k[0] >= core.n_steps)
-        return self._observation(), float(core.reward()[0]), bool(bad[0]), truncated, info
+        return self._observation(), float(reward[0]), bool(bad[0]), truncated, info
 
     def _observation(self) -> np.ndarray:
         return self._core.observation()[0]
 
     def _info(self) -> dict[str, Any]:
-        arrays, names, S = self._core.info()
-        out: dict[str, Any] = dict(zip(names, S[:, 0].tolist()))
-        for key, v in arrays.items():
-            out[key] = v[:, 0].copy() if v.ndim == 2 else v[0].item()
+        out = self._core.column_info(0)
         out["subject"] = self._plant_subject.id
         return out
 

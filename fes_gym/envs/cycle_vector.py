@@ -49,12 +49,14 @@ class CycleVectorEnv(PlantVectorEnv):
                 self.template.np_random = self._rngs[j]
                 tau[:, j] = self.template.disturbance(int(core.k[j]))
         A = np.where(active[:, None], A, 0.0)
-        core.step(A, tau, None if not pending.any() else active)  # reset columns are not stepped
-        terminated, reasons = core.terminations()
+        # reset columns are not stepped
+        reward, terminated = core.advance(A, tau, None if not pending.any() else active)
         reason = np.full(self.num_envs, "", dtype=object)
-        for j in np.flatnonzero(terminated):
-            reason[j] = reasons[j]
-        return core.reward(), terminated, core.k >= core.n_steps, reason
+        if terminated.any():
+            reasons = core.terminations()[1]
+            for j in np.flatnonzero(terminated):
+                reason[j] = reasons[j]
+        return reward, terminated, core.k >= core.n_steps, reason
 
     def _observation(self) -> np.ndarray:
         return self._core.observation()
