@@ -105,6 +105,8 @@ class CycleBatch:
             self.qd_ref, self.qdd_ref, self.q_ref, self.power_ref if power else np.zeros(len(times)),
             self.torque_ref if torque else np.zeros(len(times)), self.fes_on.astype(float), times]))
         self._obs_out = np.zeros((n, len(self.observation_names)), dtype=np.float32)
+        self._reward_row, self._bad_row = self.F[self.rows["reward"].start], self.F[self.rows["bad"].start]
+        self._h = cfg.dt / cfg.substeps
         self._all, self._no_delay = np.ones(n, dtype=bool), np.zeros((0, 6, n))
 
     # --- per-column setup ------------------------------------------------------------------
@@ -139,15 +141,14 @@ class CycleBatch:
         if self._fused is None:
             self.step(A, tau, active)
             return self.reward(), self.terminations()[0]
-        cfg, d = self.config, self.delay
+        d = self.delay
         self._fused(self.F, self.k, A, np.ascontiguousarray(tau), self.P_rows, self._all if active is None else active,
                     active is not None, self._C, self._T, d._buf if d.steps else self._no_delay, d._i,
-                    cfg.dt / cfg.substeps, cfg.substeps, self._obs_out)
+                    self._h, self.config.substeps, self._obs_out)
         if d.steps:
             d._i = (d._i + 1) % d.steps
         self._fresh = True
-        rows = self.rows
-        return self.F[rows["reward"]][0].copy(), self.F[rows["bad"]][0] > 0.5
+        return self._reward_row.copy(), self._bad_row > 0.5
 
     # --- one control step --------------------------------------------------------------------
     def step(self, A: np.ndarray, tau: np.ndarray, active: Optional[np.ndarray] = None) -> None:
