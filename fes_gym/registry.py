@@ -64,6 +64,9 @@ class PlantRecord:
         allocator: entry point of ``(config_from_mapping, make_allocator, make_wrapper)`` provider
             for learned allocation (lives in :mod:`agents`); ``None`` if none.
         plots: entry point of ``plot_trajectories(trajs, path, ...)``; ``None`` if none.
+        subject_spread: entry point of the plant's
+            :class:`~fes_gym.subjects.sampler.SubjectSpread` (how its subjects vary, for
+            :class:`~fes_gym.subjects.SubjectSampler`); ``None`` if its subjects cannot be sampled.
         conventions: quantity -> unit/convention text, reported with results.
     """
 
@@ -79,6 +82,7 @@ class PlantRecord:
     model_factory: Optional[str] = None
     allocator: Optional[str] = None
     plots: Optional[str] = None
+    subject_spread: Optional[str] = None
     conventions: Mapping[str, str] = field(default_factory=dict)
 
     def variant(self, env_id: str) -> EnvVariant:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import copy
 import math
 
+import numpy as np
 import pytest
 import yaml
 
@@ -144,3 +145,26 @@ def test_with_values_revalidates_the_geometry():
     assert s.with_values(x_c=0.72)["x_c"] == 0.72
     with pytest.raises(ValueError, match="15 deg"):
         s.with_values(x_c=0.751)
+
+
+def test_sampler_draws_cycle_riders_through_the_plant_registry():
+    import gymnasium as gym
+
+    from fes_gym.plants.cycle_spread import DEFAULT_SPREAD
+    from fes_gym.subjects import SubjectSampler
+
+    sampler = SubjectSampler(bases=["cousin2019/AB"])
+    base = load_subject("cousin2019/AB")
+    a = sampler(np.random.default_rng(3))
+    b = sampler(np.random.default_rng(3))
+    assert a.plant == "cycle" and a.values == b.values  # same generator state, same rider
+    assert a.values["l_t"] != base.values["l_t"]  # spread parameters move
+    held = [k for k, (_, sigma) in DEFAULT_SPREAD.items() if sigma == 0.0]
+    assert "t_emd" in held and all(a.values[k] == base.values[k] for k in held)
+    env = gym.make("fes_gym/Cycle-v0", subject=sampler)
+    _, info = env.reset(seed=0)
+    assert info["subject"].startswith("sampled/AB-")
+    with pytest.raises(ValueError, match="one plant"):
+        SubjectSampler(bases=["cousin2019/AB", "kirsch2016/P1"])
+    with pytest.raises(ValueError, match="unknown parameter 'c0'"):
+        SubjectSampler(bases=["cousin2019/AB"], spread={"c0": 0.1})

@@ -9,7 +9,7 @@ import pytest
 
 from fes_gym.plants import KneePlant
 from fes_gym.subjects import Subject, SubjectSampler, held_out_subjects, load_subject
-from fes_gym.subjects.sampler import DEFAULT_SPREAD, SPREAD_NAMES
+from fes_gym.plants.knee_spread import DEFAULT_SPREAD, SPREAD_NAMES
 
 DEG40 = math.radians(40.0)
 HELD_OUT_IDS = [

@@ -24,6 +24,7 @@ RECORD = register_plant(PlantRecord(
     model_factory="fes_gym.evaluation.policies:cycle_model",
     allocator="agents.cycle_allocation:CycleAllocationConfig",
     plots="fes_gym.evaluation.plots:plot_cycle_group",
+    subject_spread="fes_gym.plants.cycle_spread:CYCLE_SPREAD",
     conventions={"crank_angle": "rad, 0 = right crank vertical up", "cadence": "rad/s (cadence_rpm in RPM)",
                  "torque": "N m", "stimulation": "pulse width (us) per muscle group"},
 ))

@@ -20,6 +20,7 @@ RECORD = register_plant(PlantRecord(
     model_factory="fes_gym.evaluation.policies:knee_model",
     allocator="agents.allocation:AllocationConfig",
     plots="fes_gym.evaluation.plots:plot_group",
+    subject_spread="fes_gym.plants.knee_spread:KNEE_SPREAD",
     conventions={"angle": "theta of seed 000 ch. 4-6 (rad): shank angle from the passive rest offset theta_eq, "
                           "extension positive; knee_angle phi = pi/2 - theta - theta_eq (0 = full extension)",
                  "torque": "N m", "stimulation": "normalized [0, 1] (mA in stimulation_mA)"},

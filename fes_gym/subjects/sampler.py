@@ -1,51 +1,16 @@
-"""Virtual knee subjects drawn around the identified ones (domain randomization, held-out tests).
+"""Virtual subjects drawn around identified ones (domain randomization, held-out tests), for any plant.
 
 :class:`SubjectSampler` picks one of its base subjects uniformly, perturbs every parameter
-independently, and keeps the draw only if the result is a plausible leg (see *Plausibility*).
-The variation *between* people is carried by the mixture over bases; the spread below is a
-neighbourhood around each base, about as wide as the identification uncertainty and the
-day-to-day / leg-to-leg variation that seed 000 reports, so that a virtual subject resembles a
-person who could have sat in the rig rather than an arbitrary parameter vector.
+independently, and keeps the draw only if the result is plausible for its plant. What "spread"
+and "plausible" mean is the plant's: a :class:`SubjectSpread` reached through the plant's
+registry record (``PlantRecord.subject_spread``; the knee's table and its reasons are in
+:mod:`fes_gym.plants.knee_spread`, the cycle's in :mod:`fes_gym.plants.cycle_spread`).
 
-Default spread (``rel``: median-preserving log-normal factor ``exp(sigma z)``, which keeps the sign
-of every coefficient, e.g. ``c2 < 0`` and ``d6 < 0``; ``abs``: ``+ sigma z``; ``z ~ N(0, 1)``):
-
-==================  ==========  ================================================================
-parameter           sigma       why (seed 000 Table 2.1 P1-P3, Table 3.1 right/left legs)
-==================  ==========  ================================================================
-alpha, beta         rel 0.10    1/J and m g l_c / J differ by about +-6 % and +-3 % across P1-P3;
-                                10 % covers that and the anthropometry of other adults.
-theta_eq            abs 0.03    0.264-0.416 rad across P1-P3, but it is mostly how the leg sits in
-                                the rig; +-0.03 rad (1.7 deg) keeps tasks stated in ``theta``
-                                comparable to the base subject's.
-phi0                abs 0.05    ~0 rad for P1-P3, 0.5 rad for the SCI subject; a few degrees of
-                                slack-angle uncertainty (its torque effect is d1 * 0.05 <= 1 N m).
-d1, d2, d5          rel 0.30    stiffness, damping and extension-wall gain vary by 2x-100x across
-                                P1-P3 and are poorly identified (pendulum fits); 30 % locally.
-d3                  rel 0.50    1e-12-1e-10 N m across P1-P3: the flexion wall's scale is barely
-                                identified, only its exponent matters in the usual range.
-d4, d6              rel 0.10    exponents act on the torque exponentially (d4 phi ~ 25 at full
-                                flexion: 10 % moves the wall by ~0.15 rad), so they move less.
-muscle c0..c5       rel 0.15    c0 41.9-58.1 N m (+-16 %) across P1-P3; c1, c2, c3 vary more but
-                                covary; 15 % per coefficient changes the 40 deg gain by ~15 %.
-T_a                 rel 0.20    0.18-0.24 s in Table 2.1; 2/w of Table 3.1 spans 0.16-0.30 s.
-T_f, T_r            rel 0.30    T_f 19.7-101.7 s, T_r 72-183 s; left and right legs of one subject
-                                differ by up to 4x (101.7 vs 26.0 s).
-mu_min              abs 0.05    0-0.383 across legs; the draw is clipped to [0, 0.6].
-I_t, I_s            rel 0.15    I_t 23.2-39.0 mA, I_s 76.8-80 mA; draws need I_s > I_t + 5 mA.
-==================  ==========  ================================================================
-
-``spread`` entries given to the sampler replace these defaults one by one (the rest keep their
-default); a value is a sigma (of the parameter's default kind) or a ``(kind, sigma)`` pair with
-kind ``"rel"`` or ``"abs"``; sigma 0 holds the parameter at the base value. A name that a base's
-muscle form does not use (``c0`` for ``gaussian``, ``c4``/``c5`` for ``quadratic``) is ignored for
-that base.
-
-*Plausibility* (otherwise the draw is rejected and redrawn, at most ``max_tries`` times):
-the subject validates (:class:`~fes_gym.subjects.Subject`), ``I_s > I_t + 5 mA``, the rested muscle
-alone holds ``theta = 40 deg`` at rest with stimulation ``<= 0.9``
-(:meth:`~fes_gym.plants.knee.KneePlant.equilibrium_input`), and the leg has a passive equilibrium
-(:meth:`~fes_gym.plants.knee.KneePlant.equilibrium_angle`).
+Spread kinds: ``rel`` is a median-preserving log-normal factor ``exp(sigma z)``, which keeps the
+sign of every coefficient; ``abs`` is ``+ sigma z``; ``z ~ N(0, 1)``. ``spread`` entries given
+to the sampler replace the plant's defaults one by one; a value is a sigma (of the parameter's
+default kind) or a ``(kind, sigma)`` pair; sigma 0 holds the parameter at the base value. A name
+that a base's muscle form does not use is ignored for that base.
 
 The sampler is a callable of a ``numpy.random.Generator`` (environments pass their ``np_random``
 each episode); the same generator state gives the same subject bit for bit.
@@ -55,44 +20,54 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence, Union
+from typing import Any, Callable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
 from .registry import SubjectLike, load_subject
-from .schema import KNEE_COMMON, KNEE_MUSCLE, Subject
+from .schema import Subject
 
 REL, ABS = "rel", "abs"
-
-DEFAULT_SPREAD: dict[str, tuple[str, float]] = {
-    "alpha": (REL, 0.10), "beta": (REL, 0.10),
-    "theta_eq": (ABS, 0.03), "phi0": (ABS, 0.05),
-    "d1": (REL, 0.30), "d2": (REL, 0.30), "d3": (REL, 0.50), "d4": (REL, 0.10),
-    "d5": (REL, 0.30), "d6": (REL, 0.10),
-    **{f"c{j}": (REL, 0.15) for j in range(6)},
-    "T_a": (REL, 0.20), "I_t": (REL, 0.15), "I_s": (REL, 0.15),
-    "T_f": (REL, 0.30), "T_r": (REL, 0.30), "mu_min": (ABS, 0.05),
-}
-"""Parameter -> (kind, sigma); see the module docstring for the reasons."""
-
-SPREAD_NAMES = tuple(DEFAULT_SPREAD)
-MU_MIN_RANGE = (0.0, 0.6)
-MIN_RECRUITMENT_RANGE_MA = 5.0
-DEFAULT_BASES = ("kirsch2016/P1", "kirsch2016/P2", "kirsch2016/P3")
-
-assert set(SPREAD_NAMES) == set(KNEE_COMMON) | {n for names in KNEE_MUSCLE.values() for n in names}
-
 SpreadValue = Union[float, tuple[str, float]]
 
 
-def _parse_spread(spread: Mapping[str, SpreadValue]) -> dict[str, tuple[str, float]]:
+@dataclass(frozen=True)
+class SubjectSpread:
+    """How one plant's subjects vary.
+
+    Attributes:
+        default: parameter -> ``(kind, sigma)`` for every parameter of the plant's subjects.
+        bases: the subject ids sampled around when the sampler names none.
+        clip: parameter -> ``(low, high)`` a draw is clipped to.
+        implausibility: ``(subject, sampler) -> reason or None``; ``None`` accepts every draw that
+            validates.
+    """
+
+    default: Mapping[str, tuple[str, float]]
+    bases: tuple[str, ...]
+    clip: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    implausibility: Optional[Callable[[Subject, Any], Optional[str]]] = None
+
+
+def plant_spread(plant_name: str) -> SubjectSpread:
+    """The :class:`SubjectSpread` of a registered plant (``ValueError`` if it has none)."""
+    from ..registry import load_entry, plant
+
+    entry = plant(plant_name).subject_spread
+    if entry is None:
+        raise ValueError(f"plant {plant_name!r} has no subject spread table: its subjects cannot be sampled")
+    return load_entry(entry)
+
+
+def _parse_spread(defaults: Mapping[str, tuple[str, float]], spread: Mapping[str, SpreadValue]
+                  ) -> dict[str, tuple[str, float]]:
     if not isinstance(spread, Mapping):
         raise ValueError(f"spread must be a mapping of parameter name -> sigma, got {type(spread).__name__}")
-    out = dict(DEFAULT_SPREAD)
+    out = dict(defaults)
     for name, value in spread.items():
-        if name not in DEFAULT_SPREAD:
-            raise ValueError(f"spread: unknown parameter {name!r}; allowed: {list(SPREAD_NAMES)}")
-        kind = DEFAULT_SPREAD[name][0]
+        if name not in defaults:
+            raise ValueError(f"spread: unknown parameter {name!r}; allowed: {list(defaults)}")
+        kind = defaults[name][0]
         sigma = value
         if isinstance(value, (tuple, list)):
             if len(value) != 2 or value[0] not in (REL, ABS):
@@ -110,21 +85,25 @@ def _spread_text(kind: str, sigma: float) -> str:
     return f"log-normal sigma {sigma:g}" if kind == REL else f"normal sigma {sigma:g} absolute"
 
 
+_KNEE_BASES = ("kirsch2016/P1", "kirsch2016/P2", "kirsch2016/P3")
+
+
 @dataclass
 class SubjectSampler:
-    """Draws plausible virtual knee subjects around ``bases`` (see the module docstring).
+    """Draws plausible virtual subjects around ``bases`` (see the module docstring).
 
     Args:
-        bases: subject ids, paths, mappings or :class:`Subject` objects to sample around, picked
-            uniformly. Default: the able-bodied participants P1-P3 of Table 2.1, whose variation
-            the default spread is sized on. ``("kirsch2016/SCI",)`` samples SCI-like legs.
-        spread: per-parameter sigmas that replace the defaults (:data:`DEFAULT_SPREAD`).
-        hold_angle: the angle (theta, rad) a plausible subject's rested muscle must hold.
-        max_hold_stimulation: the most stimulation that hold may need.
+        bases: subject ids, paths, mappings or :class:`Subject` objects of one plant to sample
+            around, picked uniformly. Default: the knee participants P1-P3 of Table 2.1, whose
+            variation the knee's default spread is sized on. ``("kirsch2016/SCI",)`` samples
+            SCI-like legs, ``("cousin2019/AB",)`` cycle riders.
+        spread: per-parameter sigmas that replace the plant's defaults.
+        hold_angle: knee: the angle (theta, rad) a plausible subject's rested muscle must hold.
+        max_hold_stimulation: knee: the most stimulation that hold may need.
         max_tries: draws before :meth:`sample` gives up with a ``RuntimeError``.
     """
 
-    bases: Sequence[SubjectLike] = DEFAULT_BASES
+    bases: Sequence[SubjectLike] = _KNEE_BASES
     spread: Mapping[str, SpreadValue] = field(default_factory=dict)
     hold_angle: float = math.radians(40.0)
     max_hold_stimulation: float = 0.9
@@ -137,7 +116,12 @@ class SubjectSampler:
         if not self.bases:
             raise ValueError("bases must name at least one subject")
         self._bases: tuple[Subject, ...] = tuple(load_subject(b) for b in self.bases)
-        self._spread = _parse_spread(self.spread)
+        plants = sorted({b.plant for b in self._bases})
+        if len(plants) != 1:
+            raise ValueError(f"bases must be subjects of one plant, got plants {plants}")
+        self.plant = plants[0]
+        self._table = plant_spread(self.plant)
+        self._spread = _parse_spread(self._table.default, self.spread)
         self.spread = dict(self._spread)
         if not (isinstance(self.max_tries, int) and self.max_tries >= 1):
             raise ValueError(f"max_tries must be an int >= 1, got {self.max_tries!r}")
@@ -156,7 +140,8 @@ class SubjectSampler:
             v = base.values[name]
             kind, sigma = self._spread[name]
             values[name] = float(v * math.exp(sigma * zi)) if kind == REL else float(v + sigma * zi)
-        values["mu_min"] = min(max(values["mu_min"], MU_MIN_RANGE[0]), MU_MIN_RANGE[1])
+        for name, (lo, hi) in self._table.clip.items():
+            values[name] = min(max(values[name], lo), hi)
         return values
 
     def _build(self, base: Subject, values: dict[str, float], tag: str) -> Subject:
@@ -180,23 +165,9 @@ class SubjectSampler:
         )
 
     def implausibility(self, subject: Subject) -> str | None:
-        """Why ``subject`` is not a plausible leg, or ``None`` if it is (see module docstring)."""
-        from ..plants.knee import InfeasibleTargetError, KneePlant  # plants import subjects
-
-        v = subject.values
-        if not v["I_s"] > v["I_t"] + MIN_RECRUITMENT_RANGE_MA:
-            return (f"I_s = {v['I_s']:.2f} mA is not above I_t + {MIN_RECRUITMENT_RANGE_MA:g} mA "
-                    f"= {v['I_t'] + MIN_RECRUITMENT_RANGE_MA:.2f} mA")
-        plant = KneePlant(subject)
-        try:
-            plant.equilibrium_input(self.hold_angle, u_max=self.max_hold_stimulation)
-        except InfeasibleTargetError as exc:
-            return str(exc)
-        try:
-            plant.equilibrium_angle()
-        except InfeasibleTargetError as exc:
-            return f"no passive equilibrium: {exc}"
-        return None
+        """Why ``subject`` is not plausible for its plant, or ``None`` if it is."""
+        check = self._table.implausibility
+        return None if check is None else check(subject, self)
 
     def sample(self, rng: np.random.Generator) -> Subject:
         """One plausible virtual subject drawn with ``rng`` (deterministic in its state)."""
