@@ -10,6 +10,7 @@ cranks free to drift out of phase).
 
 from __future__ import annotations
 
+import gc
 import math
 import warnings
 from dataclasses import replace
@@ -98,6 +99,7 @@ def window(infos: list[dict], key: str, t0: float) -> np.ndarray:
 # --- Gymnasium contract ------------------------------------------------------------------------
 @pytest.mark.parametrize("env_id", IDS)
 def test_check_env_passes_without_warnings(env_id):
+    gc.collect()  # finalizers of earlier tests (unclosed files) warn now, not inside the check
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         check_env(gym.make(env_id).unwrapped)

@@ -8,6 +8,7 @@ test files.
 
 from __future__ import annotations
 
+import gc
 import warnings
 
 import gymnasium as gym
@@ -37,6 +38,7 @@ def info_equal(a, b) -> bool:
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_check_env_passes_without_warnings(env_id):
+    gc.collect()  # finalizers of earlier tests (unclosed files) warn now, not inside the check
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         check_env(gym.make(env_id).unwrapped, skip_render_check=True)

@@ -9,6 +9,7 @@ of the ch. 4 60 s experiment.
 
 from __future__ import annotations
 
+import gc
 import math
 import warnings
 
@@ -83,6 +84,7 @@ def assert_traces_equal(t1: list, t2: list) -> None:
 # --- Gymnasium contract ------------------------------------------------------------------------
 @pytest.mark.parametrize("env_id", IDS)
 def test_check_env_passes_without_warnings(env_id):
+    gc.collect()  # finalizers of earlier tests (unclosed files) warn now, not inside the check
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         check_env(gym.make(env_id).unwrapped)
