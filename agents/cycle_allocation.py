@@ -575,7 +575,8 @@ class FixedShareAllocation(Policy):
     """
 
     name = "fixed_share_allocation"
-    env_ids = (CYCLE_ENV_ID,)
+    plants = ("cycle",)
+    motors = (1,)
     model_based = True  # uses the model given at reset
 
     def __init__(self, share: Any = 0.0, allocation: Optional[Mapping[str, Any]] = None) -> None:

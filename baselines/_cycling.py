@@ -23,28 +23,10 @@ from typing import Any, Mapping, NamedTuple, Optional, Sequence
 import numpy as np
 
 from fes_gym.errors import ConfigError
+from fes_gym.validation import check_number
 
 N_MUSCLES = 6
 """Stimulation channels, order RQ, RH, RG, LQ, LH, LG (:data:`fes_gym.plants.cycle.MUSCLES`)."""
-RPM = 2.0 * math.pi / 60.0
-"""rad/s per RPM."""
-
-
-def check_number(name: str, value: Any, low: float = 0.0, high: float = math.inf,
-                 strict: bool = False) -> float:
-    """``float(value)`` if it is a finite real in ``[low, high]`` (``(low, high]`` when ``strict``).
-
-    Raises :class:`~fes_gym.errors.ConfigError` (a ``ValueError``) naming ``name`` and the range.
-    """
-    ok = (not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating))
-          and math.isfinite(float(value)))
-    if ok:
-        v = float(value)
-        ok = (v > low if strict else v >= low) and v <= high
-    if not ok:
-        lo = "(" if strict else "["
-        raise ConfigError(f"{name} must be a finite number in {lo}{low:g}, {high:g}], got {value!r}")
-    return float(value)
 
 
 class CycleMeasurement(NamedTuple):
@@ -177,7 +159,7 @@ class PassiveTorqueFit:
         if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or not 0 <= order <= 32:
             raise ConfigError(f"fourier_order must be an integer in [0, 32], got {order!r}")
         self.order = int(order)
-        self.revolutions = check_number("fit_revolutions", revolutions, 1.0, 100.0)
+        self.revolutions = check_number(revolutions, "fit_revolutions", 1.0, 100.0)
         self._k = np.arange(1, self.order + 1, dtype=float)
         self.coefficients: Optional[np.ndarray] = None
         """``[c0, a_1..a_n, b_1..b_n]`` of ``c0 + sum a_k cos(k q) + b_k sin(k q)`` once fitted."""

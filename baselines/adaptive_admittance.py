@@ -62,10 +62,12 @@ from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
 
-from .admittance import (RPM, ActionMap, AdmittanceFilter, check_muscle_gains, check_number, desired_torque,
-                         fes_enabled, motor_constant, robust_cadence_law, sgn,
-                         stimulation_regions, task_admittance)
-from .base import Policy
+from fes_gym.envs import EnvDescription
+from fes_gym.units import RPM_PER_RAD_S
+from fes_gym.validation import check_number
+
+from .admittance import (AdmittanceFilter, AdmittancePolicy, check_vector, desired_torque, fes_enabled,
+                         robust_cadence_law, sgn, stimulation_regions, task_admittance)
 
 GAMMA_CH5 = (0.315, 0.315, 0.105, 0.210, 0.525, 0.525, 0.105, 0.063)
 """``Gamma`` of ch. 5.3.2, ``0.1 diag(3.15, 3.15, 1.05, 2.10, 5.25, 5.25, 1.05, 0.63)``."""
@@ -82,24 +84,7 @@ def split_regressor(q: float, q_dot: float, a: float, v: float) -> np.ndarray:
     return np.array([a, a * c2 - q_dot * v * s2, a * s2 + q_dot * v * c2, q_dot, c1, s1, c2, s2])
 
 
-def check_vector(field: str, value: Any, n: int, nonnegative: bool = True) -> np.ndarray:
-    """``n`` finite numbers (>= 0 when ``nonnegative``), else ValueError naming ``field``."""
-    arr = np.asarray(value, dtype=float) if not isinstance(value, str) else np.array([])
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)) or (nonnegative and np.any(arr < 0)):
-        raise ValueError(f"{field} must be {n} finite numbers{' >= 0' if nonnegative else ''}, got {value!r}")
-    return arr.copy()
-
-
-def check_bounds(field: str, value: Any, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """``n`` pairs ``(low, high)`` with ``low <= high`` (finite), else ValueError."""
-    arr = np.asarray(value, dtype=float) if not isinstance(value, str) else np.array([])
-    if arr.shape != (n, 2) or not np.all(np.isfinite(arr)) or np.any(arr[:, 0] > arr[:, 1]):
-        raise ValueError(f"{field} must be {n} pairs (low, high) of finite numbers with low <= high, "
-                         f"got {value!r}")
-    return arr[:, 0].copy(), arr[:, 1].copy()
-
-
-class AdaptiveAdmittance(Policy):
+class AdaptiveAdmittance(AdmittancePolicy):
     """Ch. 5 adaptive admittance (5-6)-(5-12) with per-side cadence control (5-4), split crank.
 
     For ``fes_gym/SplitCrankCycle-v0``. See the module docstring for the laws and choices.
@@ -128,7 +113,7 @@ class AdaptiveAdmittance(Policy):
     """
 
     name = "adaptive_admittance"
-    env_ids = ("fes_gym/SplitCrankCycle-v0",)
+    motors = (2,)
 
     def __init__(self, B_d: Optional[float] = None, M_d: Optional[float] = None, tau_d: Optional[float] = None,
                  k1: float = 4.0, k2: float = 0.1, k3: float = 0.1, k4: float = 0.1, alpha: float = 2.5,
@@ -136,34 +121,17 @@ class AdaptiveAdmittance(Policy):
                  gamma: Sequence[float] = GAMMA_CH5, adaptation: bool = True,
                  theta_bounds: Sequence[Sequence[float]] = THETA_BOUNDS, B_M: float = 1.0,
                  k_m: Any = 1.0, pw_max: float = 130.0, b_e: Optional[float] = None) -> None:
-        self.B_d = None if B_d is None else check_number("B_d", B_d)
-        self.M_d = None if M_d is None else check_number("M_d", M_d)
-        self.tau_d = None if tau_d is None else check_number("tau_d", tau_d, -math.inf)
-        self.k1, self.alpha = check_number("k1", k1), check_number("alpha", alpha)
-        self.k2, self.k3, self.k4 = (check_number(n, v, strict=False) for n, v in (("k2", k2), ("k3", k3), ("k4", k4)))
-        self.k5, self.beta = check_number("k5", k5), check_number("beta", beta)
-        self.k6, self.k7, self.k8 = (check_number(n, v, strict=False) for n, v in (("k6", k6), ("k7", k7), ("k8", k8)))
+        self._check_muscle_config(M_d, tau_d, B_M, k_m, pw_max, b_e)
+        self.B_d = None if B_d is None else check_number(B_d, "B_d", 0.0, low_open=True)
+        self.k1, self.alpha = check_number(k1, "k1", 0.0, low_open=True), check_number(alpha, "alpha", 0.0, low_open=True)
+        self.k2, self.k3, self.k4 = (check_number(v, n, 0.0) for n, v in (("k2", k2), ("k3", k3), ("k4", k4)))
+        self.k5, self.beta = check_number(k5, "k5", 0.0, low_open=True), check_number(beta, "beta", 0.0, low_open=True)
+        self.k6, self.k7, self.k8 = (check_number(v, n, 0.0) for n, v in (("k6", k6), ("k7", k7), ("k8", k8)))
         self.gamma = check_vector("gamma", gamma, len(THETA_NAMES))
-        if not isinstance(adaptation, bool):
-            raise ValueError(f"adaptation must be True or False, got {adaptation!r}")
-        self.adaptation = adaptation
-        self.theta_low, self.theta_high = check_bounds("theta_bounds", theta_bounds, len(THETA_NAMES))
-        if np.any(self.theta_low > 0.0) or np.any(self.theta_high < 0.0):
-            raise ValueError(f"theta_bounds must contain theta_hat(0) = 0 in every entry, got {theta_bounds!r}")
-        self.B_M = check_number("B_M", B_M)
-        self.k_m = check_muscle_gains("k_m", k_m)
-        self.pw_max = check_number("pw_max", pw_max, high=500.0)
-        self.b_e = None if b_e is None else check_number("b_e", b_e)
+        self._check_adaptation(adaptation, theta_bounds, len(THETA_NAMES))
 
-    def reset(self, description: Any, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
         super().reset(description, model)
-        if sum(a.kind == "motor" for a in description.actuators) != 2 or \
-                sum(a.kind == "stimulation" for a in description.actuators) != 6:
-            raise ValueError(f"description: AdaptiveAdmittance needs 6 pulse widths and two motors "
-                             f"(fes_gym/SplitCrankCycle-v0), got {description.env_id!r}")
-        self.dt = float(description.dt)
-        self.be = motor_constant(self.b_e, description)
-        self.to_physical_action = ActionMap(description)
         M_d, B_d, _ = task_admittance(description, self.M_d, self.B_d, 0.0, (2.0, 1.0, 0.0))
         self.filters = (AdmittanceFilter(M_d, B_d, self.dt), AdmittanceFilter(M_d, B_d, self.dt))
         self.theta_hat = [np.zeros(len(THETA_NAMES)), np.zeros(len(THETA_NAMES))]
@@ -225,12 +193,12 @@ class AdaptiveAdmittance(Policy):
         log = self._log
         log["time"].append(float(info["time"]))
         for s, side in enumerate("RL"):
-            log[f"cadence_error_rpm_{side}"].append((q_d_dot - qds[s]) * RPM)
-            log[f"admitted_cadence_error_rpm_{side}"].append(xi_dots[s] * RPM)
+            log[f"cadence_error_rpm_{side}"].append((q_d_dot - qds[s]) * RPM_PER_RAD_S)
+            log[f"admitted_cadence_error_rpm_{side}"].append(xi_dots[s] * RPM_PER_RAD_S)
             log[f"motor_current_{side}"].append(currents[s])
             log[f"u_M_{side}"].append(u_Ms[s])
             log[f"theta_hat_{side}"].append(self.theta_hat[s].copy())
-        log["admitted_cadence_rpm"].append((q_d_dot + Xi_dot) * RPM)
+        log["admitted_cadence_rpm"].append((q_d_dot + Xi_dot) * RPM_PER_RAD_S)
         log["phase_deg"].append(math.degrees(qs[1] - qs[0]))
         log["fes"].append(fes)
         return self.to_physical_action(np.clip(pw, 0.0, self.pw_max), currents)

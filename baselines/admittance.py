@@ -55,9 +55,13 @@ from typing import Any, Mapping, Optional, Sequence
 import numpy as np
 from scipy.linalg import expm
 
+from fes_gym.envs import EnvDescription
+from fes_gym.errors import ConfigError
+from fes_gym.units import RPM_PER_RAD_S
+from fes_gym.validation import check_bool, check_number
+
 from .base import Policy
 
-RPM = 60.0 / (2.0 * math.pi)  # (rad/s) -> RPM
 DAMPING_PRESETS: dict[str, float] = {"low": 1.0, "medium": 2.5, "high": 5.0}
 """``B_d`` (N m s/rad) of ch. 4.3.2 Protocols A, B, C."""
 DEFAULT_TAU_D = 0.5  # N m, ch. 4.3.2 able-bodied Protocols A-C
@@ -65,20 +69,7 @@ DEFAULT_B_E = 0.93  # N m/A, spec sec. 9 (fit to Tables 4-2/4-3)
 N_MUSCLES = 6
 
 
-# --- validation -------------------------------------------------------------------------------
-def check_number(field: str, value: Any, low: float = 0.0, strict: bool = True,
-                 high: float = math.inf) -> float:
-    """``value`` as a float in ``(low, high]`` (``[low, high]`` when not ``strict``), else ValueError."""
-    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool) \
-        and math.isfinite(value)
-    ok = ok and (value > low if strict else value >= low) and value <= high
-    if not ok:
-        bracket = "(" if strict else "["
-        hi = "inf)" if math.isinf(high) else f"{high:g}]"
-        raise ValueError(f"{field} must be a finite number in {bracket}{low:g}, {hi}, got {value!r}")
-    return float(value)
-
-
+# --- validation ---------------------------------------------------------------------------------
 def check_muscle_gains(field: str, value: Any) -> np.ndarray:
     """``k_m`` of (2-5): a scalar or 6 values >= 0 (order RQ, RH, RG, LQ, LH, LG)."""
     try:
@@ -88,9 +79,26 @@ def check_muscle_gains(field: str, value: Any) -> np.ndarray:
     if arr.ndim == 0:
         arr = np.full(N_MUSCLES, float(arr))
     if arr.shape != (N_MUSCLES,) or not np.all(np.isfinite(arr)) or np.any(arr < 0):
-        raise ValueError(f"{field} must be a number >= 0 or 6 numbers >= 0 (RQ, RH, RG, LQ, LH, LG), "
+        raise ConfigError(f"{field} must be a number >= 0 or 6 numbers >= 0 (RQ, RH, RG, LQ, LH, LG), "
                          f"got {value!r}")
     return arr.copy()
+
+
+def check_vector(field: str, value: Any, n: int, nonnegative: bool = True) -> np.ndarray:
+    """``n`` finite numbers (>= 0 when ``nonnegative``), else ConfigError naming ``field``."""
+    arr = np.asarray(value, dtype=float) if not isinstance(value, str) else np.array([])
+    if arr.shape != (n,) or not np.all(np.isfinite(arr)) or (nonnegative and np.any(arr < 0)):
+        raise ConfigError(f"{field} must be {n} finite numbers{' >= 0' if nonnegative else ''}, got {value!r}")
+    return arr.copy()
+
+
+def check_bounds(field: str, value: Any, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` pairs ``(low, high)`` with ``low <= high`` (finite), else ConfigError."""
+    arr = np.asarray(value, dtype=float) if not isinstance(value, str) else np.array([])
+    if arr.shape != (n, 2) or not np.all(np.isfinite(arr)) or np.any(arr[:, 0] > arr[:, 1]):
+        raise ConfigError(f"{field} must be {n} pairs (low, high) of finite numbers with low <= high, "
+                         f"got {value!r}")
+    return arr[:, 0].copy(), arr[:, 1].copy()
 
 
 def resolve_damping(damping: Any) -> Optional[float]:
@@ -100,10 +108,10 @@ def resolve_damping(damping: Any) -> Optional[float]:
         return None
     if isinstance(damping, str):
         if damping not in DAMPING_PRESETS:
-            raise ValueError(f"damping must be one of {sorted(DAMPING_PRESETS)} or a number > 0 "
+            raise ConfigError(f"damping must be one of {sorted(DAMPING_PRESETS)} or a number > 0 "
                              f"(N m s/rad), got {damping!r}")
         return DAMPING_PRESETS[damping]
-    return check_number("damping", damping)
+    return check_number(damping, "damping", 0.0, low_open=True)
 
 
 # --- the admittance filter ------------------------------------------------------------------
@@ -151,7 +159,7 @@ class ActionMap:
     text's do) and mapped with the actuator's affine ``to_normalized``, evaluated once at reset.
     """
 
-    def __init__(self, description: Any) -> None:
+    def __init__(self, description: EnvDescription) -> None:
         acts = tuple(description.actuators)
         self.stimulation = np.array([i for i, a in enumerate(acts) if a.kind == "stimulation"], dtype=int)
         self.motors = np.array([i for i, a in enumerate(acts) if a.kind != "stimulation"], dtype=int)
@@ -173,7 +181,7 @@ def sgn(x: float) -> float:
     return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)
 
 
-def fes_enabled(info: Mapping[str, Any], description: Any) -> bool:
+def fes_enabled(info: Mapping[str, Any], description: EnvDescription) -> bool:
     """Whether the task has started stimulation (``info["fes_enabled"]``, else ``task.fes_start``)."""
     if "fes_enabled" in info:
         return bool(info["fes_enabled"])
@@ -194,7 +202,7 @@ def desired_torque(tau_d: Optional[float], info: Mapping[str, Any], default: flo
     return float(ref) if ref is not None and math.isfinite(float(ref)) else default
 
 
-def task_admittance(description: Any, M_d: Optional[float], B_d: Optional[float], K_d: Optional[float],
+def task_admittance(description: EnvDescription, M_d: Optional[float], B_d: Optional[float], K_d: Optional[float],
                     defaults: tuple[float, float, float]) -> tuple[float, float, float]:
     """``(M_d, B_d, K_d)``: configured values, else the task's ``admittance``, else ``defaults``."""
     task_adm = getattr(getattr(description, "task", None), "admittance", None)
@@ -206,7 +214,7 @@ def task_admittance(description: Any, M_d: Optional[float], B_d: Optional[float]
     return out[0], out[1], out[2]
 
 
-def motor_constant(b_e: Optional[float], description: Any) -> float:
+def motor_constant(b_e: Optional[float], description: EnvDescription) -> float:
     """``b_e`` (N m/A): the configured value, else the env's published ``K_m``, else 0.93."""
     if b_e is not None:
         return b_e
@@ -226,7 +234,40 @@ def robust_cadence_law(e: float, e_dot: float, alpha: float, k_lin: float, k_con
     return k_lin * r + (k_const + k_z * nz + k_z2 * nz * nz + extra) * sgn(r), r
 
 
-class AdmittanceController(Policy):
+class AdmittancePolicy(Policy):
+    """What the admittance controllers of ch. 4-6 share: the cycle, the muscle and motor config
+    checks, the adaptation settings and the reset preamble (period, motor constant, action map)."""
+
+    plants = ("cycle",)
+
+    def _check_muscle_config(self, M_d: Optional[float], tau_d: Optional[float], B_M: float, k_m: Any,
+                             pw_max: float, b_e: Optional[float]) -> None:
+        self.M_d = None if M_d is None else check_number(M_d, "M_d", 0.0, low_open=True)
+        self.tau_d = None if tau_d is None else check_number(tau_d, "tau_d")
+        self.B_M = check_number(B_M, "B_M", 0.0, low_open=True)
+        self.k_m = check_muscle_gains("k_m", k_m)
+        self.pw_max = check_number(pw_max, "pw_max", 0.0, 500.0, low_open=True)
+        self.b_e = None if b_e is None else check_number(b_e, "b_e", 0.0, low_open=True)
+
+    def _check_adaptation(self, adaptation: bool, theta_bounds: Any, n: int) -> None:
+        """``adaptation`` and the projection box of ``theta_hat`` (``n`` pairs around 0)."""
+        self.adaptation = check_bool(adaptation, "adaptation")
+        self.theta_low, self.theta_high = check_bounds("theta_bounds", theta_bounds, n)
+        if np.any(self.theta_low > 0.0) or np.any(self.theta_high < 0.0):
+            raise ConfigError(f"theta_bounds must contain theta_hat(0) = 0 in every entry, got {theta_bounds!r}")
+
+    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
+        super().reset(description, model)
+        n_stim = sum(a.kind == "stimulation" for a in description.actuators)
+        if n_stim != N_MUSCLES:
+            raise ConfigError(f"description: {type(self).__name__} needs {N_MUSCLES} pulse widths, "
+                              f"{description.env_id!r} has {n_stim}")
+        self.dt = float(description.dt)
+        self.be = motor_constant(self.b_e, description)
+        self.to_physical_action = ActionMap(description)
+
+
+class AdmittanceController(AdmittancePolicy):
     """Ch. 4 admittance-controlled motor (4-6) and robust cadence-controlled muscles (4-11).
 
     For ``fes_gym/Cycle-v0``. See the module docstring for the laws and the choices made.
@@ -255,7 +296,7 @@ class AdmittanceController(Policy):
     """
 
     name = "admittance"
-    env_ids = ("fes_gym/Cycle-v0",)
+    motors = (1,)
 
     def __init__(self, damping: Any = None, M_d: Optional[float] = None, tau_d: Optional[float] = None,
                  k1: float = 6.0, k2: float = 0.01, k3: float = 0.01, k4: float = 0.01, beta: float = 1.0,
@@ -263,27 +304,15 @@ class AdmittanceController(Policy):
                  alpha: float = 2.0, B_M: float = 1.0, k_m: Any = 1.0, pw_max: float = 110.0,
                  b_e: Optional[float] = None) -> None:
         self.B_d = resolve_damping(damping)
-        self.M_d = None if M_d is None else check_number("M_d", M_d)
-        self.tau_d = None if tau_d is None else check_number("tau_d", tau_d, -math.inf)
-        self.k1, self.beta = check_number("k1", k1), check_number("beta", beta)
-        self.k2, self.k3, self.k4 = (check_number(n, v, strict=False) for n, v in (("k2", k2), ("k3", k3), ("k4", k4)))
-        self.k5, self.alpha = check_number("k5", k5), check_number("alpha", alpha)
-        self.k6, self.k7, self.k8, self.k9 = (check_number(n, v, strict=False) for n, v in
+        self._check_muscle_config(M_d, tau_d, B_M, k_m, pw_max, b_e)
+        self.k1, self.beta = check_number(k1, "k1", 0.0, low_open=True), check_number(beta, "beta", 0.0, low_open=True)
+        self.k2, self.k3, self.k4 = (check_number(v, n, 0.0) for n, v in (("k2", k2), ("k3", k3), ("k4", k4)))
+        self.k5, self.alpha = check_number(k5, "k5", 0.0, low_open=True), check_number(alpha, "alpha", 0.0, low_open=True)
+        self.k6, self.k7, self.k8, self.k9 = (check_number(v, n, 0.0) for n, v in
                                               (("k6", k6), ("k7", k7), ("k8", k8), ("k9", k9)))
-        self.B_M = check_number("B_M", B_M)
-        self.k_m = check_muscle_gains("k_m", k_m)
-        self.pw_max = check_number("pw_max", pw_max, high=500.0)
-        self.b_e = None if b_e is None else check_number("b_e", b_e)
 
-    def reset(self, description: Any, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
         super().reset(description, model)
-        if sum(a.kind == "motor" for a in description.actuators) != 1 or \
-                sum(a.kind == "stimulation" for a in description.actuators) != N_MUSCLES:
-            raise ValueError(f"description: {type(self).__name__} needs 6 pulse widths and one motor "
-                             f"(fes_gym/Cycle-v0), got {description.env_id!r}")
-        self.dt = float(description.dt)
-        self.be = motor_constant(self.b_e, description)
-        self.to_physical_action = ActionMap(description)
         M_d, B_d, _ = task_admittance(description, self.M_d, self.B_d, 0.0, (2.0, DAMPING_PRESETS["medium"], 0.0))
         self.filter = AdmittanceFilter(M_d, B_d, self.dt)
         self._log: dict[str, list] = {k: [] for k in (
@@ -306,7 +335,7 @@ class AdmittanceController(Policy):
         current = torque / self.be                                                     # (4-6)
         u_M = 0.0
         log = self._log
-        log["admitted_cadence_rpm"].append((q_d_dot + f.q_a_dot) * RPM)
+        log["admitted_cadence_rpm"].append((q_d_dot + f.q_a_dot) * RPM_PER_RAD_S)
         log["q_a"].append(f.q_a)
         if fes:
             bracket, _ = robust_cadence_law(q_d - q, q_d_dot - q_dot, self.alpha, self.k5, self.k6,
@@ -315,8 +344,8 @@ class AdmittanceController(Policy):
             f.advance(e_tau)
         pw = np.clip(self.k_m * stimulation_regions(info) * u_M, 0.0, self.pw_max)     # (2-5)
         log["time"].append(float(info["time"]))
-        log["cadence_error_rpm"].append((q_d_dot - q_dot) * RPM)
-        log["admitted_cadence_error_rpm"].append(xi_dot * RPM)
+        log["cadence_error_rpm"].append((q_d_dot - q_dot) * RPM_PER_RAD_S)
+        log["admitted_cadence_error_rpm"].append(xi_dot * RPM_PER_RAD_S)
         log["u_M"].append(u_M)
         log["motor_current"].append(current)
         log["rider_torque"].append(tau_int)

@@ -117,7 +117,8 @@ class _CadencePower(Policy):
     the actuator limits and was clipped), ``passive_fit_rms`` (N m, residual of the passive fit).
     """
 
-    env_ids = ("fes_gym/Cycle-v0",)
+    plants = ("cycle",)
+    motors = (1,)
     model_based = False
 
     def __init__(self, alpha: float, k1: float, k2: float, k3: float, k4: float, k5: float,
@@ -125,10 +126,10 @@ class _CadencePower(Policy):
                  power_W: Optional[float] = None, torque_estimate: str = "power_meter",
                  error_signal: str = "torque", fourier_order: int = 8, fit_revolutions: float = 1.0,
                  b_e: Optional[float] = None) -> None:
-        self.alpha = check_number("alpha", alpha, 0.0, 1e3, strict=True)
+        self.alpha = check_number(alpha, "alpha", 0.0, 1e3, low_open=True)
         self.k1, self.k2, self.k3, self.k4, self.k5, self.k6, self.k7 = (
-            check_number(f"k{i}", v, 0.0, 1e4) for i, v in enumerate((k1, k2, k3, k4, k5, k6, k7), 1))
-        self.b_sigma = check_number("b_sigma", b_sigma, 0.0, 1e6, strict=True)
+            check_number(v, f"k{i}", 0.0, 1e4) for i, v in enumerate((k1, k2, k3, k4, k5, k6, k7), 1))
+        self.b_sigma = check_number(b_sigma, "b_sigma", 0.0, 1e6, low_open=True)
         try:
             km = np.asarray(muscle_gains, dtype=float)
         except (TypeError, ValueError) as exc:
@@ -137,7 +138,7 @@ class _CadencePower(Policy):
             raise ConfigError(f"muscle_gains must be {N_MUSCLES} finite numbers >= 0 (k_m of (2-5), order RQ, "
                               f"RH, RG, LQ, LH, LG), got {muscle_gains!r}")
         self.muscle_gains = km
-        self.power_W = None if power_W is None else check_number("power_W", power_W, 0.0, 500.0)
+        self.power_W = None if power_W is None else check_number(power_W, "power_W", 0.0, 500.0)
         if torque_estimate not in TORQUE_ESTIMATES:
             raise ConfigError(f"torque_estimate must be one of {TORQUE_ESTIMATES}, got {torque_estimate!r}")
         self.torque_estimate = torque_estimate
@@ -145,7 +146,7 @@ class _CadencePower(Policy):
             raise ConfigError(f"error_signal must be one of {ERROR_SIGNALS}, got {error_signal!r}")
         self.error_signal = error_signal
         self._fit = PassiveTorqueFit(fourier_order, fit_revolutions)
-        self.b_e_config = None if b_e is None else check_number("b_e", b_e, 0.0, 100.0, strict=True)
+        self.b_e_config = None if b_e is None else check_number(b_e, "b_e", 0.0, 100.0, low_open=True)
 
     # --- episode ------------------------------------------------------------------------------
     def reset(self, description: Any, model: Optional[Any] = None) -> None:
@@ -322,7 +323,7 @@ class CadencePowerB(_CadencePower):
         if len(gains) != 4:
             raise ConfigError(f"motor_cadence_gains must be 4 numbers (k1, k2, k3, k4) >= 0, got "
                               f"{motor_cadence_gains!r}")
-        self.motor_cadence_gains = tuple(check_number(f"motor_cadence_gains[{i}]", v, 0.0, 1e4)
+        self.motor_cadence_gains = tuple(check_number(v, f"motor_cadence_gains[{i}]", 0.0, 1e4)
                                          for i, v in enumerate(gains))
 
     def _reset_controller(self) -> None:

@@ -40,7 +40,7 @@ class GradientProjectionDCA(GradientProjectionNMPC):
     """
 
     name = "dca"
-    env_ids = ("fes_gym/KneeHybrid-v0",)
+    motors = (1,)
     hybrid = True
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fes_share: float = 0.5,
@@ -59,7 +59,7 @@ class CasadiDCA(CasadiNMPC):
     """
 
     name = "dca_casadi"
-    env_ids = ("fes_gym/KneeHybrid-v0",)
+    motors = (1,)
     hybrid = True
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fes_share: float = 0.5,

@@ -118,7 +118,7 @@ class FatigueCompensationNN(Policy):
     """
 
     name = "fatigue_compensation_nn"
-    env_ids = ("fes_gym/KneeFES-v0", "fes_gym/KneeHybrid-v0")
+    plants = ("knee",)
     model_based = True
 
     def __init__(self, k_s: float = 0.1, alpha: float = 10.0, k: float = 6.25, hidden: int = 10,

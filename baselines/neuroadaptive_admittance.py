@@ -67,11 +67,12 @@ from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
 
-from .adaptive_admittance import check_bounds, check_vector
-from .admittance import (RPM, ActionMap, AdmittanceFilter, check_muscle_gains, check_number,
-                         desired_torque, fes_enabled, motor_constant, robust_cadence_law, sgn, stimulation_regions,
-                         task_admittance)
-from .base import Policy
+from fes_gym.envs import EnvDescription
+from fes_gym.units import RPM_PER_RAD_S
+from fes_gym.validation import check_number
+
+from .admittance import (AdmittanceFilter, AdmittancePolicy, check_vector, desired_torque, fes_enabled,
+                         robust_cadence_law, sgn, stimulation_regions, task_admittance)
 
 N_NEURONS = 5  # L of ch. 6.3.2
 GAMMA1_CH6 = (0.175, 0.25, 0.125, 0.5, 1.25, 1.25, 0.05)
@@ -102,7 +103,7 @@ def softplus(x: np.ndarray) -> np.ndarray:
     return np.logaddexp(0.0, x)
 
 
-class NeuroadaptiveAdmittance(Policy):
+class NeuroadaptiveAdmittance(AdmittancePolicy):
     """Ch. 6 NN-adaptive admittance motor control (6-16)-(6-21) with cadence-controlled muscles (6-4).
 
     For ``fes_gym/Cycle-v0``. See the module docstring for the laws and the choices made.
@@ -129,7 +130,7 @@ class NeuroadaptiveAdmittance(Policy):
     """
 
     name = "neuroadaptive_admittance"
-    env_ids = ("fes_gym/Cycle-v0",)
+    motors = (1,)
 
     def __init__(self, M_d: Optional[float] = None, B_d: Optional[float] = None, K_d: Optional[float] = None,
                  tau_d: Optional[float] = None, k1: float = 4.0, k2: float = 0.1, k3: float = 0.1,
@@ -140,44 +141,27 @@ class NeuroadaptiveAdmittance(Policy):
                  theta_bounds: Sequence[Sequence[float]] = THETA_BOUNDS, w_max: float = 0.5,
                  v_max: float = 20.0, B_M: float = 1.0, k_m: Any = 1.0, pw_max: float = 110.0,
                  b_e: Optional[float] = None) -> None:
-        self.M_d = None if M_d is None else check_number("M_d", M_d)
-        self.B_d = None if B_d is None else check_number("B_d", B_d)
-        self.K_d = None if K_d is None else check_number("K_d", K_d, strict=False)
-        self.tau_d = None if tau_d is None else check_number("tau_d", tau_d, -math.inf)
-        self.k1, self.alpha = check_number("k1", k1), check_number("alpha", alpha)
-        self.k2, self.k3, self.k4 = (check_number(n, v, strict=False) for n, v in (("k2", k2), ("k3", k3), ("k4", k4)))
-        self.k5, self.beta = check_number("k5", k5), check_number("beta", beta)
-        self.k6, self.k7, self.k8, self.k9 = (check_number(n, v, strict=False) for n, v in
+        self._check_muscle_config(M_d, tau_d, B_M, k_m, pw_max, b_e)
+        self.B_d = None if B_d is None else check_number(B_d, "B_d", 0.0, low_open=True)
+        self.K_d = None if K_d is None else check_number(K_d, "K_d", 0.0)
+        self.k1, self.alpha = check_number(k1, "k1", 0.0, low_open=True), check_number(alpha, "alpha", 0.0, low_open=True)
+        self.k2, self.k3, self.k4 = (check_number(v, n, 0.0) for n, v in (("k2", k2), ("k3", k3), ("k4", k4)))
+        self.k5, self.beta = check_number(k5, "k5", 0.0, low_open=True), check_number(beta, "beta", 0.0, low_open=True)
+        self.k6, self.k7, self.k8, self.k9 = (check_number(v, n, 0.0) for n, v in
                                               (("k6", k6), ("k7", k7), ("k8", k8), ("k9", k9)))
-        self.gamma = check_number("gamma", gamma, strict=False)
+        self.gamma = check_number(gamma, "gamma", 0.0)
         self.gamma1 = check_vector("gamma1", gamma1, len(THETA_NAMES))
         self.gamma2 = check_vector("gamma2", gamma2, N_NEURONS + 1)
         self.gamma3 = check_vector("gamma3", gamma3, 3)
-        if not isinstance(adaptation, bool):
-            raise ValueError(f"adaptation must be True or False, got {adaptation!r}")
-        self.adaptation = adaptation
-        self.theta_low, self.theta_high = check_bounds("theta_bounds", theta_bounds, len(THETA_NAMES))
-        if np.any(self.theta_low > 0.0) or np.any(self.theta_high < 0.0):
-            raise ValueError(f"theta_bounds must contain theta_hat(0) = 0 in every entry, got {theta_bounds!r}")
-        self.w_max = check_number("w_max", w_max)
-        self.v_max = check_number("v_max", v_max)
+        self._check_adaptation(adaptation, theta_bounds, len(THETA_NAMES))
+        self.w_max = check_number(w_max, "w_max", 0.0, low_open=True)
+        self.v_max = check_number(v_max, "v_max", 0.0, low_open=True)
         if np.abs(initial_hidden_weights()).max() > self.v_max:
             raise ValueError(f"v_max must be >= {np.abs(initial_hidden_weights()).max():g} (the initial "
                              f"hidden weights), got {v_max!r}")
-        self.B_M = check_number("B_M", B_M)
-        self.k_m = check_muscle_gains("k_m", k_m)
-        self.pw_max = check_number("pw_max", pw_max, high=500.0)
-        self.b_e = None if b_e is None else check_number("b_e", b_e)
 
-    def reset(self, description: Any, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
         super().reset(description, model)
-        if sum(a.kind == "motor" for a in description.actuators) != 1 or \
-                sum(a.kind == "stimulation" for a in description.actuators) != 6:
-            raise ValueError(f"description: NeuroadaptiveAdmittance needs 6 pulse widths and one motor "
-                             f"(fes_gym/Cycle-v0), got {description.env_id!r}")
-        self.dt = float(description.dt)
-        self.be = motor_constant(self.b_e, description)
-        self.to_physical_action = ActionMap(description)
         M_d, B_d, K_d = task_admittance(description, self.M_d, self.B_d, self.K_d, (2.0, 2.0, 0.0))
         self.filter = AdmittanceFilter(M_d, B_d, self.dt, K_d)
         on = 1.0 if self.adaptation else 0.0
@@ -233,12 +217,12 @@ class NeuroadaptiveAdmittance(Policy):
             self.W_hat = np.clip(self.W_hat + h * dW, -self.w_max, self.w_max)
             self.V_hat = np.clip(self.V_hat + h * dV, -self.v_max, self.v_max)
         log = self._log
-        log["admitted_cadence_rpm"].append((q_d_dot + f.q_a_dot) * RPM)
+        log["admitted_cadence_rpm"].append((q_d_dot + f.q_a_dot) * RPM_PER_RAD_S)
         f.advance(e_tau)
         pw = np.clip(self.k_m * stimulation_regions(info) * u_M, 0.0, self.pw_max)
         log["time"].append(float(info["time"]))
-        log["cadence_error_rpm"].append((q_d_dot - q_dot) * RPM)
-        log["admitted_cadence_error_rpm"].append(xi_dot * RPM)
+        log["cadence_error_rpm"].append((q_d_dot - q_dot) * RPM_PER_RAD_S)
+        log["admitted_cadence_error_rpm"].append(xi_dot * RPM_PER_RAD_S)
         log["u_M"].append(u_M)
         log["motor_current"].append(current)
         log["f_m_hat"].append(f_m)

@@ -128,7 +128,7 @@ class KneeMPC(Policy):
 
     name = "knee_mpc"
     model_based = True
-    env_ids: ClassVar[tuple[str, ...]] = ("fes_gym/KneeFES-v0", "fes_gym/KneeHybrid-v0")
+    plants = ("knee",)
     hybrid: ClassVar[bool] = False
     """Allocate between the motor and FES (inputs ``[tau_m, u]``, ch. 6) instead of FES only."""
 
@@ -160,9 +160,7 @@ class KneeMPC(Policy):
 
         Without a model the controller uses the exact model of the env's subject.
         """
-        if self.hybrid and not description.hybrid:
-            raise ValueError(f"{type(self).__name__} allocates between motor and FES: use fes_gym/KneeHybrid-v0, "
-                             f"got {description.env_id}")
+        type(self).check_applicable(description)
         if model is None:
             model = KneePlant(description.subject, K_m=description.K_m or DEFAULT_K_M)
         super().reset(description, model)

@@ -32,10 +32,9 @@ import numpy as np
 from fes_gym.errors import ConfigError
 from fes_gym.physiology import recruitment
 from fes_gym.plants.knee import InfeasibleTargetError
+from fes_gym.units import RAD_PER_DEG
 
 from .base import Policy
-
-DEG = math.pi / 180.0
 
 # Table 3.1, Subject 1 right leg: the default PD gains.
 KP_S1_RL = 1.9  # mA/deg
@@ -94,6 +93,7 @@ class PDController(Policy):
     """
 
     name = "pd"
+    plants = ("knee",)
 
     def __init__(self, kp: float = KP_S1_RL, kd: float = KD_S1_RL,
                  current_range: Optional[Sequence[float]] = None, feedforward: bool = False,
@@ -140,8 +140,8 @@ class PDController(Policy):
         return 0.0
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
-        e = (info["reference"] - info["angle"]) / DEG
-        e_dot = (info["reference_dot"] - info["angular_velocity"]) / DEG
+        e = (info["reference"] - info["angle"]) / RAD_PER_DEG
+        e_dot = (info["reference_dot"] - info["angular_velocity"]) / RAD_PER_DEG
         pd = self.kp * e + self.kd * e_dot
         if self.feedforward:
             pd += self._span * self._holding_stimulation(float(info["reference"]))

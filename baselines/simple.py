@@ -26,7 +26,8 @@ class MotorOnlyPD(Policy):
     """
 
     name = "motor_only"
-    env_ids = ("fes_gym/KneeHybrid-v0",)
+    plants = ("knee",)
+    motors = (1,)
     model_based = True
 
     def __init__(self, kp: float = 60.0, kd: float = 6.0) -> None:

@@ -156,7 +156,8 @@ class SwitchingSTSMC(Policy):
     """
 
     name = "switching_stsmc"
-    env_ids = ("fes_gym/KneeHybrid-v0",)
+    plants = ("knee",)
+    motors = (1,)
     model_based = True
 
     def __init__(self, alpha: float = 16.4, k1: float = 0.58, k2: float = 97.6, k3: float = 59.6,
@@ -191,9 +192,6 @@ class SwitchingSTSMC(Policy):
         if model is None:
             raise ValueError("model: SwitchingSTSMC is model-based; pass a KneePlant (its subject may "
                              "differ from the plant's)")
-        if not description.hybrid:
-            raise ValueError(f"description: SwitchingSTSMC needs a motor actuator (fes_gym/KneeHybrid-v0), "
-                             f"got {description.env_id!r}")
         super().reset(description, model)
         self.dt = float(description.dt)
         v = model.subject.values

@@ -148,7 +148,7 @@ def test_registry_and_split_crank_rejected():
     assert isinstance(make_policy("cadence_power_b"), CadencePowerB)
     with pytest.raises(ValueError, match="unexpected|bad config"):
         make_policy("cadence_power_a", gain=1.0)
-    desc = SimpleNamespace(actuators=_actuators(2), dt=0.002, K_m=0.93, task=SimpleNamespace(fes_start=10.0))
+    desc = SimpleNamespace(env_id="fes_gym/SplitCrankCycle-v0", actuators=_actuators(2), dt=0.002, K_m=0.93, task=SimpleNamespace(fes_start=10.0))
     with pytest.raises(ValueError, match="motor"):
         CadencePowerA().reset(desc)
 
