@@ -175,10 +175,9 @@ def _check_config_keys(cls: type, spec: PolicySpec) -> None:
 
 
 def applies_to(spec: PolicySpec, env_id: str) -> bool:
-    """Whether a registered policy declares ``env_id`` among its ``env_ids`` (empty: any env)."""
+    """Whether a registered policy runs on ``env_id`` (its ``Policy.supported_env_ids``)."""
     cls = policy_class(spec)
-    env_ids = tuple(getattr(cls, "env_ids", ())) if cls is not None else ()
-    return not env_ids or env_id in env_ids
+    return cls is None or env_id in cls.supported_env_ids()
 
 
 def build_policy(spec: PolicySpec) -> Any:

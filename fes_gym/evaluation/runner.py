@@ -150,14 +150,14 @@ def plan(config: ExperimentConfig, log: Log = _default_log, envs: Optional[EnvCa
                 continue
             if not any(applies_to(spec, env_id) for env_id in sw.envs):
                 cls = policy_class(spec)
-                raise ConfigError(f"{where}: policy {spec.label!r} applies to envs {list(cls.env_ids)}, "
+                raise ConfigError(f"{where}: policy {spec.label!r} applies to envs {list(cls.supported_env_ids())}, "
                                   f"not to {list(sw.envs)}")
             available.append(spec)
         for env_id in sw.envs:
             kind = env_metric_kind(env_id)
             for spec in available:
                 if not applies_to(spec, env_id):
-                    reason = f"declares env_ids {list(policy_class(spec).env_ids)}"
+                    reason = f"applies to envs {list(policy_class(spec).supported_env_ids())}"
                     skipped.append({"sweep": sw.name, "policy": spec.label, "env": env_id, "reason": reason})
                     log(f"[fes-gym] skipping {spec.label!r} on {env_id} in {where}: {reason}")
             for subject in sw.subjects:
