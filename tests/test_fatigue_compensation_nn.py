@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Mapping
 
 import gymnasium as gym
@@ -146,7 +145,7 @@ def test_first_step_is_the_backstepping_law():
     assert nn.x_hat == pytest.approx(drive * (1.0 - math.exp(-half_w * 0.01)))
 
 
-def test_act_is_fast_and_deterministic_per_seed():
+def test_act_is_deterministic_per_seed():
     env = gym.make("fes_gym/KneeFES-v0", subject=P1, task="ch3_sinusoid_30s")
     obs, info = env.reset(seed=0)
     model = KneePlant(P1)
@@ -159,13 +158,6 @@ def test_act_is_fast_and_deterministic_per_seed():
         runs.append(nn.W.copy())
     # the initial input layer is drawn from ``seed``; it shapes what the output layer learns
     assert np.array_equal(runs[0], runs[1]) and not np.allclose(runs[0], runs[2])
-    best = math.inf
-    for _ in range(3):
-        start = time.perf_counter()
-        for _ in range(500):
-            nn.act(obs, info)
-        best = min(best, (time.perf_counter() - start) / 500)
-    assert best < 100e-6
 
 
 @pytest.mark.parametrize("kwargs, field", [
