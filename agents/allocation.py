@@ -75,26 +75,23 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, fields
-from typing import TYPE_CHECKING, Any, Mapping, Optional, Union
+from typing import Any, Mapping, Optional
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.physiology import NUMPY, activation_rate, fatigue_rate
 from fes_gym.plants.knee import (
     ALPHA, FATIGUE_ON, M0, MU_MIN, T_A, T_F, T_R, KneePlant, knee_gain_kernel, make_knee_rhs,
 )
-
-if TYPE_CHECKING:
-    from .cycle_allocation import CycleAllocationConfig
+from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationKind, AllocationWrapperBase
 
 OUTER_LAWS = ("feedback_linearization", "pd")
 LAG_COMPENSATIONS = ("invert", "none")
 DEFAULT_GAINS = {"feedback_linearization": (100.0, 20.0, 0.0), "pd": (60.0, 6.0, 60.0)}
 EXTRA_OBS = ("fatigue_estimate", "torque_demand", "fes_capacity")
-LIMIT_STIM, LIMIT_MOTOR = "stimulation_max", "motor_current_max"
 _MIN_CAPACITY = 1e-6  # N m: below this the muscle cannot carry a share
 
 
@@ -194,7 +191,7 @@ class TorqueAllocator:
         model: the controller's model; default ``KneePlant(config.model_subject)``.
     """
 
-    def __init__(self, config: AllocationConfig, description: Any, num_envs: int = 1,
+    def __init__(self, config: AllocationConfig, description: EnvDescription, num_envs: int = 1,
                  model: Optional[KneePlant] = None) -> None:
         if not description.hybrid:
             raise ConfigError(f"allocation mode needs a motor: {description.env_id} has none "
@@ -380,7 +377,7 @@ class TorqueAllocator:
         return env_action, diag
 
 
-class AllocationWrapper(gym.Wrapper):
+class AllocationWrapper(AllocationWrapperBase):
     """Allocation mode for one ``fes_gym/KneeHybrid-v0`` env (see the module docstring).
 
     ``info`` of ``step`` gains the allocation diagnostics of :meth:`TorqueAllocator.command`
@@ -388,65 +385,13 @@ class AllocationWrapper(gym.Wrapper):
     ``fatigue_estimate`` and ``activation_estimate`` after the step.
     """
 
-    allocator_class: type = TorqueAllocator
-    config_class: type = AllocationConfig
-
-    def __init__(self, env: gym.Env, config: Optional[AllocationConfig] = None,
-                 model: Optional[KneePlant] = None) -> None:
-        super().__init__(env)
-        self.allocator = self.allocator_class(config or self.config_class(), env.unwrapped.description, 1, model)
-        self.action_space = self.allocator.action_space
-        self.observation_space = self.allocator.observation_space(env.observation_space)
-
-    def reset(self, **kwargs: Any):
-        obs, info = self.env.reset(**kwargs)
-        aug = self.allocator.start(obs[None], info)
-        self._add_estimates(info)
-        return aug[0], info
-
-    def step(self, action: Any):
-        env_action, diag = self.allocator.command(np.asarray(action)[None])
-        obs, reward, terminated, truncated, info = self.env.step(env_action[0])
-        aug = self.allocator.update(obs[None], info)
-        info.update({k: (v[0] if k == "allocation_limit" else float(v[0])) for k, v in diag.items()})
-        self._add_estimates(info)
-        return aug[0], reward, terminated, truncated, info
+    allocator_class = TorqueAllocator
+    config_class = AllocationConfig
 
     def _add_estimates(self, info: dict) -> None:
         info["fatigue_estimate"] = float(self.allocator.mu_hat[0])
         info["activation_estimate"] = float(self.allocator.a_hat[0])
 
 
-# --- allocation mode of any env -------------------------------------------------------------
-AnyAllocationConfig = Union[AllocationConfig, "CycleAllocationConfig"]
-CYCLE_ENV_IDS = ("fes_gym/Cycle-v0", "fes_gym/SplitCrankCycle-v0")
-
-
-def allocation_config_for(env_id: str, values: Optional[Mapping[str, Any]]) -> AnyAllocationConfig:
-    """The allocation settings of ``env_id`` from a YAML mapping: the cycle's
-    (:class:`~agents.cycle_allocation.CycleAllocationConfig`) or the knee's (:class:`AllocationConfig`)."""
-    if env_id in CYCLE_ENV_IDS:
-        from .cycle_allocation import CycleAllocationConfig
-
-        return CycleAllocationConfig.from_mapping(values)
-    return AllocationConfig.from_mapping(values)
-
-
-def make_allocator(config: AnyAllocationConfig, description: Any, num_envs: int = 1, model: Any = None) -> Any:
-    """The allocator of ``config``'s kind for the env ``description`` (knee or cycle)."""
-    if isinstance(config, AllocationConfig):
-        return TorqueAllocator(config, description, num_envs, model)
-    from .cycle_allocation import CycleAllocationConfig, CycleTorqueAllocator
-
-    if not isinstance(config, CycleAllocationConfig):
-        raise ConfigError(f"allocation must be an AllocationConfig or a CycleAllocationConfig, got {config!r}")
-    return CycleTorqueAllocator(config, description, num_envs, model)
-
-
-def make_allocation_wrapper(env: gym.Env, config: AnyAllocationConfig, model: Any = None) -> gym.Wrapper:
-    """The single-env allocation wrapper of ``config``'s kind."""
-    if isinstance(config, AllocationConfig):
-        return AllocationWrapper(env, config, model)
-    from .cycle_allocation import CycleAllocationWrapper
-
-    return CycleAllocationWrapper(env, config, model)
+KNEE_ALLOCATION = AllocationKind(AllocationConfig, TorqueAllocator, AllocationWrapper)
+"""The knee's allocation mode (its registry record's ``allocator``)."""

@@ -90,6 +90,7 @@ import numpy as np
 from gymnasium import spaces
 
 from baselines.base import Policy
+from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.plants.cycle import (
     B_C, B_E, MU_MIN, MUSCLES, N_PARAMS, PD0, PDT, T_ACT, T_DEACT, T_F, T_R, FATIGUE_ON, CyclePlant,
@@ -97,9 +98,8 @@ from fes_gym.plants.cycle import (
 )
 from fes_gym.subjects import load_subject
 
-from .allocation import LIMIT_MOTOR, LIMIT_STIM, AllocationWrapper
+from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationKind, AllocationWrapperBase
 
-CYCLE_ENV_ID = "fes_gym/Cycle-v0"
 CADENCE_LAWS = ("pi", "inverse_dynamics")
 SHARE_MODES = ("single", "per_group")
 GROUPS = ("Q", "H", "G")
@@ -287,11 +287,13 @@ class CycleTorqueAllocator:
         backend: ``"numba"`` or ``"numpy"`` for the model evaluations (default: numba if present).
     """
 
-    def __init__(self, config: CycleAllocationConfig, description: Any, num_envs: int = 1,
+    def __init__(self, config: CycleAllocationConfig, description: EnvDescription, num_envs: int = 1,
                  model: Optional[CyclePlant] = None, backend: Optional[str] = None) -> None:
-        if description.env_id != CYCLE_ENV_ID:
-            raise ConfigError(f"cycling allocation mode runs on {CYCLE_ENV_ID}, not {description.env_id} "
-                              "(the split crank needs a loop and a motor per side; use direct mode there)")
+        n_motors = sum(a.kind == "motor" for a in description.actuators)
+        if n_motors != 1:
+            raise ConfigError(f"cycling allocation mode needs the one crank motor of fes_gym/Cycle-v0; "
+                              f"{description.env_id} has {n_motors} (the split crank needs a loop and a motor "
+                              "per side; use direct mode there)")
         if description.observe != "measured":
             raise ConfigError("allocation mode estimates fatigue itself: the env must use observe='measured', "
                               f"got {description.observe!r}")
@@ -546,7 +548,7 @@ class CycleTorqueAllocator:
         return np.clip(env_action, -1.0, 1.0), diag
 
 
-class CycleAllocationWrapper(AllocationWrapper):
+class CycleAllocationWrapper(AllocationWrapperBase):
     """Allocation mode for one ``fes_gym/Cycle-v0`` env (see the module docstring).
 
     ``info`` of ``step`` gains the diagnostics of :meth:`CycleTorqueAllocator.command` (scalars;
@@ -560,6 +562,10 @@ class CycleAllocationWrapper(AllocationWrapper):
     def _add_estimates(self, info: dict) -> None:
         info["fatigue_estimate"] = self.allocator.mu_hat[:, 0].copy()
         info["activation_estimate"] = self.allocator.a_hat[:, 0].copy()
+
+
+CYCLE_ALLOCATION = AllocationKind(CycleAllocationConfig, CycleTorqueAllocator, CycleAllocationWrapper)
+"""The cycle's allocation mode (its registry record's ``allocator``)."""
 
 
 class FixedShareAllocation(Policy):
@@ -589,7 +595,7 @@ class FixedShareAllocation(Policy):
         self.allocator: Optional[CycleTorqueAllocator] = None
         self._limits: dict[str, int] = {}
 
-    def reset(self, description: Any, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
         super().reset(description, model)
         self.allocator = CycleTorqueAllocator(self.config, description, 1, model)
         self._fresh = True

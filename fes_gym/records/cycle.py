@@ -23,7 +23,7 @@ RECORD = register_plant(PlantRecord(
     headline_metrics={"cycle": "fes_gym.evaluation.metrics:CYCLE_HEADLINE_METRICS",
                       "split_cycle": "fes_gym.evaluation.metrics:SPLIT_CYCLE_HEADLINE_METRICS"},
     model_factory="fes_gym.evaluation.policies:cycle_model",
-    allocator="agents.cycle_allocation:CycleAllocationConfig",
+    allocator="agents.cycle_allocation:CYCLE_ALLOCATION",
     plots="fes_gym.evaluation.plots:plot_cycle_group",
     conventions={"crank_angle": "rad, 0 = right crank vertical up", "cadence": "rad/s (cadence_rpm in RPM)",
                  "torque": "N m", "stimulation": "pulse width (us) per muscle group"},

@@ -20,7 +20,7 @@ RECORD = register_plant(PlantRecord(
     metric_sets={"knee": "fes_gym.evaluation.metrics:METRICS"},
     headline_metrics={"knee": "fes_gym.evaluation.metrics:HEADLINE_METRICS"},
     model_factory="fes_gym.evaluation.policies:knee_model",
-    allocator="agents.allocation:AllocationConfig",
+    allocator="agents.allocation:KNEE_ALLOCATION",
     plots="fes_gym.evaluation.plots:plot_group",
     conventions={"angle": "theta of seed 000 ch. 4-6 (rad): shank angle from the passive rest offset theta_eq, "
                           "extension positive; knee_angle phi = pi/2 - theta - theta_eq (0 = full extension)",

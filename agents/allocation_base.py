@@ -1,0 +1,119 @@
+"""What every plant's allocation mode shares, and the dispatch to a plant's allocation.
+
+A plant offers allocation mode through its registry record: ``PlantRecord.allocator`` is the entry
+point of an :class:`AllocationKind` (its config class, batched allocator class and single-env
+wrapper class), e.g. ``"agents.allocation:KNEE_ALLOCATION"``. :func:`allocation_config_for`,
+:func:`make_allocator` and :func:`make_allocation_wrapper` read it, so nothing here names a plant
+or an env id, and the plant modules (:mod:`agents.allocation`, :mod:`agents.cycle_allocation`)
+import this module, never each other.
+
+An allocator (batched over ``num_envs``) has ``action_space``, ``observation_space(env_space)``,
+``observation_names``, ``start(obs, info)``, ``command(action) -> (env_action, diagnostics)``,
+``update(obs, info)`` and the observer estimates ``a_hat``, ``mu_hat``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping, Optional, Protocol
+
+import gymnasium as gym
+import numpy as np
+
+from fes_gym.envs import EnvDescription
+from fes_gym.errors import ConfigError
+from fes_gym.registry import load_entry, plant_of_env
+
+LIMIT_STIM, LIMIT_MOTOR = "stimulation_max", "motor_current_max"
+"""Values of ``info["allocation_limit"]`` (joined by ``"+"`` when both bind)."""
+
+
+class AllocationSettings(Protocol):
+    """An allocation config: built from a YAML mapping, written back as a dict."""
+
+    def to_dict(self) -> dict[str, Any]: ...
+
+
+AnyAllocationConfig = AllocationSettings
+
+
+class AllocationWrapperBase(gym.Wrapper):
+    """Allocation mode for one env: the agent's action goes through the plant's allocator.
+
+    ``info`` of ``step`` gains the allocator's diagnostics (scalars; ``allocation_limit`` a string)
+    and every ``info`` the observer estimates (:meth:`_add_estimates`). Subclasses name the
+    ``allocator_class`` and ``config_class``.
+    """
+
+    allocator_class: type
+    config_class: type
+
+    def __init__(self, env: gym.Env, config: Optional[Any] = None, model: Optional[Any] = None) -> None:
+        super().__init__(env)
+        self.allocator = self.allocator_class(config or self.config_class(), env.unwrapped.description, 1, model)
+        self.action_space = self.allocator.action_space
+        self.observation_space = self.allocator.observation_space(env.observation_space)
+
+    def reset(self, **kwargs: Any):
+        obs, info = self.env.reset(**kwargs)
+        aug = self.allocator.start(obs[None], info)
+        self._add_estimates(info)
+        return aug[0], info
+
+    def step(self, action: Any):
+        env_action, diag = self.allocator.command(np.asarray(action)[None])
+        obs, reward, terminated, truncated, info = self.env.step(env_action[0])
+        aug = self.allocator.update(obs[None], info)
+        info.update({k: (v[0] if k == "allocation_limit" else float(v[0])) for k, v in diag.items()})
+        self._add_estimates(info)
+        return aug[0], reward, terminated, truncated, info
+
+    def _add_estimates(self, info: dict) -> None:
+        """Add the observers' ``fatigue_estimate`` and ``activation_estimate`` of the one env."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class AllocationKind:
+    """A plant's allocation mode: the classes a registry record's ``allocator`` names."""
+
+    config_class: type
+    allocator_class: type
+    wrapper_class: type[AllocationWrapperBase]
+
+    def config(self, values: Optional[Mapping[str, Any]]) -> Any:
+        """The config from a YAML mapping (unknown keys raise)."""
+        return self.config_class.from_mapping(values)
+
+
+def allocation_kind(env_id: str) -> AllocationKind:
+    """The allocation mode of the plant behind ``env_id`` (its record's ``allocator``)."""
+    record = plant_of_env(env_id)
+    if record.allocator is None:
+        raise ConfigError(f"env {env_id!r}: plant {record.name!r} has no allocation mode")
+    kind = load_entry(record.allocator)
+    if not isinstance(kind, AllocationKind):
+        raise ConfigError(f"plant {record.name!r}: allocator {record.allocator!r} is not an AllocationKind")
+    return kind
+
+
+def _checked(config: Any, env_id: str) -> AllocationKind:
+    kind = allocation_kind(env_id)
+    if not isinstance(config, kind.config_class):
+        raise ConfigError(f"allocation for {env_id} must be a {kind.config_class.__name__}, got {config!r}")
+    return kind
+
+
+def allocation_config_for(env_id: str, values: Optional[Mapping[str, Any]]) -> Any:
+    """The allocation settings of ``env_id``'s plant from a YAML mapping."""
+    return allocation_kind(env_id).config(values)
+
+
+def make_allocator(config: Any, description: EnvDescription, num_envs: int = 1, model: Any = None) -> Any:
+    """The allocator of the env ``description`` for ``config`` (which must be its plant's kind)."""
+    return _checked(config, description.env_id).allocator_class(config, description, num_envs, model)
+
+
+def make_allocation_wrapper(env: gym.Env, config: Any, model: Any = None) -> gym.Wrapper:
+    """The single-env allocation wrapper of ``env``'s plant."""
+    return _checked(config, env.unwrapped.description.env_id).wrapper_class(env, config, model)
