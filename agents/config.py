@@ -47,8 +47,9 @@ from typing import Any, Callable, Mapping, Optional, Union
 import yaml
 
 from fes_gym.errors import ConfigError
+from fes_gym.registry import plant_of_env
 
-from .allocation import CYCLE_ENV_IDS, AnyAllocationConfig, allocation_config_for
+from .allocation_base import AnyAllocationConfig, allocation_config_for
 from .vec_env import check_action_repeat, parse_initial_fatigue
 
 MODES = ("direct", "allocation")
@@ -199,7 +200,7 @@ class TrainConfig:
             if isinstance(ids, str) or not isinstance(ids, (list, tuple)) or not ids:
                 raise ConfigError(f"{where}.choice must be a non-empty list of subject ids, got {ids!r}")
             return {CHOICE_KEY: list(ids)}
-        if self.env_id in CYCLE_ENV_IDS:
+        if plant_of_env(self.env_id).name == "cycle":
             raise ConfigError(f"{where}: the subject sampler draws knee subjects; for {self.env_id} give "
                               "{choice: [cousin2019/AB, cousin2019/SCI]} (riders drawn per episode)")
         return self._check_keys(spec, SAMPLER_KEYS, where)

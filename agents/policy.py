@@ -36,7 +36,7 @@ import yaml
 from baselines.base import Policy
 from fes_gym.errors import ConfigError
 
-from .allocation import make_allocator
+from .allocation_base import make_allocator
 from .config import TrainConfig, algo_class, algorithms
 from .train import CONFIG_FILE, MODEL_FILE, companion_files
 

@@ -51,9 +51,9 @@ from stable_baselines3.common.utils import set_random_seed
 from stable_baselines3.common.vec_env import VecEnv, VecMonitor, VecNormalize
 
 from fes_gym.errors import ConfigError
+from fes_gym.registry import plant_of_env
 from fes_gym.subjects import SubjectSampler, held_out_subjects, load_subject
 
-from .allocation import CYCLE_ENV_IDS
 from .config import CHOICE_KEY, TrainConfig, algo_class, load_config
 from .vec_env import FesSB3VecEnv
 
@@ -82,7 +82,7 @@ class SubjectChoice:
 
 def plant_kind(env_id: str) -> str:
     """``"cycle"`` or ``"knee"``: which metrics and allocation an env id gets."""
-    return "cycle" if env_id in CYCLE_ENV_IDS else "knee"
+    return plant_of_env(env_id).name
 
 
 def env_kwargs_for(cfg: TrainConfig) -> dict[str, Any]:

@@ -49,7 +49,7 @@ from fes_gym.envs.cycle_vector import CycleVectorEnv
 from fes_gym.envs.knee_vector import KneeVectorEnv
 from fes_gym.errors import ConfigError
 
-from .allocation import AnyAllocationConfig, make_allocator
+from .allocation_base import AnyAllocationConfig, make_allocator
 
 FatigueSpec = Union[None, float, Sequence[float]]
 MAX_ACTION_REPEAT = 1000
@@ -292,7 +292,7 @@ class ActionRepeat(gym.Wrapper):
 def make_single_env(env_id: str, env_kwargs: Optional[dict] = None, allocation: Optional[AnyAllocationConfig] = None,
                     initial_fatigue: FatigueSpec = None, action_repeat: int = 1) -> gym.Env:
     """The single-env equivalent of one :class:`FesSB3VecEnv` sub-env (for tests and inspection)."""
-    from .allocation import make_allocation_wrapper
+    from .allocation_base import make_allocation_wrapper
 
     env = gym.make(env_id, **dict(env_kwargs or {}))
     if parse_initial_fatigue(initial_fatigue) is not None:

@@ -65,8 +65,8 @@ class PlantRecord:
         headline_metrics: metric kind -> entry point of its headline metric names.
         model_factory: entry point of ``factory(subject, description, env_kwargs, **kw) -> model``
             for model-based controllers; ``None`` if the plant has none.
-        allocator: entry point of ``(config_from_mapping, make_allocator, make_wrapper)`` provider
-            for learned allocation (lives in :mod:`agents`); ``None`` if none.
+        allocator: entry point of the plant's ``agents.allocation_base.AllocationKind`` (config,
+            allocator and wrapper classes of learned allocation, in :mod:`agents`); ``None`` if none.
         plots: entry point of ``plot_trajectories(trajs, path, ...)``; ``None`` if none.
         conventions: quantity -> unit/convention text, reported with results.
     """
