@@ -82,7 +82,8 @@ from gymnasium import spaces
 
 from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
-from fes_gym.physiology import NUMPY, activation_rate, fatigue_rate
+from fes_gym.estimation import MuscleObserver
+from fes_gym.physiology import NUMPY
 from fes_gym.plants.knee import (
     ALPHA, FATIGUE_ON, M0, MU_MIN, T_A, T_F, T_R, KneePlant, knee_gain_kernel, make_knee_rhs,
 )
@@ -226,12 +227,8 @@ class TorqueAllocator:
         self._J = 1.0 / p[ALPHA]
         self._rhs = make_knee_rhs(NUMPY, model.form)
         self._gain_fn = knee_gain_kernel(model.form, "numpy")
-        self._T_a, self._T_f, self._T_r, self._mu_min = p[T_A], p[T_F], p[T_R], p[MU_MIN]
-        self._fatigue_on = p[FATIGUE_ON]
-        # One RK4 step of a_dot = -a / T_a multiplies a by R(z)^n, R the RK4 stability polynomial.
-        n = self.config.observer_substeps
-        z = -self.dt / n / self._T_a
-        self._decay = (1.0 + z + z * z / 2.0 + z ** 3 / 6.0 + z ** 4 / 24.0) ** n
+        self.observer = MuscleObserver(p[T_A], p[T_F], p[T_R], p[MU_MIN], fatigue_on=p[FATIGUE_ON])
+        self._decay = self.observer.activation_decay(self.dt, self.config.observer_substeps)
 
     def natural_torque(self, theta: np.ndarray, theta_dot: np.ndarray) -> np.ndarray:
         """Model torque without actuators, gravity plus passive (N m): ``J theta_ddot(u = 0)``."""
@@ -246,21 +243,7 @@ class TorqueAllocator:
 
     def observer_step(self, a: np.ndarray, mu: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Activation (2.6) and fatigue (3.6) after one control step under stimulation ``u``."""
-        n = self.config.observer_substeps
-        h = self.dt / n
-        T_a, T_f, T_r, mu_min, on = self._T_a, self._T_f, self._T_r, self._mu_min, self._fatigue_on
-
-        def rates(a_, mu_):
-            return activation_rate(a_, u, T_a), on * fatigue_rate(mu_, a_, T_f, T_r, mu_min)
-
-        for _ in range(n):
-            k1 = rates(a, mu)
-            k2 = rates(a + 0.5 * h * k1[0], mu + 0.5 * h * k1[1])
-            k3 = rates(a + 0.5 * h * k2[0], mu + 0.5 * h * k2[1])
-            k4 = rates(a + h * k3[0], mu + h * k3[1])
-            a = a + h / 6.0 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0])
-            mu = mu + h / 6.0 * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1])
-        return a, mu
+        return self.observer.advance(a, mu, u, self.dt, self.config.observer_substeps)
 
     # --- spaces -----------------------------------------------------------------------------
     @property

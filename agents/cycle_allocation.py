@@ -92,6 +92,8 @@ from gymnasium import spaces
 from baselines.base import Policy
 from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
+from fes_gym.estimation import DelayLine, MuscleObserver
+from fes_gym.physiology import NUMPY, ding_inverse, ding_recruitment
 from fes_gym.plants.cycle import (
     B_C, B_E, MU_MIN, MUSCLES, N_PARAMS, PD0, PDT, T_ACT, T_DEACT, T_F, T_R, FATIGUE_ON, CyclePlant,
     cycle_model,
@@ -194,17 +196,6 @@ class CycleAllocationConfig:
         if not isinstance(d["model_subject"], (str, type(None))):
             d["model_subject"] = getattr(self.model_subject, "id", str(self.model_subject))
         return d
-
-
-def ding_inverse(r: Any, pd0: Any, pdt: Any) -> np.ndarray:
-    """Pulse width (us) with Ding 2007 recruitment ``r`` in [0, 1): ``pd0 - pdt ln(1 - r)``; 0 for ``r <= 0``."""
-    r = np.asarray(r, dtype=float)
-    pos = r > 0.0
-    return np.where(pos, pd0 - pdt * np.log1p(-np.where(pos, r, 0.0)), 0.0)
-
-
-def _recruitment(pw: np.ndarray, pd0: np.ndarray, pdt: np.ndarray) -> np.ndarray:
-    return 1.0 - np.exp(-np.maximum(pw - pd0, 0.0) / pdt)
 
 
 @lru_cache(maxsize=None)
@@ -331,8 +322,10 @@ class CycleTorqueAllocator:
         self._terms = np.zeros((16, n))
         self._region = np.zeros((_N, n), dtype=bool)
         self._fes_on = np.zeros(n, dtype=bool)
-        self._buf = np.zeros((0, _N, n))
-        self._i = 0
+        self.delay = DelayLine(0, (_N, n))
+        """The pulse widths in transit to the muscles (the electromechanical delay)."""
+        self.observer = MuscleObserver(self._T_act, self._T_f, self._T_r, self._mu_min, T_deact=self._T_deact,
+                                       fatigue_on=self._fatigue_on)
         self._cache: Optional[tuple[np.ndarray, np.ndarray, np.ndarray]] = None
         if self._fixed_model:
             self.set_model(model if model is not None else CyclePlant(config.model_subject))
@@ -346,7 +339,7 @@ class CycleTorqueAllocator:
         steps = int(round(model.emd / self.dt))
         if self.delay_steps is None:
             self.delay_steps = steps
-            self._buf = np.zeros((steps, _N, self.num_envs))
+            self.delay = DelayLine(steps, (_N, self.num_envs))
         elif steps != self.delay_steps:
             raise ConfigError(f"all models of a batch must share one electromechanical delay ({self.delay_steps} "
                               f"steps); {model.subject.id!r} has {steps}")
@@ -359,7 +352,7 @@ class CycleTorqueAllocator:
                             ("_mu_min", p[MU_MIN]), ("_fatigue_on", p[FATIGUE_ON]), ("_b_e", p[B_E]),
                             ("_b_c", p[B_C]), ("_lead", self._lead_of(model)), ("_inertia_max", self._inertia_of(model))):
             getattr(self, name)[..., idx] = value
-        self._r_max[:, idx] = _recruitment(self.pw_max, self._pd0[:, idx], self._pdt[:, idx])
+        self._r_max[:, idx] = ding_recruitment(self.pw_max, self._pd0[:, idx], self._pdt[:, idx], NUMPY)
 
     def _lead_of(self, model: CyclePlant) -> float:
         return model.emd if self.config.lead_time is None else float(self.config.lead_time)
@@ -384,24 +377,8 @@ class CycleTorqueAllocator:
 
     def observer_step(self, a: np.ndarray, mu: np.ndarray, pw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Activation and fatigue estimates ``(6, N)`` after one step with pulse widths ``pw`` at the muscles."""
-        r = _recruitment(pw, self._pd0, self._pdt)
-        n = self.config.observer_substeps
-        h = self.dt / n
-        T_act, T_deact, T_f, T_r, mu_min, on = (self._T_act, self._T_deact, self._T_f, self._T_r,
-                                                self._mu_min, self._fatigue_on)
-
-        def rates(a_, mu_):
-            a_dot = (r - a_) / np.where(r > a_, T_act, T_deact)
-            return a_dot, on * ((mu_min - mu_) * a_ / T_f + (1.0 - mu_) * (1.0 - a_) / T_r)
-
-        for _ in range(n):
-            k1 = rates(a, mu)
-            k2 = rates(a + 0.5 * h * k1[0], mu + 0.5 * h * k1[1])
-            k3 = rates(a + 0.5 * h * k2[0], mu + 0.5 * h * k2[1])
-            k4 = rates(a + h * k3[0], mu + h * k3[1])
-            a = a + h / 6.0 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0])
-            mu = mu + h / 6.0 * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1])
-        return a, mu
+        r = ding_recruitment(pw, self._pd0, self._pdt, NUMPY)
+        return self.observer.advance(a, mu, r, self.dt, self.config.observer_substeps)
 
     # --- spaces -----------------------------------------------------------------------------
     @property
@@ -433,7 +410,7 @@ class CycleTorqueAllocator:
         self.a_hat[:, idx] = 0.0
         self.mu_hat[:, idx] = self.config.initial_fatigue_estimate
         self.error_integral[idx] = 0.0
-        self._buf[:, :, idx] = 0.0
+        self.delay.clear(idx)
         self._cache = None
         self._measure(info, idx, integrate=False)
         return self.observation(obs)
@@ -442,16 +419,14 @@ class CycleTorqueAllocator:
         """Advance the observers with the applied pulse widths and measure; augmented obs."""
         n = self.num_envs
         applied = _as_muscles(info["pulse_width"], n).astype(np.float64)
-        arriving = self._buf[self._i].copy() if self.delay_steps else applied
+        arriving = self.delay.arriving(applied)
         cache = self._cache
         if cache is not None and np.array_equal(cache[0], arriving):
             self.a_hat, self.mu_hat = cache[1], cache[2]
         else:
             self.a_hat, self.mu_hat = self.observer_step(self.a_hat, self.mu_hat, arriving)
         self._cache = None
-        if self.delay_steps:
-            self._buf[self._i] = applied
-            self._i = (self._i + 1) % self.delay_steps
+        self.delay.push(applied)
         self._measure(info, np.arange(n))
         return self.observation(obs)
 
@@ -523,10 +498,7 @@ class CycleTorqueAllocator:
         stim_limited = np.any(a_req > self._r_max, axis=0)
         pw = np.minimum(ding_inverse(np.minimum(a_req, self._r_max), self._pd0, self._pdt), self.pw_max)
         # FES torque of this step: the pulse widths now reaching the muscles are already known
-        if self.delay_steps:
-            arriving = self._buf[self._i].copy()
-        else:
-            arriving = np.where(self._region & self._fes_on, pw, 0.0)
+        arriving = self.delay.arriving(np.where(self._region & self._fes_on, pw, 0.0))
         a_next, mu_next = self.observer_step(self.a_hat, self.mu_hat, arriving)
         self._cache = (arriving, a_next, mu_next)
         fes_exp = np.sum(self._terms[0:6] * a_next * mu_next, axis=0)

@@ -61,6 +61,9 @@ from typing import Any, Mapping, Optional
 
 import numpy as np
 
+from fes_gym.envs import EnvDescription
+from fes_gym.estimation import MuscleObserver
+
 from .base import Policy
 
 DISCRETIZATIONS = ("predictive", "euler")
@@ -99,41 +102,13 @@ def vgsta_flow(s: float, z: float, k1: float, k2: float, k3: float, h: float, n:
     return s, z
 
 
-class MuscleObserver:
-    """Open-loop activation and fatigue estimate from the applied stimulation (eqs. 2.6, 3.6/5.7).
+OBSERVER_MAX_STEP = 0.005
+"""Longest RK4 step (s) of the muscle observer: the env's default scheme."""
 
-    ``(a, mu)`` is integrated with RK4 at steps of at most 5 ms under the zero-order-held
-    stimulation (the env's default scheme). Parameters are the controller's model, so a mismatched
-    model gives a mismatched estimate.
-    """
 
-    def __init__(self, T_a: float, T_f: float, T_r: float, mu_min: float, mu0: float = 1.0) -> None:
-        self.T_a, self.T_f, self.T_r, self.mu_min = float(T_a), float(T_f), float(T_r), float(mu_min)
-        self.a, self.mu = 0.0, float(mu0)
-
-    def _rates(self, a: float, mu: float, u: float) -> tuple[float, float]:
-        return ((u - a) / self.T_a,
-                (self.mu_min - mu) * a / self.T_f + (1.0 - mu) * (1.0 - a) / self.T_r)
-
-    def propagate(self, u: float, duration: float) -> None:
-        """Advance both states by ``duration`` (s) under constant stimulation ``u``."""
-        if duration <= 0.0:
-            return
-        n = max(1, math.ceil(duration / 0.005 - 1e-9))
-        h = duration / n
-        a, mu = self.a, self.mu
-        for _ in range(n):
-            ka1, km1 = self._rates(a, mu, u)
-            ka2, km2 = self._rates(a + 0.5 * h * ka1, mu + 0.5 * h * km1, u)
-            ka3, km3 = self._rates(a + 0.5 * h * ka2, mu + 0.5 * h * km2, u)
-            ka4, km4 = self._rates(a + h * ka3, mu + h * km3, u)
-            a += h / 6.0 * (ka1 + 2.0 * (ka2 + ka3) + ka4)
-            mu += h / 6.0 * (km1 + 2.0 * (km2 + km3) + km4)
-        self.a, self.mu = a, mu
-
-    def mean_activation_weight(self, h: float) -> float:
-        """``c`` with ``mean(a) = u + (a0 - u) c`` over a hold of ``h`` s: ``(T_a/h)(1 - e^(-h/T_a))``."""
-        return self.T_a / h * (1.0 - math.exp(-h / self.T_a))
+def mean_activation_weight(T_a: float, h: float) -> float:
+    """``c`` with ``mean(a) = u + (a0 - u) c`` over a hold of ``h`` s: ``(T_a/h)(1 - e^(-h/T_a))``."""
+    return T_a / h * (1.0 - math.exp(-h / T_a))
 
 
 class SwitchingSTSMC(Policy):
@@ -188,7 +163,7 @@ class SwitchingSTSMC(Policy):
         self.internal_substeps = internal_substeps
         self.activation_compensation = bool(activation_compensation)
 
-    def reset(self, description: Any, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
         if model is None:
             raise ValueError("model: SwitchingSTSMC is model-based; pass a KneePlant (its subject may "
                              "differ from the plant's)")
@@ -196,9 +171,13 @@ class SwitchingSTSMC(Policy):
         self.dt = float(description.dt)
         v = model.subject.values
         self.J = 1.0 / v["alpha"]
-        self.observer = MuscleObserver(v["T_a"], v["T_f"], v["T_r"], v["mu_min"], self.initial_fatigue)
-        self._c_mean = self.observer.mean_activation_weight(self.dt) if self.activation_compensation else 0.0
-        self._decay = math.exp(-self.dt / self.observer.T_a)
+        # Open-loop activation/fatigue estimate from the applied stimulation, with the model's
+        # parameters (a mismatched model gives a mismatched estimate).
+        self.observer = MuscleObserver(float(v["T_a"]), float(v["T_f"]), float(v["T_r"]), float(v["mu_min"]))
+        self.a_hat, self.mu_hat = 0.0, self.initial_fatigue
+        T_a = self.observer.T_act
+        self._c_mean = mean_activation_weight(T_a, self.dt) if self.activation_compensation else 0.0
+        self._decay = math.exp(-self.dt / T_a)
         stim_act, motor_act = description.actuators
         self._u_lim, self._i_lim = (stim_act.low, stim_act.high), (motor_act.low, motor_act.high)
         self.mode = "fes"
@@ -213,12 +192,16 @@ class SwitchingSTSMC(Policy):
     def _update_observer(self, info: Mapping[str, Any]) -> float:
         t = float(info["time"])
         if self._t_prev is not None:
-            self.observer.propagate(float(info["stimulation"]), t - self._t_prev)
+            duration = t - self._t_prev
+            if duration > 0.0:
+                n = max(1, math.ceil(duration / OBSERVER_MAX_STEP - 1e-9))
+                self.a_hat, self.mu_hat = self.observer.advance(self.a_hat, self.mu_hat,
+                                                                float(info["stimulation"]), duration, n)
         self._t_prev = t
         return t
 
     def _update_mode(self, t: float) -> None:
-        mu = self.observer.mu
+        mu = self.mu_hat
         new = "motor" if self.mode == "fes" and mu < self.mu_off else \
               "fes" if self.mode == "motor" and mu > self.mu_on else self.mode
         if new != self.mode:
@@ -239,19 +222,19 @@ class SwitchingSTSMC(Policy):
 
     def _actuator_commands(self, tau: float, q: float, qd: float) -> tuple[float, float]:
         """Stimulation and motor current that deliver ``tau`` in the current mode (5.9)-(5.10)."""
-        m, obs, c = self.model, self.observer, self._c_mean
+        m, c, a_hat, mu_hat = self.model, self._c_mean, self.a_hat, self.mu_hat
         fes_gain = max(m.fes_gain(q, qd), _MIN_FES_GAIN)
         if self.mode == "motor":
             b_sigma = m.K_m * self.kappa_m                                        # sigma_m = 1
-            tau_residual = fes_gain * obs.mu * c * obs.a                          # decaying FES torque
+            tau_residual = fes_gain * mu_hat * c * a_hat                          # decaying FES torque
             return 0.0, self.kappa_m * ((tau - tau_residual) / b_sigma)
-        b_sigma = fes_gain * obs.mu * self.kappa_k                                # sigma_k = 1
+        b_sigma = fes_gain * mu_hat * self.kappa_k                                # sigma_k = 1
         a_mean = self.kappa_k * (tau / b_sigma)              # mean activation over the coming hold
-        stim = (a_mean - c * obs.a) / (1.0 - c)
+        stim = (a_mean - c * a_hat) / (1.0 - c)
         if c > 0.0:
             # Do not raise the activation beyond what zero stimulation over the next period could
             # bring back to this mean, or the mean inversion rings against u >= 0 (after a switch).
-            stim = min(stim, (a_mean / c - self._decay * obs.a) / (1.0 - self._decay))
+            stim = min(stim, (a_mean / c - self._decay * a_hat) / (1.0 - self._decay))
         return stim, 0.0
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
@@ -272,7 +255,7 @@ class SwitchingSTSMC(Policy):
         else:  # conditional integration: the VGSTA state advances only when its input is applied
             self.z = z_next
         self._mode_trace.append(self.mode)
-        self._mu_trace.append(self.observer.mu)
+        self._mu_trace.append(self.mu_hat)
         return self.to_action(*applied)
 
     @property

@@ -185,3 +185,12 @@ def test_ops_for_picks_backend():
     assert ops_for(np.zeros(2)) is NUMPY
     assert ops_for(ca.SX.sym("x")) is CASADI
     assert ops_for(ca.DM(1.0)) is CASADI
+
+
+def test_ding_inverse_inverts_the_ding_recruitment_and_gives_no_pulse_for_none():
+    from fes_gym.physiology import NUMPY, ding_inverse, ding_recruitment
+
+    r = np.array([0.0, 0.1, 0.5, 0.9])
+    pw = ding_inverse(r, 131.4, 194.1)
+    assert pw[0] == 0.0 and np.all(np.diff(pw[1:]) > 0) and pw[1] > 131.4
+    np.testing.assert_allclose(ding_recruitment(pw[1:], 131.4, 194.1, NUMPY), r[1:], rtol=1e-12)

@@ -30,7 +30,7 @@ def run_episode(plant: str = CH5, model: str = CH5, duration: float = 90.0, **co
     terminated = truncated = False
     while not (terminated or truncated):
         action = policy.act(obs, info)
-        observer_error.append(policy.observer.mu - info["fatigue"])  # test-side check only
+        observer_error.append(policy.mu_hat - info["fatigue"])  # test-side check only
         obs, _, terminated, truncated, info = env.step(action)
         rows.append((info["time"], info["error"], info["fatigue"], info["stimulation"], info["motor_current"]))
     t, e, mu, u, i = (np.array(c) for c in zip(*rows))
@@ -98,7 +98,7 @@ def test_hysteresis_logic_ignores_estimate_noise_around_a_threshold():
     policy.reset(env.unwrapped.description, KneePlant(CH5))
     info = dict(info, stimulation=0.0)
     for k in range(40):  # estimate jitters +-0.02 around mu_off, then around mu_on
-        policy.observer.mu = (0.5 if k < 20 else 0.9) + (0.02 if k % 2 else -0.02)
+        policy.mu_hat = (0.5 if k < 20 else 0.9) + (0.02 if k % 2 else -0.02)
         policy.act(obs, dict(info, time=0.01 * k))
     assert policy.stats["modes"] == ["motor", "fes"]
     assert policy.stats["switch_times"] == pytest.approx([0.0, 0.21])

@@ -8,13 +8,13 @@ symbols alike.
 from .activation import activation_rate, time_constant_from_calcium_frequency
 from .backend import CASADI, MATH, NUMPY, Ops, ops_for
 from .fatigue import fatigue_after, fatigue_rate, steady_fatigue
-from .recruitment import ding_recruitment, make_ding_recruitment, recruitment, stimulation_level
+from .recruitment import ding_inverse, ding_recruitment, make_ding_recruitment, recruitment, stimulation_level
 from .torque import MUSCLE_FORMS, TorqueFunctions, make_torque_functions
 
 __all__ = [
     "CASADI", "MATH", "NUMPY", "Ops", "ops_for",
     "activation_rate", "time_constant_from_calcium_frequency",
     "fatigue_after", "fatigue_rate", "steady_fatigue",
-    "ding_recruitment", "make_ding_recruitment", "recruitment", "stimulation_level",
+    "ding_inverse", "ding_recruitment", "make_ding_recruitment", "recruitment", "stimulation_level",
     "MUSCLE_FORMS", "TorqueFunctions", "make_torque_functions",
 ]

@@ -11,12 +11,15 @@ fall as current rises; (7.3) and the inverse map (4.5) show the intended form us
 functions serve pulse-width control with ``(pw_t, pw_s)`` in place of ``(I_t, I_s)``.
 
 For pulse-width control at fixed amplitude the cycle (seed 001, ``shared/spec/cycle.md`` sec. 7)
-uses the saturating exponential of Ding et al. 2007 (:func:`ding_recruitment`).
+uses the saturating exponential of Ding et al. 2007 (:func:`ding_recruitment`, inverse
+:func:`ding_inverse`).
 """
 
 from __future__ import annotations
 
 from typing import Any, Callable
+
+import numpy as np
 
 from .backend import MATH, Ops
 
@@ -57,3 +60,13 @@ def ding_recruitment(pw: Any, pd0: Any, pdt: Any, ops: Ops = MATH) -> Any:
     ``1 - exp(-max(pw - pd0, 0) / pdt)``: continuous at ``pd0`` and branch-free on every backend.
     """
     return make_ding_recruitment(ops)(pw, pd0, pdt)
+
+
+def ding_inverse(r: Any, pd0: Any, pdt: Any) -> np.ndarray:
+    """Inverse of :func:`ding_recruitment`: the pulse width (us) recruiting ``r`` in [0, 1).
+
+    ``pd0 - pdt ln(1 - r)`` for ``r > 0`` and 0 (no pulse) for ``r <= 0``; numpy arrays.
+    """
+    r = np.asarray(r, dtype=float)
+    pos = r > 0.0
+    return np.where(pos, pd0 - pdt * np.log1p(-np.where(pos, r, 0.0)), 0.0)
