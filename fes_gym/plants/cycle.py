@@ -573,6 +573,16 @@ class CyclePlant:
                      dt / substeps, int(substeps))
         return np.array(out)
 
+    def casadi_rhs(self, x: Any, u: Any, tau_d: Any = 0.0, p: Any = None) -> Any:
+        """``f(x, u)`` as a casadi column for symbolic ``x`` (``n_x``) and ``u`` (``n_u``).
+
+        ``p`` defaults to this plant's numeric parameters; split: ``tau_d`` is one value for both
+        sides or a pair."""
+        p = ca.DM(self.p) if p is None else p
+        if self.split and not isinstance(tau_d, (tuple, list)):
+            tau_d = (tau_d, tau_d)
+        return ca.vertcat(*cycle_model("casadi", self.split).rhs(x, u, tau_d, p))
+
     def power_meter(self, x: Any, u: Any, tau_d: Any = 0.0) -> Any:
         """Crank-spider torque of the legs (N m, spec sec. 9); split: array ``[tau_R, tau_L]``.
 

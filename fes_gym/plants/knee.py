@@ -197,6 +197,8 @@ class KneePlant:
     subject: SubjectLike
     K_m: float = DEFAULT_K_M
     fatigue: bool = True
+    state_names = STATE_NAMES
+    input_names = INPUT_NAMES
 
     def __post_init__(self) -> None:
         self.subject = load_subject(self.subject)
