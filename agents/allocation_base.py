@@ -15,7 +15,7 @@ An allocator (batched over ``num_envs``) has ``action_space``, ``observation_spa
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Mapping, Optional, Protocol
+from typing import Any, Mapping, Optional, Protocol, cast
 
 import gymnasium as gym
 import numpy as np
@@ -26,6 +26,11 @@ from fes_gym.registry import load_entry, plant_of_env
 
 LIMIT_STIM, LIMIT_MOTOR = "stimulation_max", "motor_current_max"
 """Values of ``info["allocation_limit"]`` (joined by ``"+"`` when both bind)."""
+
+
+def _description(env: gym.Env) -> EnvDescription:
+    """The description of a fes-gym env (below any wrappers)."""
+    return cast(Any, env.unwrapped).description
 
 
 class AllocationSettings(Protocol):
@@ -50,7 +55,7 @@ class AllocationWrapperBase(gym.Wrapper):
 
     def __init__(self, env: gym.Env, config: Optional[Any] = None, model: Optional[Any] = None) -> None:
         super().__init__(env)
-        self.allocator = self.allocator_class(config or self.config_class(), env.unwrapped.description, 1, model)
+        self.allocator = self.allocator_class(config or self.config_class(), _description(env), 1, model)
         self.action_space = self.allocator.action_space
         self.observation_space = self.allocator.observation_space(env.observation_space)
 
@@ -77,8 +82,8 @@ class AllocationWrapperBase(gym.Wrapper):
 class AllocationKind:
     """A plant's allocation mode: the classes a registry record's ``allocator`` names."""
 
-    config_class: type
-    allocator_class: type
+    config_class: Any
+    allocator_class: Any
     wrapper_class: type[AllocationWrapperBase]
 
     def config(self, values: Optional[Mapping[str, Any]]) -> Any:
@@ -116,4 +121,4 @@ def make_allocator(config: Any, description: EnvDescription, num_envs: int = 1, 
 
 def make_allocation_wrapper(env: gym.Env, config: Any, model: Any = None) -> gym.Wrapper:
     """The single-env allocation wrapper of ``env``'s plant."""
-    return _checked(config, env.unwrapped.description.env_id).wrapper_class(env, config, model)
+    return _checked(config, _description(env).env_id).wrapper_class(env, config, model)

@@ -6,9 +6,8 @@ admittance controllers import these helpers. Everything here uses only what a re
 regions) and never ``info["activation"]`` or ``info["fatigue"]``.
 
 * :class:`CycleMeasurement` / :func:`measure`: the ``info`` signals of the cycle env in SI units.
-* :class:`CycleActionMap`: physical commands (six pulse widths in us, one motor current in A, or two
-  on the split crank) to the normalized action, saturated at the actuators' limits
-  (``description.actuators``, each with ``low``/``high`` and ``to_normalized``).
+* :class:`CycleActionMap`: the action map of :mod:`fes_gym.envs.actuators` checked for six pulse
+  widths (us) and one motor current (A), or two on the split crank.
 * :func:`cadence_errors`: ``e1 = q_d - q`` (3-1), ``e2 = e1_dot + alpha e1`` (3-2).
 * :func:`robust_cadence_torque`: the bracket of the robust cadence law (3-7), a torque in N m.
 * :class:`PassiveTorqueFit`: the eighth-order Fourier fit of the passive rider's power-meter torque
@@ -22,6 +21,7 @@ from typing import Any, Mapping, NamedTuple, Optional, Sequence
 
 import numpy as np
 
+from fes_gym.envs.actuators import ActionMap, Actuator
 from fes_gym.errors import ConfigError
 from fes_gym.validation import check_number
 
@@ -92,31 +92,24 @@ def robust_cadence_torque(e1: float, e2: float, k1: float, k2: float, k3: float,
     return (k2 + k3 * nz + k4 * nz * nz + k5_u) * float(np.sign(e2)) + k1 * e2
 
 
-class CycleActionMap:
-    """Normalized action from physical cycle commands, saturated at the actuator limits.
-
-    The knee's :meth:`baselines.base.Policy.to_action` knows one stimulation and one motor channel;
-    the cycle has six pulse-width channels (``kind == "stimulation"``, us) and one motor (two on the
-    split crank, ``kind == "motor"``, A), in ``description.actuators`` order.
+class CycleActionMap(ActionMap):
+    """The action map (:class:`fes_gym.envs.actuators.ActionMap`) of a cycle: six pulse-width
+    channels (us) and one motor (two on the split crank, A), with their limits at hand.
 
     Args:
         actuators: ``description.actuators``.
         n_motors: motors expected (1 coupled, 2 split crank); ``None`` accepts either.
     """
 
-    def __init__(self, actuators: Sequence[Any], n_motors: Optional[int] = None) -> None:
-        self.actuators = tuple(actuators)
-        self.stim_index = np.array([i for i, a in enumerate(self.actuators) if a.kind == "stimulation"])
-        self.motor_index = np.array([i for i, a in enumerate(self.actuators) if a.kind == "motor"])
-        if self.stim_index.size != N_MUSCLES:
+    def __init__(self, actuators: Sequence[Actuator], n_motors: Optional[int] = None) -> None:
+        super().__init__(actuators)
+        if self.stimulation_index.size != N_MUSCLES:
             raise ConfigError(f"description.actuators: a cycle needs {N_MUSCLES} stimulation channels, "
-                              f"got {self.stim_index.size}")
+                              f"got {self.stimulation_index.size}")
         if self.motor_index.size not in (1, 2) or (n_motors is not None and self.motor_index.size != n_motors):
             want = "1 or 2" if n_motors is None else str(n_motors)
             raise ConfigError(f"description.actuators: expected {want} motor channel(s), got {self.motor_index.size}")
-        self.low = np.array([a.low for a in self.actuators], dtype=float)
-        self.high = np.array([a.high for a in self.actuators], dtype=float)
-        self.pw_max = self.high[self.stim_index]
+        self.pw_max = self.high[self.stimulation_index]
         """Per-muscle pulse-width limit (us): the stimulator's or the rider's comfort saturation."""
         self.current_limits = (self.low[self.motor_index], self.high[self.motor_index])
         """``(low, high)`` motor current limits (A), arrays of one entry per motor."""
@@ -124,19 +117,6 @@ class CycleActionMap:
     @property
     def n_motors(self) -> int:
         return int(self.motor_index.size)
-
-    def physical(self, pulse_widths: Any, motor_current: Any) -> np.ndarray:
-        """The saturated physical command vector in actuator order."""
-        u = np.empty(len(self.actuators))
-        u[self.stim_index] = np.broadcast_to(np.asarray(pulse_widths, dtype=float), (N_MUSCLES,))
-        u[self.motor_index] = np.broadcast_to(np.asarray(motor_current, dtype=float), (self.n_motors,))
-        return np.clip(u, self.low, self.high)
-
-    def __call__(self, pulse_widths: Any, motor_current: Any) -> np.ndarray:
-        """Normalized action (float32 in [-1, 1]) for pulse widths (us, 6) and motor current(s) (A)."""
-        u = self.physical(pulse_widths, motor_current)
-        a = np.array([act.to_normalized(v) for act, v in zip(self.actuators, u)], dtype=np.float64)
-        return np.clip(a, -1.0, 1.0).astype(np.float32)
 
 
 class PassiveTorqueFit:

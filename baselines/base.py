@@ -20,12 +20,13 @@ policy runs on and ``motors`` the numbers of motor actuators it needs; :meth:`Po
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Any, ClassVar, Mapping, Optional
+from typing import Any, ClassVar, Mapping, Optional, cast
 
 import gymnasium as gym
 import numpy as np
 
 from fes_gym.envs import EnvDescription
+from fes_gym.envs.actuators import ActionMap
 from fes_gym.errors import ConfigError
 from fes_gym.registry import env_ids, plant_of_env
 
@@ -35,7 +36,7 @@ def default_description(env_id: str) -> EnvDescription:
     """The description of ``env_id`` built with its default kwargs (for applicability listings)."""
     env = gym.make(env_id)
     try:
-        return env.unwrapped.description
+        return cast(Any, env.unwrapped).description
     finally:
         env.close()
 
@@ -55,6 +56,8 @@ class Policy:
 
     description: EnvDescription
     model: Any
+    action_map: ActionMap
+    """Physical commands -> normalized action for the env of the episode (set by :meth:`reset`)."""
 
     @classmethod
     def applicable(cls, description: EnvDescription) -> bool:
@@ -88,6 +91,7 @@ class Policy:
         type(self).check_applicable(description)
         self.description = description
         self.model = model
+        self.action_map = ActionMap(description.actuators)
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         """Normalized action for the current observation."""
@@ -99,12 +103,7 @@ class Policy:
         Controllers saturate their own commands (as the dissertations' do); the env itself never
         clips. ``stimulation`` is normalized in [0, 1], ``motor_current`` in A (ignored without motor).
         """
-        out = []
-        for act in self.description.actuators:
-            value = stimulation if act.kind == "stimulation" else motor_current
-            value = min(max(float(value), act.low), act.high)
-            out.append(act.to_normalized(value))
-        return np.clip(np.array(out, dtype=np.float32), -1.0, 1.0)
+        return self.action_map(stimulation, motor_current)
 
     @property
     def stats(self) -> dict[str, Any]:

@@ -17,7 +17,8 @@ import pytest
 
 import fes_gym  # noqa: F401  (registers the envs)
 from baselines import make_policy
-from baselines.admittance import DAMPING_PRESETS, ActionMap, AdmittanceController, AdmittanceFilter
+from baselines.admittance import DAMPING_PRESETS, AdmittanceController, AdmittanceFilter
+from fes_gym.envs.actuators import ActionMap
 from baselines.neuroadaptive_admittance import NeuroadaptiveAdmittance, coupled_regressor
 from fes_gym.tasks.cycle import Admittance, make_cycle_task
 
@@ -90,7 +91,7 @@ def test_action_map_saturates_and_uses_the_actuator_maps():
     env = gym.make(CYCLE)
     env.reset(seed=0)
     desc = env.unwrapped.description
-    amap = ActionMap(desc)
+    amap = ActionMap(desc.actuators)
     a = amap([0.0, 250.0, 500.0, 900.0, -5.0, 125.0], (-30.0,))
     np.testing.assert_allclose(a, [-1.0, 0.0, 1.0, 1.0, -1.0, -0.5, -1.0], atol=1e-6)
     physical = [act.to_physical(v) for act, v in zip(desc.actuators, amap([10.0] * 6, (2.5,)))]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Optional
+from typing import Any, Optional, Sequence
 
 import numpy as np
 
@@ -36,6 +36,46 @@ class Actuator:
         return 2.0 * (np.asarray(value) - self.low) / (self.high - self.low) - 1.0
 
 
+class ActionMap:
+    """The normalized action for physical commands given by actuator kind, saturated at the ranges.
+
+    Controllers command physical values (normalized stimulation or pulse widths in us, motor
+    currents in A) and saturate them themselves, as the dissertations' controllers do (the env
+    never clips); this is the one map from those commands to the agent-side action in [-1, 1]:
+    each value is clipped to its actuator's ``[low, high]`` and mapped with the actuator's affine
+    :meth:`Actuator.to_normalized`.
+
+    Args:
+        actuators: the action channels in action order (``description.actuators``).
+    """
+
+    def __init__(self, actuators: Sequence[Actuator]) -> None:
+        self.actuators = tuple(actuators)
+        self.stimulation_index = np.array([i for i, a in enumerate(self.actuators) if a.kind == "stimulation"],
+                                          dtype=int)
+        self.motor_index = np.array([i for i, a in enumerate(self.actuators) if a.kind == "motor"], dtype=int)
+        self.low = np.array([a.low for a in self.actuators], dtype=float)
+        self.high = np.array([a.high for a in self.actuators], dtype=float)
+
+    def physical(self, stimulation: Any, motor: Any = 0.0) -> np.ndarray:
+        """The saturated physical command in actuator order; each kind's value(s) broadcast over
+        its channels."""
+        value = np.empty(len(self.actuators))
+        value[self.stimulation_index] = np.broadcast_to(np.asarray(stimulation, dtype=float),
+                                                        (self.stimulation_index.size,))
+        value[self.motor_index] = np.broadcast_to(np.asarray(motor, dtype=float), (self.motor_index.size,))
+        return np.clip(value, self.low, self.high)
+
+    def normalized(self, physical: Any) -> np.ndarray:
+        """Normalized action (float32 in [-1, 1]) for a physical command in actuator order."""
+        a = 2.0 * (np.asarray(physical, dtype=float) - self.low) / (self.high - self.low) - 1.0
+        return np.clip(a, -1.0, 1.0).astype(np.float32)
+
+    def __call__(self, stimulation: Any, motor: Any = 0.0) -> np.ndarray:
+        """Normalized action for stimulation and motor commands (saturated first)."""
+        return self.normalized(self.physical(stimulation, motor))
+
+
 @dataclass(frozen=True)
 class EnvDescription:
     """What a policy may know about an environment before the episode starts.
@@ -64,7 +104,3 @@ class EnvDescription:
     @property
     def hybrid(self) -> bool:
         return any(a.kind == "motor" for a in self.actuators)
-
-    def to_normalized(self, physical: Any) -> np.ndarray:
-        """Normalized action for physical commands given in actuator order."""
-        return np.array([act.to_normalized(v) for act, v in zip(self.actuators, physical)], dtype=np.float32)
