@@ -20,10 +20,8 @@ joint torque, i.e. gravity plus passive torque (2.2) of eq. (4.1)/(6.1)):
   1/s^2, 1/s and 1/s^3 (defaults 100, 20, 0: a critically damped error at 10 rad/s). The
   integral (stable for ``ki < kd kp``) stands in for the super-twisting integral term: it removes
   the steady error that model mismatch leaves. Cancelling the model's exponential passive walls
-  (2.2) at the *measured* angle feeds back positively under mismatch: on a sampled SCI-like
-  subject whose ``theta_eq`` is 0.065 rad off the model's, the ch. 6 step with ``kp, kd, ki =
-  100, 20, 100`` and share 0.5 overshot into the model's extension wall and stuck at 59 deg with
-  both actuators saturated; ``400, 40, 1000`` kept the error below 0.1 deg on the same subjects.
+  (2.2) at the *measured* angle feeds back positively under mismatch, so stiff gains are needed
+  on sampled subjects whose ``theta_eq`` is off the model's (``LEARNED.md``).
 * ``"pd"``: ``tau_d = -tau_n(r, 0) + kp e + kd e_dot + ki int(e)`` (holding-torque feedforward at
   the reference, as :class:`baselines.simple.MotorOnlyPD`), gains in N m/rad, N m s/rad and
   N m/(rad s) (60, 6, 60).
@@ -73,7 +71,6 @@ the residual ``tau_res = a[1] * residual_torque`` when ``residual_torque > 0``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, fields
 from typing import Any, Mapping, Optional
 
@@ -84,6 +81,7 @@ from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.estimation import MuscleObserver
 from fes_gym.physiology import NUMPY
+from fes_gym.validation import check_choice, check_int, check_keys, check_number
 from fes_gym.plants.knee import (
     ALPHA, FATIGUE_ON, M0, MU_MIN, T_A, T_F, T_R, KneePlant, knee_gain_kernel, make_knee_rhs,
 )
@@ -130,40 +128,23 @@ class AllocationConfig:
     observer_substeps: int = 2
 
     def __post_init__(self) -> None:
-        if self.outer_law not in OUTER_LAWS:
-            raise ConfigError(f"allocation.outer_law must be one of {list(OUTER_LAWS)}, got {self.outer_law!r}")
+        check_choice(self.outer_law, "allocation.outer_law", OUTER_LAWS)
         for name, default in zip(("kp", "kd", "ki"), DEFAULT_GAINS[self.outer_law]):
             if getattr(self, name) is None:
                 setattr(self, name, default)
         for name in ("kp", "kd", "ki", "integral_limit", "residual_torque"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v >= 0):
-                raise ConfigError(f"allocation.{name} must be a finite number >= 0, got {v!r}")
-            setattr(self, name, float(v))
+            setattr(self, name, check_number(getattr(self, name), f"allocation.{name}", 0.0))
         for name in ("model_K_m", "torque_scale"):
-            v = getattr(self, name)
-            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))
-                                  or not (math.isfinite(v) and v > 0)):
-                raise ConfigError(f"allocation.{name} must be None or a finite number > 0, got {v!r}")
-        if self.lag_compensation not in LAG_COMPENSATIONS:
-            raise ConfigError(f"allocation.lag_compensation must be one of {list(LAG_COMPENSATIONS)}, "
-                              f"got {self.lag_compensation!r}")
-        mu0 = self.initial_fatigue_estimate
-        if isinstance(mu0, bool) or not isinstance(mu0, (int, float)) or not 0.0 < mu0 <= 1.0:
-            raise ConfigError(f"allocation.initial_fatigue_estimate must be in (0, 1], got {mu0!r}")
-        if not (isinstance(self.observer_substeps, int) and 1 <= self.observer_substeps <= 100):
-            raise ConfigError(f"allocation.observer_substeps must be an integer in [1, 100], "
-                              f"got {self.observer_substeps!r}")
+            if getattr(self, name) is not None:
+                check_number(getattr(self, name), f"allocation.{name} (or None)", 0.0, low_open=True)
+        check_choice(self.lag_compensation, "allocation.lag_compensation", LAG_COMPENSATIONS)
+        check_number(self.initial_fatigue_estimate, "allocation.initial_fatigue_estimate", 0.0, 1.0, low_open=True)
+        check_int(self.observer_substeps, "allocation.observer_substeps", 1, 100)
 
     @classmethod
     def from_mapping(cls, values: Optional[Mapping[str, Any]]) -> "AllocationConfig":
         """Build from a YAML mapping; unknown keys raise naming the allowed ones."""
-        values = dict(values or {})
-        allowed = [f.name for f in fields(cls)]
-        unknown = sorted(set(values) - set(allowed))
-        if unknown:
-            raise ConfigError(f"allocation: unknown key(s) {unknown}; allowed: {allowed}")
-        return cls(**values)
+        return cls(**check_keys(values or {}, "allocation", [f.name for f in fields(cls)]))
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)

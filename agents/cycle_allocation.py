@@ -22,9 +22,8 @@ that the integral term stays within ``+-integral_limit`` N m, anti-windup):
   ``tau_d = M(q) v + V(q, q_dot) q_dot + G(q) + P(q, q_dot) + b_c q_dot`` with
   ``v = q_ddot_d + kp e + ki E`` (gains in 1/s and 1/s^2; default 20, 100). Its feedforward
   carries the legs' gravity and inertia ripple, so the FES part of the demand is mostly
-  feedforward: on ``cycle_power`` (``cousin2019/AB``, 40 s) share 1 kept the cadence RMSE at
-  0.19 RPM, while with the PI law the EMD and activation lag in the FES path gave 9.7 RPM and
-  the motor at its limit in 48 % of the steps (share 0: 0.04 RPM inverse dynamics, 2.9 RPM PI).
+  feedforward, and a share of 1 tracks the cadence where the PI law, with the EMD and activation
+  lag in its FES path, does not (``LEARNED.md``).
 
 Split of ``tau_d`` for FES shares ``s_m`` (one share for all muscles, or one per group Q/H/G,
 ``shares``). Everything comes from the model and the observers, never from the plant's hidden
@@ -81,7 +80,6 @@ Action in allocation mode: ``Box(-1, 1, (1,))`` (``shares="single"``) or ``(3,)`
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, fields
 from functools import lru_cache
 from typing import Any, Callable, Mapping, Optional
@@ -94,6 +92,7 @@ from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.estimation import DelayLine, MuscleObserver
 from fes_gym.physiology import NUMPY, ding_inverse, ding_recruitment
+from fes_gym.validation import check_choice, check_int, check_keys, check_number
 from fes_gym.plants.cycle import (
     B_C, B_E, MU_MIN, MUSCLES, N_PARAMS, PD0, PDT, T_ACT, T_DEACT, T_F, T_R, FATIGUE_ON, CyclePlant,
     cycle_model,
@@ -142,31 +141,19 @@ class CycleAllocationConfig:
     observer_substeps: int = 1
 
     def __post_init__(self) -> None:
-        if self.cadence_law not in CADENCE_LAWS:
-            raise ConfigError(f"allocation.cadence_law must be one of {list(CADENCE_LAWS)}, got {self.cadence_law!r}")
+        check_choice(self.cadence_law, "allocation.cadence_law", CADENCE_LAWS)
         for name, default in zip(("kp", "ki"), DEFAULT_GAINS[self.cadence_law]):
             if getattr(self, name) is None:
                 setattr(self, name, default)
         for name in ("kp", "ki", "integral_limit"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and 0 <= v <= 1e4):
-                raise ConfigError(f"allocation.{name} must be a finite number in [0, 1e4], got {v!r}")
-            setattr(self, name, float(v))
-        if self.shares not in SHARE_MODES:
-            raise ConfigError(f"allocation.shares must be one of {list(SHARE_MODES)}, got {self.shares!r}")
-        lead = self.lead_time
-        if lead is not None and (isinstance(lead, bool) or not isinstance(lead, (int, float)) or not 0 <= lead <= 1):
-            raise ConfigError(f"allocation.lead_time must be None or a time in [0, 1] s, got {lead!r}")
-        scale = self.torque_scale
-        if scale is not None and (isinstance(scale, bool) or not isinstance(scale, (int, float))
-                                  or not (math.isfinite(scale) and scale > 0)):
-            raise ConfigError(f"allocation.torque_scale must be None or a finite number > 0, got {scale!r}")
-        mu0 = self.initial_fatigue_estimate
-        if isinstance(mu0, bool) or not isinstance(mu0, (int, float)) or not 0.0 < mu0 <= 1.0:
-            raise ConfigError(f"allocation.initial_fatigue_estimate must be in (0, 1], got {mu0!r}")
-        if not (isinstance(self.observer_substeps, int) and 1 <= self.observer_substeps <= 100):
-            raise ConfigError(f"allocation.observer_substeps must be an integer in [1, 100], "
-                              f"got {self.observer_substeps!r}")
+            setattr(self, name, check_number(getattr(self, name), f"allocation.{name}", 0.0, 1e4))
+        check_choice(self.shares, "allocation.shares", SHARE_MODES)
+        if self.lead_time is not None:
+            check_number(self.lead_time, "allocation.lead_time (or None)", 0.0, 1.0, unit="s")
+        if self.torque_scale is not None:
+            check_number(self.torque_scale, "allocation.torque_scale (or None)", 0.0, low_open=True)
+        check_number(self.initial_fatigue_estimate, "allocation.initial_fatigue_estimate", 0.0, 1.0, low_open=True)
+        check_int(self.observer_substeps, "allocation.observer_substeps", 1, 100)
         if self.model_subject is not None:
             try:
                 subject = load_subject(self.model_subject)
@@ -184,12 +171,7 @@ class CycleAllocationConfig:
     @classmethod
     def from_mapping(cls, values: Optional[Mapping[str, Any]]) -> "CycleAllocationConfig":
         """Build from a YAML mapping; unknown keys raise naming the allowed ones."""
-        values = dict(values or {})
-        allowed = [f.name for f in fields(cls)]
-        unknown = sorted(set(values) - set(allowed))
-        if unknown:
-            raise ConfigError(f"allocation: unknown key(s) {unknown}; allowed: {allowed}")
-        return cls(**values)
+        return cls(**check_keys(values or {}, "allocation", [f.name for f in fields(cls)]))
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)

@@ -39,20 +39,16 @@ clipping the Euler-integrated estimate. ``theta_hat(0) = 0``, so Protocol B (``G
 Gains default to ch. 5.3.2 (``k1 = 4`` and ``alpha = 2.5`` inside the text's ranges, ``k5 = 10``
 and ``beta = 0.2`` at their upper ends). ``k8 |u_M|`` uses the (5-4) output as written, not the
 saturated pulse width: it grows with the accumulated position error and then acts as a strong
-switching term (with the saturated command instead, Protocol B drifted to 29 RPM). Choices shared
+switching term (with the saturated command instead Protocol B drifted, ``LEARNED.md``). Choices shared
 with :mod:`baselines.admittance` (``B_M`` in N m/us, exact filter discretization, motor-only ramp
 with ``Xi = 0`` and frozen estimates until the FES start, ``tau_d`` from the task else 0.5 N m,
 P1's value) apply here too; ``pw_max`` defaults to P1's comfort saturation, 130 us (Fig. 5-2).
 
 ``stats`` reports the admitted cadence error ``xi_s_dot`` per side (RPM), whose standard deviation
-adaptation reduced by 19-75 % in Table 5-1. On ``split_admittance`` with ``cousin2019/AB`` and
-``i_max = 20`` A (one leg alone needs up to 12.9 N m against gravity, more than 10 A x b_e),
-window 30-180 s: ``xi_dot`` std 5.3 RPM without and 3.3 RPM with adaptation (-37 %; last 60 s
-2.8 -> 1.2 RPM, -57 %), cadence error 6.8 +- 7.7 vs 2.3 +- 5.3 RPM (last 60 s with adaptation
--0.5 +- 1.8 RPM), phase 180 +- 15 vs 180 +- 8 deg. The admitted cadence first sags well below
-50 RPM: the time average of one leg's power-meter torque is pulled down when the cadence ripples
-with the leg's gravity (slow while lifting), and the gravity feedforward learned by (5-12)
-removes most of that ripple.
+adaptation reduced in Table 5-1. The admitted cadence first sags below the desired one: the time
+average of one leg's power-meter torque is pulled down when the cadence ripples with the leg's
+gravity (slow while lifting), and the gravity feedforward learned by (5-12) removes most of that
+ripple. Results against Table 5-1: ``REPRODUCTION.md``, "Cousin ch. 5".
 """
 
 from __future__ import annotations

@@ -38,24 +38,22 @@ Choices where the text is silent:
 Only encoder, power-meter and commanded signals are read: never ``info["activation"]`` or
 ``info["fatigue"]``.
 
-On ``cycle_admittance`` with ``cousin2019/AB`` (20 s ramp, 120 s, window 30-120 s) the mean rider
-power is 4.6 / 4.1 / 2.9 W for low / medium / high damping (Table 4-2 able-bodied means: 4.17 /
-3.60 / 2.78 W), the stimulation 89 / 85 / 76 us, the cadence error 0.1 / 0.4 / 0.6 +- 5.9 RPM and
-the admitted cadence error ``xi_dot`` -0.01 +- 4.4-4.6 RPM. The rider reaches ``tau_d`` in every
-protocol here, so the damping changes the transient (how fast stimulation builds up) rather than
-the steady state; the cadence std is about three times Table 4-2's because the coupled legs'
-inertia/gravity ripple (std 4.8 N m at 50 RPM, spec sec. 14) meets the text's soft k1 = 6.
+The simulated rider reaches ``tau_d`` in every protocol, so the damping changes the transient (how
+fast stimulation builds up) rather than the steady state, and the coupled legs' inertia/gravity
+ripple (spec sec. 14) meets the text's soft ``k1 = 6``. Results against Tables 4-2/4-3:
+``REPRODUCTION.md``, "Cousin ch. 4".
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, Optional, Sequence
+from typing import Any, Mapping, Optional
 
 import numpy as np
 from scipy.linalg import expm
 
 from fes_gym.envs import EnvDescription
+from fes_gym.envs.actuators import ActionMap
 from fes_gym.errors import ConfigError
 from fes_gym.units import RPM_PER_RAD_S
 from fes_gym.validation import check_bool, check_number
@@ -149,33 +147,7 @@ class AdmittanceFilter:
         self.q_a_dot = P[2] * q + P[3] * v + G[1] * e_tau
 
 
-# --- signals and actions of the cycle envs ----------------------------------------------------
-class ActionMap:
-    """Normalized action from 6 pulse widths (us) and the motor current(s) (A), in actuator order.
-
-    Stimulation actuators (``kind == "stimulation"``) take the pulse widths in order (RQ, RH, RG,
-    LQ, LH, LG), motor actuators the currents (coupled: one; split: R then L). Each command is
-    saturated at its actuator's physical range (the controllers saturate their own commands, as the
-    text's do) and mapped with the actuator's affine ``to_normalized``, evaluated once at reset.
-    """
-
-    def __init__(self, description: EnvDescription) -> None:
-        acts = tuple(description.actuators)
-        self.stimulation = np.array([i for i, a in enumerate(acts) if a.kind == "stimulation"], dtype=int)
-        self.motors = np.array([i for i, a in enumerate(acts) if a.kind != "stimulation"], dtype=int)
-        self.low = np.array([a.low for a in acts], dtype=float)
-        self.high = np.array([a.high for a in acts], dtype=float)
-        self.offset = np.array([float(a.to_normalized(0.0)) for a in acts])
-        self.gain = np.array([float(a.to_normalized(1.0)) for a in acts]) - self.offset
-
-    def __call__(self, pulse_widths: Sequence[float], currents: Sequence[float]) -> np.ndarray:
-        value = np.empty(len(self.low))
-        value[self.stimulation] = pulse_widths
-        value[self.motors] = currents
-        value = np.minimum(np.maximum(value, self.low), self.high)
-        return np.clip(self.offset + self.gain * value, -1.0, 1.0).astype(np.float32)
-
-
+# --- signals of the cycle envs ----------------------------------------------------------------------
 def sgn(x: float) -> float:
     """``sgn(x)`` with ``sgn(0) = 0``."""
     return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)
@@ -264,7 +236,7 @@ class AdmittancePolicy(Policy):
                               f"{description.env_id!r} has {n_stim}")
         self.dt = float(description.dt)
         self.be = motor_constant(self.b_e, description)
-        self.to_physical_action = ActionMap(description)
+        self.to_physical_action = ActionMap(description.actuators)
 
 
 class AdmittanceController(AdmittancePolicy):

@@ -36,31 +36,30 @@ Measured rider torque ``tau_m_hat`` (``torque_estimate``):
   analogue of (2-13)-(2-16) with the power meter as sensor). This takes the legs' gravity and
   inertia ripple out of the torque error. The power tracked is then Cousin's ``P = tau_m_hat q_dot``
   *above* the passive rider: for the AB rider the power meter then reads about 3 W less than with
-  ``"power_meter"``. The task's ramp ends at ``fes_start``, so the fit uses the last revolution
+  ``"power_meter"`` (``LEARNED.md``). The task's ramp ends at ``fes_start``, so the fit uses the last revolution
   before it (``fit_revolutions``), at 96-100 % of the desired cadence.
 
 ``error_signal = "torque"`` (default) integrates the torque error of (3-9). ``"power"``
 integrates ``tau_d - tau_m_hat q_dot / q_dot_d``: the power error in torque units (``P_d = tau_d
 q_dot_d``, ch. 3.3.2). The two differ by the covariance of torque and cadence. That covariance is
-small on the real trike (cadence std 1 RPM) but 1-3 W on the simulated AB rider, whose legs put a
-ripple of about +-7 N m on the crank (spec sec. 14).
+small on the real trike but not on the simulated rider, whose legs put a ripple on the crank
+(spec sec. 14).
 
 Units of ``u_M`` and ``B_sigma``. Sec. 3.3.2 gives the gains but neither the unit of ``u_M`` nor
 the value of ``B_sigma`` in (3-13). The gain condition ``k5 >= B_M_bar`` of Theorem 3.1 (a bound on
 the muscle effectiveness per unit of ``u_M``) hints at a unit. Controller A's ``k5 = 0.01`` is an
-effectiveness per microsecond: the AB rider's mean crank torque rises by 0.01-0.05 N m/us. So
+effectiveness per microsecond, the order of the AB rider's crank torque per us (``LEARNED.md``). So
 ``u_M`` is taken as a pulse width in us, and ``B_sigma = 1`` N m/us lets the chapter's ``k6`` (us
 per N m s) and ``k7`` (us) act directly. Controllers B and C follow papers ([86], [87]) that are not
 in the seeds. They are built here from Table 3-1's roles in the error-system style of ch. 3, using
 the sec. 3.3.2 gains where they fit; each class lists its departures.
 
-Gains changed for the simulated rider (measured on ``cycle_power``, ``cousin2019/AB``, 15-40 s).
-With Controller A's published motor gains (``k1`` in [5, 9], ``k2 = 0.09``, ``k3 = k4 = 0.035``),
-the cadence std is 8-9 RPM (the text reports 1.03 RPM) and the motor sits at its 10 A limit a third
-of the time. The simulated legs' ripple needs a stiffer loop. A therefore uses Controller C's
-published motor gains (``k1 = 15``, ``k2 = 1.5``, ``k3 = 7.5``, ``k4 = 42.5``); both A and C
-track cadence with the motor everywhere, and these gains give 2.5 RPM. B's motor uses the same
-gains in the KDZ. Details are in each class.
+Gains changed for the simulated rider (the measurements behind them: ``LEARNED.md``). With
+Controller A's published motor gains (``k1`` in [5, 9], ``k2 = 0.09``, ``k3 = k4 = 0.035``) the
+simulated legs' ripple leaves a cadence std far above the text's and the motor often saturated:
+it needs a stiffer loop. A therefore uses Controller C's published motor gains (``k1 = 15``,
+``k2 = 1.5``, ``k3 = 7.5``, ``k4 = 42.5``); both A and C track cadence with the motor everywhere.
+B's motor uses the same gains in the KDZ. Details are in each class.
 
 Anti-windup (not in the text): an integral error stops growing in the direction in which its
 actuator is saturated: every pulse width at its limit, the motor current at its limit, or a zero
@@ -77,6 +76,7 @@ from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
 
+from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 
 from ._cycling import (N_MUSCLES, CycleActionMap, CycleMeasurement, PassiveTorqueFit, cadence_errors,
@@ -149,7 +149,7 @@ class _CadencePower(Policy):
         self.b_e_config = None if b_e is None else check_number(b_e, "b_e", 0.0, 100.0, low_open=True)
 
     # --- episode ------------------------------------------------------------------------------
-    def reset(self, description: Any, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
         super().reset(description, model)
         self.actions = CycleActionMap(description.actuators, n_motors=1)
         self.dt = float(description.dt)
@@ -248,11 +248,10 @@ class CadencePowerA(_CadencePower):
     the simulated rider:
 
     * ``k1..k4`` are Controller C's ``15, 1.5, 7.5, 42.5`` instead of A's ``[5, 9], [0.08, 0.10],
-      [0.02, 0.05], [0.02, 0.05]``. On ``cycle_power`` with the AB rider, A's own gains give a
-      cadence std of 7.9-9.2 RPM and leave the motor saturated a third of the time.
+      [0.02, 0.05], [0.02, 0.05]``, which leave the simulated rider's ripple in the cadence and
+      the motor saturated (``LEARNED.md``).
     * ``k6 = 15`` is the lower end of [15, 60] (mid-range 37.5). With the raw power meter the
-      muscles chase the legs' ripple harder as ``k6`` grows: the cadence std is 2.5 RPM at
-      ``k6 = 15`` and 3.4 RPM at 37.5.
+      muscles chase the legs' ripple harder as ``k6`` grows (``LEARNED.md``).
 
     Args: see :class:`_CadencePower` (here ``k6`` is in us/(N m s) and ``k7`` in us).
     """
@@ -296,11 +295,10 @@ class CadencePowerB(_CadencePower):
     Defaults: sec. 3.3.2 gains of Controller B: ``alpha = 6``, ``k1 = 0.75``, ``k2 = 0.1``,
     ``k3 = k4 = 0.05``, ``k5 = 1.5``, ``k6 = 0.85`` (1/s), ``k7 = 0.35`` (N m). Not in the text:
 
-    * ``B_sigma = 0.2`` N m/us, chosen by a scan on the AB rider. 0.01 gives a cadence std of
-      18 RPM with the pulse width at 500 us; 0.05 gives 15 RPM; 0.2 gives 12.4 RPM; 0.5 gives
-      11.7 RPM but a slower mean. A muscle cadence loop delayed by 0.2 s (EMD plus activation)
-      cannot cancel the legs' +-7 N m ripple, whatever its gain. The text's B also tracked
-      cadence worst, at 5.35 RPM.
+    * ``B_sigma = 0.2`` N m/us, chosen by a scan on the AB rider (``LEARNED.md``): smaller values
+      saturate the pulse width, larger ones slow the mean. A muscle cadence loop delayed by the
+      EMD plus activation cannot cancel the legs' ripple, whatever its gain; the text's B also
+      tracked cadence worst.
     * ``motor_cadence_gains`` = Controller C's motor gains ``(15, 1.5, 7.5, 42.5)``, as for A;
       B's gain list does not separate the motor's KDZ law.
 

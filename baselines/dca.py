@@ -20,13 +20,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from fes_gym.validation import check_number
+
 from .nmpc import CasadiNMPC, GradientProjectionNMPC
-
-
-def _check_share(fes_share: Any) -> float:
-    if not (isinstance(fes_share, (int, float)) and 0.0 <= fes_share <= 1.0):
-        raise ValueError(f"fes_share must be in [0, 1], got {fes_share!r}")
-    return float(fes_share)
 
 
 class GradientProjectionDCA(GradientProjectionNMPC):
@@ -47,7 +43,7 @@ class GradientProjectionDCA(GradientProjectionNMPC):
                  max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=True, max_iterations=max_iterations,
                          tolerance=tolerance, step_init=step_init)
-        self.fes_share = _check_share(fes_share)
+        self.fes_share = check_number(fes_share, "fes_share", 0.0, 1.0)
 
 
 class CasadiDCA(CasadiNMPC):
@@ -66,4 +62,4 @@ class CasadiDCA(CasadiNMPC):
                  solver: str = "sqpmethod", tolerance: float = 1e-8, max_iterations: int = 100) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=True, solver=solver,
                          tolerance=tolerance, max_iterations=max_iterations)
-        self.fes_share = _check_share(fes_share)
+        self.fes_share = check_number(fes_share, "fes_share", 0.0, 1.0)

@@ -43,10 +43,9 @@ curve). By default ``v_min, v_max`` are the model subject's ``I_t, I_s`` and ``w
 mu_min`` the model subject's ``2 / T_a, T_f, T_r, mu_min``; ``leg`` takes them from Table 3.1
 instead, and each can be set explicitly.
 
-In simulation the Table 2.1 P1 muscle cannot shorten faster than ``1 / c3 = 0.78`` rad/s while the
-ch. 3 sinusoid (0-45 deg, 2 s) peaks at 1.23 rad/s, so no controller tracks it closely on P1 (a
-perfect-model periodic optimum leaves about 4.7 deg RMS); on P3 (``c3 = 0.04``) it can be followed.
-``tests/test_fatigue_compensation_nn.py`` records the measured errors against the PD baseline.
+The Table 2.1 P1 muscle cannot shorten faster than ``1 / c3 = 0.78`` rad/s while the ch. 3
+sinusoid (0-45 deg, 2 s) peaks at 1.23 rad/s, so no controller tracks it closely on P1; on P3
+(``c3 = 0.04``) it can be followed. Results against Tables 3.2-3.5: ``REPRODUCTION.md``, "Ch. 3.5".
 """
 
 from __future__ import annotations
@@ -56,8 +55,10 @@ from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
 
+from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.physiology import fatigue_after, recruitment
+from fes_gym.validation import check_int, check_number
 
 from .base import Policy
 from .pid import check_current_range, stimulator_map
@@ -83,11 +84,7 @@ N_INPUTS = 7  # y of eq. (3.33), bias included
 
 
 def _positive(name: str, value: Any, allow_zero: bool = False) -> float:
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-    ok = ok and (value >= 0 if allow_zero else value > 0)
-    if not ok:
-        raise ConfigError(f"{name} must be a finite number {'>= 0' if allow_zero else '> 0'}, got {value!r}")
-    return float(value)
+    return check_number(value, name, 0.0, low_open=not allow_zero)
 
 
 class FatigueCompensationNN(Policy):
@@ -113,8 +110,8 @@ class FatigueCompensationNN(Policy):
 
     Defaults for ``k_s, alpha, k`` are Table 3.1 Subject 1 right leg. The text gives no hidden
     size, learning gains, bounds or initial weights; the defaults are ours, picked from a sweep on
-    the ch. 3 sinusoids (30 s and 120 s) for P1-P3, over which the tracking error changed by less
-    than 1 deg for a tenfold change of either learning gain.
+    the ch. 3 sinusoids (30 s and 120 s) for P1-P3 to which the tracking error proved insensitive
+    (``LEARNED.md``).
     """
 
     name = "fatigue_compensation_nn"
@@ -130,17 +127,13 @@ class FatigueCompensationNN(Policy):
         self.k_s = _positive("k_s", k_s)
         self.alpha = _positive("alpha", alpha)
         self.k = _positive("k", k)
-        if isinstance(hidden, bool) or not isinstance(hidden, int) or not 1 <= hidden <= 1000:
-            raise ConfigError(f"hidden must be an integer in [1, 1000], got {hidden!r}")
-        self.hidden = hidden
+        self.hidden = check_int(hidden, "hidden", 1, 1000)
         self.gamma_w = _positive("gamma_w", gamma_w, allow_zero=True)
         self.gamma_u = _positive("gamma_u", gamma_u, allow_zero=True)
         self.w_bound = _positive("w_bound", w_bound)
         self.u_bound = _positive("u_bound", u_bound)
         self.init_scale = _positive("init_scale", init_scale, allow_zero=True)
-        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-            raise ConfigError(f"seed must be an integer >= 0, got {seed!r}")
-        self.seed = seed
+        self.seed = check_int(seed, "seed", 0)
         if leg is not None and leg not in TABLE_3_1:
             raise ConfigError(f"leg must be None or one of {sorted(TABLE_3_1)}, got {leg!r}")
         self.leg = leg
@@ -153,18 +146,15 @@ class FatigueCompensationNN(Policy):
                                 ("T_r_hat", table.get("T_r_hat") if T_r_hat is None else T_r_hat))
         }
         mu_min = table.get("mu_min_hat") if mu_min_hat is None else mu_min_hat
-        if mu_min is not None and not (isinstance(mu_min, (int, float)) and 0.0 <= mu_min < 1.0):
-            raise ConfigError(f"mu_min_hat must be in [0, 1), got {mu_min!r}")
-        self._estimates["mu_min_hat"] = None if mu_min is None else float(mu_min)
+        self._estimates["mu_min_hat"] = None if mu_min is None else check_number(mu_min, "mu_min_hat", 0.0, 1.0,
+                                                                                  high_open=True)
         if current_range is None and leg is not None:
             current_range = (table["v_min"], table["v_max"])
         self.current_range = check_current_range(current_range)
-        if not (isinstance(mu_hat0, (int, float)) and 0.0 < mu_hat0 <= 1.0):
-            raise ConfigError(f"mu_hat0 must be in (0, 1], got {mu_hat0!r}")
-        self.mu_hat0 = float(mu_hat0)
+        self.mu_hat0 = check_number(mu_hat0, "mu_hat0", 0.0, 1.0, low_open=True)
 
     # --- episode ---------------------------------------------------------------------------
-    def reset(self, description: Any, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
         if model is None:
             raise ConfigError(f"{type(self).__name__} is model-based: pass a model (KneePlant) to reset")
         super().reset(description, model)

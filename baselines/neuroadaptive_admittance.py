@@ -50,11 +50,8 @@ Choices where the text is silent:
 
 ``info["activation"]`` and ``info["fatigue"]`` are never read.
 
-On ``fes_gym/Cycle-v0`` with ``cousin2019/AB`` (30 s ramp, 180 s, ``B_d = 2``, ``tau_d = 0.2``,
-window 40-180 s): ``xi_dot`` -0.13 +- 1.5 RPM with and 0.03 +- 5.0 RPM without the feedforward
-(Table 6-1 means: -0.07 +- 1.10 and -0.10 +- 1.18), cadence error -0.8 +- 2.9 vs -0.8 +- 6.5
-RPM, rider power 2.0 vs 3.9 W. ``f_m_hat`` drifts slightly *negative* (order -1e-3 N m/us):
-stimulation raises the measured interaction torque, which advances the admitted trajectory, so
+Results against Table 6-1: ``REPRODUCTION.md``, "Cousin ch. 6". ``f_m_hat`` drifts slightly
+*negative*: stimulation raises the measured interaction torque, which advances the admitted trajectory, so
 the tracking error ``psi`` correlates positively with ``u_M`` and (6-20) learns that stimulation
 calls for more motor torque, not the muscles' true (positive) effectiveness; the text notes that
 the estimates need not converge to true values.

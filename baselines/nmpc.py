@@ -49,15 +49,16 @@ or ``info["fatigue"]``.
 
 from __future__ import annotations
 
-import math
 import time
 from typing import Any, ClassVar, Mapping, Optional
 
 import casadi as ca
 import numpy as np
 
+from fes_gym.envs import EnvDescription
 from fes_gym.plants import InfeasibleTargetError, KneePlant
 from fes_gym.plants.knee import DEFAULT_K_M, FATIGUE_ON, K_M, N_PARAMS
+from fes_gym.validation import check_bool, check_int, check_number
 
 from ._gradient_projection import (
     GradientProjectionSolver, HorizonProblem, ShootingNLPSolver, Solution, Target, weight_matrix,
@@ -136,11 +137,8 @@ class KneeMPC(Policy):
     """Share of the holding torque assigned to FES in the hybrid target ``u_des`` (6.11)."""
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False) -> None:
-        if not (isinstance(horizon, (int, float)) and math.isfinite(horizon) and horizon > 0):
-            raise ValueError(f"horizon must be a positive time in s, got {horizon!r}")
-        if not isinstance(fatigue_model, bool):
-            raise ValueError(f"fatigue_model must be True or False, got {fatigue_model!r}")
-        self.horizon = float(horizon)
+        self.horizon = check_number(horizon, "horizon", 0.0, low_open=True, unit="s")
+        check_bool(fatigue_model, "fatigue_model")
         self.form = "hybrid" if self.hybrid else ("fes_fatigue" if fatigue_model else "fes")
         nx, nu = (3, 1) if self.form == "fes" else ((4, 2) if self.hybrid else (4, 1))
         default_Q, default_R = {"fes": (CH4_Q, CH4_R), "fes_fatigue": (CH6_Q, CH6_R_FES),
@@ -155,7 +153,7 @@ class KneeMPC(Policy):
         raise NotImplementedError
 
     # --- episode -----------------------------------------------------------------------------
-    def reset(self, description: Any, model: Optional[KneePlant] = None) -> None:
+    def reset(self, description: EnvDescription, model: Optional[KneePlant] = None) -> None:
         """Build (or fetch) the horizon problem for the env and model; reset observers.
 
         Without a model the controller uses the exact model of the env's subject.
@@ -280,12 +278,9 @@ class GradientProjectionNMPC(KneeMPC):
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
                  max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model)
-        if not (isinstance(max_iterations, int) and max_iterations >= 1):
-            raise ValueError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
-        if not (isinstance(tolerance, (int, float)) and tolerance >= 0):
-            raise ValueError(f"tolerance must be >= 0, got {tolerance!r}")
-        if not (isinstance(step_init, (int, float)) and step_init > 0):
-            raise ValueError(f"step_init must be > 0, got {step_init!r}")
+        check_int(max_iterations, "max_iterations", 1)
+        check_number(tolerance, "tolerance", 0.0)
+        check_number(step_init, "step_init", 0.0, low_open=True)
         self.solver_options = {"max_iterations": max_iterations, "tolerance": float(tolerance),
                                "step_init": float(step_init)}
 
@@ -311,10 +306,8 @@ class CasadiNMPC(KneeMPC):
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model)
         if solver not in ShootingNLPSolver.SOLVERS:
             raise ValueError(f"solver must be one of {ShootingNLPSolver.SOLVERS}, got {solver!r}")
-        if not (isinstance(max_iterations, int) and max_iterations >= 1):
-            raise ValueError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
-        if not (isinstance(tolerance, (int, float)) and tolerance > 0):
-            raise ValueError(f"tolerance must be > 0, got {tolerance!r}")
+        check_int(max_iterations, "max_iterations", 1)
+        check_number(tolerance, "tolerance", 0.0, low_open=True)
         self.solver_options = {"solver": solver, "tolerance": float(tolerance), "max_iterations": max_iterations}
 
     def _make_solver(self, problem: HorizonProblem, params: np.ndarray, u_lb: np.ndarray,

@@ -29,10 +29,12 @@ from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
 
+from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.physiology import recruitment
 from fes_gym.plants.knee import InfeasibleTargetError
 from fes_gym.units import RAD_PER_DEG
+from fes_gym.validation import check_bool, check_number
 
 from .base import Policy
 
@@ -42,9 +44,7 @@ KD_S1_RL = 0.5  # mA s/deg
 
 
 def _check_gain(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value >= 0):
-        raise ConfigError(f"{name} must be a finite number >= 0, got {value!r}")
-    return float(value)
+    return check_number(value, name, 0.0)
 
 
 def check_current_range(current_range: Optional[Sequence[float]]) -> Optional[tuple[float, float]]:
@@ -60,13 +60,13 @@ def check_current_range(current_range: Optional[Sequence[float]]) -> Optional[tu
     return lo, hi
 
 
-def subject_current_range(description: Any, model: Optional[Any]) -> tuple[float, float]:
+def subject_current_range(description: EnvDescription, model: Optional[Any]) -> tuple[float, float]:
     """``(I_t, I_s)`` of the model's subject, or of the env's subject without a model."""
     subject = model.subject if model is not None else description.subject
     return float(subject["I_t"]), float(subject["I_s"])
 
 
-def stimulator_map(description: Any) -> tuple[float, float]:
+def stimulator_map(description: EnvDescription) -> tuple[float, float]:
     """``(I_t, I_s)`` through which a current command becomes the env's normalized stimulation.
 
     This is the stimulation interface of the env (its subject's recruitment curve, eq. 4.5), not a
@@ -101,15 +101,13 @@ class PDController(Policy):
         self.kp = _check_gain("kp", kp)
         self.kd = _check_gain("kd", kd)
         self.current_range = check_current_range(current_range)
-        if not isinstance(feedforward, bool):
-            raise ConfigError(f"feedforward must be True or False, got {feedforward!r}")
-        self.feedforward = feedforward
+        self.feedforward = check_bool(feedforward, "feedforward")
         if len(motor_gains) != 2:
             raise ConfigError(f"motor_gains must be a pair (kp [A/deg], kd [A s/deg]), got {motor_gains!r}")
         self.motor_kp = _check_gain("motor_gains[0]", motor_gains[0])
         self.motor_kd = _check_gain("motor_gains[1]", motor_gains[1])
 
-    def reset(self, description: Any, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
         super().reset(description, model)
         if self.feedforward and model is None:
             raise ConfigError(f"{type(self).__name__}: feedforward=True needs a model (KneePlant) at reset")
@@ -157,9 +155,9 @@ class PIDController(PDController):
     """PID stimulation control for the ch. 4.3 regulation comparison with NMPC (Fig. 4.5).
 
     The text gives no PID gains. Defaults (our choice): the Table 3.1 Subject 1 RL PD gains plus
-    ``ki`` = 2 mA/(deg s). In simulation on P1 (fatigue off) this settles the ch. 4 step to 40 deg
-    within 5 s (about 8 deg overshoot from integration during the rise) and holds the ch. 4 loaded
-    minute within a fraction of a degree while fatigue is compensated by rising current.
+    ``ki`` = 2 mA/(deg s), which settle the ch. 4 step and hold the ch. 4 loaded minute while
+    fatigue is compensated by rising current (``REPRODUCTION.md``, "Ch. 4.3: loaded one-minute
+    regulation").
 
     The integral is ``Ki int e dt`` (rectangle rule at the env period) with clamping anti-windup:
     the integrator holds whenever the commanded current is saturated (below ``I_t`` or above

@@ -62,7 +62,9 @@ from typing import Any, Mapping, Optional
 import numpy as np
 
 from fes_gym.envs import EnvDescription
+from fes_gym.errors import ConfigError
 from fes_gym.estimation import MuscleObserver
+from fes_gym.validation import check_choice, check_int, check_number
 
 from .base import Policy
 
@@ -141,20 +143,16 @@ class SwitchingSTSMC(Policy):
                  internal_substeps: int = 20, activation_compensation: bool = True) -> None:
         for field, value in (("alpha", alpha), ("k1", k1), ("k2", k2), ("kappa_k", kappa_k),
                              ("kappa_m", kappa_m)):
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{field} must be a finite number > 0, got {value!r}")
-        if not (isinstance(k3, (int, float)) and math.isfinite(k3) and k3 >= 0):
-            raise ValueError(f"k3 must be a finite number >= 0, got {k3!r}")
-        if not (isinstance(mu_off, (int, float)) and isinstance(mu_on, (int, float))
-                and 0.0 < mu_off < mu_on <= 1.0):
-            raise ValueError(f"mu_off and mu_on must satisfy 0 < mu_off < mu_on <= 1, got "
-                             f"mu_off={mu_off!r}, mu_on={mu_on!r}")
-        if not (isinstance(initial_fatigue, (int, float)) and 0.0 < initial_fatigue <= 1.0):
-            raise ValueError(f"initial_fatigue must be in (0, 1], got {initial_fatigue!r}")
-        if discretization not in DISCRETIZATIONS:
-            raise ValueError(f"discretization must be one of {DISCRETIZATIONS}, got {discretization!r}")
-        if not (isinstance(internal_substeps, int) and 1 <= internal_substeps <= 1000):
-            raise ValueError(f"internal_substeps must be an integer in [1, 1000], got {internal_substeps!r}")
+            check_number(value, field, 0.0, low_open=True)
+        check_number(k3, "k3", 0.0)
+        check_number(mu_off, "mu_off", 0.0, 1.0, low_open=True)
+        check_number(mu_on, "mu_on", 0.0, 1.0, low_open=True)
+        if not mu_off < mu_on:
+            raise ConfigError(f"mu_off and mu_on must satisfy 0 < mu_off < mu_on <= 1, got "
+                              f"mu_off={mu_off!r}, mu_on={mu_on!r}")
+        check_number(initial_fatigue, "initial_fatigue", 0.0, 1.0, low_open=True)
+        check_choice(discretization, "discretization", DISCRETIZATIONS)
+        check_int(internal_substeps, "internal_substeps", 1, 1000)
         self.alpha, self.k1, self.k2, self.k3 = float(alpha), float(k1), float(k2), float(k3)
         self.kappa_k, self.kappa_m = float(kappa_k), float(kappa_m)
         self.mu_off, self.mu_on = float(mu_off), float(mu_on)
@@ -165,7 +163,7 @@ class SwitchingSTSMC(Policy):
 
     def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
         if model is None:
-            raise ValueError("model: SwitchingSTSMC is model-based; pass a KneePlant (its subject may "
+            raise ConfigError("model: SwitchingSTSMC is model-based; pass a KneePlant (its subject may "
                              "differ from the plant's)")
         super().reset(description, model)
         self.dt = float(description.dt)
