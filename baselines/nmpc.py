@@ -57,7 +57,8 @@ import numpy as np
 
 from fes_gym.envs import EnvDescription
 from fes_gym.plants import InfeasibleTargetError, KneePlant
-from fes_gym.plants.knee import DEFAULT_K_M, FATIGUE_ON, K_M, N_PARAMS
+from fes_gym.estimation import MuscleObserver
+from fes_gym.plants.knee import DEFAULT_K_M, FATIGUE_ON, K_M, MU_MIN, N_PARAMS, T_A, T_F, T_R
 from fes_gym.validation import check_bool, check_int, check_number
 
 from ._gradient_projection import (
@@ -168,9 +169,12 @@ class KneeMPC(Policy):
         self._params = model.p.copy()
         if self.form != "fes":
             self._params[FATIGUE_ON] = 1.0
-        # The observers integrate the same activation/fatigue dynamics as the prediction.
-        self._observer = model if (model.fatigue or self.form == "fes") else KneePlant(
-            model.subject, K_m=model.K_m, fatigue=True)
+        # The observers integrate the same activation/fatigue dynamics as the prediction; the
+        # fatigue forms always integrate fatigue, whatever the model instance's flag.
+        p = model.p
+        fatigue_on = float(p[FATIGUE_ON]) if self.form == "fes" else 1.0
+        self._observer = MuscleObserver(float(p[T_A]), float(p[T_F]), float(p[T_R]), float(p[MU_MIN]),
+                                        fatigue_on=fatigue_on)
         if self.hybrid:
             self._i_max = next(a.high for a in description.actuators if a.kind == "motor")
             tau_max = model.K_m * self._i_max
@@ -189,7 +193,7 @@ class KneeMPC(Policy):
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         start = time.perf_counter()
         theta, theta_dot = float(info["angle"]), float(info["angular_velocity"])
-        self._observe(theta, theta_dot, info)
+        self._observe(info)
         x0 = np.array([theta, theta_dot, self._a_hat] + ([] if self.form == "fes" else [self._mu_hat]))
         target = self.target(float(info["reference"]))
         if self.last_solution is None:
@@ -207,14 +211,13 @@ class KneeMPC(Policy):
         self._log["cost"].append(sol.cost)
         return action
 
-    def _observe(self, theta: float, theta_dot: float, info: Mapping[str, Any]) -> None:
+    def _observe(self, info: Mapping[str, Any]) -> None:
         """Advance the activation and fatigue estimates over the last control period."""
         t = float(info["time"])
         if self._last_time is not None and t > self._last_time:
             u_applied = float(info["stimulation"])
-            x = self._observer.step([theta, theta_dot, self._a_hat, self._mu_hat], [u_applied, 0.0],
-                                    t - self._last_time, OBSERVER_SUBSTEPS)
-            self._a_hat, self._mu_hat = float(x[2]), float(x[3])
+            self._a_hat, self._mu_hat = self._observer.advance(self._a_hat, self._mu_hat, u_applied,
+                                                               t - self._last_time, OBSERVER_SUBSTEPS)
         self._last_time = t
 
     # --- targets -----------------------------------------------------------------------------
