@@ -63,7 +63,7 @@ import numpy as np
 
 from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
-from fes_gym.estimation import MuscleObserver
+from fes_gym.estimation import MuscleObserver, rk4
 from fes_gym.validation import check_choice, check_int, check_number
 
 from .base import Policy
@@ -90,17 +90,10 @@ def vgsta_flow(s: float, z: float, k1: float, k2: float, k3: float, h: float, n:
 
     (5.18) with (5.19) and constant gains; RK4 over ``n`` steps of ``h / n``. Returns ``(s, z)``.
     """
-    dh = h / n
-    for _ in range(n):
-        a1, b1 = -k1 * _phi1(s, k3) - z, k2 * _phi2(s, k3)
-        s2, z2 = s + 0.5 * dh * a1, z + 0.5 * dh * b1
-        a2, b2 = -k1 * _phi1(s2, k3) - z2, k2 * _phi2(s2, k3)
-        s3, z3 = s + 0.5 * dh * a2, z + 0.5 * dh * b2
-        a3, b3 = -k1 * _phi1(s3, k3) - z3, k2 * _phi2(s3, k3)
-        s4, z4 = s + dh * a3, z + dh * b3
-        a4, b4 = -k1 * _phi1(s4, k3) - z4, k2 * _phi2(s4, k3)
-        s += dh / 6.0 * (a1 + 2.0 * (a2 + a3) + a4)
-        z += dh / 6.0 * (b1 + 2.0 * (b2 + b3) + b4)
+    def flow(s_: float, z_: float) -> tuple[float, float]:
+        return -k1 * _phi1(s_, k3) - z_, k2 * _phi2(s_, k3)
+
+    s, z = rk4(flow, (s, z), h / n, n)
     return s, z
 
 
