@@ -56,20 +56,21 @@ class ActionMap:
         self.motor_index = np.array([i for i, a in enumerate(self.actuators) if a.kind == "motor"], dtype=int)
         self.low = np.array([a.low for a in self.actuators], dtype=float)
         self.high = np.array([a.high for a in self.actuators], dtype=float)
+        self._span = self.high - self.low
 
     def physical(self, stimulation: Any, motor: Any = 0.0) -> np.ndarray:
         """The saturated physical command in actuator order; each kind's value(s) broadcast over
         its channels."""
         value = np.empty(len(self.actuators))
-        value[self.stimulation_index] = np.broadcast_to(np.asarray(stimulation, dtype=float),
-                                                        (self.stimulation_index.size,))
-        value[self.motor_index] = np.broadcast_to(np.asarray(motor, dtype=float), (self.motor_index.size,))
-        return np.clip(value, self.low, self.high)
+        value[self.stimulation_index] = stimulation
+        value[self.motor_index] = motor
+        # minimum/maximum rather than np.clip: the same values, a fraction of the call overhead
+        return np.minimum(np.maximum(value, self.low), self.high)
 
     def normalized(self, physical: Any) -> np.ndarray:
         """Normalized action (float32 in [-1, 1]) for a physical command in actuator order."""
-        a = 2.0 * (np.asarray(physical, dtype=float) - self.low) / (self.high - self.low) - 1.0
-        return np.clip(a, -1.0, 1.0).astype(np.float32)
+        a = 2.0 * (np.asarray(physical, dtype=float) - self.low) / self._span - 1.0
+        return np.minimum(np.maximum(a, -1.0), 1.0).astype(np.float32)
 
     def __call__(self, stimulation: Any, motor: Any = 0.0) -> np.ndarray:
         """Normalized action for stimulation and motor commands (saturated first)."""

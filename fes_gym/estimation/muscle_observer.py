@@ -29,12 +29,13 @@ def rk4(rates: Callable[..., tuple[Any, ...]], state: tuple[Any, ...], h: float,
 
     ``state`` is a tuple of floats or arrays (one entry per state variable).
     """
+    h2, h6 = 0.5 * h, h / 6.0
     for _ in range(n):
         k1 = rates(*state)
-        k2 = rates(*(x + 0.5 * h * k for x, k in zip(state, k1)))
-        k3 = rates(*(x + 0.5 * h * k for x, k in zip(state, k2)))
-        k4 = rates(*(x + h * k for x, k in zip(state, k3)))
-        state = tuple(x + h / 6.0 * (d1 + 2.0 * (d2 + d3) + d4) for x, d1, d2, d3, d4 in zip(state, k1, k2, k3, k4))
+        k2 = rates(*[x + h2 * k for x, k in zip(state, k1)])
+        k3 = rates(*[x + h2 * k for x, k in zip(state, k2)])
+        k4 = rates(*[x + h * k for x, k in zip(state, k3)])
+        state = tuple([x + h6 * (d1 + 2.0 * (d2 + d3) + d4) for x, d1, d2, d3, d4 in zip(state, k1, k2, k3, k4)])
     return state
 
 
