@@ -20,10 +20,8 @@ joint torque, i.e. gravity plus passive torque (2.2) of eq. (4.1)/(6.1)):
   1/s^2, 1/s and 1/s^3 (defaults 100, 20, 0: a critically damped error at 10 rad/s). The
   integral (stable for ``ki < kd kp``) stands in for the super-twisting integral term: it removes
   the steady error that model mismatch leaves. Cancelling the model's exponential passive walls
-  (2.2) at the *measured* angle feeds back positively under mismatch: on a sampled SCI-like
-  subject whose ``theta_eq`` is 0.065 rad off the model's, the ch. 6 step with ``kp, kd, ki =
-  100, 20, 100`` and share 0.5 overshot into the model's extension wall and stuck at 59 deg with
-  both actuators saturated; ``400, 40, 1000`` kept the error below 0.1 deg on the same subjects.
+  (2.2) at the *measured* angle feeds back positively under mismatch, so stiff gains are needed
+  on sampled subjects whose ``theta_eq`` is off the model's (``LEARNED.md``).
 * ``"pd"``: ``tau_d = -tau_n(r, 0) + kp e + kd e_dot + ki int(e)`` (holding-torque feedforward at
   the reference, as :class:`baselines.simple.MotorOnlyPD`), gains in N m/rad, N m s/rad and
   N m/(rad s) (60, 6, 60).
@@ -73,28 +71,26 @@ the residual ``tau_res = a[1] * residual_torque`` when ``residual_torque > 0``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, fields
-from typing import TYPE_CHECKING, Any, Mapping, Optional, Union
+from typing import Any, Mapping, Optional
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
-from fes_gym.physiology import NUMPY, activation_rate, fatigue_rate
+from fes_gym.estimation import MuscleObserver
+from fes_gym.physiology import NUMPY
+from fes_gym.validation import check_choice, check_int, check_keys, check_number
 from fes_gym.plants.knee import (
     ALPHA, FATIGUE_ON, M0, MU_MIN, T_A, T_F, T_R, KneePlant, knee_gain_kernel, make_knee_rhs,
 )
-
-if TYPE_CHECKING:
-    from .cycle_allocation import CycleAllocationConfig
+from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationKind, AllocationWrapperBase
 
 OUTER_LAWS = ("feedback_linearization", "pd")
 LAG_COMPENSATIONS = ("invert", "none")
 DEFAULT_GAINS = {"feedback_linearization": (100.0, 20.0, 0.0), "pd": (60.0, 6.0, 60.0)}
 EXTRA_OBS = ("fatigue_estimate", "torque_demand", "fes_capacity")
-LIMIT_STIM, LIMIT_MOTOR = "stimulation_max", "motor_current_max"
 _MIN_CAPACITY = 1e-6  # N m: below this the muscle cannot carry a share
 
 
@@ -132,40 +128,23 @@ class AllocationConfig:
     observer_substeps: int = 2
 
     def __post_init__(self) -> None:
-        if self.outer_law not in OUTER_LAWS:
-            raise ConfigError(f"allocation.outer_law must be one of {list(OUTER_LAWS)}, got {self.outer_law!r}")
+        check_choice(self.outer_law, "allocation.outer_law", OUTER_LAWS)
         for name, default in zip(("kp", "kd", "ki"), DEFAULT_GAINS[self.outer_law]):
             if getattr(self, name) is None:
                 setattr(self, name, default)
         for name in ("kp", "kd", "ki", "integral_limit", "residual_torque"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v >= 0):
-                raise ConfigError(f"allocation.{name} must be a finite number >= 0, got {v!r}")
-            setattr(self, name, float(v))
+            setattr(self, name, check_number(getattr(self, name), f"allocation.{name}", 0.0))
         for name in ("model_K_m", "torque_scale"):
-            v = getattr(self, name)
-            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))
-                                  or not (math.isfinite(v) and v > 0)):
-                raise ConfigError(f"allocation.{name} must be None or a finite number > 0, got {v!r}")
-        if self.lag_compensation not in LAG_COMPENSATIONS:
-            raise ConfigError(f"allocation.lag_compensation must be one of {list(LAG_COMPENSATIONS)}, "
-                              f"got {self.lag_compensation!r}")
-        mu0 = self.initial_fatigue_estimate
-        if isinstance(mu0, bool) or not isinstance(mu0, (int, float)) or not 0.0 < mu0 <= 1.0:
-            raise ConfigError(f"allocation.initial_fatigue_estimate must be in (0, 1], got {mu0!r}")
-        if not (isinstance(self.observer_substeps, int) and 1 <= self.observer_substeps <= 100):
-            raise ConfigError(f"allocation.observer_substeps must be an integer in [1, 100], "
-                              f"got {self.observer_substeps!r}")
+            if getattr(self, name) is not None:
+                check_number(getattr(self, name), f"allocation.{name} (or None)", 0.0, low_open=True)
+        check_choice(self.lag_compensation, "allocation.lag_compensation", LAG_COMPENSATIONS)
+        check_number(self.initial_fatigue_estimate, "allocation.initial_fatigue_estimate", 0.0, 1.0, low_open=True)
+        check_int(self.observer_substeps, "allocation.observer_substeps", 1, 100)
 
     @classmethod
     def from_mapping(cls, values: Optional[Mapping[str, Any]]) -> "AllocationConfig":
         """Build from a YAML mapping; unknown keys raise naming the allowed ones."""
-        values = dict(values or {})
-        allowed = [f.name for f in fields(cls)]
-        unknown = sorted(set(values) - set(allowed))
-        if unknown:
-            raise ConfigError(f"allocation: unknown key(s) {unknown}; allowed: {allowed}")
-        return cls(**values)
+        return cls(**check_keys(values or {}, "allocation", [f.name for f in fields(cls)]))
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
@@ -194,7 +173,7 @@ class TorqueAllocator:
         model: the controller's model; default ``KneePlant(config.model_subject)``.
     """
 
-    def __init__(self, config: AllocationConfig, description: Any, num_envs: int = 1,
+    def __init__(self, config: AllocationConfig, description: EnvDescription, num_envs: int = 1,
                  model: Optional[KneePlant] = None) -> None:
         if not description.hybrid:
             raise ConfigError(f"allocation mode needs a motor: {description.env_id} has none "
@@ -229,12 +208,8 @@ class TorqueAllocator:
         self._J = 1.0 / p[ALPHA]
         self._rhs = make_knee_rhs(NUMPY, model.form)
         self._gain_fn = knee_gain_kernel(model.form, "numpy")
-        self._T_a, self._T_f, self._T_r, self._mu_min = p[T_A], p[T_F], p[T_R], p[MU_MIN]
-        self._fatigue_on = p[FATIGUE_ON]
-        # One RK4 step of a_dot = -a / T_a multiplies a by R(z)^n, R the RK4 stability polynomial.
-        n = self.config.observer_substeps
-        z = -self.dt / n / self._T_a
-        self._decay = (1.0 + z + z * z / 2.0 + z ** 3 / 6.0 + z ** 4 / 24.0) ** n
+        self.observer = MuscleObserver(p[T_A], p[T_F], p[T_R], p[MU_MIN], fatigue_on=p[FATIGUE_ON])
+        self._decay = self.observer.activation_decay(self.dt, self.config.observer_substeps)
 
     def natural_torque(self, theta: np.ndarray, theta_dot: np.ndarray) -> np.ndarray:
         """Model torque without actuators, gravity plus passive (N m): ``J theta_ddot(u = 0)``."""
@@ -249,21 +224,7 @@ class TorqueAllocator:
 
     def observer_step(self, a: np.ndarray, mu: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Activation (2.6) and fatigue (3.6) after one control step under stimulation ``u``."""
-        n = self.config.observer_substeps
-        h = self.dt / n
-        T_a, T_f, T_r, mu_min, on = self._T_a, self._T_f, self._T_r, self._mu_min, self._fatigue_on
-
-        def rates(a_, mu_):
-            return activation_rate(a_, u, T_a), on * fatigue_rate(mu_, a_, T_f, T_r, mu_min)
-
-        for _ in range(n):
-            k1 = rates(a, mu)
-            k2 = rates(a + 0.5 * h * k1[0], mu + 0.5 * h * k1[1])
-            k3 = rates(a + 0.5 * h * k2[0], mu + 0.5 * h * k2[1])
-            k4 = rates(a + h * k3[0], mu + h * k3[1])
-            a = a + h / 6.0 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0])
-            mu = mu + h / 6.0 * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1])
-        return a, mu
+        return self.observer.advance(a, mu, u, self.dt, self.config.observer_substeps)
 
     # --- spaces -----------------------------------------------------------------------------
     @property
@@ -380,7 +341,7 @@ class TorqueAllocator:
         return env_action, diag
 
 
-class AllocationWrapper(gym.Wrapper):
+class AllocationWrapper(AllocationWrapperBase):
     """Allocation mode for one ``fes_gym/KneeHybrid-v0`` env (see the module docstring).
 
     ``info`` of ``step`` gains the allocation diagnostics of :meth:`TorqueAllocator.command`
@@ -388,65 +349,13 @@ class AllocationWrapper(gym.Wrapper):
     ``fatigue_estimate`` and ``activation_estimate`` after the step.
     """
 
-    allocator_class: type = TorqueAllocator
-    config_class: type = AllocationConfig
-
-    def __init__(self, env: gym.Env, config: Optional[AllocationConfig] = None,
-                 model: Optional[KneePlant] = None) -> None:
-        super().__init__(env)
-        self.allocator = self.allocator_class(config or self.config_class(), env.unwrapped.description, 1, model)
-        self.action_space = self.allocator.action_space
-        self.observation_space = self.allocator.observation_space(env.observation_space)
-
-    def reset(self, **kwargs: Any):
-        obs, info = self.env.reset(**kwargs)
-        aug = self.allocator.start(obs[None], info)
-        self._add_estimates(info)
-        return aug[0], info
-
-    def step(self, action: Any):
-        env_action, diag = self.allocator.command(np.asarray(action)[None])
-        obs, reward, terminated, truncated, info = self.env.step(env_action[0])
-        aug = self.allocator.update(obs[None], info)
-        info.update({k: (v[0] if k == "allocation_limit" else float(v[0])) for k, v in diag.items()})
-        self._add_estimates(info)
-        return aug[0], reward, terminated, truncated, info
+    allocator_class = TorqueAllocator
+    config_class = AllocationConfig
 
     def _add_estimates(self, info: dict) -> None:
         info["fatigue_estimate"] = float(self.allocator.mu_hat[0])
         info["activation_estimate"] = float(self.allocator.a_hat[0])
 
 
-# --- allocation mode of any env -------------------------------------------------------------
-AnyAllocationConfig = Union[AllocationConfig, "CycleAllocationConfig"]
-CYCLE_ENV_IDS = ("fes_gym/Cycle-v0", "fes_gym/SplitCrankCycle-v0")
-
-
-def allocation_config_for(env_id: str, values: Optional[Mapping[str, Any]]) -> AnyAllocationConfig:
-    """The allocation settings of ``env_id`` from a YAML mapping: the cycle's
-    (:class:`~agents.cycle_allocation.CycleAllocationConfig`) or the knee's (:class:`AllocationConfig`)."""
-    if env_id in CYCLE_ENV_IDS:
-        from .cycle_allocation import CycleAllocationConfig
-
-        return CycleAllocationConfig.from_mapping(values)
-    return AllocationConfig.from_mapping(values)
-
-
-def make_allocator(config: AnyAllocationConfig, description: Any, num_envs: int = 1, model: Any = None) -> Any:
-    """The allocator of ``config``'s kind for the env ``description`` (knee or cycle)."""
-    if isinstance(config, AllocationConfig):
-        return TorqueAllocator(config, description, num_envs, model)
-    from .cycle_allocation import CycleAllocationConfig, CycleTorqueAllocator
-
-    if not isinstance(config, CycleAllocationConfig):
-        raise ConfigError(f"allocation must be an AllocationConfig or a CycleAllocationConfig, got {config!r}")
-    return CycleTorqueAllocator(config, description, num_envs, model)
-
-
-def make_allocation_wrapper(env: gym.Env, config: AnyAllocationConfig, model: Any = None) -> gym.Wrapper:
-    """The single-env allocation wrapper of ``config``'s kind."""
-    if isinstance(config, AllocationConfig):
-        return AllocationWrapper(env, config, model)
-    from .cycle_allocation import CycleAllocationWrapper
-
-    return CycleAllocationWrapper(env, config, model)
+KNEE_ALLOCATION = AllocationKind(AllocationConfig, TorqueAllocator, AllocationWrapper)
+"""The knee's allocation mode (its registry record's ``allocator``)."""

@@ -22,9 +22,8 @@ that the integral term stays within ``+-integral_limit`` N m, anti-windup):
   ``tau_d = M(q) v + V(q, q_dot) q_dot + G(q) + P(q, q_dot) + b_c q_dot`` with
   ``v = q_ddot_d + kp e + ki E`` (gains in 1/s and 1/s^2; default 20, 100). Its feedforward
   carries the legs' gravity and inertia ripple, so the FES part of the demand is mostly
-  feedforward: on ``cycle_power`` (``cousin2019/AB``, 40 s) share 1 kept the cadence RMSE at
-  0.19 RPM, while with the PI law the EMD and activation lag in the FES path gave 9.7 RPM and
-  the motor at its limit in 48 % of the steps (share 0: 0.04 RPM inverse dynamics, 2.9 RPM PI).
+  feedforward, and a share of 1 tracks the cadence where the PI law, with the EMD and activation
+  lag in its FES path, does not (``LEARNED.md``).
 
 Split of ``tau_d`` for FES shares ``s_m`` (one share for all muscles, or one per group Q/H/G,
 ``shares``). Everything comes from the model and the observers, never from the plant's hidden
@@ -81,7 +80,6 @@ Action in allocation mode: ``Box(-1, 1, (1,))`` (``shares="single"``) or ``(3,)`
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, fields
 from functools import lru_cache
 from typing import Any, Callable, Mapping, Optional
@@ -90,16 +88,19 @@ import numpy as np
 from gymnasium import spaces
 
 from baselines.base import Policy
+from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
+from fes_gym.estimation import DelayLine, MuscleObserver
+from fes_gym.physiology import NUMPY, ding_inverse, ding_recruitment
+from fes_gym.validation import check_choice, check_int, check_keys, check_number
 from fes_gym.plants.cycle import (
     B_C, B_E, MU_MIN, MUSCLES, N_PARAMS, PD0, PDT, T_ACT, T_DEACT, T_F, T_R, FATIGUE_ON, CyclePlant,
     cycle_model,
 )
 from fes_gym.subjects import load_subject
 
-from .allocation import LIMIT_MOTOR, LIMIT_STIM, AllocationWrapper
+from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationKind, AllocationWrapperBase
 
-CYCLE_ENV_ID = "fes_gym/Cycle-v0"
 CADENCE_LAWS = ("pi", "inverse_dynamics")
 SHARE_MODES = ("single", "per_group")
 GROUPS = ("Q", "H", "G")
@@ -140,31 +141,19 @@ class CycleAllocationConfig:
     observer_substeps: int = 1
 
     def __post_init__(self) -> None:
-        if self.cadence_law not in CADENCE_LAWS:
-            raise ConfigError(f"allocation.cadence_law must be one of {list(CADENCE_LAWS)}, got {self.cadence_law!r}")
+        check_choice(self.cadence_law, "allocation.cadence_law", CADENCE_LAWS)
         for name, default in zip(("kp", "ki"), DEFAULT_GAINS[self.cadence_law]):
             if getattr(self, name) is None:
                 setattr(self, name, default)
         for name in ("kp", "ki", "integral_limit"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and 0 <= v <= 1e4):
-                raise ConfigError(f"allocation.{name} must be a finite number in [0, 1e4], got {v!r}")
-            setattr(self, name, float(v))
-        if self.shares not in SHARE_MODES:
-            raise ConfigError(f"allocation.shares must be one of {list(SHARE_MODES)}, got {self.shares!r}")
-        lead = self.lead_time
-        if lead is not None and (isinstance(lead, bool) or not isinstance(lead, (int, float)) or not 0 <= lead <= 1):
-            raise ConfigError(f"allocation.lead_time must be None or a time in [0, 1] s, got {lead!r}")
-        scale = self.torque_scale
-        if scale is not None and (isinstance(scale, bool) or not isinstance(scale, (int, float))
-                                  or not (math.isfinite(scale) and scale > 0)):
-            raise ConfigError(f"allocation.torque_scale must be None or a finite number > 0, got {scale!r}")
-        mu0 = self.initial_fatigue_estimate
-        if isinstance(mu0, bool) or not isinstance(mu0, (int, float)) or not 0.0 < mu0 <= 1.0:
-            raise ConfigError(f"allocation.initial_fatigue_estimate must be in (0, 1], got {mu0!r}")
-        if not (isinstance(self.observer_substeps, int) and 1 <= self.observer_substeps <= 100):
-            raise ConfigError(f"allocation.observer_substeps must be an integer in [1, 100], "
-                              f"got {self.observer_substeps!r}")
+            setattr(self, name, check_number(getattr(self, name), f"allocation.{name}", 0.0, 1e4))
+        check_choice(self.shares, "allocation.shares", SHARE_MODES)
+        if self.lead_time is not None:
+            check_number(self.lead_time, "allocation.lead_time (or None)", 0.0, 1.0, unit="s")
+        if self.torque_scale is not None:
+            check_number(self.torque_scale, "allocation.torque_scale (or None)", 0.0, low_open=True)
+        check_number(self.initial_fatigue_estimate, "allocation.initial_fatigue_estimate", 0.0, 1.0, low_open=True)
+        check_int(self.observer_substeps, "allocation.observer_substeps", 1, 100)
         if self.model_subject is not None:
             try:
                 subject = load_subject(self.model_subject)
@@ -182,29 +171,13 @@ class CycleAllocationConfig:
     @classmethod
     def from_mapping(cls, values: Optional[Mapping[str, Any]]) -> "CycleAllocationConfig":
         """Build from a YAML mapping; unknown keys raise naming the allowed ones."""
-        values = dict(values or {})
-        allowed = [f.name for f in fields(cls)]
-        unknown = sorted(set(values) - set(allowed))
-        if unknown:
-            raise ConfigError(f"allocation: unknown key(s) {unknown}; allowed: {allowed}")
-        return cls(**values)
+        return cls(**check_keys(values or {}, "allocation", [f.name for f in fields(cls)]))
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
         if not isinstance(d["model_subject"], (str, type(None))):
             d["model_subject"] = getattr(self.model_subject, "id", str(self.model_subject))
         return d
-
-
-def ding_inverse(r: Any, pd0: Any, pdt: Any) -> np.ndarray:
-    """Pulse width (us) with Ding 2007 recruitment ``r`` in [0, 1): ``pd0 - pdt ln(1 - r)``; 0 for ``r <= 0``."""
-    r = np.asarray(r, dtype=float)
-    pos = r > 0.0
-    return np.where(pos, pd0 - pdt * np.log1p(-np.where(pos, r, 0.0)), 0.0)
-
-
-def _recruitment(pw: np.ndarray, pd0: np.ndarray, pdt: np.ndarray) -> np.ndarray:
-    return 1.0 - np.exp(-np.maximum(pw - pd0, 0.0) / pdt)
 
 
 @lru_cache(maxsize=None)
@@ -287,11 +260,13 @@ class CycleTorqueAllocator:
         backend: ``"numba"`` or ``"numpy"`` for the model evaluations (default: numba if present).
     """
 
-    def __init__(self, config: CycleAllocationConfig, description: Any, num_envs: int = 1,
+    def __init__(self, config: CycleAllocationConfig, description: EnvDescription, num_envs: int = 1,
                  model: Optional[CyclePlant] = None, backend: Optional[str] = None) -> None:
-        if description.env_id != CYCLE_ENV_ID:
-            raise ConfigError(f"cycling allocation mode runs on {CYCLE_ENV_ID}, not {description.env_id} "
-                              "(the split crank needs a loop and a motor per side; use direct mode there)")
+        n_motors = sum(a.kind == "motor" for a in description.actuators)
+        if n_motors != 1:
+            raise ConfigError(f"cycling allocation mode needs the one crank motor of fes_gym/Cycle-v0; "
+                              f"{description.env_id} has {n_motors} (the split crank needs a loop and a motor "
+                              "per side; use direct mode there)")
         if description.observe != "measured":
             raise ConfigError("allocation mode estimates fatigue itself: the env must use observe='measured', "
                               f"got {description.observe!r}")
@@ -329,8 +304,10 @@ class CycleTorqueAllocator:
         self._terms = np.zeros((16, n))
         self._region = np.zeros((_N, n), dtype=bool)
         self._fes_on = np.zeros(n, dtype=bool)
-        self._buf = np.zeros((0, _N, n))
-        self._i = 0
+        self.delay = DelayLine(0, (_N, n))
+        """The pulse widths in transit to the muscles (the electromechanical delay)."""
+        self.observer = MuscleObserver(self._T_act, self._T_f, self._T_r, self._mu_min, T_deact=self._T_deact,
+                                       fatigue_on=self._fatigue_on)
         self._cache: Optional[tuple[np.ndarray, np.ndarray, np.ndarray]] = None
         if self._fixed_model:
             self.set_model(model if model is not None else CyclePlant(config.model_subject))
@@ -344,7 +321,7 @@ class CycleTorqueAllocator:
         steps = int(round(model.emd / self.dt))
         if self.delay_steps is None:
             self.delay_steps = steps
-            self._buf = np.zeros((steps, _N, self.num_envs))
+            self.delay = DelayLine(steps, (_N, self.num_envs))
         elif steps != self.delay_steps:
             raise ConfigError(f"all models of a batch must share one electromechanical delay ({self.delay_steps} "
                               f"steps); {model.subject.id!r} has {steps}")
@@ -357,7 +334,7 @@ class CycleTorqueAllocator:
                             ("_mu_min", p[MU_MIN]), ("_fatigue_on", p[FATIGUE_ON]), ("_b_e", p[B_E]),
                             ("_b_c", p[B_C]), ("_lead", self._lead_of(model)), ("_inertia_max", self._inertia_of(model))):
             getattr(self, name)[..., idx] = value
-        self._r_max[:, idx] = _recruitment(self.pw_max, self._pd0[:, idx], self._pdt[:, idx])
+        self._r_max[:, idx] = ding_recruitment(self.pw_max, self._pd0[:, idx], self._pdt[:, idx], NUMPY)
 
     def _lead_of(self, model: CyclePlant) -> float:
         return model.emd if self.config.lead_time is None else float(self.config.lead_time)
@@ -382,24 +359,8 @@ class CycleTorqueAllocator:
 
     def observer_step(self, a: np.ndarray, mu: np.ndarray, pw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Activation and fatigue estimates ``(6, N)`` after one step with pulse widths ``pw`` at the muscles."""
-        r = _recruitment(pw, self._pd0, self._pdt)
-        n = self.config.observer_substeps
-        h = self.dt / n
-        T_act, T_deact, T_f, T_r, mu_min, on = (self._T_act, self._T_deact, self._T_f, self._T_r,
-                                                self._mu_min, self._fatigue_on)
-
-        def rates(a_, mu_):
-            a_dot = (r - a_) / np.where(r > a_, T_act, T_deact)
-            return a_dot, on * ((mu_min - mu_) * a_ / T_f + (1.0 - mu_) * (1.0 - a_) / T_r)
-
-        for _ in range(n):
-            k1 = rates(a, mu)
-            k2 = rates(a + 0.5 * h * k1[0], mu + 0.5 * h * k1[1])
-            k3 = rates(a + 0.5 * h * k2[0], mu + 0.5 * h * k2[1])
-            k4 = rates(a + h * k3[0], mu + h * k3[1])
-            a = a + h / 6.0 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0])
-            mu = mu + h / 6.0 * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1])
-        return a, mu
+        r = ding_recruitment(pw, self._pd0, self._pdt, NUMPY)
+        return self.observer.advance(a, mu, r, self.dt, self.config.observer_substeps)
 
     # --- spaces -----------------------------------------------------------------------------
     @property
@@ -431,7 +392,7 @@ class CycleTorqueAllocator:
         self.a_hat[:, idx] = 0.0
         self.mu_hat[:, idx] = self.config.initial_fatigue_estimate
         self.error_integral[idx] = 0.0
-        self._buf[:, :, idx] = 0.0
+        self.delay.clear(idx)
         self._cache = None
         self._measure(info, idx, integrate=False)
         return self.observation(obs)
@@ -440,16 +401,14 @@ class CycleTorqueAllocator:
         """Advance the observers with the applied pulse widths and measure; augmented obs."""
         n = self.num_envs
         applied = _as_muscles(info["pulse_width"], n).astype(np.float64)
-        arriving = self._buf[self._i].copy() if self.delay_steps else applied
+        arriving = self.delay.arriving(applied)
         cache = self._cache
         if cache is not None and np.array_equal(cache[0], arriving):
             self.a_hat, self.mu_hat = cache[1], cache[2]
         else:
             self.a_hat, self.mu_hat = self.observer_step(self.a_hat, self.mu_hat, arriving)
         self._cache = None
-        if self.delay_steps:
-            self._buf[self._i] = applied
-            self._i = (self._i + 1) % self.delay_steps
+        self.delay.push(applied)
         self._measure(info, np.arange(n))
         return self.observation(obs)
 
@@ -521,10 +480,7 @@ class CycleTorqueAllocator:
         stim_limited = np.any(a_req > self._r_max, axis=0)
         pw = np.minimum(ding_inverse(np.minimum(a_req, self._r_max), self._pd0, self._pdt), self.pw_max)
         # FES torque of this step: the pulse widths now reaching the muscles are already known
-        if self.delay_steps:
-            arriving = self._buf[self._i].copy()
-        else:
-            arriving = np.where(self._region & self._fes_on, pw, 0.0)
+        arriving = self.delay.arriving(np.where(self._region & self._fes_on, pw, 0.0))
         a_next, mu_next = self.observer_step(self.a_hat, self.mu_hat, arriving)
         self._cache = (arriving, a_next, mu_next)
         fes_exp = np.sum(self._terms[0:6] * a_next * mu_next, axis=0)
@@ -546,7 +502,7 @@ class CycleTorqueAllocator:
         return np.clip(env_action, -1.0, 1.0), diag
 
 
-class CycleAllocationWrapper(AllocationWrapper):
+class CycleAllocationWrapper(AllocationWrapperBase):
     """Allocation mode for one ``fes_gym/Cycle-v0`` env (see the module docstring).
 
     ``info`` of ``step`` gains the diagnostics of :meth:`CycleTorqueAllocator.command` (scalars;
@@ -562,6 +518,10 @@ class CycleAllocationWrapper(AllocationWrapper):
         info["activation_estimate"] = self.allocator.a_hat[:, 0].copy()
 
 
+CYCLE_ALLOCATION = AllocationKind(CycleAllocationConfig, CycleTorqueAllocator, CycleAllocationWrapper)
+"""The cycle's allocation mode (its registry record's ``allocator``)."""
+
+
 class FixedShareAllocation(Policy):
     """The cycling allocation with a constant FES share: a baseline beside the learned allocation.
 
@@ -575,7 +535,8 @@ class FixedShareAllocation(Policy):
     """
 
     name = "fixed_share_allocation"
-    env_ids = (CYCLE_ENV_ID,)
+    plants = ("cycle",)
+    motors = (1,)
     model_based = True  # uses the model given at reset
 
     def __init__(self, share: Any = 0.0, allocation: Optional[Mapping[str, Any]] = None) -> None:
@@ -588,7 +549,7 @@ class FixedShareAllocation(Policy):
         self.allocator: Optional[CycleTorqueAllocator] = None
         self._limits: dict[str, int] = {}
 
-    def reset(self, description: Any, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
         super().reset(description, model)
         self.allocator = CycleTorqueAllocator(self.config, description, 1, model)
         self._fresh = True

@@ -20,13 +20,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from fes_gym.validation import check_number
+
 from .nmpc import CasadiNMPC, GradientProjectionNMPC
-
-
-def _check_share(fes_share: Any) -> float:
-    if not (isinstance(fes_share, (int, float)) and 0.0 <= fes_share <= 1.0):
-        raise ValueError(f"fes_share must be in [0, 1], got {fes_share!r}")
-    return float(fes_share)
 
 
 class GradientProjectionDCA(GradientProjectionNMPC):
@@ -40,14 +36,14 @@ class GradientProjectionDCA(GradientProjectionNMPC):
     """
 
     name = "dca"
-    env_ids = ("fes_gym/KneeHybrid-v0",)
+    motors = (1,)
     hybrid = True
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fes_share: float = 0.5,
                  max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=True, max_iterations=max_iterations,
                          tolerance=tolerance, step_init=step_init)
-        self.fes_share = _check_share(fes_share)
+        self.fes_share = check_number(fes_share, "fes_share", 0.0, 1.0)
 
 
 class CasadiDCA(CasadiNMPC):
@@ -59,11 +55,11 @@ class CasadiDCA(CasadiNMPC):
     """
 
     name = "dca_casadi"
-    env_ids = ("fes_gym/KneeHybrid-v0",)
+    motors = (1,)
     hybrid = True
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fes_share: float = 0.5,
                  solver: str = "sqpmethod", tolerance: float = 1e-8, max_iterations: int = 100) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=True, solver=solver,
                          tolerance=tolerance, max_iterations=max_iterations)
-        self.fes_share = _check_share(fes_share)
+        self.fes_share = check_number(fes_share, "fes_share", 0.0, 1.0)

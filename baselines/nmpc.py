@@ -49,15 +49,17 @@ or ``info["fatigue"]``.
 
 from __future__ import annotations
 
-import math
 import time
 from typing import Any, ClassVar, Mapping, Optional
 
 import casadi as ca
 import numpy as np
 
+from fes_gym.envs import EnvDescription
 from fes_gym.plants import InfeasibleTargetError, KneePlant
-from fes_gym.plants.knee import DEFAULT_K_M, FATIGUE_ON, K_M, N_PARAMS
+from fes_gym.estimation import MuscleObserver
+from fes_gym.plants.knee import DEFAULT_K_M, FATIGUE_ON, K_M, MU_MIN, N_PARAMS, T_A, T_F, T_R
+from fes_gym.validation import check_bool, check_int, check_number
 
 from ._gradient_projection import (
     GradientProjectionSolver, HorizonProblem, ShootingNLPSolver, Solution, Target, weight_matrix,
@@ -128,7 +130,7 @@ class KneeMPC(Policy):
 
     name = "knee_mpc"
     model_based = True
-    env_ids: ClassVar[tuple[str, ...]] = ("fes_gym/KneeFES-v0", "fes_gym/KneeHybrid-v0")
+    plants = ("knee",)
     hybrid: ClassVar[bool] = False
     """Allocate between the motor and FES (inputs ``[tau_m, u]``, ch. 6) instead of FES only."""
 
@@ -136,11 +138,8 @@ class KneeMPC(Policy):
     """Share of the holding torque assigned to FES in the hybrid target ``u_des`` (6.11)."""
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False) -> None:
-        if not (isinstance(horizon, (int, float)) and math.isfinite(horizon) and horizon > 0):
-            raise ValueError(f"horizon must be a positive time in s, got {horizon!r}")
-        if not isinstance(fatigue_model, bool):
-            raise ValueError(f"fatigue_model must be True or False, got {fatigue_model!r}")
-        self.horizon = float(horizon)
+        self.horizon = check_number(horizon, "horizon", 0.0, low_open=True, unit="s")
+        check_bool(fatigue_model, "fatigue_model")
         self.form = "hybrid" if self.hybrid else ("fes_fatigue" if fatigue_model else "fes")
         nx, nu = (3, 1) if self.form == "fes" else ((4, 2) if self.hybrid else (4, 1))
         default_Q, default_R = {"fes": (CH4_Q, CH4_R), "fes_fatigue": (CH6_Q, CH6_R_FES),
@@ -155,14 +154,12 @@ class KneeMPC(Policy):
         raise NotImplementedError
 
     # --- episode -----------------------------------------------------------------------------
-    def reset(self, description: Any, model: Optional[KneePlant] = None) -> None:
+    def reset(self, description: EnvDescription, model: Optional[KneePlant] = None) -> None:
         """Build (or fetch) the horizon problem for the env and model; reset observers.
 
         Without a model the controller uses the exact model of the env's subject.
         """
-        if self.hybrid and not description.hybrid:
-            raise ValueError(f"{type(self).__name__} allocates between motor and FES: use fes_gym/KneeHybrid-v0, "
-                             f"got {description.env_id}")
+        type(self).check_applicable(description)
         if model is None:
             model = KneePlant(description.subject, K_m=description.K_m or DEFAULT_K_M)
         super().reset(description, model)
@@ -172,9 +169,12 @@ class KneeMPC(Policy):
         self._params = model.p.copy()
         if self.form != "fes":
             self._params[FATIGUE_ON] = 1.0
-        # The observers integrate the same activation/fatigue dynamics as the prediction.
-        self._observer = model if (model.fatigue or self.form == "fes") else KneePlant(
-            model.subject, K_m=model.K_m, fatigue=True)
+        # The observers integrate the same activation/fatigue dynamics as the prediction; the
+        # fatigue forms always integrate fatigue, whatever the model instance's flag.
+        p = model.p
+        fatigue_on = float(p[FATIGUE_ON]) if self.form == "fes" else 1.0
+        self._observer = MuscleObserver(float(p[T_A]), float(p[T_F]), float(p[T_R]), float(p[MU_MIN]),
+                                        fatigue_on=fatigue_on)
         if self.hybrid:
             self._i_max = next(a.high for a in description.actuators if a.kind == "motor")
             tau_max = model.K_m * self._i_max
@@ -193,7 +193,7 @@ class KneeMPC(Policy):
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         start = time.perf_counter()
         theta, theta_dot = float(info["angle"]), float(info["angular_velocity"])
-        self._observe(theta, theta_dot, info)
+        self._observe(info)
         x0 = np.array([theta, theta_dot, self._a_hat] + ([] if self.form == "fes" else [self._mu_hat]))
         target = self.target(float(info["reference"]))
         if self.last_solution is None:
@@ -211,14 +211,13 @@ class KneeMPC(Policy):
         self._log["cost"].append(sol.cost)
         return action
 
-    def _observe(self, theta: float, theta_dot: float, info: Mapping[str, Any]) -> None:
+    def _observe(self, info: Mapping[str, Any]) -> None:
         """Advance the activation and fatigue estimates over the last control period."""
         t = float(info["time"])
         if self._last_time is not None and t > self._last_time:
             u_applied = float(info["stimulation"])
-            x = self._observer.step([theta, theta_dot, self._a_hat, self._mu_hat], [u_applied, 0.0],
-                                    t - self._last_time, OBSERVER_SUBSTEPS)
-            self._a_hat, self._mu_hat = float(x[2]), float(x[3])
+            self._a_hat, self._mu_hat = self._observer.advance(self._a_hat, self._mu_hat, u_applied,
+                                                               t - self._last_time, OBSERVER_SUBSTEPS)
         self._last_time = t
 
     # --- targets -----------------------------------------------------------------------------
@@ -282,12 +281,9 @@ class GradientProjectionNMPC(KneeMPC):
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
                  max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model)
-        if not (isinstance(max_iterations, int) and max_iterations >= 1):
-            raise ValueError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
-        if not (isinstance(tolerance, (int, float)) and tolerance >= 0):
-            raise ValueError(f"tolerance must be >= 0, got {tolerance!r}")
-        if not (isinstance(step_init, (int, float)) and step_init > 0):
-            raise ValueError(f"step_init must be > 0, got {step_init!r}")
+        check_int(max_iterations, "max_iterations", 1)
+        check_number(tolerance, "tolerance", 0.0)
+        check_number(step_init, "step_init", 0.0, low_open=True)
         self.solver_options = {"max_iterations": max_iterations, "tolerance": float(tolerance),
                                "step_init": float(step_init)}
 
@@ -313,10 +309,8 @@ class CasadiNMPC(KneeMPC):
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model)
         if solver not in ShootingNLPSolver.SOLVERS:
             raise ValueError(f"solver must be one of {ShootingNLPSolver.SOLVERS}, got {solver!r}")
-        if not (isinstance(max_iterations, int) and max_iterations >= 1):
-            raise ValueError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
-        if not (isinstance(tolerance, (int, float)) and tolerance > 0):
-            raise ValueError(f"tolerance must be > 0, got {tolerance!r}")
+        check_int(max_iterations, "max_iterations", 1)
+        check_number(tolerance, "tolerance", 0.0, low_open=True)
         self.solver_options = {"solver": solver, "tolerance": float(tolerance), "max_iterations": max_iterations}
 
     def _make_solver(self, problem: HorizonProblem, params: np.ndarray, u_lb: np.ndarray,
