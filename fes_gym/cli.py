@@ -45,12 +45,11 @@ def _list_lines(section: str) -> list[str]:
         return [f"  {sid:24s} {(load_subject(sid).description.strip().splitlines() or [''])[0]}"
                 for sid in list_subjects()]
     if section == "tasks":
-        from .tasks import CYCLE_TASKS, KNEE_TASKS
+        from .registry import PLANTS, load_entry
 
-        lines = [f"  {name:24s} knee, {task.duration:g} s, seed 000 ch. {task.chapter}"
-                 f"{' (hybrid only)' if task.hybrid_only else ''}" for name, task in KNEE_TASKS.items()]
-        return lines + [f"  {name:24s} cycle, {task.duration:g} s, seed 001 ch. {task.chapter}"
-                        for name, task in CYCLE_TASKS.items()]
+        return [f"  {name:24s} {record.name}, {task.duration:g} s, ch. {task.chapter}"
+                f"{' (hybrid only)' if getattr(task, 'hybrid_only', False) else ''}"
+                for record in PLANTS.values() for name, task in load_entry(record.tasks).items()]
     if section == "policies":
         from baselines import POLICIES, policy_class
 
@@ -70,10 +69,10 @@ def _list_lines(section: str) -> list[str]:
         lines += [f"  {prefix + ':PATH':24s} trained agent, loaded by {getattr(loader, '__module__', '?')}"
                   for prefix, loader in sorted(POLICY_PREFIXES.items())]
         return lines
-    from .evaluation.metrics import METRICS_BY_KIND
+    from .evaluation.metrics import metric_kinds, metric_table
 
     return [f"  {name:24s} [{kind}] {_first_line(fn)}"
-            for kind, metrics in METRICS_BY_KIND.items() for name, fn in metrics.items()]
+            for kind in metric_kinds() for name, fn in metric_table(kind).items()]
 
 
 def cmd_list(args: argparse.Namespace) -> int:

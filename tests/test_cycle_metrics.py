@@ -9,9 +9,10 @@ import pytest
 
 from fes_gym.errors import ConfigError
 from fes_gym.evaluation import config_from_mapping, evaluate
+from fes_gym.evaluation.cycle_metrics import CYCLE_HEADLINE_METRICS, CYCLE_METRICS, SPLIT_CYCLE_METRICS
+from fes_gym.evaluation.knee_metrics import KNEE_METRICS as METRICS
 from fes_gym.evaluation.metrics import (
-    CYCLE_HEADLINE_METRICS, CYCLE_METRICS, METRICS, SPLIT_CYCLE_METRICS, MetricParams, compute_metrics,
-    env_metric_kind, list_metrics, trajectory_kind,
+    MetricParams, compute_metrics, env_metric_kind, headline_metrics, list_metrics, metric_table, trajectory_kind,
 )
 
 DT = 0.01
@@ -33,7 +34,7 @@ def cycle_trajectory(split=False, **signals):
         "fes_power_W": np.zeros(N + 1), "pulse_width": np.zeros((N + 1, 6)),
         "stimulation_region": np.zeros((N + 1, 6), dtype=bool), "fes_enabled": t >= 5.0 - 1e-9,
         "fatigue": np.ones((N + 1, 6)), "action": np.zeros((N, 7)), "reward": np.zeros(N),
-        "act_ms": np.full(N, 0.1), "dt": DT, "terminated": False,
+        "act_ms": np.full(N, 0.1), "dt": DT, "terminated": False, "metric_kind": "split_cycle" if split else "cycle",
     }
     if split:
         del traj["rider_torque"], traj["motor_current"]
@@ -231,6 +232,8 @@ def test_metrics_are_selected_by_the_env_kind():
     assert [env_metric_kind(e) for e in ("fes_gym/KneeFES-v0", "fes_gym/KneeHybrid-v0", "fes_gym/Cycle-v0",
                                          "fes_gym/SplitCrankCycle-v0")] == ["knee", "knee", "cycle", "split_cycle"]
     assert list_metrics() == list(METRICS) and list_metrics("cycle") == list(CYCLE_METRICS)
+    # the tables are the plant records' metric_sets and headline_metrics
+    assert metric_table("split_cycle") == SPLIT_CYCLE_METRICS and headline_metrics("cycle") == CYCLE_HEADLINE_METRICS
     traj = cycle_trajectory()
     assert trajectory_kind(traj) == "cycle" and set(metrics(traj)) == set(CYCLE_METRICS)
     assert "fes_torque_share" not in CYCLE_METRICS  # the cycle envs report no muscle crank torque

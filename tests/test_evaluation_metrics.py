@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from fes_gym.errors import ConfigError
-from fes_gym.evaluation.metrics import METRICS, MetricParams, compute_metrics
+from fes_gym.evaluation.knee_metrics import KNEE_METRICS as METRICS
+from fes_gym.evaluation.metrics import MetricParams, compute_metrics, trajectory_kind
 
 DT = 0.01
 N = 1000  # 10 s
@@ -20,7 +21,8 @@ def trajectory(**signals):
         "error", "stimulation", "stimulation_mA", "motor_current", "motor_power_W", "fes_power_W",
         "fes_torque", "motor_torque")}
     traj.update(time=t, fatigue=np.ones(N + 1), reference=np.zeros(N + 1), angle=np.zeros(N + 1),
-                action=np.zeros((N, 1)), reward=np.zeros(N), act_ms=np.full(N, 0.1), dt=DT, terminated=False)
+                action=np.zeros((N, 1)), reward=np.zeros(N), act_ms=np.full(N, 0.1), dt=DT, terminated=False,
+                metric_kind="knee")
     for name, value in signals.items():
         traj[name] = value(t) if callable(value) else value
     return traj
@@ -123,3 +125,12 @@ def test_metric_selection_and_bad_names():
 def test_bad_metric_params_name_the_field(kwargs, field):
     with pytest.raises(ConfigError, match=field):
         MetricParams(**kwargs)
+
+
+def test_the_metric_kind_is_read_from_the_trajectory_never_guessed_from_its_keys():
+    traj = trajectory(cadence=np.ones(N + 1), cadence_R=np.ones(N + 1))  # cycle-like keys, stored kind "knee"
+    assert trajectory_kind(traj) == "knee" and set(compute_metrics(traj)) == set(METRICS)
+    del traj["metric_kind"]
+    with pytest.raises(ConfigError, match="trajectory has no 'metric_kind'"):
+        compute_metrics(traj)
+    assert set(compute_metrics(traj, kind="knee")) == set(METRICS)

@@ -8,15 +8,16 @@ Python API and the ``fes-gym`` command line (:mod:`fes_gym.cli`) share one runne
     print(result.summary_path.read_text())
 
 Modules: :mod:`.config` (YAML schema and validation), :mod:`.policies` (policy specs, the
-pluggable prefix factory, model instances), :mod:`.runner` (planning, episodes, resume),
-:mod:`.metrics` (pure metric functions), :mod:`.results` (files), :mod:`.plots`, :mod:`.report`.
+pluggable prefix factory, applicability, model instances), :mod:`.runner` (planning, episodes,
+resume), :mod:`.metrics` (the metric kinds of the plant registry; tables in :mod:`.metric_common`,
+:mod:`.knee_metrics`, :mod:`.cycle_metrics`), :mod:`.results` (files), :mod:`.plots` (with
+:mod:`.knee_plots`, :mod:`.cycle_plots`), :mod:`.report` (summary.md) and the reproduction
+(:mod:`.reproduce`).
 """
 
 from .config import ExperimentConfig, SweepConfig, config_from_mapping, load_config, single_sweep_config
-from .metrics import HEADLINE_METRICS, METRICS, MetricParams, compute_metrics, list_metrics
-from .policies import (
-    MODEL_FACTORIES, POLICY_PREFIXES, PolicySpec, build_policy, parse_policy_spec, register_policy_prefix,
-)
+from .metrics import MetricParams, compute_metrics, env_metric_kind, headline_metrics, list_metrics, metric_table
+from .policies import POLICY_PREFIXES, PolicySpec, build_policy, make_model, parse_policy_spec, register_policy_prefix
 from .results import load_trajectory
 from .runner import (
     ExperimentResult, RunSpec, default_benchmark_config, evaluate, plan, run_benchmark, run_episode,
@@ -25,8 +26,8 @@ from .runner import (
 
 __all__ = [
     "ExperimentConfig", "SweepConfig", "config_from_mapping", "load_config", "single_sweep_config",
-    "HEADLINE_METRICS", "METRICS", "MetricParams", "compute_metrics", "list_metrics",
-    "MODEL_FACTORIES", "POLICY_PREFIXES", "PolicySpec", "build_policy", "parse_policy_spec",
+    "MetricParams", "compute_metrics", "env_metric_kind", "headline_metrics", "list_metrics", "metric_table",
+    "make_model", "POLICY_PREFIXES", "PolicySpec", "build_policy", "parse_policy_spec",
     "register_policy_prefix", "load_trajectory",
     "ExperimentResult", "RunSpec", "default_benchmark_config", "evaluate", "plan", "run_benchmark",
     "run_episode", "run_experiment",

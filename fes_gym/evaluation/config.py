@@ -31,12 +31,12 @@ An experiment is a list of *sweeps*; each sweep is the cross product
         quick: {env_kwargs: {duration: 10}, ss_window: [5, 10]}  # overrides under --quick
     paper: {title: ..., source: ..., kind: experiment, rows: [...]}  # optional: the published numbers
 
-Metrics depend on the env's plant (:func:`~fes_gym.evaluation.metrics.env_metric_kind`): knee envs
-get the knee metrics (angle errors in deg), the cycle envs the cycling metrics (cadence in RPM,
-power, motor current, six muscles; split crank also per side). Each run computes the listed
-metrics of its own kind; a listed metric that applies to none of the experiment's envs is an
-error. Tasks are validated against the tasks of the sweep's envs (knee: ``KNEE_TASKS``, cycle:
-``CYCLE_TASKS``, or a task mapping of that plant).
+Metrics depend on the env's metric kind in the plant registry
+(:func:`~fes_gym.evaluation.metrics.env_metric_kind`): the knee envs get the knee metrics (angle
+errors in deg), the cycle envs the cycling metrics (cadence in RPM, power, motor current, six
+muscles; split crank also per side). Each run computes the listed metrics of its own kind; a
+listed metric that applies to none of the experiment's envs is an error. Tasks are validated
+against the tasks of the plant record of each of the sweep's envs (``tasks``, ``make_task``).
 
 ``paper`` (optional) holds the numbers a dissertation prints for this experiment and the
 explanations of where ours differ; ``fes-gym reproduce`` renders them beside the results (schema:
@@ -56,9 +56,8 @@ from typing import Any, Mapping, Optional, Sequence, Union
 import yaml
 
 from ..errors import ConfigError
-from .metrics import (
-    HEADLINE_BY_KIND, HEADLINE_METRICS, METRICS_BY_KIND, check_metric_names, env_metric_kind, list_metrics,
-)
+from ..registry import load_entry, plant, plant_of_env
+from .metrics import check_metric_names, env_metric_kind, headline_metrics, metric_table
 from .policies import PolicySpec, parse_policy_spec
 
 EXPERIMENT_KEYS = ("name", "description", "seeds", "metrics", "summary_metrics", "failure_bound_deg",
@@ -123,23 +122,22 @@ def _subject(value: Any, where: str) -> Optional[str]:
     return value
 
 
-def _task_registry(plant: str) -> tuple[list[str], Any]:
-    """Task names and the task factory of a plant (``"knee"`` or ``"cycle"``)."""
-    from ..tasks import list_cycle_tasks, list_tasks, make_cycle_task, make_task
+def _task_registry(plant_name: str) -> tuple[list[str], Any]:
+    """Task names and the task factory of a registered plant (its record's ``tasks`` and ``make_task``)."""
+    record = plant(plant_name)
+    return list(load_entry(record.tasks)), load_entry(record.make_task)
 
-    return (list_cycle_tasks(), make_cycle_task) if plant == "cycle" else (list_tasks(), make_task)
 
-
-def _task(value: Any, where: str, duration: Optional[float], plants: Sequence[str] = ("knee",)) -> Union[None, str, dict]:
-    """Validate a task spec for every plant of the sweep's envs (``"knee"``, ``"cycle"``)."""
+def _task(value: Any, where: str, duration: Optional[float], plants: Sequence[str]) -> Union[None, str, dict]:
+    """Validate a task spec for every plant of the sweep's envs (registry plant names)."""
     if value is None:
         return None
-    for plant in dict.fromkeys(plants):
-        names, make = _task_registry(plant)
+    for plant_name in dict.fromkeys(plants):
+        names, make = _task_registry(plant_name)
         if isinstance(value, str):
             if value not in names:
                 raise ConfigError(f"{where}: unknown task {value!r}; built-in tasks: {names} "
-                                  f"(or a {plant} task mapping)")
+                                  f"(or a {plant_name} task mapping)")
         elif isinstance(value, Mapping):
             try:
                 make(value, duration)
@@ -148,11 +146,6 @@ def _task(value: Any, where: str, duration: Optional[float], plants: Sequence[st
         else:
             raise ConfigError(f"{where}: a task is a name of {names} or a task mapping, got {value!r}")
     return dict(value) if isinstance(value, Mapping) else value
-
-
-def _plant(kind: str) -> str:
-    """The task family of a metric kind (both cycle kinds take cycling tasks)."""
-    return "cycle" if kind in ("cycle", "split_cycle") else "knee"
 
 
 def task_label(task: Union[None, str, Mapping[str, Any]]) -> Optional[str]:
@@ -202,8 +195,8 @@ class ExperimentConfig:
     sweeps: tuple[SweepConfig, ...]
     name: str = "experiment"
     description: str = ""
-    metrics: tuple[str, ...] = tuple(list_metrics())
-    summary_metrics: tuple[str, ...] = HEADLINE_METRICS
+    metrics: tuple[str, ...] = ()
+    summary_metrics: tuple[str, ...] = ()
     failure_bound_deg: float = 5.0
     failure_hold_s: float = 2.0
     paper: Optional[Any] = None
@@ -263,7 +256,7 @@ def _sweep(data: Mapping[str, Any], index: int, defaults: Mapping[str, Any]) -> 
     if reserved:
         raise ConfigError(f"{where}.env_kwargs: {reserved} are set by the sweep's 'subjects'/'tasks', not env_kwargs")
     duration = env_kwargs.get("duration")
-    plants = [_plant(env_metric_kind(env)) for env in envs]
+    plants = [plant_of_env(env).name for env in envs]
     tasks = tuple(_task(t, f"{where}.tasks", duration, plants) for t in _as_list(data.get("tasks"), f"{where}.tasks"))
     names = [task_label(t) for t in tasks]
     if len(set(names)) != len(names):
@@ -306,7 +299,8 @@ def experiment_kinds(sweeps: Sequence[SweepConfig]) -> list[str]:
 
 def run_metrics(metrics: Sequence[str], kind: str) -> tuple[str, ...]:
     """The experiment's metrics that a run of ``kind`` computes (in the experiment's order)."""
-    return tuple(m for m in metrics if m in METRICS_BY_KIND[kind])
+    table = metric_table(kind)
+    return tuple(m for m in metrics if m in table)
 
 
 def _metric_choices(data: Mapping[str, Any], sweeps: Sequence[SweepConfig],
@@ -314,7 +308,7 @@ def _metric_choices(data: Mapping[str, Any], sweeps: Sequence[SweepConfig],
     """``(metrics, summary_metrics)``: the given ones checked against the experiment's metric kinds,
     else every metric / the headline metrics of those kinds."""
     kinds = experiment_kinds(sweeps)
-    applicable = list(dict.fromkeys(m for k in kinds for m in METRICS_BY_KIND[k]))
+    applicable = list(dict.fromkeys(m for k in kinds for m in metric_table(k)))
     if "metrics" in data:
         metrics = tuple(data["metrics"])
         foreign = [m for m in metrics if m not in applicable]
@@ -326,10 +320,10 @@ def _metric_choices(data: Mapping[str, Any], sweeps: Sequence[SweepConfig],
                 if not run_metrics(metrics, env_metric_kind(env)):
                     kind = env_metric_kind(env)
                     raise ConfigError(f"{where}.metrics: none applies to env {env!r} of sweep {sw.name!r} "
-                                      f"({kind} metrics: {list(METRICS_BY_KIND[kind])})")
+                                      f"({kind} metrics: {list(metric_table(kind))})")
     else:
         metrics = tuple(applicable)
-    headline = [m for k in kinds for m in HEADLINE_BY_KIND[k]]
+    headline = [m for k in kinds for m in headline_metrics(k)]
     summary = tuple(data["summary_metrics"]) if "summary_metrics" in data else \
         tuple(dict.fromkeys(m for m in headline if m in metrics))
     missing = [m for m in summary if m not in metrics]

@@ -1,802 +1,89 @@
-"""Episode metrics: pure functions of a recorded trajectory.
+"""Episode metrics: pure functions of a recorded trajectory, chosen per env from the plant registry.
 
-## The trajectory
-A trajectory is a mapping of arrays recorded by :func:`fes_gym.evaluation.run_episode` (and stored
-as ``trajectory.npz``). With ``N`` control steps of period ``dt``:
+Which metrics a run gets is its env's *metric kind* (``EnvVariant.metric_kind`` of
+:mod:`fes_gym.registry`); the plant record maps each of its kinds to a metric table
+(``metric_sets``) and to the headline metrics of the summary table (``headline_metrics``). The
+built-in tables live next to each other: :mod:`.metric_common` (the trajectory format, sample
+convention and plant-independent metrics), :mod:`.knee_metrics` (kind ``"knee"``) and
+:mod:`.cycle_metrics` (kinds ``"cycle"`` and ``"split_cycle"``).
 
-* every numeric ``info`` key (``time``, ``angle``, ``reference``, ``error``, ``stimulation`` ...)
-  has ``N + 1`` samples: index 0 is the reset info at ``t_0 = 0``, index ``k`` the info returned
-  by the ``k``-th ``step`` at ``t_k = k dt``;
-* ``action`` (``N x n_act``, normalized), ``reward`` (``N``) and ``act_ms`` (``N``, wall time of
-  each ``policy.act`` call) have one entry per step;
-* ``solve_ms`` (optional): the per-solve times an optimizing controller reports in
-  ``policy.stats["solve_ms"]``; its presence marks the policy as optimizing;
-* ``dt`` (s) and ``terminated`` (bool) are scalars.
-
-## Sample convention
-Every metric is evaluated on the step samples ``k = 1..N`` (the states reached under the
-controller's actions; the reset sample is excluded) and integrals use the rectangle rule
-``integral x dt ~ dt * sum_{k=1..N} x_k``. The env reports at sample ``k`` the inputs applied over
-``(t_{k-1}, t_k]`` and the state at ``t_k``, so sample ``k`` of ``stimulation``, ``motor_current``
-and the powers describes step ``k``. The tracking error is ``e_k = reference_k - angle_k`` (rad,
-``info["error"]``), converted to degrees where the name says ``_deg``.
-
-Metrics that do not apply return ``None`` (e.g. a steady-state window that the episode never
-reaches, solve times of a non-optimizing policy).
-
-## Metric kinds
-Which metrics a run gets depends on its env's plant (:func:`env_metric_kind`): ``"knee"``
-(:data:`METRICS`, the knee rig of seed 000: angle errors in deg, one muscle), ``"cycle"``
-(:data:`CYCLE_METRICS`, the FES tricycle of seed 001: cadence in RPM, six muscles, one motor) and
-``"split_cycle"`` (:data:`SPLIT_CYCLE_METRICS`: the cycle metrics plus per-side ones with the
-suffixes ``_R``/``_L``). :func:`compute_metrics` infers the kind from the trajectory when not told.
-The cycling conventions are stated in the section "Cycling metrics" below.
+A stored trajectory carries its ``plant`` and ``metric_kind`` (:func:`trajectory_kind` reads them);
+nothing here infers the plant from the info keys.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import asdict, dataclass
-from typing import Any, Callable, Mapping, Optional, Sequence
+from importlib import import_module
+from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
 
 from ..errors import ConfigError
+from ..registry import PLANTS, env_variant, load_entry, plant_of_env
+from .metric_common import MetricFn, MetricParams, Trajectory
 
-RAD2DEG = 180.0 / math.pi
-Trajectory = Mapping[str, Any]
+PLANT_KEY = "plant"
+KIND_KEY = "metric_kind"
+"""Trajectory keys naming the plant and the metric kind of a stored run."""
 
 
-@dataclass(frozen=True)
-class MetricParams:
-    """The stated choices behind the window- and threshold-based metrics.
+def metric_kinds() -> dict[str, tuple[str, str]]:
+    """Every registered metric kind -> ``(plant name, metric table entry point)``, in registration order."""
+    return {kind: (rec.name, entry) for rec in PLANTS.values() for kind, entry in rec.metric_sets.items()}
 
-    Attributes:
-        ss_window: ``(start, end)`` seconds of the steady-state window, both inclusive; ``end``
-            may be ``inf`` (to the end of the episode). Defaults to the task's ``ss_window``.
-        failure_bound_deg: error bound (deg) of :func:`time_to_failure_s`.
-        failure_hold_s: how long (s) the error must stay beyond the bound to count as failure.
-    """
 
-    ss_window: tuple[float, float] = (0.0, math.inf)
-    failure_bound_deg: float = 5.0
-    failure_hold_s: float = 2.0
+def _kind_entry(kind: str) -> tuple[str, str]:
+    kinds = metric_kinds()
+    if kind not in kinds:
+        raise ConfigError(f"unknown metric kind {kind!r}; allowed: {list(kinds)}")
+    return kinds[kind]
 
-    def __post_init__(self) -> None:
-        start, end = (float(v) for v in self.ss_window)
-        if not (math.isfinite(start) and start >= 0 and end > start):
-            raise ConfigError(f"ss_window must be [start, end] seconds with 0 <= start < end, got {list(self.ss_window)}")
-        object.__setattr__(self, "ss_window", (start, end))
-        if not (math.isfinite(self.failure_bound_deg) and self.failure_bound_deg > 0):
-            raise ConfigError(f"failure_bound_deg must be a positive angle in deg, got {self.failure_bound_deg!r}")
-        if not (math.isfinite(self.failure_hold_s) and self.failure_hold_s >= 0):
-            raise ConfigError(f"failure_hold_s must be >= 0 s, got {self.failure_hold_s!r}")
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form (an infinite window end becomes ``None``)."""
-        d = asdict(self)
-        end = self.ss_window[1]
-        d["ss_window"] = [self.ss_window[0], end if math.isfinite(end) else None]
-        return d
+def metric_table(kind: str) -> dict[str, MetricFn]:
+    """The metrics of ``kind`` by name, in report order (the record's ``metric_sets`` entry)."""
+    return dict(load_entry(_kind_entry(kind)[1]))
 
 
-# --- helpers ------------------------------------------------------------------------------------
-def _steps(traj: Trajectory, key: str) -> np.ndarray:
-    """Samples ``k = 1..N`` of an info signal."""
-    return np.asarray(traj[key], dtype=float)[1:]
+def headline_metrics(kind: str) -> tuple[str, ...]:
+    """The summary-table metrics of ``kind`` (the record's ``headline_metrics`` entry)."""
+    plant = _kind_entry(kind)[0]
+    return tuple(load_entry(PLANTS[plant].headline_metrics[kind]))
 
 
-def _dt(traj: Trajectory) -> float:
-    return float(np.asarray(traj["dt"]))
-
-
-def _rms(x: np.ndarray) -> Optional[float]:
-    return float(np.sqrt(np.mean(np.square(x)))) if x.size else None
-
-
-def _error(traj: Trajectory) -> np.ndarray:
-    return _steps(traj, "error")
-
-
-def _percentile(traj: Trajectory, key: str, q: float) -> Optional[float]:
-    if key not in traj:
-        return None
-    x = np.asarray(traj[key], dtype=float).ravel()
-    return float(np.percentile(x, q)) if x.size else None
-
-
-# --- metrics --------------------------------------------------------------------------------------
-def rmse_deg(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Tracking RMSE (deg): ``sqrt(mean_{k=1..N} e_k^2) * 180/pi``."""
-    return _rms(_error(traj) * RAD2DEG)
-
-
-def ss_rmse_deg(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Steady-state RMSE (deg): the RMSE over the samples with ``start <= t_k <= end``.
-
-    ``(start, end)`` is ``params.ss_window`` (the task's window, e.g. 10-30 s for ``ch4_step``,
-    Table 4.1). ``None`` if no sample falls inside (e.g. a shortened episode).
-    """
-    t = _steps(traj, "time")
-    start, end = params.ss_window
-    eps = 1e-9 * max(1.0, _dt(traj))  # sample times are k*dt in floating point
-    inside = (t >= start - eps) & (t <= end + eps)
-    return _rms(_error(traj)[inside] * RAD2DEG)
-
-
-def max_abs_error_deg(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Largest tracking error (deg): ``max_{k=1..N} |e_k| * 180/pi``."""
-    e = np.abs(_error(traj))
-    return float(e.max() * RAD2DEG) if e.size else None
-
-
-def stim_rms(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """RMS of the normalized stimulation ``u`` in [0, 1]: ``sqrt(mean_k u_k^2)``."""
-    return _rms(_steps(traj, "stimulation"))
-
-
-def stim_rms_mA(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """RMS of the stimulation amplitude (mA), ``info["stimulation_mA"]``."""
-    return _rms(_steps(traj, "stimulation_mA"))
-
-
-def motor_current_rms_A(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """RMS of the motor current (A): ``sqrt(mean_k i_k^2)`` (0 without motor)."""
-    return _rms(_steps(traj, "motor_current"))
-
-
-def motor_energy_J(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Electrical energy drawn by the motor (J): ``dt * sum_k max(P_k, 0)``.
-
-    ``P_k = info["motor_power_W"] = R i^2 + K_m i theta_dot``; regenerated power (``P < 0``) is
-    not credited, since a typical rig's drive does not store it.
-    """
-    return float(_dt(traj) * np.sum(np.maximum(_steps(traj, "motor_power_W"), 0.0)))
-
-
-def fes_energy_J(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Stimulation electrical energy (J): ``dt * sum_k P_fes,k`` with ``P_fes = (f_s w_p I)^2 R_s``."""
-    return float(_dt(traj) * np.sum(_steps(traj, "fes_power_W")))
-
-
-def fes_torque_share(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Share of the delivered actuator torque produced by FES, in [0, 1].
-
-    ``sum_k |tau_fes,k| / (sum_k |tau_fes,k| + sum_k |tau_motor,k|)`` (the common ``dt`` cancels);
-    ``None`` if neither actuator produced torque.
-    """
-    fes = float(np.sum(np.abs(_steps(traj, "fes_torque"))))
-    motor = float(np.sum(np.abs(_steps(traj, "motor_torque"))))
-    total = fes + motor
-    return fes / total if total > 0 else None
-
-
-def final_fatigue(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Fatigue state ``mu`` (1 = fresh, eq. 3.6) at the end of the episode, ``mu_N``."""
-    mu = _steps(traj, "fatigue")
-    return float(mu[-1]) if mu.size else None
-
-
-def min_fatigue(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Lowest fatigue state over the episode, ``min_{k=1..N} mu_k``."""
-    mu = _steps(traj, "fatigue")
-    return float(mu.min()) if mu.size else None
-
-
-def time_to_failure_s(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """When the task fails (s): the first ``t_k`` after which ``|e|`` stays beyond the bound.
-
-    A *violation run* is a maximal sequence of consecutive step samples ``k..m`` with
-    ``|e_j| > failure_bound_deg``; it lasts ``(m - k + 1) dt`` (rectangle rule). The task fails at
-    ``t_k`` of the first run that lasts at least ``failure_hold_s``, or that reaches the end of an
-    episode that was *terminated* (the leg left the safe range while off track). A short run cut
-    off by the episode's time limit does not count: it is censored, not a failure. ``None`` if
-    the task never fails.
-    """
-    bad = np.abs(_error(traj)) * RAD2DEG > params.failure_bound_deg
-    if not bad.any():
-        return None
-    t = _steps(traj, "time")
-    dt = _dt(traj)
-    was_terminated = bool(np.asarray(traj.get("terminated", False)))
-    # Run boundaries from the edges of the padded boolean signal.
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], bad.astype(np.int8), [0]))))
-    for start, stop in zip(edges[::2], edges[1::2]):  # run = samples start..stop-1
-        lasts = (stop - start) * dt >= params.failure_hold_s - 1e-9 * dt
-        if lasts or (stop == bad.size and was_terminated):
-            return float(t[start])
-    return None
-
-
-def solve_ms_median(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Median solve time per control step (ms) of an optimizing controller (``solve_ms``).
-
-    ``None`` for policies that report no ``solve_ms``. Percentiles use linear interpolation
-    between order statistics (``numpy.percentile``'s default).
-    """
-    return _percentile(traj, "solve_ms", 50.0)
-
-
-def solve_ms_p95(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """95th percentile of the reported solve times (ms); ``None`` without ``solve_ms``."""
-    return _percentile(traj, "solve_ms", 95.0)
-
-
-def act_ms_median(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Median wall time of one ``policy.act`` call (ms): the controller's compute time, any policy."""
-    return _percentile(traj, "act_ms", 50.0)
-
-
-def act_ms_p95(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """95th percentile of the ``policy.act`` wall time (ms)."""
-    return _percentile(traj, "act_ms", 95.0)
-
-
-def episode_time_s(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Simulated time at the end of the episode, ``t_N`` (s): shorter than the task if terminated."""
-    t = np.asarray(traj["time"], dtype=float)
-    return float(t[-1])
-
-
-def episode_return(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Sum of the env's rewards over the episode (the RL objective, unitless)."""
-    return float(np.sum(np.asarray(traj["reward"], dtype=float)))
-
-
-def terminated(traj: Trajectory, params: MetricParams) -> bool:
-    """Whether the env terminated the episode (safety limits) before the task's end."""
-    return bool(np.asarray(traj.get("terminated", False)))
-
-
-MetricFn = Callable[[Trajectory, MetricParams], Any]
-
-METRICS: dict[str, MetricFn] = {f.__name__: f for f in (
-    rmse_deg, ss_rmse_deg, max_abs_error_deg, stim_rms, stim_rms_mA, motor_current_rms_A,
-    motor_energy_J, fes_energy_J, fes_torque_share, final_fatigue, min_fatigue, time_to_failure_s,
-    solve_ms_median, solve_ms_p95, act_ms_median, act_ms_p95, episode_time_s, episode_return, terminated,
-)}
-"""Every knee metric by name, in report order."""
-
-HEADLINE_METRICS: tuple[str, ...] = (
-    "rmse_deg", "ss_rmse_deg", "max_abs_error_deg", "stim_rms", "motor_energy_J", "fes_torque_share",
-    "final_fatigue", "time_to_failure_s", "solve_ms_median",
-)
-"""The knee metrics of the summary table unless a config chooses others."""
-
-
-# --- cycling metrics (seed 001, Cousin 2019) --------------------------------------------------------
-# Conventions. The cycle envs' info keys are documented in fes_gym.envs.cycle.CycleEnv.
-#
-# * Window: tracking, effort and torque statistics use the step samples k with start <= t_k <= end
-#   of ``params.ss_window``, by default the task's ``ss_window``, which starts at or after the end of
-#   the motor-only ramp and ``fes_start`` (e.g. 20-180 s for ``cycle_power``), as Cousin reports
-#   steady-state values "after the initial cadence ramp" (Tables 3-2, 4-2, 5-1, 6-1). Energies and
-#   final fatigue cover the whole episode.
-# * Statistics: mean and population standard deviation (ddof = 0) over the window's samples; the
-#   text does not say which std it prints.
-# * Errors are target minus measurement, as Cousin's e = q_d - q (3-1): the cadence error is
-#   ``info["cadence_error_rpm"] = (q_dot_d - q_dot) / RPM``; split crank: per side
-#   ``q_dot_d - q_dot_s``, while the un-suffixed metrics use the mean cadence of both sides.
-# * Controller stats (the admitted trajectory of the admittance controllers) are recorded once per
-#   ``act`` call, i.e. at the samples k = 0..N-1 the action was computed from; their window uses
-#   ``stats__time``.
-
-RPM = 2.0 * math.pi / 60.0  # rad/s per RPM
-TWO_REVOLUTIONS = 4.0 * math.pi  # rad: the averaging window of Table 3-2's power errors
-PASSIVE_WINDOW_S = 4.8  # s before the FES start over which Cousin averages the passive torque (ch. 4.3.3)
-SIDES = ("R", "L")
-
-
-def _window_mask(t: np.ndarray, params: MetricParams, dt: float) -> np.ndarray:
-    start, end = params.ss_window
-    eps = 1e-9 * max(1.0, dt)  # sample times are k*dt in floating point
-    return (t >= start - eps) & (t <= end + eps)
-
-
-def _in_window(traj: Trajectory, key: str, params: MetricParams) -> Optional[np.ndarray]:
-    """Step samples ``k = 1..N`` of ``key`` inside the window (``None`` if the key is absent)."""
-    if key not in traj:
-        return None
-    x = _steps(traj, key)
-    return x[_window_mask(_steps(traj, "time"), params, _dt(traj))]
-
-
-def _mean(x: Optional[np.ndarray]) -> Optional[float]:
-    return float(np.mean(x)) if x is not None and x.size else None
-
-
-def _std(x: Optional[np.ndarray]) -> Optional[float]:
-    return float(np.std(x)) if x is not None and x.size else None
-
-
-def _is_split(traj: Trajectory) -> bool:
-    return "cadence_R" in traj
-
-
-def _pooled(traj: Trajectory, keys: Sequence[str], params: MetricParams) -> Optional[np.ndarray]:
-    """The window samples of several signals (e.g. both motors) pooled into one array."""
-    parts = [_in_window(traj, k, params) for k in keys]
-    if any(p is None for p in parts):
-        return None
-    return np.concatenate(parts)
-
-
-def _currents(traj: Trajectory) -> tuple[str, ...]:
-    return ("motor_current_R", "motor_current_L") if _is_split(traj) else ("motor_current",)
-
-
-def _torques(traj: Trajectory) -> tuple[str, ...]:
-    return ("rider_torque_R", "rider_torque_L") if _is_split(traj) else ("rider_torque",)
-
-
-def _stats_in_window(traj: Trajectory, key: str, params: MetricParams) -> Optional[np.ndarray]:
-    """A controller's per-act stats trace ``stats__key`` inside the window (``None`` if not reported)."""
-    name = f"stats__{key}"
-    if name not in traj:
-        return None
-    x = np.asarray(traj[name], dtype=float).ravel()
-    t = np.asarray(traj["stats__time"], dtype=float) if "stats__time" in traj else \
-        np.asarray(traj["time"], dtype=float)[: x.size]
-    if t.shape != x.shape:
-        return None
-    return x[_window_mask(t, params, _dt(traj))]
-
-
-def _fes_start(traj: Trajectory) -> Optional[float]:
-    """The first sample time at which stimulation was allowed (``info["fes_enabled"]``)."""
-    if "fes_enabled" not in traj:
-        return None
-    on = np.flatnonzero(np.asarray(traj["fes_enabled"], dtype=bool))
-    return float(np.asarray(traj["time"], dtype=float)[on[0]]) if on.size else None
-
-
-def _passive_torque(traj: Trajectory, key: str) -> Optional[float]:
-    """Mean of ``key`` over the step samples with ``fes_start - 4.8 s <= t_k < fes_start``."""
-    start = _fes_start(traj)
-    if start is None or key not in traj:
-        return None
-    t = _steps(traj, "time")
-    before = (t >= start - PASSIVE_WINDOW_S - 1e-9) & (t < start - 1e-9)
-    return _mean(_steps(traj, key)[before])
-
-
-def _power_error(traj: Trajectory, params: MetricParams) -> Optional[np.ndarray]:
-    """``P_d - P`` (W) in the window: the task's rider power target minus ``info["rider_power_W"]``."""
-    target = _in_window(traj, "rider_power_reference_W", params)
-    power = _in_window(traj, "rider_power_W", params)
-    if target is None or power is None:
-        return None
-    return target - power
-
-
-def cadence_mean_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Mean cadence (RPM) in the window (split crank: the mean of both sides), Cousin's q_dot."""
-    return _mean(_in_window(traj, "cadence_rpm", params))
-
-
-def cadence_std_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Standard deviation of the cadence (RPM) in the window: the ripple around the mean."""
-    return _std(_in_window(traj, "cadence_rpm", params))
-
-
-def cadence_error_mean_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Mean cadence error (RPM) in the window, ``mean_k (q_dot_d,k - q_dot_k) / RPM`` (Table 3-2's e1 bar)."""
-    return _mean(_in_window(traj, "cadence_error_rpm", params))
-
-
-def cadence_error_std_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Standard deviation of the cadence error (RPM) in the window (Table 3-2's STD(e1_dot))."""
-    return _std(_in_window(traj, "cadence_error_rpm", params))
-
-
-def cadence_rmse_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Cadence RMSE (RPM) in the window, ``sqrt(mean_k e_k^2)``: ``sqrt(mean^2 + std^2)`` of the error."""
-    e = _in_window(traj, "cadence_error_rpm", params)
-    return _rms(e) if e is not None else None
-
-
-def rider_power_mean_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Mean rider power (W) in the window: ``info["rider_power_W"]``, power-meter torque times cadence
-    (split crank: summed over both sides); Cousin's P of ch. 3."""
-    return _mean(_in_window(traj, "rider_power_W", params))
-
-
-def power_error_mean_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Mean rider power error (W) in the window, ``mean_k (P_d,k - P_k)``; ``None`` without a power target."""
-    return _mean(_power_error(traj, params))
-
-
-def power_error_std_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Standard deviation of the rider power error (W) in the window, unfiltered."""
-    return _std(_power_error(traj, params))
-
-
-def power_error_rms_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """RMS of the rider power error (W) in the window, ``sqrt(mean_k (P_d,k - P_k)^2)``."""
-    e = _power_error(traj, params)
-    return _rms(e) if e is not None else None
-
-
-def power_error_std_filtered_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Std of the power error (W) after a two-crank-revolution moving average, as Table 3-2 (note ‡).
-
-    The average runs over ``L = round(4 pi / (mean q_dot_d dt))`` consecutive window samples (2.4 s
-    at 50 RPM; "valid" mode, so only full windows count); ``None`` if the window is shorter.
-    """
-    e = _power_error(traj, params)
-    ref = _in_window(traj, "cadence_reference", params)
-    if e is None or ref is None or not e.size or np.mean(ref) <= 0:
-        return None
-    n = int(round(TWO_REVOLUTIONS / (float(np.mean(ref)) * _dt(traj))))
-    if n < 1 or e.size < n:
-        return None
-    return _std(np.convolve(e, np.full(n, 1.0 / n), mode="valid"))
-
-
-def passive_torque_Nm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Cousin's passive torque tau_p (N m): the mean power-meter torque over the 4.8 s before ``fes_start``.
-
-    Ch. 4.3.3: averaged "for 4.8 seconds prior to controller activation", while the motor alone
-    turns the passive rider. Split crank: the mean of both sides' values. ``None`` if stimulation
-    is allowed from the first sample.
-    """
-    values = [_passive_torque(traj, k) for k in _torques(traj)]
-    return None if any(v is None for v in values) else float(np.mean(values))
-
-
-def rider_power_est_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Cousin's estimated rider power (W): ``mean(q_dot) (mean(tau_int) - tau_p)`` (ch. 4.3.3, ch. 6.3.3).
-
-    ``q_dot`` in rad/s and the power-meter torque ``tau_int`` averaged over the window,
-    ``tau_p`` as :func:`passive_torque_Nm`; split crank: the sum of both sides' estimates.
-    """
-    if _is_split(traj):
-        pairs = [("cadence_R", "rider_torque_R"), ("cadence_L", "rider_torque_L")]
-    else:
-        pairs = [("cadence", "rider_torque")]
-    total = 0.0
-    for cad, tau in pairs:
-        qd, tq, tp = _mean(_in_window(traj, cad, params)), _mean(_in_window(traj, tau, params)), \
-            _passive_torque(traj, tau)
-        if qd is None or tq is None or tp is None:
-            return None
-        total += qd * (tq - tp)
-    return total
-
-
-def interaction_torque_mean_Nm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Mean power-meter (interaction) torque tau_int (N m) in the window (split: both sides pooled)."""
-    return _mean(_pooled(traj, _torques(traj), params))
-
-
-def interaction_torque_std_Nm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Standard deviation of the power-meter torque (N m) in the window (split: both sides pooled)."""
-    return _std(_pooled(traj, _torques(traj), params))
-
-
-def interaction_torque_error_rms_Nm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """RMS of ``tau_int - tau_d`` (N m) in the window, the admittance filter's input (4-1), (5-6).
-
-    ``tau_d`` is ``info["interaction_torque_reference"]``; split crank: both sides pooled.
-    ``None`` for tasks without a desired interaction torque.
-    """
-    ref = _in_window(traj, "interaction_torque_reference", params)
-    if ref is None:
-        return None
-    tau = [_in_window(traj, k, params) for k in _torques(traj)]
-    if any(x is None for x in tau):
-        return None
-    return _rms(np.concatenate([x - ref for x in tau]))
-
-
-def motor_current_mean_cycle_A(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Mean motor current (A) in the window, Cousin's u_e (split crank: both motors pooled)."""
-    return _mean(_pooled(traj, _currents(traj), params))
-
-
-def motor_current_std_A(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Standard deviation of the motor current (A) in the window (split crank: both motors pooled)."""
-    return _std(_pooled(traj, _currents(traj), params))
-
-
-def motor_current_rms_cycle_A(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """RMS motor current (A) in the window, ``sqrt(mean_k i_k^2)`` (split crank: both motors pooled)."""
-    i = _pooled(traj, _currents(traj), params)
-    return _rms(i) if i is not None else None
-
-
-def motor_energy_cycle_J(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Electrical energy drawn by the motor(s) over the episode (J): ``dt * sum_k max(P_k, 0)``.
-
-    ``P_k = info["motor_power_W"] = sum_s (R i_s^2 + b_e i_s q_dot_s)``; regenerated power is not
-    credited. On the split crank the two motors share ``P_k``, so one motor's regeneration feeds
-    the other (a common supply bus).
-    """
-    return float(_dt(traj) * np.sum(np.maximum(_steps(traj, "motor_power_W"), 0.0)))
-
-
-def fes_energy_cycle_J(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Stimulation electrical energy over the episode (J): ``dt * sum_k sum_m (f_s pw_m,k I_m)^2 R_s``.
-
-    ``info["fes_power_W"]`` with ``f_s = 60`` Hz, the fixed amplitudes ``I_m`` = 90 / 80 / 70 mA
-    (quadriceps / hamstrings / gluteals, seed 001 lines 277-279), the emitted pulse widths ``pw_m``
-    (s) and an assumed electrode load ``R_s = 1`` kohm: the mean stimulation current squared times R.
-    """
-    return float(_dt(traj) * np.sum(_steps(traj, "fes_power_W")))
-
-
-def _region_maxima(traj: Trajectory, params: MetricParams) -> Optional[np.ndarray]:
-    """Per muscle and FES region, the largest emitted pulse width (us) inside the window.
-
-    The gate of step ``k`` is ``stimulation_region_{k-1} & fes_enabled_{k-1}`` (the region the action
-    was taken in); a region is a maximal run of gated window steps. Muscles never stimulated in the
-    window are left out (e.g. a controller that drives the quadriceps only, ch. 5 P1).
-    """
-    if "pulse_width" not in traj or "stimulation_region" not in traj:
-        return None
-    pw = np.asarray(traj["pulse_width"], dtype=float)[1:]
-    gate = np.asarray(traj["stimulation_region"], dtype=bool)[:-1]
-    if "fes_enabled" in traj:
-        gate = gate & np.asarray(traj["fes_enabled"], dtype=bool)[:-1, None]
-    inside = _window_mask(_steps(traj, "time"), params, _dt(traj))
-    gate = gate & inside[:, None]
-    maxima: list[float] = []
-    for m in range(pw.shape[1]):
-        if not np.any(pw[inside, m] > 0):
-            continue
-        edges = np.flatnonzero(np.diff(np.concatenate(([0], gate[:, m].astype(np.int8), [0]))))
-        maxima += [float(pw[a:b, m].max()) for a, b in zip(edges[::2], edges[1::2])]
-    return np.array(maxima)
-
-
-def pulse_width_region_max_mean_us(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Mean over muscles and FES regions of the largest pulse width per region (us), Cousin's u_m.
-
-    Tables 4-2/4-3: "calculated using the maximum stimulation delivered to each muscle group for
-    each FES region". ``None`` if no muscle was stimulated in the window.
-    """
-    return _mean(_region_maxima(traj, params))
-
-
-def pulse_width_region_max_std_us(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Standard deviation of the per-region maximum pulse widths (us), as :func:`pulse_width_region_max_mean_us`."""
-    return _std(_region_maxima(traj, params))
-
-
-def final_fatigue_min(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Lowest fatigue state of the six muscles at the end of the episode, ``min_m mu_m,N`` (1 = fresh)."""
-    mu = np.asarray(traj["fatigue"], dtype=float)
-    return float(mu[-1].min()) if mu.size else None
-
-
-def final_fatigue_mean(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Mean fatigue state of the six muscles at the end of the episode, ``mean_m mu_m,N``."""
-    mu = np.asarray(traj["fatigue"], dtype=float)
-    return float(mu[-1].mean()) if mu.size else None
-
-
-def _admitted_error(traj: Trajectory, params: MetricParams, side: Optional[str] = None) -> Optional[np.ndarray]:
-    key = "admitted_cadence_error_rpm" + (f"_{side}" if side else "")
-    return _stats_in_window(traj, key, params)
-
-
-def _admitted_velocity(traj: Trajectory, params: MetricParams) -> Optional[np.ndarray]:
-    """``q_a_dot`` (RPM) from the stats: the admitted cadence minus the cadence reference it was built on."""
-    adm = _stats_in_window(traj, "admitted_cadence_rpm", params)
-    if adm is None:
-        return None
-    n = np.asarray(traj["stats__admitted_cadence_rpm"]).size
-    ref = np.asarray(traj["cadence_reference"], dtype=float)[:n] / RPM
-    t = np.asarray(traj["stats__time"], dtype=float) if "stats__time" in traj else \
-        np.asarray(traj["time"], dtype=float)[:n]
-    return adm - ref[_window_mask(t, params, _dt(traj))]
-
-
-def admitted_cadence_mean_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Mean admitted cadence ``q_dot_d + q_a_dot`` (RPM) in the window, from the controller's stats.
-
-    Table 5-1/6-1's q_dot_alpha (split crank: the mean of both sides' filters). ``None`` if the
-    policy reports no ``admitted_cadence_rpm`` stats (non-admittance controllers).
-    """
-    return _mean(_stats_in_window(traj, "admitted_cadence_rpm", params))
-
-
-def admitted_velocity_mean_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Mean admitted trajectory rate ``q_a_dot`` (RPM) in the window (Table 4-2's q_dot_a, < 0 when the
-    rider gives less than tau_d), the admitted cadence minus the cadence reference."""
-    return _mean(_admitted_velocity(traj, params))
-
-
-def admitted_velocity_std_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Standard deviation of ``q_a_dot`` (RPM) in the window."""
-    return _std(_admitted_velocity(traj, params))
-
-
-def admitted_cadence_error_mean_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Mean admitted cadence error ``xi_dot = q_dot_d + q_a_dot - q_dot`` (RPM) in the window, from the stats.
-
-    Tables 4-2, 5-1, 6-1 (the error the motor regulates, (4-3), (5-7)); split crank: the mean of
-    both sides' means. ``None`` if the policy reports no ``admitted_cadence_error_rpm`` stats.
-    """
-    if _is_split(traj):
-        means = [_mean(_admitted_error(traj, params, s)) for s in SIDES]
-        return None if any(v is None for v in means) else float(np.mean(means))
-    return _mean(_admitted_error(traj, params))
-
-
-def admitted_cadence_error_std_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """Standard deviation of the admitted cadence error ``xi_dot`` (RPM) in the window.
-
-    Split crank: the mean of both sides' standard deviations, the quantity whose reduction by
-    adaptation (19-75 %) ch. 5.3.3 reports.
-    """
-    if _is_split(traj):
-        stds = [_std(_admitted_error(traj, params, s)) for s in SIDES]
-        return None if any(v is None for v in stds) else float(np.mean(stds))
-    return _std(_admitted_error(traj, params))
-
-
-def phase_error_rms_deg(traj: Trajectory, params: MetricParams) -> Optional[float]:
-    """RMS deviation of the split cranks from anti-phase (deg) in the window.
-
-    ``q_L - q_R - 180 deg`` wrapped to (-180, 180]; the admitted trajectory ``Xi`` is meant to keep
-    the pedals half a turn apart (ch. 5.3.2). ``None`` on the coupled crank.
-    """
-    d = _in_window(traj, "phase_difference", params)
-    if d is None:
-        return None
-    wrapped = np.angle(np.exp(1j * (d - math.pi)))
-    return _rms(wrapped * RAD2DEG)
-
-
-def _per_side(name: str, doc: str, compute: Callable[[Trajectory, MetricParams, str], Optional[float]]) -> list[MetricFn]:
-    """The ``_R`` and ``_L`` versions of a split-crank metric."""
-    fns = []
-    for side in SIDES:
-        def fn(traj: Trajectory, params: MetricParams, side: str = side) -> Optional[float]:
-            return compute(traj, params, side)
-        fn.__name__ = fn.__qualname__ = f"{name}_{side}"
-        fn.__doc__ = doc.format(side={"R": "right", "L": "left"}[side])
-        fns.append(fn)
-    return fns
-
-
-def _side_error(traj: Trajectory, params: MetricParams, side: str) -> Optional[np.ndarray]:
-    cad = _in_window(traj, f"cadence_{side}", params)
-    ref = _in_window(traj, "cadence_reference", params)
-    return None if cad is None or ref is None else (ref - cad) / RPM
-
-
-def _side_cadence(traj: Trajectory, params: MetricParams, side: str) -> Optional[np.ndarray]:
-    cad = _in_window(traj, f"cadence_{side}", params)
-    return None if cad is None else cad / RPM
-
-
-_SIDE_METRICS: list[MetricFn] = [
-    *_per_side("cadence_mean_rpm", "Mean cadence of the {side} crank (RPM) in the window (Table 5-1's q_dot_x).",
-               lambda t, p, s: _mean(_side_cadence(t, p, s))),
-    *_per_side("cadence_std_rpm", "Standard deviation of the {side} crank's cadence (RPM) in the window.",
-               lambda t, p, s: _std(_side_cadence(t, p, s))),
-    *_per_side("cadence_error_mean_rpm", "Mean cadence error ``q_dot_d - q_dot_s`` of the {side} crank (RPM).",
-               lambda t, p, s: _mean(_side_error(t, p, s))),
-    *_per_side("cadence_error_std_rpm", "Standard deviation of the {side} crank's cadence error (RPM).",
-               lambda t, p, s: _std(_side_error(t, p, s))),
-    *_per_side("admitted_cadence_error_mean_rpm",
-               "Mean admitted cadence error ``xi_dot_s`` of the {side} side (RPM), from the controller's stats.",
-               lambda t, p, s: _mean(_admitted_error(t, p, s))),
-    *_per_side("admitted_cadence_error_std_rpm",
-               "Standard deviation of the {side} side's admitted cadence error ``xi_dot_s`` (RPM), Table 5-1.",
-               lambda t, p, s: _std(_admitted_error(t, p, s))),
-    *_per_side("motor_current_mean_A", "Mean current of the {side} motor (A) in the window (Table 5-1's u_e,x).",
-               lambda t, p, s: _mean(_in_window(t, f"motor_current_{s}", p))),
-    *_per_side("motor_current_std_A", "Standard deviation of the {side} motor's current (A) in the window.",
-               lambda t, p, s: _std(_in_window(t, f"motor_current_{s}", p))),
-    *_per_side("interaction_torque_mean_Nm", "Mean power-meter torque of the {side} crank (N m), Table 5-1's tau_x.",
-               lambda t, p, s: _mean(_in_window(t, f"rider_torque_{s}", p))),
-    *_per_side("interaction_torque_std_Nm", "Standard deviation of the {side} crank's power-meter torque (N m).",
-               lambda t, p, s: _std(_in_window(t, f"rider_torque_{s}", p))),
-]
-
-_GENERIC: tuple[MetricFn, ...] = (solve_ms_median, solve_ms_p95, act_ms_median, act_ms_p95, episode_time_s,
-                                  episode_return, terminated)
-
-
-CYCLE_METRICS: dict[str, MetricFn] = dict([(f.__name__, f) for f in (
-    cadence_mean_rpm, cadence_std_rpm, cadence_error_mean_rpm, cadence_error_std_rpm, cadence_rmse_rpm,
-    rider_power_mean_W, power_error_mean_W, power_error_std_W, power_error_rms_W, power_error_std_filtered_W,
-    passive_torque_Nm, rider_power_est_W, interaction_torque_mean_Nm, interaction_torque_std_Nm,
-    interaction_torque_error_rms_Nm)] + [
-    ("motor_current_mean_A", motor_current_mean_cycle_A), ("motor_current_std_A", motor_current_std_A),
-    ("motor_current_rms_A", motor_current_rms_cycle_A), ("motor_energy_J", motor_energy_cycle_J),
-    ("fes_energy_J", fes_energy_cycle_J)] + [(f.__name__, f) for f in (
-    pulse_width_region_max_mean_us, pulse_width_region_max_std_us, final_fatigue_min, final_fatigue_mean,
-    admitted_cadence_mean_rpm, admitted_velocity_mean_rpm, admitted_velocity_std_rpm,
-    admitted_cadence_error_mean_rpm, admitted_cadence_error_std_rpm, *_GENERIC)])
-"""Every cycle metric by name (coupled and split crank), in report order.
-
-There is no ``fes_torque_share``: the cycle envs do not report the muscles' crank torque (the
-power meter measures muscle minus passive-leg torque), so the FES share cannot be computed.
-"""
-
-SPLIT_CYCLE_METRICS: dict[str, MetricFn] = {
-    **{k: v for k, v in CYCLE_METRICS.items() if k not in {f.__name__ for f in _GENERIC}},
-    "phase_error_rms_deg": phase_error_rms_deg, **{f.__name__: f for f in _SIDE_METRICS},
-    **{f.__name__: f for f in _GENERIC},
-}
-"""The cycle metrics plus the split crank's per-side metrics (suffix ``_R``/``_L``) and phase error."""
-
-CYCLE_HEADLINE_METRICS: tuple[str, ...] = (
-    "cadence_error_mean_rpm", "cadence_error_std_rpm", "cadence_rmse_rpm", "rider_power_mean_W",
-    "power_error_mean_W", "power_error_std_filtered_W", "interaction_torque_error_rms_Nm",
-    "admitted_cadence_error_std_rpm", "motor_current_mean_A", "motor_energy_J", "fes_energy_J",
-    "final_fatigue_min",
-)
-"""The cycle metrics of the summary table unless a config chooses others."""
-
-SPLIT_CYCLE_HEADLINE_METRICS: tuple[str, ...] = CYCLE_HEADLINE_METRICS[:-1] + ("phase_error_rms_deg", "final_fatigue_min")
-
-METRICS_BY_KIND: dict[str, dict[str, MetricFn]] = {
-    "knee": METRICS, "cycle": CYCLE_METRICS, "split_cycle": SPLIT_CYCLE_METRICS,
-}
-"""Metric kind -> its metrics (see "Metric kinds" in the module docstring)."""
-
-HEADLINE_BY_KIND: dict[str, tuple[str, ...]] = {
-    "knee": HEADLINE_METRICS, "cycle": CYCLE_HEADLINE_METRICS, "split_cycle": SPLIT_CYCLE_HEADLINE_METRICS,
-}
-
-ENV_METRIC_KINDS: dict[str, str] = {
-    "fes_gym/KneeFES-v0": "knee", "fes_gym/KneeHybrid-v0": "knee",
-    "fes_gym/Cycle-v0": "cycle", "fes_gym/SplitCrankCycle-v0": "split_cycle",
-}
-"""Metric kind of each registered env; :func:`env_metric_kind` classifies others by their class."""
+def metric_conventions(kind: str) -> dict[str, str]:
+    """The conventions stated by the module of ``kind``'s metric table (its ``METRIC_CONVENTIONS``)."""
+    module = _kind_entry(kind)[1].partition(":")[0]
+    return dict(getattr(import_module(module), "METRIC_CONVENTIONS", {}))
 
 
 def env_metric_kind(env_id: str) -> str:
-    """The metric kind of an env id: ``"knee"``, ``"cycle"`` or ``"split_cycle"``.
+    """The metric kind of a registered env id (its registry variant's ``metric_kind``)."""
+    kind = env_variant(env_id).metric_kind
+    if not kind:
+        raise ConfigError(f"env {env_id!r} declares no metric kind in its plant record")
+    return kind
 
-    Envs outside :data:`ENV_METRIC_KINDS` are classified by their entry point: subclasses of
-    :class:`fes_gym.envs.cycle.CycleEnv` are cycles (split if ``split``), anything else is a knee env.
-    """
-    if env_id in ENV_METRIC_KINDS:
-        return ENV_METRIC_KINDS[env_id]
-    import gymnasium as gym
-    from gymnasium.envs.registration import load_env_creator
 
-    from ..envs.cycle import CycleEnv
-
-    entry = gym.spec(env_id).entry_point
-    cls = load_env_creator(entry) if isinstance(entry, str) else entry
-    if isinstance(cls, type) and issubclass(cls, CycleEnv):
-        return "split_cycle" if cls.split else "cycle"
-    return "knee"
+def env_plant(env_id: str) -> str:
+    """The registry plant name of an env id."""
+    return plant_of_env(env_id).name
 
 
 def trajectory_kind(traj: Trajectory) -> str:
-    """The metric kind of a recorded trajectory, from its info keys (per-side cadences: split crank)."""
-    if "cadence_R" in traj:
-        return "split_cycle"
-    return "cycle" if "cadence" in traj else "knee"
-
-
-def _kind_metrics(kind: str) -> dict[str, MetricFn]:
-    if kind not in METRICS_BY_KIND:
-        raise ConfigError(f"unknown metric kind {kind!r}; allowed: {list(METRICS_BY_KIND)}")
-    return METRICS_BY_KIND[kind]
+    """The metric kind stored with a trajectory (``traj["metric_kind"]``); never guessed."""
+    if KIND_KEY not in traj:
+        raise ConfigError(f"trajectory has no {KIND_KEY!r}: pass kind= (the env's metric kind, env_metric_kind)")
+    return str(np.asarray(traj[KIND_KEY]))
 
 
 def all_metrics() -> list[str]:
-    """Names of the metrics of every kind (knee first), without duplicates."""
-    return list(dict.fromkeys(name for table in METRICS_BY_KIND.values() for name in table))
+    """Names of the metrics of every kind (first registered plant first), without duplicates."""
+    return list(dict.fromkeys(name for kind in metric_kinds() for name in metric_table(kind)))
 
 
-def list_metrics(kind: str = "knee") -> list[str]:
-    """Names of the metrics of ``kind`` (default: the knee metrics, :data:`METRICS`)."""
-    return list(_kind_metrics(kind))
-
-
-def metric_function(name: str, kind: str = "knee") -> MetricFn:
-    """The function computing metric ``name`` for trajectories of ``kind``."""
-    return _kind_metrics(kind)[name]
+def list_metrics(kind: Optional[str] = None) -> list[str]:
+    """Names of the metrics of ``kind`` (default: the first registered kind)."""
+    return list(metric_table(kind if kind is not None else next(iter(metric_kinds()))))
 
 
 def check_metric_names(names: Sequence[str], where: str = "metrics") -> tuple[str, ...]:
@@ -814,14 +101,26 @@ def compute_metrics(traj: Trajectory, params: Optional[MetricParams] = None,
                     names: Optional[Sequence[str]] = None, kind: Optional[str] = None) -> dict[str, Any]:
     """Evaluate the metrics ``names`` (default: all of the kind's) on ``traj``.
 
-    ``kind`` defaults to :func:`trajectory_kind`; a name of another kind raises
-    :class:`~fes_gym.errors.ConfigError` naming the kind's metrics.
+    ``kind`` defaults to the kind stored with the trajectory (:func:`trajectory_kind`); a name of
+    another kind raises :class:`~fes_gym.errors.ConfigError` naming the kind's metrics.
     """
     params = params or MetricParams()
     kind = kind or trajectory_kind(traj)
-    table = _kind_metrics(kind)
+    table = metric_table(kind)
     selected = check_metric_names(names) if names is not None else tuple(table)
     foreign = [n for n in selected if n not in table]
     if foreign:
         raise ConfigError(f"metric(s) {foreign} do not apply to {kind} trajectories; allowed: {list(table)}")
     return {name: table[name](traj, params) for name in selected}
+
+
+def with_kind(traj: Mapping[str, Any], env_id: str) -> dict[str, Any]:
+    """``traj`` with the env's ``plant`` and ``metric_kind`` added (what the runner stores)."""
+    return {**traj, PLANT_KEY: env_plant(env_id), KIND_KEY: env_metric_kind(env_id)}
+
+
+__all__ = [
+    "KIND_KEY", "PLANT_KEY", "MetricFn", "MetricParams", "Trajectory", "all_metrics", "check_metric_names",
+    "compute_metrics", "env_metric_kind", "env_plant", "headline_metrics", "list_metrics", "metric_conventions", "metric_kinds",
+    "metric_table", "trajectory_kind", "with_kind",
+]

@@ -5,8 +5,13 @@ A policy spec is a registered name of :data:`baselines.POLICIES` (``"pd"``), a p
 :mod:`agents` package registers ``ppo`` and ``sac`` so that ``"ppo:runs/knee/model.zip"`` loads a
 trained agent), or a mapping ``{name, config, label}``.
 
-Model-based controllers (``Policy.model_based``) get a model instance built by the env's model
-factory (:data:`MODEL_FACTORIES`); its subject may differ from the plant's (parameter mismatch).
+Model-based controllers (``Policy.model_based``) get a model instance built by the ``model_factory``
+of the env's plant record (:mod:`fes_gym.registry`); its subject may differ from the plant's
+(parameter mismatch).
+
+Applicability: :func:`inapplicable_reason` asks a policy class whether it runs on an env before
+any run, through its declared ``check_applicable(description)`` (raising ``ConfigError``), else its
+``plants`` (registry plant names; empty or absent: any) and ``env_ids`` (empty or absent: any).
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Optional
 
 from ..errors import ConfigError
+from ..registry import env_ids, load_entry, plant_of_env
 
 PolicyLoader = Callable[..., Any]
 """``loader(arg: str, **config) -> Policy`` for a prefixed spec ``"PREFIX:ARG"`` (``config`` is the
@@ -174,11 +180,27 @@ def _check_config_keys(cls: type, spec: PolicySpec) -> None:
         raise ConfigError(f"policy {spec.label!r}: unknown config key(s) {unknown}; allowed: {allowed}")
 
 
-def applies_to(spec: PolicySpec, env_id: str) -> bool:
-    """Whether a registered policy declares ``env_id`` among its ``env_ids`` (empty: any env)."""
-    cls = policy_class(spec)
-    env_ids = tuple(getattr(cls, "env_ids", ())) if cls is not None else ()
-    return not env_ids or env_id in env_ids
+def inapplicable_reason(policy: Any, env_id: str, description: Any) -> Optional[str]:
+    """Why ``policy`` (a policy class or instance) does not run on ``env_id``, or ``None`` if it does.
+
+    Asks, in order: the declared ``env_ids`` (empty or absent: any env), the declared ``plants``
+    (registry plant names; empty or absent: any plant) and ``check_applicable(description)``
+    (raising :class:`ConfigError`), each where the policy has it.
+    """
+    env_ids_ = tuple(getattr(policy, "env_ids", None) or ())
+    if env_ids_ and env_id not in env_ids_:
+        return f"declares env_ids {list(env_ids_)}"
+    plants = tuple(getattr(policy, "plants", None) or ())
+    plant = plant_of_env(env_id).name
+    if plants and plant not in plants:
+        return f"runs on the plants {list(plants)}, not on {plant!r}"
+    check = getattr(policy, "check_applicable", None)
+    if callable(check):
+        try:
+            check(description)
+        except ConfigError as exc:
+            return str(exc)
+    return None
 
 
 def build_policy(spec: PolicySpec) -> Any:
@@ -192,58 +214,24 @@ def build_policy(spec: PolicySpec) -> Any:
 
 # --- model instances for model-based controllers --------------------------------------------------
 ModelFactory = Callable[..., Any]
-"""``factory(subject, description, env_kwargs, **model_kwargs) -> model``."""
+"""``factory(subject, description, env_kwargs, **model_kwargs) -> model`` (a plant record's ``model_factory``)."""
 
 
-def knee_model(subject: Any, description: Any, env_kwargs: Mapping[str, Any], K_m: Optional[float] = None,
-               fatigue: Optional[bool] = None) -> Any:
-    """The controller's :class:`~fes_gym.plants.KneePlant` of ``subject``.
-
-    ``K_m`` defaults to the env's motor constant (``description.K_m``; the plant default without
-    motor) and ``fatigue`` to the env's ``fatigue`` setting, so the only mismatch is the one the
-    config asks for. A task's added load is not part of the model (the controller does not know it).
-    """
-    from ..plants.knee import DEFAULT_K_M, KneePlant
-
-    K_m = K_m if K_m is not None else (description.K_m or DEFAULT_K_M)
-    fatigue = fatigue if fatigue is not None else bool(env_kwargs.get("fatigue", True))
-    return KneePlant(subject, K_m=float(K_m), fatigue=bool(fatigue))
-
-
-def cycle_model(subject: Any, description: Any, env_kwargs: Mapping[str, Any], fatigue: Optional[bool] = None,
-                t_lead: Optional[float] = None, region_fraction: Optional[float] = None) -> Any:
-    """The controller's :class:`~fes_gym.plants.cycle.CyclePlant` of ``subject`` (seed 001 ch. 2).
-
-    Split crank for ``fes_gym/SplitCrankCycle-v0``; ``fatigue``, ``t_lead`` and ``region_fraction``
-    default to the env's settings (``env_kwargs``, else the plant defaults), so the model's
-    stimulation regions match the env's unless the config asks for a mismatch.
-    """
-    from ..plants.cycle import DEFAULT_REGION_FRACTION, DEFAULT_T_LEAD, CyclePlant
-
-    def pick(value: Any, key: str, default: Any) -> Any:
-        return value if value is not None else env_kwargs.get(key, default)
-
-    return CyclePlant(subject, split=description.env_id == "fes_gym/SplitCrankCycle-v0",
-                      fatigue=bool(pick(fatigue, "fatigue", True)), t_lead=float(pick(t_lead, "t_lead", DEFAULT_T_LEAD)),
-                      region_fraction=float(pick(region_fraction, "region_fraction", DEFAULT_REGION_FRACTION)))
-
-
-MODEL_FACTORIES: dict[str, ModelFactory] = {
-    "fes_gym/KneeFES-v0": knee_model,
-    "fes_gym/KneeHybrid-v0": knee_model,
-    "fes_gym/Cycle-v0": cycle_model,
-    "fes_gym/SplitCrankCycle-v0": cycle_model,
-}
-"""Env id -> factory of the model instance given to model-based policies."""
+def model_factory(env_id: str, where: str = "") -> ModelFactory:
+    """The model factory of the env's plant record; an env whose plant has none raises ``ConfigError``."""
+    entry = plant_of_env(env_id).model_factory
+    if entry is None:
+        with_one = [e for e in env_ids() if plant_of_env(e).model_factory is not None]
+        raise ConfigError(f"{where + ': ' if where else ''}env {env_id!r} has no model factory for model-based "
+                          f"policies; envs with one: {with_one}")
+    return load_entry(entry)
 
 
 def check_model_kwargs(env_id: str, model_kwargs: Mapping[str, Any], where: str) -> None:
     """Validate ``model_kwargs`` against the env's model factory signature."""
     if not model_kwargs:
         return
-    if env_id not in MODEL_FACTORIES:
-        raise ConfigError(f"{where}: env {env_id!r} has no model factory; envs with one: {sorted(MODEL_FACTORIES)}")
-    params = list(inspect.signature(MODEL_FACTORIES[env_id]).parameters)[3:]
+    params = list(inspect.signature(model_factory(env_id, where)).parameters)[3:]
     unknown = sorted(set(model_kwargs) - set(params))
     if unknown:
         raise ConfigError(f"{where}: unknown model_kwargs key(s) {unknown}; allowed: {params}")
@@ -252,7 +240,4 @@ def check_model_kwargs(env_id: str, model_kwargs: Mapping[str, Any], where: str)
 def make_model(env_id: str, subject: Any, description: Any, env_kwargs: Mapping[str, Any],
                model_kwargs: Mapping[str, Any]) -> Any:
     """The model instance for a model-based policy on ``env_id``."""
-    if env_id not in MODEL_FACTORIES:
-        raise ConfigError(f"env {env_id!r} has no model factory for model-based policies; "
-                          f"envs with one: {sorted(MODEL_FACTORIES)}")
-    return MODEL_FACTORIES[env_id](subject, description, env_kwargs, **model_kwargs)
+    return model_factory(env_id)(subject, description, env_kwargs, **model_kwargs)

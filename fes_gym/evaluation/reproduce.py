@@ -65,7 +65,8 @@ import yaml
 
 from ..errors import ConfigError
 from . import results as rs
-from .metrics import METRICS_BY_KIND, MetricParams, all_metrics, compute_metrics, env_metric_kind
+from .metric_common import MetricParams
+from .metrics import all_metrics, compute_metrics, env_metric_kind, metric_table
 from .report import aggregate, format_value
 
 REPRODUCE_DIR = "configs/reproduce"
@@ -348,9 +349,9 @@ def _parse_row(data: Any, index: int, sweeps: Mapping[str, Any], ids: Mapping[st
         for name in names:
             for env in sweeps[name].envs:
                 kind = env_metric_kind(env)
-                if metric not in METRICS_BY_KIND[kind]:
+                if metric not in metric_table(kind):
                     raise ConfigError(f"{where}.metric {metric!r} does not apply to env {env!r} of sweep {name!r}; "
-                                      f"its {kind} metrics: {list(METRICS_BY_KIND[kind])}")
+                                      f"its {kind} metrics: {list(metric_table(kind))}")
     window = data.get("window")
     if window is not None:
         if metric != "ss_rmse_deg":
@@ -540,7 +541,8 @@ def derived_values(section: PaperSection, record: Mapping[str, Any],
         if row.window is not None:
             params = dict(record["metric_params"])
             params["ss_window"] = row.window
-            out[row.key] = compute_metrics(traj, MetricParams(**params), [row.metric])[row.metric]
+            kind = record.get("metric_kind") or env_metric_kind(record["spec"]["env"])
+            out[row.key] = compute_metrics(traj, MetricParams(**params), [row.metric], kind=kind)[row.metric]
         else:
             modes = [str(m) for m in np.asarray(traj.get("stats__modes", []))]
             times = [float(t) for t in np.asarray(traj.get("stats__switch_times", []), dtype=float)]

@@ -24,9 +24,10 @@ import numpy as np
 from ..errors import ConfigError
 from . import results as rs
 from .config import ExperimentConfig, experiment_kinds, load_config, run_metrics, task_label
-from .metrics import MetricParams, compute_metrics, env_metric_kind
+from .metric_common import MetricParams
+from .metrics import compute_metrics, env_metric_kind, env_plant, metric_conventions, with_kind
 from .policies import (
-    PolicySpec, applies_to, build_policy, make_model, policy_class, unavailable_reason,
+    PolicySpec, build_policy, inapplicable_reason, make_model, policy_class, unavailable_reason,
 )
 
 Log = Callable[[str], None]
@@ -61,7 +62,7 @@ class RunSpec:
     seed: int
     metric_params: MetricParams
     metrics: tuple[str, ...]
-    metric_kind: str = "knee"
+    metric_kind: str
 
     @property
     def run_id(self) -> str:
@@ -127,12 +128,30 @@ def _subject_id(subject: Any) -> str:
     return str(getattr(subject, "id", subject))
 
 
+def metric_params_for(task: Any, ss_window: Optional[Sequence[float]] = None, failure_bound_deg: float = 5.0,
+                      failure_hold_s: float = 2.0) -> tuple[MetricParams, bool]:
+    """The metric parameters of an episode of ``task``, and whether its steady-state window is reached.
+
+    The window is ``ss_window`` (default: the task's), its end clipped to the episode's duration
+    so that the window actually evaluated is stated; a window starting at or after the end is kept
+    as given (its window metrics are then ``None``).
+    """
+    start, end = ss_window or tuple(getattr(task, "ss_window", (0.0, float("inf"))))
+    duration = float(getattr(task, "duration", end))
+    reached = start < duration
+    if reached:
+        end = min(end, duration)
+    return MetricParams(ss_window=(start, end), failure_bound_deg=failure_bound_deg,
+                        failure_hold_s=failure_hold_s), reached
+
+
 def plan(config: ExperimentConfig, log: Log = _default_log, envs: Optional[EnvCache] = None) -> Plan:
     """Expand the sweeps into runs, validating every env setup (raises :class:`ConfigError`).
 
     A policy whose module cannot be imported yet is skipped (recorded with the reason), as is a
-    policy on an env outside its declared ``env_ids``; a policy that applies to none of its
-    sweep's envs is a config error.
+    policy on an env it does not run on (:func:`~.policies.inapplicable_reason`, asked with the
+    env's description before any run); a policy that runs on none of its sweep's envs is a config
+    error.
     """
     from ..subjects import load_subject
 
@@ -141,48 +160,40 @@ def plan(config: ExperimentConfig, log: Log = _default_log, envs: Optional[EnvCa
     skipped: list[dict[str, Any]] = []
     for sw in config.sweeps:
         where = f"sweep {sw.name!r}"
-        available: list[PolicySpec] = []
+        available: dict[str, Any] = {}  # label -> the class (or, for prefixed specs, an instance) to ask
+        specs: list[PolicySpec] = []
         for spec in sw.policies:
             reason = unavailable_reason(spec)
             if reason is not None:
                 skipped.append({"sweep": sw.name, "policy": spec.label, "reason": reason})
                 log(f"[fes-gym] skipping {spec.label!r} in {where}: {reason}")
                 continue
-            if not any(applies_to(spec, env_id) for env_id in sw.envs):
-                cls = policy_class(spec)
-                raise ConfigError(f"{where}: policy {spec.label!r} applies to envs {list(cls.env_ids)}, "
-                                  f"not to {list(sw.envs)}")
-            available.append(spec)
+            cls = policy_class(spec)
+            available[spec.label] = cls if cls is not None else build_policy(spec)
+            specs.append(spec)
+        reasons: dict[str, dict[str, str]] = {spec.label: {} for spec in specs}  # label -> env -> why not
         for env_id in sw.envs:
             kind = env_metric_kind(env_id)
-            for spec in available:
-                if not applies_to(spec, env_id):
-                    reason = f"declares env_ids {list(policy_class(spec).env_ids)}"
-                    skipped.append({"sweep": sw.name, "policy": spec.label, "env": env_id, "reason": reason})
-                    log(f"[fes-gym] skipping {spec.label!r} on {env_id} in {where}: {reason}")
             for subject in sw.subjects:
                 for task in sw.tasks:
                     env = envs.get(env_id, subject, task, sw.env_kwargs, where)
                     env.reset(seed=0)
                     desc = env.unwrapped.description
                     task_obj = desc.task
-                    start, end = sw.ss_window or tuple(getattr(task_obj, "ss_window", (0.0, float("inf"))))
-                    duration = float(getattr(task_obj, "duration", end))
-                    if start < duration:  # state the window actually evaluated (episode may be shortened)
-                        end = min(end, duration)
-                    else:
-                        windowed = "ss_rmse_deg" if kind == "knee" else "the cycle window statistics"
-                        log(f"[fes-gym] {where}: steady-state window [{start}, {end}] s lies beyond the "
-                            f"{duration:g} s episode of {getattr(task_obj, 'name', task)!r}; {windowed} will "
-                            "be None (set the sweep's ss_window)")
-                    params = MetricParams(ss_window=(start, end), failure_bound_deg=sw.failure_bound_deg,
-                                          failure_hold_s=sw.failure_hold_s)
-                    for spec in available:
-                        if not applies_to(spec, env_id):
+                    params, reached = metric_params_for(task_obj, sw.ss_window, sw.failure_bound_deg,
+                                                        sw.failure_hold_s)
+                    if not reached:
+                        log(f"[fes-gym] {where}: steady-state window {list(params.ss_window)} s lies beyond the "
+                            f"{float(getattr(task_obj, 'duration', 0.0)):g} s episode of "
+                            f"{getattr(task_obj, 'name', task)!r}; its window metrics will be None "
+                            "(set the sweep's ss_window)")
+                    for spec in specs:
+                        policy = available[spec.label]
+                        reason = inapplicable_reason(policy, env_id, desc)
+                        if reason is not None:
+                            reasons[spec.label].setdefault(env_id, reason)
                             continue
-                        cls = policy_class(spec)  # None for prefixed (trained) policies: load to ask
-                        model_based = bool(getattr(cls if cls is not None else build_policy(spec),
-                                                   "model_based", False))
+                        model_based = bool(getattr(policy, "model_based", False))
                         for model_subject in (sw.model_subjects if model_based else (None,)):
                             for seed in sw.seeds:
                                 runs.append(RunSpec(
@@ -194,6 +205,14 @@ def plan(config: ExperimentConfig, log: Log = _default_log, envs: Optional[EnvCa
                                                       if model_subject is not None else None),
                                     model_kwargs=dict(sw.model_kwargs), seed=seed, metric_params=params,
                                     metrics=run_metrics(config.metrics, kind), metric_kind=kind))
+        for spec in specs:
+            why = reasons[spec.label]
+            if not any(r.sweep == sw.name and r.policy.label == spec.label for r in runs):
+                raise ConfigError(f"{where}: policy {spec.label!r} applies to none of {list(sw.envs)}: "
+                                  + "; ".join(f"{env}: {text}" for env, text in why.items()))
+            for env_id, reason in why.items():
+                skipped.append({"sweep": sw.name, "policy": spec.label, "env": env_id, "reason": reason})
+                log(f"[fes-gym] skipping {spec.label!r} on {env_id} in {where}: {reason}")
     ids = [r.run_id for r in runs]
     dup = sorted({i for i in ids if ids.count(i) > 1})
     if dup:
@@ -278,7 +297,8 @@ def run_episode(env: gym.Env, policy: Any, seed: int, model: Any = None,
 
 def _record(spec: RunSpec, traj: Mapping[str, Any], extras: Mapping[str, Any], wall_s: float) -> dict[str, Any]:
     return {
-        "run_id": spec.run_id, "spec": spec.sim_spec(), "metric_params": spec.metric_params.to_dict(),
+        "run_id": spec.run_id, "spec": spec.sim_spec(), "plant": env_plant(spec.env_id),
+        "metric_kind": spec.metric_kind, "metric_params": spec.metric_params.to_dict(),
         "subject": spec.subject_id, "model_subject": spec.model_subject_id, "task": spec.task_name,
         "metrics": compute_metrics(traj, spec.metric_params, spec.metrics, kind=spec.metric_kind),
         "termination_reason": extras.get("termination_reason"), "policy_stats": extras.get("policy_stats", {}),
@@ -295,15 +315,16 @@ def execute_run(spec: RunSpec, envs: EnvCache, run_dir: Path,
     np.random.seed(spec.seed)
     t0 = time.perf_counter()
     policy = build_policy(spec.policy)
-    applies = getattr(policy, "env_ids", ())
-    if applies and spec.env_id not in applies:
-        raise ConfigError(f"policy {spec.policy.label!r} applies to envs {list(applies)}, not {spec.env_id!r}")
+    reason = inapplicable_reason(policy, spec.env_id, env.unwrapped.description)
+    if reason is not None:
+        raise ConfigError(f"policy {spec.policy.label!r} does not run on {spec.env_id!r}: {reason}")
     factory = None
     if getattr(policy, "model_based", False):
         def factory(desc: Any) -> Any:
             return make_model(spec.env_id, spec.model_subject or desc.subject, desc, spec.env_kwargs,
                               spec.model_kwargs)
     traj, extras = run_episode(env, policy, spec.seed, model_factory=factory, on_step=on_step)
+    traj = with_kind(traj, spec.env_id)
     record = _record(spec, traj, extras, time.perf_counter() - t0)
     rs.save_trajectory(run_dir / rs.TRAJECTORY_FILE, traj)
     rs.write_json(run_dir / rs.RECORD_FILE, record)
@@ -342,41 +363,20 @@ class ExperimentResult:
 def conventions(config: ExperimentConfig) -> dict[str, Any]:
     """The stated sample and aggregation conventions (written to results.json and summary.md).
 
-    The knee entries (angle error, window, time to failure) are stated for experiments with a knee
-    env, :data:`CYCLE_CONVENTIONS` for those with a cycle env.
+    Besides the common ones, each metric kind of the experiment adds the ``METRIC_CONVENTIONS``
+    of its metric table's module (:func:`~.metrics.metric_conventions`).
     """
-    kinds = experiment_kinds(config.sweeps)
-    knee = "knee" in kinds
     out: dict[str, Any] = {
-        "samples": "metrics use the step samples k = 1..N (state after each action; reset sample excluded)"}
-    if knee:
-        out["error"] = "e_k = reference_k - angle_k (theta, rad), reported in deg"
-    out["integrals"] = "rectangle rule: dt * sum_{k=1..N} x_k"
-    if knee:
-        out["ss_window"] = "steady-state RMSE over samples with start <= t_k <= end (per run: metric_params)"
-        out["time_to_failure"] = (f"first t_k after which |e| > failure_bound_deg for at least failure_hold_s "
-                                  f"(or until a terminated episode ends); experiment default "
-                                  f"{config.failure_bound_deg} deg for {config.failure_hold_s} s")
-    if "cycle" in kinds or "split_cycle" in kinds:
-        out.update(CYCLE_CONVENTIONS)
+        "samples": "metrics use the step samples k = 1..N (state after each action; reset sample excluded)",
+        "integrals": "rectangle rule: dt * sum_{k=1..N} x_k"}
+    for kind in experiment_kinds(config.sweeps):
+        out.update(metric_conventions(kind))
+    if "time_to_failure_s" in config.metrics:
+        out["time_to_failure"] += (f"; experiment default {config.failure_bound_deg} deg for "
+                                   f"{config.failure_hold_s} s")
     out["solve_ms"] = "from policy.stats['solve_ms'] (optimizing controllers only); act_ms times policy.act"
     out["aggregation"] = "mean +/- sample std (ddof = 1) over seeds"
     return out
-
-
-CYCLE_CONVENTIONS: dict[str, str] = {
-    "cycle_window": ("cycle tracking, power, torque, current and pulse-width statistics use the samples with "
-                     "start <= t_k <= end of the steady-state window (default: the task's, after the motor-only "
-                     "ramp and fes_start; per run: metric_params); energies and final fatigue cover the episode"),
-    "cycle_errors": ("errors are target - measurement: cadence error q_dot_d - q_dot (RPM), power error "
-                     "P_d - P (W), interaction torque error tau_int - tau_d (N m); split crank: un-suffixed "
-                     "metrics pool or average both sides, _R/_L are per side"),
-    "cycle_statistics": "window mean and population std (ddof = 0) of the samples",
-    "cycle_admitted": ("admitted cadence metrics come from the controller's stats (one sample per act call, "
-                       "windowed by stats__time); None for controllers that do not report them"),
-    "fes_energy": "dt * sum_k sum_m (f_s pw_m I_m)^2 R_s with 60 Hz, 90/80/70 mA (Q/H/G), R_s = 1 kohm (assumed)",
-}
-"""The cycling metrics' conventions (details: the "Cycling metrics" section of :mod:`.metrics`)."""
 
 
 def _load_or_reuse(spec: RunSpec, run_dir: Path, force: bool) -> Optional[dict[str, Any]]:
