@@ -22,7 +22,8 @@ from gymnasium.utils.env_checker import check_env
 import fes_gym  # noqa: F401  (registers the ids)
 from fes_gym.envs import CycleEnv, SplitCrankCycleEnv
 from fes_gym.errors import ConfigError
-from fes_gym.evaluation.policies import MODEL_FACTORIES, make_model
+from fes_gym.evaluation.policies import make_model
+from fes_gym.registry import plant_of_env
 from fes_gym.plants.cycle import CyclePlant
 from fes_gym.subjects import load_subject
 from fes_gym.tasks import CYCLE_TASKS
@@ -432,7 +433,7 @@ def test_rgb_array_render_shows_the_stimulated_muscles(env_id):
 
 
 def test_model_factory_builds_the_controllers_cycle_plant():
-    assert {CYCLE, SPLIT} <= set(MODEL_FACTORIES)
+    assert all(plant_of_env(e).model_factory is not None for e in (CYCLE, SPLIT))
     env = gym.make(SPLIT, t_lead=0.05).unwrapped
     model = make_model(SPLIT, "cousin2019/SCI", env.description, {"t_lead": 0.05}, {"fatigue": False})
     assert isinstance(model, CyclePlant) and model.split and model.t_lead == 0.05 and not model.fatigue
