@@ -49,9 +49,11 @@ def train_main(args: argparse.Namespace) -> int:
     except ConfigError as exc:
         print(f"fes-gym train: error: {exc}", file=sys.stderr)
         return 2
+    from .train import eval_metric_names
+
     ev = result.evaluation or {}
-    tracking = (f"cadence RMSE {ev['cadence_rmse_rpm']:.2f} RPM, rider power {ev['rider_power_W']:.1f} W"
-                if "cadence_rmse_rpm" in ev else f"RMSE {ev.get('rmse_deg', float('nan')):.2f} deg")
+    shown = eval_metric_names(cfg.env_id)[:2]  # the env's first headline metrics (units in their names)
+    tracking = ", ".join(f"{name} {ev.get(name, float('nan')):.3g}" for name in shown)
     print(f"trained {result.timesteps} steps in {result.wall_s:.1f} s ({result.steps_per_s:.0f} steps/s); "
           f"held-out reward {ev.get('mean_reward', float('nan')):.2f}, {tracking} -> {result.out_dir}")
     return 0

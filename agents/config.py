@@ -27,10 +27,12 @@ Keys (``n_timesteps`` and ``algo`` and ``env_id`` required; everything else has 
     batch_size: 256
     policy_kwargs: {net_arch: [64, 64], activation_fn: tanh}
 
-``allocation`` takes the keys of :class:`agents.allocation.AllocationConfig` on the knee envs and of
-:class:`agents.cycle_allocation.CycleAllocationConfig` on ``fes_gym/Cycle-v0``. There is no
-perturbing sampler for cycle riders, so cycle domain randomization draws one of the listed
-registered riders per episode (``choice``, uniformly from the env's ``np_random``).
+``allocation`` takes the keys of the allocation config of the env's plant (the plant record's
+``allocator``: :class:`agents.allocation.AllocationConfig` on the knee envs,
+:class:`agents.cycle_allocation.CycleAllocationConfig` on ``fes_gym/Cycle-v0``). The subject
+sampler's bases must be subjects of the env's plant and perturbable by the sampler; otherwise
+domain randomization draws one of the listed registered subjects per episode (``choice``,
+uniformly from the env's ``np_random``), e.g. the cycle's riders.
 
 Bad values raise :class:`fes_gym.errors.ConfigError` (a ``ValueError``) naming the field.
 """
@@ -44,11 +46,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping, Optional, Union
 
+import numpy as np
 import yaml
 
 from fes_gym.errors import ConfigError
 
-from .allocation import CYCLE_ENV_IDS, AnyAllocationConfig, allocation_config_for
+from .allocation import AnyAllocationConfig, allocation_config_for
 from .vec_env import check_action_repeat, parse_initial_fatigue
 
 MODES = ("direct", "allocation")
@@ -199,10 +202,29 @@ class TrainConfig:
             if isinstance(ids, str) or not isinstance(ids, (list, tuple)) or not ids:
                 raise ConfigError(f"{where}.choice must be a non-empty list of subject ids, got {ids!r}")
             return {CHOICE_KEY: list(ids)}
-        if self.env_id in CYCLE_ENV_IDS:
-            raise ConfigError(f"{where}: the subject sampler draws knee subjects; for {self.env_id} give "
-                              "{choice: [cousin2019/AB, cousin2019/SCI]} (riders drawn per episode)")
-        return self._check_keys(spec, SAMPLER_KEYS, where)
+        spec = self._check_keys(spec, SAMPLER_KEYS, where)
+        self._check_sampler(spec, where)
+        return spec
+
+    def _check_sampler(self, spec: Mapping[str, Any], where: str) -> None:
+        """The sampler must be buildable and draw subjects of the env's plant (registry)."""
+        from fes_gym.registry import plant_of_env
+        from fes_gym.subjects import SubjectSampler, load_subject
+
+        args = {**spec, **({"bases": tuple(spec["bases"])} if "bases" in spec else {})}
+        choice = "or give {choice: [subject ids]} (one of the listed subjects drawn per episode)"
+        try:
+            sampler = SubjectSampler(**args)
+            plants = {str(b): load_subject(b).plant for b in sampler.bases}
+            sampler(np.random.default_rng(0))  # one draw: the sampler must know the bases' parameters
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ConfigError(f"{where}: the subject sampler cannot draw around these bases "
+                              f"({type(exc).__name__}: {exc}); {choice}") from exc
+        plant = plant_of_env(self.env_id).name
+        foreign = sorted(b for b, p in plants.items() if p != plant)
+        if foreign:
+            raise ConfigError(f"{where}: bases {foreign} are not subjects of the {plant!r} plant of {self.env_id}; "
+                              f"name {plant} subjects, {choice}")
 
     @staticmethod
     def _check_keys(values: Any, allowed: tuple[str, ...], where: str) -> dict:

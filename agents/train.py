@@ -9,8 +9,8 @@ Output folder (``out_dir``):
 | ``config.yaml`` | the resolved configuration (defaults filled, CLI overrides applied) |
 | ``progress.csv`` | SB3 logger: rollout and training statistics, ``eval/*`` rows |
 | ``monitor.csv`` | one row per training episode (return, length, wall time) |
-| ``eval.csv`` | held-out evaluations: reward, tracking RMSE (knee: deg; cycle: cadence RPM), final fatigue, FES share; cycle also rider power and motor energy |
-| ``training_curves.png`` | episode return and held-out evaluation over timesteps |
+| ``eval.csv`` | held-out evaluations: reward, the harness's headline metrics of the env (knee: angle errors in deg, ...; cycle: cadence in RPM, power in W, ...), commanded FES share, terminations |
+| ``training_curves.png`` | episode return and held-out reward and first headline metric over timesteps |
 | ``best_model.zip``, ``best_vecnormalize.pkl`` | the model with the best held-out reward |
 | ``checkpoints/`` | periodic checkpoints (``checkpoint_freq``), with normalization and replay buffer |
 | ``train_info.json`` | command, seed, wall time of ``learn`` (periodic evaluations included), timesteps, throughput, versions, final evaluation |
@@ -53,7 +53,9 @@ from stable_baselines3.common.vec_env import VecEnv, VecMonitor, VecNormalize
 from fes_gym.errors import ConfigError
 from fes_gym.subjects import SubjectSampler, held_out_subjects, load_subject
 
-from .allocation import CYCLE_ENV_IDS
+from fes_gym.evaluation.metrics import compute_metrics, env_metric_kind, headline_metrics
+from fes_gym.evaluation.runner import metric_params_for
+
 from .config import CHOICE_KEY, TrainConfig, algo_class, load_config
 from .vec_env import FesSB3VecEnv
 
@@ -78,11 +80,6 @@ class SubjectChoice:
 
     def __call__(self, rng: np.random.Generator) -> Any:
         return self.subjects[int(rng.integers(len(self.subjects)))]
-
-
-def plant_kind(env_id: str) -> str:
-    """``"cycle"`` or ``"knee"``: which metrics and allocation an env id gets."""
-    return "cycle" if env_id in CYCLE_ENV_IDS else "knee"
 
 
 def env_kwargs_for(cfg: TrainConfig) -> dict[str, Any]:
@@ -147,68 +144,57 @@ def _unwrap_adapter(venv: VecEnv) -> FesSB3VecEnv:
     return venv
 
 
-EVAL_METRICS = {
-    "knee": ("rmse_deg", "final_fatigue", "fes_share", "n_terminated"),
-    "cycle": ("cadence_rmse_rpm", "rider_power_W", "motor_energy_J", "final_fatigue", "fes_share", "n_terminated"),
-}
-"""Per plant kind: the metrics of :func:`evaluate` that ``eval.csv`` and the logger record."""
-TRACKING_METRIC = {"knee": "rmse_deg", "cycle": "cadence_rmse_rpm"}
+def eval_metric_names(env_id: str) -> tuple[str, ...]:
+    """What :func:`evaluate` reports for ``env_id`` besides the reward: the harness's headline metrics
+    of the env's metric kind (plant registry), then the commanded FES share and the terminations."""
+    return (*headline_metrics(env_metric_kind(env_id)), "fes_share_commanded", "n_terminated")
 
 
-def evaluate(model: BaseAlgorithm, venv: VecEnv, seed: int) -> dict[str, Any]:
-    """One deterministic episode per sub-env of ``venv``; tracking and actuation metrics.
+def tracking_metric(env_id: str) -> str:
+    """The metric the CLI line and ``training_curves.png`` show: the env's first headline metric."""
+    return headline_metrics(env_metric_kind(env_id))[0]
 
-    Every env step counts (also inside a decision interval); ``window`` is the task's steady-state
-    window (clipped to the episode; the whole episode if the window starts after it ends).
 
-    * knee: ``rmse_deg`` over the window; ``fes_share = sum|tau_fes| / (sum|tau_fes| + sum|tau_motor|)``.
-    * cycle: ``cadence_rmse_rpm`` and the mean ``rider_power_W`` over the window, ``motor_energy_J``
-      (electrical energy the motor draws, ``integral max(P_motor, 0) dt``, whole episode) and, in
-      allocation mode, ``fes_share`` (the mean commanded FES share while stimulation is enabled;
-      NaN in direct mode).
+def _numeric(info: Mapping[str, Any], n: int) -> dict[str, np.ndarray]:
+    """The batched numeric info entries (first axis: sub-envs) as float arrays, as the harness stores them."""
+    return {k: np.asarray(v, dtype=float) for k, v in info.items()
+            if isinstance(v, np.ndarray) and v.dtype.kind in "biuf" and v.shape[:1] == (n,)}
 
-    ``final_fatigue`` is the plant's true fatigue at the end (mean over the muscles): it is read
-    here for the *metric* only, never by the controller.
+
+def evaluation_trajectories(model: BaseAlgorithm, venv: VecEnv, seed: int) -> tuple[list[dict[str, Any]], dict]:
+    """One deterministic episode per sub-env of ``venv``, each as a harness trajectory.
+
+    A trajectory holds, like :func:`fes_gym.evaluation.run_episode`, every numeric info key at the
+    reset and after each env step of that sub-env's episode (inside decision intervals too),
+    ``reward`` per env step, ``dt`` and ``terminated``. Returns the trajectories and the episode
+    totals (``mean_reward`` over decisions, ``fes_share_commanded``, ``n_terminated``).
     """
     adapter = _unwrap_adapter(venv)
-    kind = plant_kind(adapter.env_id)
-    task = adapter.native.config.task_obj
-    lo, hi = task.ss_window
-    if lo >= task.duration:
-        lo = 0.0
     n = adapter.num_envs
-    dt = float(adapter.native.config.dt)
     venv.seed(seed)
     obs = venv.reset()
+    first = _numeric(adapter.step_info, n)
+    steps: list[dict[str, np.ndarray]] = []
+    live_steps: list[np.ndarray] = []
+    rewards: list[np.ndarray] = []
     active = np.ones(n, dtype=bool)
-    ret, sq, cnt = np.zeros(n), np.zeros(n), np.zeros(n)
-    a1, a2, share, share_cnt = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
-    final_mu, terminated = np.full(n, np.nan), np.zeros(n, dtype=bool)
+    ret, share, share_cnt = np.zeros(n), np.zeros(n), np.zeros(n)
+    terminated = np.zeros(n, dtype=bool)
     adapter.record_steps = True
     try:
         while active.any():
             action, _ = model.predict(obs, deterministic=True)
             obs, reward, dones, infos = venv.step(action)
             ret += np.where(active, reward, 0.0)
-            for info, alloc, _, counts in adapter.env_steps:
+            for info, alloc, env_reward, counts in adapter.env_steps:
                 live = active & counts
-                window = live & (info["time"] >= lo) & (info["time"] <= hi)
-                cnt += window
-                if kind == "knee":
-                    sq += np.where(window, info["error"] ** 2, 0.0)
-                    a1 += np.where(live, np.abs(info["fes_torque"]), 0.0)
-                    a2 += np.where(live, np.abs(info["motor_torque"]), 0.0)
-                    mu = info["fatigue"]
-                else:
-                    sq += np.where(window, info["cadence_error_rpm"] ** 2, 0.0)
-                    a1 += np.where(window, info["rider_power_W"], 0.0)
-                    a2 += np.where(live, np.maximum(info["motor_power_W"], 0.0) * dt, 0.0)
-                    if alloc:
-                        fes_on = live & info["fes_enabled"]
-                        share += np.where(fes_on, alloc["fes_share"], 0.0)
-                        share_cnt += fes_on
-                    mu = np.mean(info["fatigue"], axis=1)
-                final_mu = np.where(live, mu, final_mu)
+                steps.append(_numeric(info, n))
+                live_steps.append(live)
+                rewards.append(np.asarray(env_reward, dtype=float))
+                if alloc:  # the agent's commanded share while stimulation may act
+                    fes_on = live & np.asarray(info.get("fes_enabled", np.ones(n, dtype=bool)), dtype=bool)
+                    share += np.where(fes_on, alloc["fes_share"], 0.0)
+                    share_cnt += fes_on
             ending = active & dones
             terminated |= ending & np.array(["TimeLimit.truncated" in i and not i["TimeLimit.truncated"]
                                              for i in infos])
@@ -216,21 +202,46 @@ def evaluate(model: BaseAlgorithm, venv: VecEnv, seed: int) -> dict[str, Any]:
     finally:
         adapter.record_steps = False
         adapter.env_steps = []
-    rmse = np.sqrt(sq / np.maximum(cnt, 1))
-    rmse[cnt == 0] = np.nan
-    out: dict[str, Any] = {"mean_reward": float(ret.mean())}
-    tracking = TRACKING_METRIC[kind]
-    out[tracking] = float(np.nanmean(rmse)) if np.isfinite(rmse).any() else math.nan
-    if kind == "knee":
-        total = a1 + a2
-        out["fes_share"] = float(np.sum(a1) / np.sum(total)) if total.sum() > 0 else 0.0
-    else:
-        out["rider_power_W"] = float(np.mean(a1 / np.maximum(cnt, 1)))
-        out["motor_energy_J"] = float(a2.mean())
-        out["fes_share"] = float(share.sum() / share_cnt.sum()) if share_cnt.sum() > 0 else math.nan
-    out["final_fatigue"] = float(final_mu.mean())
-    out["n_terminated"] = int(terminated.sum())
-    out[f"per_subject_{tracking}"] = [float(v) for v in rmse]
+    live = np.array(live_steps)
+    dt = float(adapter.native.config.dt)
+    trajs = []
+    for j in range(n):
+        rows = np.flatnonzero(live[:, j])
+        traj: dict[str, Any] = {k: np.concatenate([v[j][None], np.array([steps[r][k][j] for r in rows])])
+                                for k, v in first.items()}
+        traj.update(reward=np.array([rewards[r][j] for r in rows]), dt=dt, terminated=bool(terminated[j]))
+        trajs.append(traj)
+    totals = {"mean_reward": float(ret.mean()),
+              "fes_share_commanded": float(share.sum() / share_cnt.sum()) if share_cnt.sum() > 0 else math.nan,
+              "n_terminated": int(terminated.sum())}
+    return trajs, totals
+
+
+def evaluate(model: BaseAlgorithm, venv: VecEnv, seed: int) -> dict[str, Any]:
+    """One deterministic episode per sub-env of ``venv``, scored by the evaluation harness's metrics.
+
+    The metrics are the headline metrics of the env's metric kind (:func:`eval_metric_names`),
+    computed by :func:`fes_gym.evaluation.compute_metrics` on :func:`evaluation_trajectories` with
+    the harness's metric parameters for the task (steady-state window clipped to the episode), in
+    the units their names state (deg, RPM, W, J). Each is the mean over the sub-envs (held-out
+    subjects) that have a value (NaN if none); ``per_subject`` holds the values per sub-env.
+    ``fes_share_commanded`` is the mean commanded FES share while stimulation is enabled
+    (allocation mode; NaN in direct mode). The metrics read the plant's true state (e.g. fatigue)
+    for scoring only, never for the controller.
+    """
+    adapter = _unwrap_adapter(venv)
+    kind = env_metric_kind(adapter.env_id)
+    params, _ = metric_params_for(adapter.native.config.task_obj)
+    names = headline_metrics(kind)
+    trajs, totals = evaluation_trajectories(model, venv, seed)
+    per = [compute_metrics(t, params, names, kind=kind) for t in trajs]
+    out: dict[str, Any] = {"mean_reward": totals["mean_reward"]}
+    for name in names:
+        values = [float(m[name]) for m in per if m[name] is not None]
+        out[name] = float(np.mean(values)) if values else math.nan
+    out["fes_share_commanded"] = totals["fes_share_commanded"]
+    out["n_terminated"] = totals["n_terminated"]
+    out["per_subject"] = {name: [m[name] for m in per] for name in names}
     out["subjects"] = [str(s) for s in adapter.step_info["subject"]]
     return out
 
@@ -263,7 +274,7 @@ class HeldOutEvalCallback(BaseCallback):
     def __init__(self, eval_venv: VecEnv, freq: int, seed: int, out_dir: Path) -> None:
         super().__init__()
         self.eval_venv, self.freq, self.seed, self.out_dir = eval_venv, freq, seed, out_dir
-        self.FIELDS = ("timesteps", "mean_reward", *EVAL_METRICS[plant_kind(_unwrap_adapter(eval_venv).env_id)])
+        self.FIELDS = ("timesteps", "mean_reward", *eval_metric_names(_unwrap_adapter(eval_venv).env_id))
         self.best = -math.inf
         self._last = 0
         self.last_result: Optional[dict] = None
@@ -454,7 +465,7 @@ def train(config: ConfigLike, out_dir: Union[str, Path], *, seed: Optional[int] 
         venv.save(str(vecnorm_path))
     evaluator.init_callback(model)
     final_eval = evaluator.run()
-    plot_curves(out)
+    plot_curves(out, tracking_metric(cfg.env_id))
     info = {
         "command": command if command is not None else shlex.join(sys.argv),
         "seed": cfg.seed,
@@ -522,8 +533,11 @@ def _read_progress(out_dir: Path) -> list[dict[str, str]]:
     return rows
 
 
-def plot_curves(out_dir: Union[str, Path]) -> Optional[Path]:
-    """``training_curves.png``: training episode return and held-out reward / tracking RMSE over timesteps."""
+def plot_curves(out_dir: Union[str, Path], metric: str) -> Optional[Path]:
+    """``training_curves.png``: training episode return, and the held-out reward and ``metric`` over timesteps.
+
+    ``metric`` is a harness metric logged as ``eval/<metric>`` (its name carries its unit).
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -544,12 +558,10 @@ def plot_curves(out_dir: Union[str, Path]) -> Optional[Path]:
             ax1.plot(x, y, marker="." if len(x) < 30 else None, label=label)
     ax1.set_ylabel("episode return")
     ax1.legend(loc="best")
-    labels = {"eval/rmse_deg": "held-out tracking RMSE (deg)", "eval/cadence_rmse_rpm": "held-out cadence RMSE (RPM)"}
-    key = next((k for k in labels if any(r.get(k) not in (None, "") for r in rows)), "eval/rmse_deg")
-    x, y = series(key)
+    x, y = series(f"eval/{metric}")
     if x:
         ax2.plot(x, y, marker=".", color="C1")
-    ax2.set_ylabel(labels[key])
+    ax2.set_ylabel(f"held-out {metric}")
     ax2.set_xlabel("timesteps")
     fig.tight_layout()
     path = out_dir / "training_curves.png"

@@ -1,13 +1,13 @@
-"""Stable-Baselines3 ``VecEnv`` over the native batched knee and cycle envs, with same-step autoreset.
+"""Stable-Baselines3 ``VecEnv`` over any registered env's native vector env, with same-step autoreset.
 
-The native vector envs (:class:`fes_gym.envs.knee_vector.KneeVectorEnv`,
-:class:`fes_gym.envs.cycle_vector.CycleVectorEnv`) autoreset ``NEXT_STEP`` (the step after
-an episode ends resets that sub-env and ignores its action). SB3 expects the ``SAME_STEP``
-convention of its ``DummyVecEnv``: the step that ends an episode already returns the first
-observation of the next one, with the last observation in ``info["terminal_observation"]`` and
-``info["TimeLimit.truncated"]`` set for time-outs (PPO and SAC bootstrap from it). The adapter
-resets finished sub-envs inside the same ``step_wait`` (``KneeVectorEnv.reset_at``, which also
-clears the pending-autoreset flag), so no step is lost and every action acts on the plant.
+The native vector env (``gym.make_vec(env_id, vectorization_mode="vector_entry_point")``, the
+plant record's ``vector_env``) autoresets ``NEXT_STEP`` (the step after an episode ends resets that
+sub-env and ignores its action). SB3 expects the ``SAME_STEP`` convention of its ``DummyVecEnv``:
+the step that ends an episode already returns the first observation of the next one, with the last
+observation in ``info["terminal_observation"]`` and ``info["TimeLimit.truncated"]`` set for
+time-outs (PPO and SAC bootstrap from it). The adapter resets finished sub-envs inside the same
+``step_wait`` with the vector env's ``reset_at(indices, options=None, seeds=None)``, so no step is
+lost and every action acts on the plant.
 
 Decision interval (``action_repeat = n``): the agent decides every ``n`` env steps and its action
 is held over them (e.g. ``n = 10`` on the 500 Hz cycle: the agent acts at 50 Hz). In allocation
@@ -45,8 +45,6 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
 import fes_gym  # noqa: F401  (registers the envs)
-from fes_gym.envs.cycle_vector import CycleVectorEnv
-from fes_gym.envs.knee_vector import KneeVectorEnv
 from fes_gym.errors import ConfigError
 
 from .allocation import AnyAllocationConfig, make_allocator
@@ -117,17 +115,15 @@ def idle_action(action_space: Any, description: Any, allocation: bool) -> np.nda
 
 
 class FesSB3VecEnv(VecEnv):
-    """SB3 ``VecEnv`` of ``num_envs`` knee or cycle episodes in direct or allocation mode.
+    """SB3 ``VecEnv`` of ``num_envs`` episodes of a registered env, in direct or allocation mode.
 
     Args:
-        env_id: ``fes_gym/KneeFES-v0``, ``fes_gym/KneeHybrid-v0``, ``fes_gym/Cycle-v0`` or
-            ``fes_gym/SplitCrankCycle-v0`` (direct mode only).
+        env_id: a registered fes-gym env id (allocation mode: one whose plant has an allocator).
         num_envs: batch size.
         env_kwargs: keyword arguments of the env (``subject`` may be a callable ``rng -> subject``
             such as a :class:`~fes_gym.subjects.SubjectSampler` for per-episode subjects).
-        allocation: allocation-mode settings (:class:`~agents.allocation.AllocationConfig` for the
-            knee, :class:`~agents.cycle_allocation.CycleAllocationConfig` for the cycle); ``None``
-            is direct mode.
+        allocation: allocation-mode settings (the plant's allocation config, e.g.
+            :class:`~agents.allocation.AllocationConfig`); ``None`` is direct mode.
         initial_fatigue: ``None`` (the env's ``initial_fatigue``), a value or ``[low, high]``.
         subjects: one fixed subject per sub-env (evaluation on held-out subjects).
         action_repeat: env steps per agent decision (module docstring).
@@ -138,10 +134,10 @@ class FesSB3VecEnv(VecEnv):
                  subjects: Optional[Sequence[Any]] = None, action_repeat: int = 1) -> None:
         native = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
                               **dict(env_kwargs or {})).unwrapped
-        if not isinstance(native, (KneeVectorEnv, CycleVectorEnv)):
-            raise ConfigError(f"env_id {env_id!r}: the SB3 adapter supports the native knee and cycle vector envs only")
-        if isinstance(native, CycleVectorEnv):
-            native.reset()  # its reset_at needs one reset first; reset() below reseeds and redraws
+        if not callable(getattr(native, "reset_at", None)):
+            raise ConfigError(f"env_id {env_id!r}: its vector env has no reset_at(indices, options, seeds), "
+                              "which the SB3 adapter needs")
+        native.reset()  # a vector env is reset before its first reset_at; reset() below reseeds and redraws
         self.native = native
         self.env_id = env_id
         self.action_repeat = check_action_repeat(action_repeat)
@@ -196,7 +192,7 @@ class FesSB3VecEnv(VecEnv):
             self._fatigue_rngs = [fatigue_rng(s) for s in seeds]
         self._reset_seeds()
         indices = list(range(self.num_envs))
-        obs, info = self.native.reset_at(indices, [self._reset_options(j) for j in indices],
+        obs, info = self.native.reset_at(indices, options=[self._reset_options(j) for j in indices],
                                          seeds=[int(s) for s in seeds] if reseed else None)
         self.step_info = info
         return self.allocator.start(obs, info) if self.allocator is not None else obs
@@ -233,7 +229,7 @@ class FesSB3VecEnv(VecEnv):
             dones |= ending
             ended = np.flatnonzero(ending)
             if len(ended):
-                new_obs, new_info = self.native.reset_at(ended, [self._reset_options(j) for j in ended])
+                new_obs, new_info = self.native.reset_at(ended, options=[self._reset_options(j) for j in ended])
                 if self.allocator is not None:
                     new_obs = self.allocator.start(new_obs, new_info, ended)
                 obs[ended] = new_obs[ended]
@@ -262,10 +258,6 @@ class FesSB3VecEnv(VecEnv):
 
     def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
         return [False for _ in self._indices(indices)]
-
-
-KneeSB3VecEnv = FesSB3VecEnv
-"""The adapter's earlier name (it served the knee envs only)."""
 
 
 class ActionRepeat(gym.Wrapper):
@@ -304,5 +296,5 @@ def make_single_env(env_id: str, env_kwargs: Optional[dict] = None, allocation: 
     return env
 
 
-__all__ = ["ActionRepeat", "FesSB3VecEnv", "KneeSB3VecEnv", "RandomInitialFatigue", "make_single_env",
+__all__ = ["ActionRepeat", "FesSB3VecEnv", "RandomInitialFatigue", "make_single_env",
            "parse_initial_fatigue"]

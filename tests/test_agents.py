@@ -19,7 +19,7 @@ from agents.allocation import AllocationConfig
 from agents.config import TrainConfig, load_config
 from agents.policy import TrainedPolicy, load_trained_policy, register_with_harness
 from agents.train import train
-from agents.vec_env import KneeSB3VecEnv, make_single_env
+from agents.vec_env import FesSB3VecEnv, make_single_env
 from fes_gym.errors import ConfigError
 from fes_gym.subjects import SubjectSampler
 
@@ -30,7 +30,7 @@ HYBRID = "fes_gym/KneeHybrid-v0"
 def _compare_with_single_envs(env_kwargs, allocation, initial_fatigue, actions, seed=11):
     """Run the adapter and, per sub-env, a single env seeded ``seed + j``; compare everything."""
     n_steps, n = actions.shape[:2]
-    venv = KneeSB3VecEnv(HYBRID, n, env_kwargs, allocation, initial_fatigue)
+    venv = FesSB3VecEnv(HYBRID, n, env_kwargs, allocation, initial_fatigue)
     venv.seed(seed)
     obs = [venv.reset()]
     rewards, dones, infos = [], [], []
@@ -75,7 +75,7 @@ def test_adapter_direct_mode_with_terminations_matches_single_envs():
 
 
 def test_adapter_random_initial_fatigue_and_held_out_subjects():
-    venv = KneeSB3VecEnv(HYBRID, 4, {"duration": 0.5}, None, (0.4, 0.9),
+    venv = FesSB3VecEnv(HYBRID, 4, {"duration": 0.5}, None, (0.4, 0.9),
                          subjects=["kirsch2016/SCI", "kirsch2016/SCI", "kirsch2016/P1", "kirsch2016/P2"])
     venv.seed(3)
     venv.reset()
@@ -124,7 +124,7 @@ def _plain_env_rollout(policy: TrainedPolicy, env_kwargs: dict, subject, seed: i
 
 def _adapter_rollout(policy: TrainedPolicy, env_kwargs: dict, subject, seed: int, allocation) -> np.ndarray:
     """The saved model through the training adapter (1 sub-env): env actions per step."""
-    venv = KneeSB3VecEnv(HYBRID, 1, {**env_kwargs, "subject": subject}, allocation)
+    venv = FesSB3VecEnv(HYBRID, 1, {**env_kwargs, "subject": subject}, allocation)
     venv.seed(seed)
     obs = venv.reset()
     actions = []

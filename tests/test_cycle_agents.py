@@ -256,8 +256,9 @@ def test_tiny_ppo_run_saves_and_reloads_with_identical_actions(tmp_path):
     assert info["env_steps_per_s"] == pytest.approx(10 * info["steps_per_s"])
     ev = result.evaluation
     assert ev["subjects"] == ["cousin2019/AB", "cousin2019/SCI"]
-    assert ev["cadence_rmse_rpm"] < 3.0 and 0.0 <= ev["fes_share"] <= 1.0 and ev["final_fatigue"] < 1.0
-    assert (tmp_path / "eval.csv").read_text().splitlines()[0].startswith("timesteps,mean_reward,cadence_rmse_rpm")
+    assert ev["cadence_rmse_rpm"] < 3.0 and 0.0 <= ev["fes_share_commanded"] <= 1.0 and ev["final_fatigue_min"] < 1.0
+    assert (tmp_path / "eval.csv").read_text().splitlines()[0].startswith(
+        "timesteps,mean_reward,cadence_error_mean_rpm,cadence_error_std_rpm,cadence_rmse_rpm")
 
     from stable_baselines3 import PPO
 
