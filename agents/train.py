@@ -51,10 +51,9 @@ from stable_baselines3.common.utils import set_random_seed
 from stable_baselines3.common.vec_env import VecEnv, VecMonitor, VecNormalize
 
 from fes_gym.errors import ConfigError
-from fes_gym.subjects import SubjectSampler, held_out_subjects, load_subject
-
 from fes_gym.evaluation.metrics import compute_metrics, env_metric_kind, headline_metrics
 from fes_gym.evaluation.runner import metric_params_for
+from fes_gym.subjects import SubjectSampler, held_out_subjects, load_subject
 
 from .config import CHOICE_KEY, TrainConfig, algo_class, load_config
 from .vec_env import FesSB3VecEnv

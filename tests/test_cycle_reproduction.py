@@ -65,7 +65,8 @@ def test_every_cousin_config_validates_and_plans_cycle_runs_with_known_controlle
         assert any(row.acceptance is not None for row in cfg.paper.rows), name
 
 
-def test_the_cycle_benchmark_config_is_valid_and_its_quick_form_shortens_every_sweep():
+def test_the_cycle_benchmark_config_is_valid_and_its_quick_form_shortens_every_sweep(monkeypatch):
+    monkeypatch.setattr(policies, "PREFIX_PROVIDERS", ["agents.policy:register_with_harness"])  # ships a PPO agent
     cfg = load_config(REPO / "configs" / "benchmark_cycle.yaml")
     the_plan = plan(cfg, log=quiet)
     the_plan.envs.close()

@@ -40,7 +40,7 @@ against the tasks of the plant record of each of the sweep's envs (``tasks``, ``
 
 ``paper`` (optional) holds the numbers a dissertation prints for this experiment and the
 explanations of where ours differ; ``fes-gym reproduce`` renders them beside the results (schema:
-:mod:`fes_gym.evaluation.reproduce`). It does not change what is simulated.
+:mod:`fes_gym.evaluation.paper`). It does not change what is simulated.
 
 Unknown keys and bad values raise :class:`~fes_gym.errors.ConfigError` naming the field and the
 allowed values.
@@ -58,6 +58,7 @@ import yaml
 from ..errors import ConfigError
 from ..registry import load_entry, plant, plant_of_env
 from .metrics import check_metric_names, env_metric_kind, headline_metrics, metric_table
+from .paper import PaperSection, parse_paper_section
 from .policies import PolicySpec, parse_policy_spec
 
 EXPERIMENT_KEYS = ("name", "description", "seeds", "metrics", "summary_metrics", "failure_bound_deg",
@@ -189,7 +190,7 @@ class SweepConfig:
 class ExperimentConfig:
     """A validated experiment: sweeps plus the metric choices (and, optionally, the paper's numbers).
 
-    ``paper`` is a :class:`~fes_gym.evaluation.reproduce.PaperSection` or ``None``.
+    ``paper`` is a :class:`~fes_gym.evaluation.paper.PaperSection` or ``None``.
     """
 
     sweeps: tuple[SweepConfig, ...]
@@ -199,7 +200,7 @@ class ExperimentConfig:
     summary_metrics: tuple[str, ...] = ()
     failure_bound_deg: float = 5.0
     failure_hold_s: float = 2.0
-    paper: Optional[Any] = None
+    paper: Optional[PaperSection] = None
 
     def quick(self) -> "ExperimentConfig":
         """The config with every sweep's ``quick`` overrides applied (``env_kwargs`` merged)."""
@@ -361,8 +362,6 @@ def config_from_mapping(data: Mapping[str, Any], where: str = "config") -> Exper
         raise ConfigError(f"{where}.description must be a string")
     paper = None
     if data.get("paper") is not None:
-        from .reproduce import parse_paper_section
-
         paper = parse_paper_section(data["paper"], sweeps, where)
     return ExperimentConfig(sweeps=sweeps, name=name, description=description, metrics=metrics,
                             summary_metrics=summary, failure_bound_deg=defaults["failure_bound_deg"],

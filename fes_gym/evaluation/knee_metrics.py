@@ -12,7 +12,13 @@ import numpy as np
 
 from ..units import DEG_PER_RAD
 from .metric_common import (
-    GENERIC_METRICS, MetricFn, MetricParams, Trajectory, rms, step_samples, time_step, window_mask,
+    GENERIC_METRICS,
+    MetricFn,
+    MetricParams,
+    Trajectory,
+    rms,
+    step_samples,
+    time_step,
 )
 
 

@@ -27,13 +27,19 @@ from .config import ExperimentConfig, experiment_kinds, load_config, run_metrics
 from .metric_common import MetricParams
 from .metrics import compute_metrics, env_metric_kind, env_plant, metric_conventions, with_kind
 from .policies import (
-    PolicySpec, build_policy, inapplicable_reason, make_model, policy_class, unavailable_reason,
+    PolicySpec,
+    build_policy,
+    inapplicable_reason,
+    make_model,
+    policy_class,
+    unavailable_reason,
 )
 
 Log = Callable[[str], None]
 
 
-def _default_log(msg: str) -> None:
+def default_log(msg: str) -> None:
+    """Write a harness message to stderr without breaking the progress bars."""
     from tqdm import tqdm
 
     tqdm.write(msg, file=sys.stderr)
@@ -145,7 +151,7 @@ def metric_params_for(task: Any, ss_window: Optional[Sequence[float]] = None, fa
                         failure_hold_s=failure_hold_s), reached
 
 
-def plan(config: ExperimentConfig, log: Log = _default_log, envs: Optional[EnvCache] = None) -> Plan:
+def plan(config: ExperimentConfig, log: Log = default_log, envs: Optional[EnvCache] = None) -> Plan:
     """Expand the sweeps into runs, validating every env setup (raises :class:`ConfigError`).
 
     A policy whose module cannot be imported yet is skipped (recorded with the reason), as is a
@@ -399,7 +405,7 @@ def _load_or_reuse(spec: RunSpec, run_dir: Path, force: bool) -> Optional[dict[s
 
 def run_experiment(config: Union[ExperimentConfig, str, Path], out_dir: Union[str, Path], *, force: bool = False,
                    keep_going: bool = False, progress: bool = True, plots: bool = True,
-                   log: Log = _default_log) -> ExperimentResult:
+                   log: Log = default_log) -> ExperimentResult:
     """Run (or resume) every run of ``config`` and write results, summary and plots under ``out_dir``.
 
     Args:
@@ -484,7 +490,7 @@ def default_benchmark_config() -> Path:
 
 def run_benchmark(out_dir: Optional[Union[str, Path]] = None, config: Optional[Union[str, Path]] = None, *,
                   quick: bool = False, force: bool = False, progress: bool = True,
-                  log: Log = _default_log) -> ExperimentResult:
+                  log: Log = default_log) -> ExperimentResult:
     """Run the paper-controller benchmark (``configs/benchmark.yaml``) and write its report.
 
     ``quick`` applies each sweep's ``quick`` overrides (shorter episodes). Runs that raise are
@@ -501,7 +507,7 @@ def run_benchmark(out_dir: Optional[Union[str, Path]] = None, config: Optional[U
 def evaluate(envs: Any, policies: Any, out_dir: Union[str, Path], *, subjects: Any = None, tasks: Any = None,
              seeds: Any = 0, model_subjects: Any = None, env_kwargs: Optional[Mapping[str, Any]] = None,
              ss_window: Optional[Sequence[float]] = None, name: str = "evaluate", force: bool = False,
-             keep_going: bool = False, progress: bool = True, plots: bool = True, log: Log = _default_log,
+             keep_going: bool = False, progress: bool = True, plots: bool = True, log: Log = default_log,
              **experiment: Any) -> ExperimentResult:
     """Evaluate ``policies x envs x subjects x tasks x seeds x model_subjects`` (each a value or a list).
 

@@ -1,0 +1,107 @@
+"""Our values for the rows of a ``paper`` section and the acceptance checks on them.
+
+Values: per subject, the mean over seeds; the headline ("mean") is the mean over subjects of
+those means. A ratio row divides per subject and averages the ratios.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Callable, Mapping, Optional, Sequence
+
+import numpy as np
+
+from .metric_common import MetricParams
+from .metrics import compute_metrics, env_metric_kind
+from .paper import DERIVED_METRICS, OPERATORS, PaperRow, PaperSection
+from .report import format_value
+
+
+def _row_matches(row: PaperRow, record: Mapping[str, Any]) -> bool:
+    spec = record["spec"]
+    return (spec["sweep"] in row.sweeps and spec["policy"]["label"] == row.policy
+            and record.get("model_subject") in row.model_subject_ids)
+
+
+def derived_values(section: PaperSection, record: Mapping[str, Any],
+                   trajectory: Callable[[], Mapping[str, Any]]) -> dict[str, Any]:
+    """The window and :data:`DERIVED_METRICS` values the section's rows need from one run.
+
+    ``trajectory`` loads the run's stored trajectory (called at most once, only if needed).
+    """
+    rows = [r for r in section.rows if r.metric is not None and _row_matches(r, record)
+            and (r.window is not None or r.metric in DERIVED_METRICS)]
+    if not rows:
+        return {}
+    traj = trajectory()
+    out: dict[str, Any] = {}
+    for row in rows:
+        if row.window is not None:
+            params = dict(record["metric_params"])
+            params["ss_window"] = row.window
+            kind = record.get("metric_kind") or env_metric_kind(record["spec"]["env"])
+            out[row.key] = compute_metrics(traj, MetricParams(**params), [row.metric], kind=kind)[row.metric]
+        else:
+            modes = [str(m) for m in np.asarray(traj.get("stats__modes", []))]
+            times = [float(t) for t in np.asarray(traj.get("stats__switch_times", []), dtype=float)]
+            out["switches_to_motor"] = modes.count("motor")
+            out["switches_to_fes"] = modes.count("fes")
+            out["switch_log"] = "; ".join(f"to {m} at {t:.2f} s" for m, t in zip(modes, times)) or "no switch"
+    return out
+
+
+def row_values(row: PaperRow, records: Sequence[Mapping[str, Any]],
+               derived: Mapping[str, Mapping[str, Any]]) -> dict[str, list[Any]]:
+    """Subject id -> the row's value of each matching run (one per seed), in record order."""
+    out: dict[str, list[Any]] = {}
+    for rec in records:
+        if not _row_matches(row, rec):
+            continue
+        values = {**rec.get("metrics", {}), **derived.get(rec["run_id"], {})}
+        out.setdefault(rec["subject"], []).append(values.get(row.key))
+    return out
+
+
+def numbers(values: Sequence[Any]) -> list[float]:
+    """The finite numbers among ``values`` (booleans and ``None`` left out)."""
+    return [float(v) for v in values
+            if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)]
+
+
+def subject_means(row: PaperRow, rows_by_id: Mapping[str, PaperRow], records: Sequence[Mapping[str, Any]],
+                  derived: Mapping[str, Mapping[str, Any]]) -> dict[str, Optional[float]]:
+    """Subject id -> mean over seeds of the row's value (a ratio row: ratio of its rows' means)."""
+    if row.ratio is not None:
+        num, den = (subject_means(rows_by_id[r], rows_by_id, records, derived) for r in row.ratio)
+        return {s: (num[s] / den[s] if num.get(s) is not None and den.get(s) not in (None, 0.0) else None)
+                for s in num if s in den}
+    out: dict[str, Optional[float]] = {}
+    for subject, values in row_values(row, records, derived).items():
+        nums = numbers(values)
+        out[subject] = float(np.mean(nums)) if nums else None
+    return out
+
+
+def mean_of(values: Sequence[Optional[float]]) -> Optional[float]:
+    """Mean of the finite numbers among ``values`` (``None`` if there are none)."""
+    nums = numbers(list(values))
+    return float(np.mean(nums)) if nums else None
+
+
+def check_acceptance(row: PaperRow, means: Mapping[str, Optional[float]]) -> tuple[Optional[bool], str]:
+    """``(passed, text)`` of the row's acceptance claim on our per-subject means (``None``: no data)."""
+    acc = row.acceptance
+    if acc is None:
+        return None, ""
+    subjects = list(acc.subjects) or sorted(means)
+    values = {s: means.get(s) for s in subjects}
+    missing = [s for s, v in values.items() if v is None]
+    if not subjects or missing:
+        return None, f"{acc.describe()}: no value for {missing or 'any subject'}"
+    failed = [s for s, v in values.items() if not OPERATORS[acc.op](v, acc.value)]
+    detail = ", ".join(f"{s} {format_value(v)}" for s, v in values.items())
+    return not failed, f"{acc.describe()} on {', '.join(subjects)}: {detail}"
+
+
+
+__all__ = ["check_acceptance", "derived_values", "mean_of", "numbers", "row_values", "subject_means"]
