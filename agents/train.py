@@ -230,7 +230,7 @@ def evaluate(model: BaseAlgorithm, venv: VecEnv, seed: int) -> dict[str, Any]:
     """
     adapter = _unwrap_adapter(venv)
     kind = env_metric_kind(adapter.env_id)
-    params, _ = metric_params_for(adapter.native.config.task_obj)
+    params, _ = metric_params_for(adapter.native.config.task_obj, float(adapter.native.config.dt))
     names = headline_metrics(kind)
     trajs, totals = evaluation_trajectories(model, venv, seed)
     per = [compute_metrics(t, params, names, kind=kind) for t in trajs]

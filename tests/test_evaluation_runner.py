@@ -276,3 +276,18 @@ def test_model_based_policies_get_a_model_of_the_requested_subject(tmp_path, mon
     assert sorted(r["model_subject"] or "same" for r in res.records if r["spec"]["policy"]["label"] == "motor_only") \
         == ["kirsch2016/P3", "same"]
     assert sorted(seen) == sorted([(SCI, 5.0, SCI), ("kirsch2016/P3", 5.0, SCI)])
+
+
+def test_metric_params_state_the_window_evaluated_and_an_empty_window_gives_no_samples():
+    import math
+
+    from fes_gym.evaluation.runner import metric_params_for
+    from fes_gym.tasks import make_cycle_task
+
+    full, reached = metric_params_for(make_cycle_task("cycle_power"), 0.002)
+    assert full.ss_window == (20.0, 180.0) and reached
+    clipped, _ = metric_params_for(make_cycle_task("cycle_power"), 0.002, ss_window=(5.0, 500.0))
+    assert clipped.ss_window == (5.0, 180.0)
+    short = make_cycle_task("cycle_power", duration=10.0)  # the task cuts its window to [10, 10]
+    params, reached = metric_params_for(short, 0.002)
+    assert not reached and params.ss_window == (10.002, math.inf)

@@ -10,6 +10,7 @@ writes the experiment's results, plots and summary.
 from __future__ import annotations
 
 import json
+import math
 import random
 import sys
 import time
@@ -134,19 +135,23 @@ def _subject_id(subject: Any) -> str:
     return str(getattr(subject, "id", subject))
 
 
-def metric_params_for(task: Any, ss_window: Optional[Sequence[float]] = None, failure_bound_deg: float = 5.0,
-                      failure_hold_s: float = 2.0) -> tuple[MetricParams, bool]:
-    """The metric parameters of an episode of ``task``, and whether its steady-state window is reached.
+def metric_params_for(task: Any, dt: float, ss_window: Optional[Sequence[float]] = None,
+                      failure_bound_deg: float = 5.0, failure_hold_s: float = 2.0) -> tuple[MetricParams, bool]:
+    """The metric parameters of an episode of ``task`` (control period ``dt``), and whether its
+    steady-state window is reached.
 
     The window is ``ss_window`` (default: the task's), its end clipped to the episode's duration
     so that the window actually evaluated is stated; a window starting at or after the end is kept
-    as given (its window metrics are then ``None``).
+    as given, and an empty one (a task whose window was cut to a shorter episode) becomes
+    ``[duration + dt, inf)``: no sample lies in either, so the window metrics are ``None``.
     """
-    start, end = ss_window or tuple(getattr(task, "ss_window", (0.0, float("inf"))))
+    start, end = ss_window or tuple(getattr(task, "ss_window", (0.0, math.inf)))
     duration = float(getattr(task, "duration", end))
     reached = start < duration
     if reached:
         end = min(end, duration)
+    elif not end > start:
+        start, end = max(start, duration) + dt, math.inf
     return MetricParams(ss_window=(start, end), failure_bound_deg=failure_bound_deg,
                         failure_hold_s=failure_hold_s), reached
 
@@ -186,8 +191,8 @@ def plan(config: ExperimentConfig, log: Log = default_log, envs: Optional[EnvCac
                     env.reset(seed=0)
                     desc = env.unwrapped.description
                     task_obj = desc.task
-                    params, reached = metric_params_for(task_obj, sw.ss_window, sw.failure_bound_deg,
-                                                        sw.failure_hold_s)
+                    params, reached = metric_params_for(task_obj, float(desc.dt), sw.ss_window,
+                                                        sw.failure_bound_deg, sw.failure_hold_s)
                     if not reached:
                         log(f"[fes-gym] {where}: steady-state window {list(params.ss_window)} s lies beyond the "
                             f"{float(getattr(task_obj, 'duration', 0.0)):g} s episode of "
