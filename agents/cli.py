@@ -22,7 +22,9 @@ def add_train_parser(subparsers: Any) -> argparse.ArgumentParser:
         description="Train an SB3 agent on a fes-gym env (configs/agents/*.yaml). Writes model.zip, "
                     "vecnormalize.pkl, config.yaml, progress.csv, eval.csv, training_curves.png and "
                     "train_info.json to --out.")
-    p.add_argument("--config", required=True, type=Path, help="training config (YAML)")
+    p.add_argument("--config", required=True, type=Path,
+                   help="training config (YAML); a relative path missing here is looked up in the fes-gym "
+                        "source tree (configs/agents/...)")
     p.add_argument("--out", type=Path, default=None,
                    help="output folder (default: runs/<config name>-seed<seed>)")
     p.add_argument("--seed", type=int, default=None, help="override the config's seed")
@@ -35,13 +37,24 @@ def add_train_parser(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
+SOURCE_TREE = Path(__file__).resolve().parents[1]
+"""The fes-gym source tree (its ``configs/`` ship with it)."""
+
+
+def config_path(path: Path) -> Path:
+    """``path`` if it exists, else the same relative path in the fes-gym source tree (when it is there)."""
+    if path.is_file() or path.is_absolute() or not (SOURCE_TREE / path).is_file():
+        return path
+    return SOURCE_TREE / path
+
+
 def train_main(args: argparse.Namespace) -> int:
     """Run ``fes-gym train`` for parsed ``args``; returns the exit status."""
     from .config import load_config
     from .train import train
 
     try:
-        cfg = load_config(args.config)
+        cfg = load_config(config_path(args.config))
         seed = cfg.seed if args.seed is None else args.seed
         out = args.out or Path("runs") / f"{args.config.stem}-seed{seed}"
         result = train(cfg, out, seed=args.seed, n_timesteps=args.n_timesteps, resume=args.resume,

@@ -215,9 +215,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("reproduce", help="the dissertations' knee and cycling experiments beside their numbers (REPRODUCTION.md)")
     p.add_argument("--only", nargs="+", metavar="NAME",
                    help="experiments to run (config file stems); the report still covers all, from stored runs")
-    p.add_argument("--out", help="results folder (default: results/reproduce)")
-    p.add_argument("--configs", help="folder of reproduce configs (default: configs/reproduce; the report then "
-                                     "goes to the repository root too)")
+    p.add_argument("--out", help="results folder, where REPRODUCTION.md is written (default: results/reproduce, "
+                                 "and then also the git checkout's REPRODUCTION.md)")
+    p.add_argument("--configs", help="folder of reproduce configs (default: configs/reproduce)")
     _common(p)
     p.set_defaults(func=cmd_reproduce)
     _add_provided_subcommands(sub)

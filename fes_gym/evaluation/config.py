@@ -57,6 +57,7 @@ import yaml
 
 from ..errors import ConfigError
 from ..registry import load_entry, plant, plant_of_env
+from .config_paths import repository_root, resolve_config_paths
 from .metrics import check_metric_names, env_metric_kind, headline_metrics, metric_table
 from .paper import PaperSection, parse_paper_section
 from .policies import PolicySpec, parse_policy_spec
@@ -369,7 +370,7 @@ def config_from_mapping(data: Mapping[str, Any], where: str = "config") -> Exper
 
 
 def load_config(path: Union[str, Path]) -> ExperimentConfig:
-    """Read and validate a YAML experiment file."""
+    """Read and validate a YAML experiment file (relative paths: :mod:`.config_paths`)."""
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"config file {path} does not exist")
@@ -379,7 +380,7 @@ def load_config(path: Union[str, Path]) -> ExperimentConfig:
         raise ConfigError(f"config file {path}: not valid YAML: {exc}") from exc
     if data is None:
         raise ConfigError(f"config file {path} is empty")
-    return config_from_mapping(data, where=f"config {path.name}")
+    return config_from_mapping(resolve_config_paths(data, repository_root(path)), where=f"config {path.name}")
 
 
 def _seq(value: Any) -> list:

@@ -87,8 +87,9 @@ def run_reproduction(out_dir: Union[str, Path, None] = None, *, configs: Union[s
             of the others (runs that are missing are listed as such).
         force: rerun finished runs.
         progress, plots: as for :func:`~fes_gym.evaluation.run_experiment`.
-        report_paths: where to write the report besides ``out_dir/REPRODUCTION.md`` (default: the
-            repository root, the parent of ``configs/``, when ``configs`` is the default folder).
+        report_paths: where to write the report besides ``out_dir/REPRODUCTION.md``. Default: nowhere
+            else when ``out_dir`` is given; otherwise, with the default ``configs`` of a git checkout,
+            also the checkout's ``REPRODUCTION.md`` (an installed package's tree is never written).
         log: skip and failure messages (stderr by default).
 
     Runs that raise are recorded as failed (the report says so) rather than stopping the others.
@@ -119,7 +120,7 @@ def run_reproduction(out_dir: Union[str, Path, None] = None, *, configs: Union[s
     targets = [out / REPORT_FILE]
     if report_paths is not None:
         targets += [Path(p) for p in report_paths]
-    elif configs is None:
+    elif configs is None and out_dir is None and (config_dir.resolve().parents[1] / ".git").exists():
         targets.append(config_dir.resolve().parents[1] / REPORT_FILE)
     text = render_reproduction(reports, results_dir=_display_path(out)) + "\n"
     for target in dict.fromkeys(targets):

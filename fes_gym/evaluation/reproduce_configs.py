@@ -9,15 +9,15 @@ for example) are resolved against the working directory, else the repository roo
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping, Sequence, Union
+from typing import Mapping, Union
 
 import yaml
 
 from ..errors import ConfigError
 from .config import ExperimentConfig, config_from_mapping
+from .config_paths import repository_root, resolve_config_paths
 
 REPRODUCE_DIR = "configs/reproduce"
 REPORT_FILE = "REPRODUCTION.md"
@@ -111,41 +111,6 @@ def reproduction_configs(directory: Union[str, Path, None] = None) -> dict[str, 
     return out
 
 
-def _repository_root(path: Path) -> Path:
-    """The folder holding ``configs/`` above a config file (else the file's grandparent)."""
-    resolved = path.resolve()
-    for parent in resolved.parents:
-        if parent.name == "configs":
-            return parent.parent
-    return resolved.parents[2] if len(resolved.parents) > 2 else resolved.parent
-
-
-def _resolve_paths(data: Any, root: Path) -> Any:
-    """Subject-file paths of the sweeps and rows, relative to the working directory else to ``root``."""
-    from ..subjects import list_subjects
-
-    registered = set(list_subjects())
-
-    def fix(value: Any) -> Any:
-        if (isinstance(value, str) and value not in registered and Path(value).suffix in (".yaml", ".yml", ".json")
-                and not Path(value).is_absolute() and not Path(value).is_file() and (root / value).is_file()):
-            return os.path.relpath(root / value)
-        return value
-
-    def fix_keys(items: Any, keys: Sequence[str]) -> None:
-        for item in items if isinstance(items, list) else []:
-            for key in keys if isinstance(item, dict) else ():
-                if isinstance(item.get(key), list):
-                    item[key] = [fix(v) for v in item[key]]
-                elif key in item:
-                    item[key] = fix(item[key])
-
-    fix_keys(data.get("sweeps"), ("subjects", "model_subjects"))
-    paper = data.get("paper")
-    fix_keys(paper.get("rows") if isinstance(paper, Mapping) else None, ("model_subject",))
-    return data
-
-
 def load_reproduction(path: Union[str, Path]) -> ExperimentConfig:
     """Read a reproduce config (an experiment config that must have a ``paper`` section)."""
     path = Path(path)
@@ -156,7 +121,7 @@ def load_reproduction(path: Union[str, Path]) -> ExperimentConfig:
     if not isinstance(data, Mapping) or "paper" not in data:
         raise ConfigError(f"config {path.name}: a reproduce config needs a 'paper' section (see "
                           "fes_gym.evaluation.paper)")
-    cfg = config_from_mapping(_resolve_paths(data, _repository_root(path)), where=f"config {path.name}")
+    cfg = config_from_mapping(resolve_config_paths(data, repository_root(path)), where=f"config {path.name}")
     if cfg.name != path.stem:
         raise ConfigError(f"config {path.name}: name must equal the file stem {path.stem!r} (the results folder), "
                           f"got {cfg.name!r}")

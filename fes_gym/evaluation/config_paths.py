@@ -1,0 +1,79 @@
+"""Relative paths in experiment configs: resolved against the working directory, else the config's
+repository root, so that shipped configs (``configs/benchmark.yaml`` naming ``models/...``) run from
+any folder.
+
+The root of a config file is the folder holding the ``configs/`` folder above it (else the file's
+grandparent). Subject files (``subjects``, ``model_subjects``, a ``paper`` row's ``model_subject``)
+and the paths of prefixed policy specs (``ppo:models/...``) that do not exist relative to the
+working directory but do under the root are rewritten relative to the working directory; a
+rewritten policy keeps its original spec as its label, so results are named as before.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+SUBJECT_SUFFIXES = (".yaml", ".yml", ".json")
+
+
+def repository_root(path: Path) -> Path:
+    """The folder holding ``configs/`` above a config file (else the file's grandparent)."""
+    resolved = Path(path).resolve()
+    for parent in resolved.parents:
+        if parent.name == "configs":
+            return parent.parent
+    return resolved.parents[2] if len(resolved.parents) > 2 else resolved.parent
+
+
+def _moved(value: str, root: Path) -> Any:
+    """``value`` relative to the working directory if only ``root / value`` exists, else ``None``."""
+    path = Path(value)
+    if path.is_absolute() or path.exists() or not (root / value).exists():
+        return None
+    return os.path.relpath(root / value)
+
+
+def resolve_config_paths(data: Any, root: Path) -> Any:
+    """``data`` (a parsed experiment config, changed in place) with its relative paths resolved."""
+    from ..subjects import list_subjects
+
+    if not isinstance(data, Mapping):
+        return data
+    registered = set(list_subjects())
+
+    def subject(value: Any) -> Any:
+        if isinstance(value, str) and value not in registered and Path(value).suffix in SUBJECT_SUFFIXES:
+            return _moved(value, root) or value
+        return value
+
+    def fix_keys(items: Any, keys: Sequence[str]) -> None:
+        for item in items if isinstance(items, list) else []:
+            for key in keys if isinstance(item, dict) else ():
+                if isinstance(item.get(key), list):
+                    item[key] = [subject(v) for v in item[key]]
+                elif key in item:
+                    item[key] = subject(item[key])
+
+    def policy(spec: Any) -> Any:
+        name = spec.get("name") if isinstance(spec, dict) else spec
+        if not isinstance(name, str) or ":" not in name:
+            return spec
+        prefix, _, arg = name.partition(":")
+        moved = _moved(arg, root)
+        if moved is None:
+            return spec
+        out = dict(spec) if isinstance(spec, dict) else {}
+        out.setdefault("label", name)
+        out["name"] = f"{prefix}:{moved}"
+        return out
+
+    sweeps = data.get("sweeps")
+    fix_keys(sweeps, ("subjects", "model_subjects"))
+    for sweep in sweeps if isinstance(sweeps, list) else []:
+        if isinstance(sweep, dict) and isinstance(sweep.get("policies"), list):
+            sweep["policies"] = [policy(p) for p in sweep["policies"]]
+    paper = data.get("paper")
+    fix_keys(paper.get("rows") if isinstance(paper, Mapping) else None, ("model_subject",))
+    return data
