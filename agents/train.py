@@ -1,4 +1,4 @@
-"""Train an SB3 agent on a knee or cycle env from a :mod:`agents.config` YAML file.
+"""Train an SB3 agent on a registered fes-gym env from a :mod:`agents.config` YAML file.
 
 Output folder (``out_dir``):
 
@@ -203,12 +203,13 @@ def evaluation_trajectories(model: BaseAlgorithm, venv: VecEnv, seed: int) -> tu
         adapter.env_steps = []
     live = np.array(live_steps)
     dt = float(adapter.native.config.dt)
+    stacked = {k: np.stack([step[k] for step in steps]) for k in first if all(k in step for step in steps)}
+    reward = np.stack(rewards)
     trajs = []
     for j in range(n):
-        rows = np.flatnonzero(live[:, j])
-        traj: dict[str, Any] = {k: np.concatenate([v[j][None], np.array([steps[r][k][j] for r in rows])])
-                                for k, v in first.items()}
-        traj.update(reward=np.array([rewards[r][j] for r in rows]), dt=dt, terminated=bool(terminated[j]))
+        rows = live[:, j]
+        traj: dict[str, Any] = {k: np.concatenate([first[k][j][None], v[rows, j]]) for k, v in stacked.items()}
+        traj.update(reward=reward[rows, j], dt=dt, terminated=bool(terminated[j]))
         trajs.append(traj)
     totals = {"mean_reward": float(ret.mean()),
               "fes_share_commanded": float(share.sum() / share_cnt.sum()) if share_cnt.sum() > 0 else math.nan,

@@ -16,7 +16,7 @@ from fes_gym.evaluation import config_from_mapping, load_config, plan, run_exper
 from fes_gym.evaluation import policies
 from fes_gym.evaluation.metrics import env_metric_kind
 from fes_gym.evaluation.reproduce import (
-    PARTS, ExperimentReport, check_acceptance, load_reproduction, render_reproduction, reproduce_configs,
+    PARTS, ExperimentReport, check_acceptance, load_reproduction, render_reproduction,
     reproduction_configs, subject_means,
 )
 from fes_gym.subjects import load_subject
@@ -44,7 +44,7 @@ def test_the_cousin_configs_are_the_second_part_and_names_are_unique_across_part
     parts = reproduction_configs(CONFIGS)
     cousin = {name for name, (part, _) in parts.items() if part == "cousin2019"}
     assert cousin == EXPECTED
-    assert set(reproduce_configs(CONFIGS)) == {n for n, (p, _) in parts.items() if p == "kirsch2016"}
+    assert {f.stem for f in CONFIGS.glob("*.yaml")} == {n for n, (p, _) in parts.items() if p == "kirsch2016"}
     assert [p.key for p in PARTS] == ["kirsch2016", "cousin2019"]
 
 

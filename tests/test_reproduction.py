@@ -19,7 +19,7 @@ from fes_gym.errors import ConfigError
 from fes_gym.evaluation import config_from_mapping, plan, run_experiment
 from fes_gym.evaluation import policies
 from fes_gym.evaluation.reproduce import (
-    ExperimentReport, derived_values, load_reproduction, render_reproduction, reproduce_configs, subject_means,
+    ExperimentReport, derived_values, load_reproduction, render_reproduction, reproduction_configs, subject_means,
 )
 from fes_gym.subjects import load_subject
 from fes_gym.tasks import KNEE_TASKS, list_tasks
@@ -29,6 +29,11 @@ CONFIGS = REPO / "configs" / "reproduce"
 HYBRID = "fes_gym/KneeHybrid-v0"
 EXPECTED = {"ch3_sinusoid_30s", "ch3_sinusoid_120s", "ch4_step", "ch4_setpoints", "ch4_disturbance",
             "ch4_load_60s", "ch5_sinusoid", "ch6_step", "mismatch"}
+
+
+def knee_configs():
+    """The knee part's configs: experiment name -> file."""
+    return {name: path for name, (part, path) in reproduction_configs(CONFIGS).items() if part == "kirsch2016"}
 
 
 def quiet(msg):
@@ -43,7 +48,7 @@ def no_prefix_providers(monkeypatch):
 
 # --- the configs ------------------------------------------------------------------------------------
 def test_every_reproduce_config_validates_and_plans_with_known_policies_tasks_and_subjects():
-    files = reproduce_configs(CONFIGS)
+    files = knee_configs()
     assert set(files) == EXPECTED
     for name, path in files.items():
         cfg = load_reproduction(path)
@@ -80,7 +85,7 @@ def test_loaded_model_subjects_are_the_task_load_added_to_each_participant():
 def test_the_committed_report_has_a_section_for_every_config():
     """Adding or renaming a reproduce config without running `fes-gym reproduce` is caught here."""
     text = (REPO / "REPRODUCTION.md").read_text()
-    for path in reproduce_configs(CONFIGS).values():
+    for path in knee_configs().values():
         assert f"## {load_reproduction(path).paper.title}" in text, path.name
 
 

@@ -28,14 +28,7 @@ import numpy as np
 
 from ..units import DEG_PER_RAD, RAD_S_PER_RPM
 from .metric_common import (
-    GENERIC_METRICS,
-    MetricFn,
-    MetricParams,
-    Trajectory,
-    rms,
-    step_samples,
-    time_step,
-    window_mask,
+    GENERIC_METRICS, MetricFn, MetricParams, Trajectory, rms, step_samples, time_step, window_mask,
 )
 
 TWO_REVOLUTIONS = 4.0 * math.pi  # rad: the averaging window of Table 3-2's power errors

@@ -11,15 +11,7 @@ from typing import Optional
 import numpy as np
 
 from ..units import DEG_PER_RAD
-from .metric_common import (
-    GENERIC_METRICS,
-    MetricFn,
-    MetricParams,
-    Trajectory,
-    rms,
-    step_samples,
-    time_step,
-)
+from .metric_common import GENERIC_METRICS, MetricFn, MetricParams, Trajectory, rms, step_samples, time_step
 
 
 def _error(traj: Trajectory) -> np.ndarray:

@@ -24,13 +24,7 @@ from . import results as rs
 from .acceptance import check_acceptance, derived_values, row_values, subject_means
 from .paper import DERIVED_METRICS, PaperRow, PaperSection, parse_paper_section
 from .reproduce_configs import (
-    PARTS,
-    REPORT_FILE,
-    ReproductionPart,
-    default_reproduce_dir,
-    load_reproduction,
-    reproduce_configs,
-    reproduction_configs,
+    PARTS, REPORT_FILE, ReproductionPart, default_reproduce_dir, load_reproduction, reproduction_configs,
 )
 from .reproduce_report import ExperimentReport, render_experiment, render_reproduction
 from .runner import default_log, plan, run_experiment
@@ -145,6 +139,6 @@ def _display_path(path: Path) -> str:
 __all__ = [
     "DERIVED_METRICS", "PARTS", "ExperimentReport", "PaperRow", "PaperSection", "ReproductionPart",
     "ReproductionResult", "check_acceptance", "default_reproduce_dir", "derived_values", "load_reproduction",
-    "parse_paper_section", "render_experiment", "render_reproduction", "reproduce_configs", "reproduction_configs",
+    "parse_paper_section", "render_experiment", "render_reproduction", "reproduction_configs",
     "row_values", "run_reproduction", "subject_means",
 ]

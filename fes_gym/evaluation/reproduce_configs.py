@@ -79,18 +79,6 @@ def default_reproduce_dir() -> Path:
     raise ConfigError(f"no {REPRODUCE_DIR} in {Path.cwd()} or the fes-gym source tree; pass --configs DIR")
 
 
-def reproduce_configs(directory: Union[str, Path, None] = None) -> dict[str, Path]:
-    """Experiment name (file stem) -> config file of every ``*.yaml`` in ``directory``, sorted.
-
-    Only the folder itself (the knee part); :func:`reproduction_configs` adds the other parts.
-    """
-    directory = Path(directory) if directory is not None else default_reproduce_dir()
-    files = sorted(directory.glob("*.yaml"))
-    if not files:
-        raise ConfigError(f"no *.yaml experiment configs in {directory}")
-    return {f.stem: f for f in files}
-
-
 def reproduction_configs(directory: Union[str, Path, None] = None) -> dict[str, tuple[str, Path]]:
     """Experiment name -> ``(part key, config file)`` over every part of :data:`PARTS`.
 
@@ -130,4 +118,4 @@ def load_reproduction(path: Union[str, Path]) -> ExperimentConfig:
 
 
 __all__ = ["PARTS", "REPORT_FILE", "REPRODUCE_DIR", "ReproductionPart", "default_reproduce_dir", "load_reproduction",
-           "reproduce_configs", "reproduction_configs"]
+           "reproduction_configs"]

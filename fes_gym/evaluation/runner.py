@@ -27,14 +27,7 @@ from . import results as rs
 from .config import ExperimentConfig, experiment_kinds, load_config, run_metrics, task_label
 from .metric_common import MetricParams
 from .metrics import compute_metrics, env_metric_kind, env_plant, metric_conventions, with_kind
-from .policies import (
-    PolicySpec,
-    build_policy,
-    inapplicable_reason,
-    make_model,
-    policy_class,
-    unavailable_reason,
-)
+from .policies import PolicySpec, build_policy, inapplicable_reason, make_model, policy_class, unavailable_reason
 
 Log = Callable[[str], None]
 
@@ -398,14 +391,16 @@ def _load_or_reuse(spec: RunSpec, run_dir: Path, force: bool) -> Optional[dict[s
     if record is None or record.get("spec") != spec.sim_spec():
         return None
     params = spec.metric_params.to_dict()
+    kinds = {"plant": env_plant(spec.env_id), "metric_kind": spec.metric_kind}
     if record.get("metric_params") != rs.jsonable(params) or list(record.get("metrics", {})) != list(spec.metrics):
         # Same episode, other metric choices: recompute from the stored trajectory.
         traj = rs.load_trajectory(run_dir)
         record["metric_params"] = params
         record["metrics"] = compute_metrics(traj, spec.metric_params, spec.metrics, kind=spec.metric_kind)
-        rs.write_json(run_dir / rs.RECORD_FILE, record)
-        record = rs.jsonable(record)
-    return record
+        rs.write_json(run_dir / rs.RECORD_FILE, {**record, **kinds})
+    elif any(record.get(k) != v for k, v in kinds.items()):  # stored before runs carried their kinds
+        rs.write_json(run_dir / rs.RECORD_FILE, {**record, **kinds})
+    return rs.jsonable({**record, **kinds})
 
 
 def run_experiment(config: Union[ExperimentConfig, str, Path], out_dir: Union[str, Path], *, force: bool = False,
