@@ -12,7 +12,8 @@ import baselines
 from baselines.base import Policy
 from fes_gym.cli import main
 from fes_gym.errors import ConfigError
-from fes_gym.evaluation import config_from_mapping, plan, run_experiment
+from fes_gym.evaluation import config_from_mapping, load_trajectory, plan, run_experiment
+from fes_gym.evaluation.metrics import trajectory_kind
 
 KNEE, HYBRID, CYCLE = "fes_gym/KneeFES-v0", "fes_gym/KneeHybrid-v0", "fes_gym/Cycle-v0"
 
@@ -71,6 +72,8 @@ def test_in_a_mixed_sweep_the_pairs_that_do_not_apply_are_skipped_with_the_reaso
     assert set(skipped) == {("knee_only", CYCLE), ("needs_motor", KNEE), ("needs_motor", CYCLE)}
     assert "not on 'cycle'" in skipped[("knee_only", CYCLE)] and "needs a motor" in skipped[("needs_motor", KNEE)]
     assert all(r["plant"] == "knee" and r["metric_kind"] == "knee" for r in res.records)
+    stored = load_trajectory(tmp_path / "runs" / res.records[0]["run_id"])  # a reloaded run names its kinds
+    assert str(stored["plant"]) == "knee" and trajectory_kind(stored) == "knee"
 
 
 def test_the_cli_refuses_the_pair_before_any_run(tmp_path, capsys):
