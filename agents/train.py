@@ -454,6 +454,7 @@ def train(config: ConfigLike, out_dir: Union[str, Path], *, seed: Optional[int] 
         venv.save(str(vecnorm_path))
     evaluator.init_callback(model)
     final_eval = evaluator.run()
+    model.logger.close()  # flush progress.csv and release it (an open file warns when collected)
     plot_curves(out)
     info = {
         "command": command if command is not None else shlex.join(sys.argv),
