@@ -51,9 +51,10 @@ def _list_lines(section: str) -> list[str]:
                 f"{' (hybrid only)' if getattr(task, 'hybrid_only', False) else ''}"
                 for record in PLANTS.values() for name, task in load_entry(record.tasks).items()]
     if section == "policies":
-        from baselines import POLICIES, policy_class
-
         from .evaluation.policies import POLICY_PREFIXES, load_prefix_providers
+        from .registry import policy_library
+
+        POLICIES, policy_class = policy_library().POLICIES, policy_library().policy_class
 
         lines = []
         for name in POLICIES:

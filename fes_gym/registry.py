@@ -59,6 +59,9 @@ class PlantRecord:
         make_task: entry point of ``make_task(task, duration) -> task`` (names, tasks, mappings).
         metric_sets: metric kind -> entry point of its metric table (name -> function).
         headline_metrics: metric kind -> entry point of its headline metric names.
+        subject_schema: entry point of ``validate(values, muscle_form, where) -> dict[str, float]``,
+            which checks a subject's parameters for this plant (names, types, ranges, muscle form)
+            and raises ``ValueError`` naming the field and the allowed range.
         model_factory: entry point of ``factory(subject, description, env_kwargs, **kw) -> model``
             for model-based controllers; ``None`` if the plant has none.
         allocator: entry point of the plant's ``agents.allocation_base.AllocationKind`` (config,
@@ -79,6 +82,7 @@ class PlantRecord:
     make_task: str
     metric_sets: Mapping[str, str]
     headline_metrics: Mapping[str, str]
+    subject_schema: str
     model_factory: Optional[str] = None
     allocator: Optional[str] = None
     plots: Optional[str] = None
@@ -91,6 +95,10 @@ class PlantRecord:
                 return v
         raise ConfigError(f"plant {self.name!r} has no env {env_id!r}; its envs: {[v.id for v in self.variants]}")
 
+
+POLICY_LIBRARY = "baselines"
+"""The module of the reference policies (``POLICIES``, ``policy_class``, ``make_policy``). It sits
+above ``fes_gym`` in the layer order, so the harness reaches it by this name (:func:`policy_library`)."""
 
 PLANTS: dict[str, PlantRecord] = {}
 """Registered plants by name."""
@@ -107,6 +115,11 @@ def load_entry(spec: str) -> Any:
     for part in attr.split("."):
         obj = getattr(obj, part)
     return obj
+
+
+def policy_library() -> Any:
+    """The reference-policy module :data:`POLICY_LIBRARY` (imported on first use)."""
+    return import_module(POLICY_LIBRARY)
 
 
 def register_plant(record: PlantRecord) -> PlantRecord:

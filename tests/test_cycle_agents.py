@@ -236,8 +236,10 @@ def _config(**extra) -> dict:
 
 
 def test_config_validation_for_cycle_envs():
+    # the sampler draws riders around cycle bases (plant-aware); knee bases on the cycle are refused
+    assert load_config(_config(domain_randomization={"subjects": {"bases": ["cousin2019/AB"]}}))
     with pytest.raises(ConfigError, match="choice"):
-        load_config(_config(domain_randomization={"subjects": {"bases": ["cousin2019/AB"]}}))
+        load_config(_config(domain_randomization={"subjects": {"bases": ["kirsch2016/P1"]}}))
     with pytest.raises(ConfigError, match="action_repeat"):
         load_config(_config(action_repeat=0))
     with pytest.raises(ConfigError, match="cadence_law"):

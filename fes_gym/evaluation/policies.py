@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Optional
 
 from ..errors import ConfigError
-from ..registry import env_ids, load_entry, plant_of_env
+from ..registry import env_ids, load_entry, plant_of_env, policy_library
 
 PolicyLoader = Callable[..., Any]
 """``loader(arg: str, **config) -> Policy`` for a prefixed spec ``"PREFIX:ARG"`` (``config`` is the
@@ -52,9 +52,7 @@ def register_policy_prefix(prefix: str, loader: PolicyLoader) -> None:
 
 
 def _known_names() -> list[str]:
-    from baselines import POLICIES
-
-    return sorted(POLICIES)
+    return sorted(policy_library().POLICIES)
 
 
 def _allowed_specs() -> str:
@@ -150,9 +148,7 @@ def policy_class(spec: PolicySpec) -> Optional[type]:
     """
     if spec.prefix is not None:
         return None
-    from baselines import policy_class as lookup
-
-    return lookup(spec.name)
+    return policy_library().policy_class(spec.name)
 
 
 def unavailable_reason(spec: PolicySpec) -> Optional[str]:
@@ -207,9 +203,7 @@ def build_policy(spec: PolicySpec) -> Any:
     """A fresh policy instance for one episode."""
     if spec.prefix is not None:
         return _loader_for(spec.prefix)(spec.name.split(":", 1)[1], **spec.config)
-    from baselines import make_policy
-
-    return make_policy(spec.name, **spec.config)
+    return policy_library().make_policy(spec.name, **spec.config)
 
 
 # --- model instances for model-based controllers --------------------------------------------------

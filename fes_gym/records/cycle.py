@@ -21,6 +21,7 @@ RECORD = register_plant(PlantRecord(
                  "split_cycle": "fes_gym.evaluation.cycle_metrics:SPLIT_CYCLE_METRICS"},
     headline_metrics={"cycle": "fes_gym.evaluation.cycle_metrics:CYCLE_HEADLINE_METRICS",
                       "split_cycle": "fes_gym.evaluation.cycle_metrics:SPLIT_CYCLE_HEADLINE_METRICS"},
+    subject_schema="fes_gym.subjects.schema:validate_cycle_subject",
     model_factory="fes_gym.plants.cycle_model:cycle_model",
     allocator="agents.cycle_allocation:CYCLE_ALLOCATION",
     plots="fes_gym.evaluation.cycle_plots:plot_cycle_group",

@@ -17,6 +17,7 @@ RECORD = register_plant(PlantRecord(
     make_task="fes_gym.tasks.knee:make_task",
     metric_sets={"knee": "fes_gym.evaluation.knee_metrics:KNEE_METRICS"},
     headline_metrics={"knee": "fes_gym.evaluation.knee_metrics:KNEE_HEADLINE_METRICS"},
+    subject_schema="fes_gym.subjects.schema:validate_knee_parameters",
     model_factory="fes_gym.plants.knee_model:knee_model",
     allocator="agents.allocation:KNEE_ALLOCATION",
     plots="fes_gym.evaluation.knee_plots:plot_knee_group",

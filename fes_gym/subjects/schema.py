@@ -4,9 +4,11 @@ A subject is data: a mapping of named parameters, each with a value, unit and so
 table, row) or an explicit ``assumed:`` note. :func:`validate_knee_parameters` rejects anything a
 plant could not simulate meaningfully, naming the field and the allowed range.
 
-Two plants are known: ``"knee"`` (seed 000, :func:`validate_knee_parameters`) and ``"cycle"``
-(seed 001 and ``shared/spec/cycle.md``, :func:`validate_cycle_parameters`), whose rider geometry
-is also checked so that the leg chain closes over the whole crank revolution.
+Which parameters a subject needs is its plant's: the plant's registry record names its validator
+(:attr:`fes_gym.registry.PlantRecord.subject_schema`). The built-in ones are here: the knee (seed
+000, :func:`validate_knee_parameters`) and the cycle (seed 001 and ``shared/spec/cycle.md``,
+:func:`validate_cycle_subject`), whose rider geometry is also checked so that the leg chain closes
+over the whole crank revolution.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Mapping
 
 from ..physiology.torque import MUSCLE_FORMS
+from ..registry import PLANTS, load_entry
 
 # Parameters of the knee plant (seed 000, ch. 2/4/6; ch. 5 for the gaussian muscle form).
 KNEE_COMMON = (
@@ -110,7 +113,6 @@ def validate_knee_parameters(values: Mapping[str, Any], muscle_form: str, where:
 
 
 # --- the FES cycle (seed 001 ch. 2, shared/spec/cycle.md sections 2-13) ----------------------------
-PLANTS = ("knee", "cycle")
 CYCLE_MUSCLE_FORMS = ("gaussian_linear",)
 """Cycle muscle family: Gaussian torque-angle and piecewise-linear torque-velocity (spec sec. 7)."""
 
@@ -203,13 +205,22 @@ def validate_cycle_parameters(values: Mapping[str, Any], where: str) -> dict[str
     return out
 
 
+def validate_cycle_subject(values: Mapping[str, Any], muscle_form: str, where: str) -> dict[str, float]:
+    """:func:`validate_cycle_parameters` for a cycle subject of ``muscle_form`` (the registry's
+    ``subject_schema`` of the cycle)."""
+    if muscle_form not in CYCLE_MUSCLE_FORMS:
+        raise ValueError(f"{where}: field 'muscle_form' must be one of {CYCLE_MUSCLE_FORMS} "
+                         f"for plant 'cycle', got {muscle_form!r}")
+    return validate_cycle_parameters(values, where)
+
+
 @dataclass(frozen=True)
 class Subject:
     """A validated parameter set for one plant.
 
     Attributes:
         id: identifier, e.g. ``"kirsch2016/P1"``.
-        plant: the plant the parameters belong to (one of :data:`PLANTS`).
+        plant: the plant the parameters belong to (a registered plant, :data:`fes_gym.registry.PLANTS`).
         muscle_form: torque-length/velocity family: for ``"knee"`` see
             :mod:`fes_gym.physiology.torque`; for ``"cycle"`` one of :data:`CYCLE_MUSCLE_FORMS`.
         values: parameter name -> value (SI units and rad, except currents in mA and pulse
@@ -229,16 +240,10 @@ class Subject:
 
     def __post_init__(self) -> None:
         where = f"subject {self.id!r}"
-        if self.plant == "knee":
-            values = validate_knee_parameters(self.values, self.muscle_form, where)
-        elif self.plant == "cycle":
-            if self.muscle_form not in CYCLE_MUSCLE_FORMS:
-                raise ValueError(f"{where}: field 'muscle_form' must be one of {CYCLE_MUSCLE_FORMS} "
-                                 f"for plant 'cycle', got {self.muscle_form!r}")
-            values = validate_cycle_parameters(self.values, where)
-        else:
-            raise ValueError(f"{where}: field 'plant' must be one of {PLANTS}, got {self.plant!r}")
-        object.__setattr__(self, "values", values)
+        if self.plant not in PLANTS:
+            raise ValueError(f"{where}: field 'plant' must be one of {tuple(PLANTS)}, got {self.plant!r}")
+        validate = load_entry(PLANTS[self.plant].subject_schema)
+        object.__setattr__(self, "values", validate(self.values, self.muscle_form, where))
 
     def __getitem__(self, name: str) -> float:
         return self.values[name]
