@@ -71,8 +71,9 @@ the residual ``tau_res = a[1] * residual_torque`` when ``residual_torque > 0``.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields
-from typing import Any, Mapping, Optional
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -81,10 +82,20 @@ from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.estimation import MuscleObserver
 from fes_gym.physiology import NUMPY
-from fes_gym.validation import check_choice, check_int, check_keys, check_number
 from fes_gym.plants.knee import (
-    ALPHA, FATIGUE_ON, M0, MU_MIN, T_A, T_F, T_R, KneePlant, knee_gain_kernel, make_knee_rhs,
+    ALPHA,
+    FATIGUE_ON,
+    M0,
+    MU_MIN,
+    T_A,
+    T_F,
+    T_R,
+    KneePlant,
+    knee_gain_kernel,
+    make_knee_rhs,
 )
+from fes_gym.validation import check_choice, check_int, check_keys, check_number
+
 from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationKind, AllocationWrapperBase
 
 OUTER_LAWS = ("feedback_linearization", "pd")
@@ -115,16 +126,16 @@ class AllocationConfig:
     """
 
     outer_law: str = "pd"
-    kp: Optional[float] = None
-    kd: Optional[float] = None
-    ki: Optional[float] = None
+    kp: float | None = None
+    kd: float | None = None
+    ki: float | None = None
     integral_limit: float = 20.0
     model_subject: Any = "kirsch2016/SCI"
-    model_K_m: Optional[float] = None
+    model_K_m: float | None = None
     residual_torque: float = 0.0
     lag_compensation: str = "invert"
     initial_fatigue_estimate: float = 1.0
-    torque_scale: Optional[float] = None
+    torque_scale: float | None = None
     observer_substeps: int = 2
 
     def __post_init__(self) -> None:
@@ -142,7 +153,7 @@ class AllocationConfig:
         check_int(self.observer_substeps, "allocation.observer_substeps", 1, 100)
 
     @classmethod
-    def from_mapping(cls, values: Optional[Mapping[str, Any]]) -> "AllocationConfig":
+    def from_mapping(cls, values: Mapping[str, Any] | None) -> AllocationConfig:
         """Build from a YAML mapping; unknown keys raise naming the allowed ones."""
         return cls(**check_keys(values or {}, "allocation", [f.name for f in fields(cls)]))
 
@@ -174,7 +185,7 @@ class TorqueAllocator:
     """
 
     def __init__(self, config: AllocationConfig, description: EnvDescription, num_envs: int = 1,
-                 model: Optional[KneePlant] = None) -> None:
+                 model: KneePlant | None = None) -> None:
         if not description.hybrid:
             raise ConfigError(f"allocation mode needs a motor: {description.env_id} has none "
                               "(use fes_gym/KneeHybrid-v0)")
@@ -239,7 +250,7 @@ class TorqueAllocator:
         return spaces.Box(low, high, dtype=np.float32)
 
     # --- episode ----------------------------------------------------------------------------
-    def start(self, obs: np.ndarray, info: Mapping[str, Any], indices: Optional[np.ndarray] = None) -> np.ndarray:
+    def start(self, obs: np.ndarray, info: Mapping[str, Any], indices: np.ndarray | None = None) -> np.ndarray:
         """Begin episodes at ``indices`` (default all) from the reset's ``(obs, info)``.
 
         ``obs`` and ``info`` cover the whole batch; rows outside ``indices`` are left alone.

@@ -14,8 +14,9 @@ An allocator (batched over ``num_envs``) has ``action_space``, ``observation_spa
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping, Optional, Protocol, cast
+from typing import Any, Protocol, cast
 
 import gymnasium as gym
 import numpy as np
@@ -53,7 +54,7 @@ class AllocationWrapperBase(gym.Wrapper):
     allocator_class: type
     config_class: type
 
-    def __init__(self, env: gym.Env, config: Optional[Any] = None, model: Optional[Any] = None) -> None:
+    def __init__(self, env: gym.Env, config: Any | None = None, model: Any | None = None) -> None:
         super().__init__(env)
         self.allocator = self.allocator_class(config or self.config_class(), _description(env), 1, model)
         self.action_space = self.allocator.action_space
@@ -86,7 +87,7 @@ class AllocationKind:
     allocator_class: Any
     wrapper_class: type[AllocationWrapperBase]
 
-    def config(self, values: Optional[Mapping[str, Any]]) -> Any:
+    def config(self, values: Mapping[str, Any] | None) -> Any:
         """The config from a YAML mapping (unknown keys raise)."""
         return self.config_class.from_mapping(values)
 
@@ -109,7 +110,7 @@ def _checked(config: Any, env_id: str) -> AllocationKind:
     return kind
 
 
-def allocation_config_for(env_id: str, values: Optional[Mapping[str, Any]]) -> Any:
+def allocation_config_for(env_id: str, values: Mapping[str, Any] | None) -> Any:
     """The allocation settings of ``env_id``'s plant from a YAML mapping."""
     return allocation_kind(env_id).config(values)
 

@@ -42,9 +42,10 @@ from __future__ import annotations
 import copy
 import inspect
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping, Optional, Union
+from typing import Any
 
 import numpy as np
 import yaml
@@ -103,7 +104,7 @@ class TrainConfig:
     n_envs: int = 1
     seed: int = 0
     mode: str = "direct"
-    allocation: Optional[AnyAllocationConfig] = None
+    allocation: AnyAllocationConfig | None = None
     action_repeat: int = 1
     env_kwargs: dict = field(default_factory=dict)
     train_env_kwargs: dict = field(default_factory=dict)
@@ -116,7 +117,7 @@ class TrainConfig:
     hyperparams: dict = field(default_factory=dict)
 
     @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> "TrainConfig":
+    def from_mapping(cls, values: Mapping[str, Any]) -> TrainConfig:
         if not isinstance(values, Mapping):
             raise ConfigError(f"a training config is a mapping of keys, got {type(values).__name__}")
         values = copy.deepcopy(dict(values))
@@ -328,7 +329,7 @@ def _policy_kwargs(spec: Any) -> dict:
     return out
 
 
-def load_config(source: Union[str, Path, Mapping[str, Any], TrainConfig]) -> TrainConfig:
+def load_config(source: str | Path | Mapping[str, Any] | TrainConfig) -> TrainConfig:
     """A :class:`TrainConfig` from a YAML path, a mapping or a config (returned as a copy)."""
     if isinstance(source, TrainConfig):
         return copy.deepcopy(source)

@@ -80,9 +80,10 @@ Action in allocation mode: ``Box(-1, 1, (1,))`` (``shares="single"``) or ``(3,)`
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass, fields
-from functools import lru_cache
-from typing import Any, Callable, Mapping, Optional
+from functools import cache
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -92,12 +93,24 @@ from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.estimation import DelayLine, MuscleObserver
 from fes_gym.physiology import NUMPY, ding_inverse, ding_recruitment
-from fes_gym.validation import check_choice, check_int, check_keys, check_number
 from fes_gym.plants.cycle import (
-    B_C, B_E, MU_MIN, MUSCLES, N_PARAMS, PD0, PDT, T_ACT, T_DEACT, T_F, T_R, FATIGUE_ON, CyclePlant,
+    B_C,
+    B_E,
+    FATIGUE_ON,
+    MU_MIN,
+    MUSCLES,
+    N_PARAMS,
+    PD0,
+    PDT,
+    T_ACT,
+    T_DEACT,
+    T_F,
+    T_R,
+    CyclePlant,
     cycle_model,
 )
 from fes_gym.subjects import load_subject
+from fes_gym.validation import check_choice, check_int, check_keys, check_number
 
 from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationKind, AllocationWrapperBase
 
@@ -130,14 +143,14 @@ class CycleAllocationConfig:
     """
 
     cadence_law: str = "inverse_dynamics"
-    kp: Optional[float] = None
-    ki: Optional[float] = None
+    kp: float | None = None
+    ki: float | None = None
     integral_limit: float = 20.0
     shares: str = "single"
     model_subject: Any = None
-    lead_time: Optional[float] = None
+    lead_time: float | None = None
     initial_fatigue_estimate: float = 1.0
-    torque_scale: Optional[float] = None
+    torque_scale: float | None = None
     observer_substeps: int = 1
 
     def __post_init__(self) -> None:
@@ -169,7 +182,7 @@ class CycleAllocationConfig:
         return 1 if self.shares == "single" else len(GROUPS)
 
     @classmethod
-    def from_mapping(cls, values: Optional[Mapping[str, Any]]) -> "CycleAllocationConfig":
+    def from_mapping(cls, values: Mapping[str, Any] | None) -> CycleAllocationConfig:
         """Build from a YAML mapping; unknown keys raise naming the allowed ones."""
         return cls(**check_keys(values or {}, "allocation", [f.name for f in fields(cls)]))
 
@@ -180,7 +193,7 @@ class CycleAllocationConfig:
         return d
 
 
-@lru_cache(maxsize=None)
+@cache
 def _gain_kernel(backend: str) -> Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
     """``kernel(Q (2, N), QD (N,), P_rows (N, N_PARAMS), out (2 * 6 + 4, N))``.
 
@@ -261,7 +274,7 @@ class CycleTorqueAllocator:
     """
 
     def __init__(self, config: CycleAllocationConfig, description: EnvDescription, num_envs: int = 1,
-                 model: Optional[CyclePlant] = None, backend: Optional[str] = None) -> None:
+                 model: CyclePlant | None = None, backend: str | None = None) -> None:
         n_motors = sum(a.kind == "motor" for a in description.actuators)
         if n_motors != 1:
             raise ConfigError(f"cycling allocation mode needs the one crank motor of fes_gym/Cycle-v0; "
@@ -295,9 +308,9 @@ class CycleTorqueAllocator:
         self._pd0, self._pdt, self._r_max = np.ones((_N, n)), np.ones((_N, n)), np.ones((_N, n))
         (self._T_act, self._T_deact, self._T_f, self._T_r, self._mu_min, self._fatigue_on, self._b_e, self._b_c,
          self._lead, self._inertia_max) = (np.ones(n) for _ in range(10))
-        self.models: list[Optional[CyclePlant]] = [None] * n
+        self.models: list[CyclePlant | None] = [None] * n
         """The model of each sub-env's current episode."""
-        self.delay_steps: Optional[int] = None
+        self.delay_steps: int | None = None
         self.a_hat, self.mu_hat = np.zeros((_N, n)), np.ones((_N, n))
         self.error_integral = np.zeros(n)
         self.tau_demand = np.zeros(n)
@@ -308,7 +321,7 @@ class CycleTorqueAllocator:
         """The pulse widths in transit to the muscles (the electromechanical delay)."""
         self.observer = MuscleObserver(self._T_act, self._T_f, self._T_r, self._mu_min, T_deact=self._T_deact,
                                        fatigue_on=self._fatigue_on)
-        self._cache: Optional[tuple[np.ndarray, np.ndarray, np.ndarray]] = None
+        self._cache: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         if self._fixed_model:
             self.set_model(model if model is not None else CyclePlant(config.model_subject))
 
@@ -539,17 +552,17 @@ class FixedShareAllocation(Policy):
     motors = (1,)
     model_based = True  # uses the model given at reset
 
-    def __init__(self, share: Any = 0.0, allocation: Optional[Mapping[str, Any]] = None) -> None:
+    def __init__(self, share: Any = 0.0, allocation: Mapping[str, Any] | None = None) -> None:
         self.config = CycleAllocationConfig.from_mapping(allocation)
         s = np.atleast_1d(np.asarray(share, dtype=float))
         if s.shape != (self.config.n_shares,) or not np.all((s >= 0.0) & (s <= 1.0)):
             raise ConfigError(f"share must be {self.config.n_shares} value(s) in [0, 1] for shares="
                               f"{self.config.shares!r}, got {share!r}")
         self.share = s
-        self.allocator: Optional[CycleTorqueAllocator] = None
+        self.allocator: CycleTorqueAllocator | None = None
         self._limits: dict[str, int] = {}
 
-    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         super().reset(description, model)
         self.allocator = CycleTorqueAllocator(self.config, description, 1, model)
         self._fresh = True

@@ -27,8 +27,9 @@ from __future__ import annotations
 
 import importlib
 import pickle
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping, Optional, Union
+from typing import Any
 
 import numpy as np
 import yaml
@@ -56,7 +57,7 @@ class TrainedPolicy(Policy):
     name = "trained"
     model_based = True  # allocation mode uses the model given at reset (ignored in direct mode)
 
-    def __init__(self, path: Union[str, Path], algo: Optional[str] = None, device: str = "cpu") -> None:
+    def __init__(self, path: str | Path, algo: str | None = None, device: str = "cpu") -> None:
         path = Path(path)
         model_path = path / MODEL_FILE if path.is_dir() else path
         if not model_path.is_file():
@@ -83,17 +84,17 @@ class TrainedPolicy(Policy):
             self.obs_normalizer = normalizer if normalizer.norm_obs else None
         self.env_ids = (self.config.env_id,)
         self.needs_full_state = self.config.env_kwargs.get("observe", "measured") == "full"
-        self.allocator: Optional[Any] = None
+        self.allocator: Any | None = None
         self._fresh = True
         self._step = 0
-        self._held: Optional[np.ndarray] = None
+        self._held: np.ndarray | None = None
         self._counts: dict[str, Any] = {}
 
     @property
     def mode(self) -> str:
         return self.config.mode
 
-    def reset(self, description: Any, model: Optional[Any] = None) -> None:
+    def reset(self, description: Any, model: Any | None = None) -> None:
         super().reset(description, model)
         if description.env_id != self.config.env_id:
             raise ConfigError(f"trained policy for {self.config.env_id} cannot act on {description.env_id}")

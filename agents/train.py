@@ -37,9 +37,10 @@ import shlex
 import subprocess
 import sys
 import time
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping, Optional, Sequence, Union
+from typing import Any
 
 import numpy as np
 import yaml
@@ -60,7 +61,7 @@ from .vec_env import FesSB3VecEnv
 
 MODEL_FILE, VECNORM_FILE, CONFIG_FILE, INFO_FILE = "model.zip", "vecnormalize.pkl", "config.yaml", "train_info.json"
 REPLAY_FILE = "replay_buffer.pkl"
-ConfigLike = Union[str, Path, Mapping[str, Any], TrainConfig]
+ConfigLike = str | Path | Mapping[str, Any] | TrainConfig
 
 
 # --- environments -------------------------------------------------------------------------
@@ -92,7 +93,7 @@ def env_kwargs_for(cfg: TrainConfig) -> dict[str, Any]:
     return kwargs
 
 
-def subject_sampler(cfg: TrainConfig) -> Optional[Union[SubjectSampler, SubjectChoice]]:
+def subject_sampler(cfg: TrainConfig) -> SubjectSampler | SubjectChoice | None:
     args = cfg.domain_randomization["subjects"]
     if args is None:
         return None
@@ -116,7 +117,7 @@ def make_train_venv(cfg: TrainConfig) -> FesSB3VecEnv:
         raise ConfigError(f"env_kwargs: {exc}") from exc
 
 
-def evaluation_subjects(cfg: TrainConfig) -> Optional[list]:
+def evaluation_subjects(cfg: TrainConfig) -> list | None:
     """Held-out subjects of the evaluation, or ``None`` for the env's own fixed subject."""
     ev = cfg.evaluation
     if ev["subjects"] is not None:
@@ -277,7 +278,7 @@ class HeldOutEvalCallback(BaseCallback):
         self.FIELDS = ("timesteps", "mean_reward", *eval_metric_names(_unwrap_adapter(eval_venv).env_id))
         self.best = -math.inf
         self._last = 0
-        self.last_result: Optional[dict] = None
+        self.last_result: dict | None = None
 
     def _on_training_start(self) -> None:
         self._last = self.model.num_timesteps
@@ -340,7 +341,7 @@ def companion_files(model: Path) -> tuple[Path, Path]:
     return model.with_name(f"{tag}{VECNORM_FILE}"), model.with_name(f"{tag}{REPLAY_FILE}")
 
 
-def resume_files(path: Union[str, Path]) -> tuple[Path, Optional[Path], Optional[Path]]:
+def resume_files(path: str | Path) -> tuple[Path, Path | None, Path | None]:
     """Model, normalization and replay-buffer files of an output folder or a saved model zip."""
     path = Path(path)
     model = path / MODEL_FILE if path.is_dir() else path
@@ -365,16 +366,16 @@ class TrainResult:
 
     out_dir: Path
     model_path: Path
-    vecnormalize_path: Optional[Path]
+    vecnormalize_path: Path | None
     timesteps: int
     wall_s: float
     steps_per_s: float
-    evaluation: Optional[dict]
+    evaluation: dict | None
 
 
-def train(config: ConfigLike, out_dir: Union[str, Path], *, seed: Optional[int] = None,
-          n_timesteps: Optional[int] = None, resume: Optional[Union[str, Path]] = None,
-          progress: bool = False, verbose: int = 0, command: Optional[str] = None) -> TrainResult:
+def train(config: ConfigLike, out_dir: str | Path, *, seed: int | None = None,
+          n_timesteps: int | None = None, resume: str | Path | None = None,
+          progress: bool = False, verbose: int = 0, command: str | None = None) -> TrainResult:
     """Train as configured; write the output folder described in the module docstring.
 
     Args:
@@ -514,7 +515,7 @@ def _cpu_count() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 
 
-def _git_state() -> Optional[dict[str, Any]]:
+def _git_state() -> dict[str, Any] | None:
     root = Path(__file__).resolve().parents[1]
     try:
         head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
@@ -534,7 +535,7 @@ def _read_progress(out_dir: Path) -> list[dict[str, str]]:
     return rows
 
 
-def plot_curves(out_dir: Union[str, Path], metric: str) -> Optional[Path]:
+def plot_curves(out_dir: str | Path, metric: str) -> Path | None:
     """``training_curves.png``: training episode return, and the held-out reward and ``metric`` over timesteps.
 
     ``metric`` is a harness metric logged as ``eval/<metric>`` (its name carries its unit).

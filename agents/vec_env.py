@@ -38,7 +38,8 @@ also keeps every env step of the last decision in :attr:`FesSB3VecEnv.env_steps`
 
 from __future__ import annotations
 
-from typing import Any, Optional, Sequence, Union
+from collections.abc import Sequence
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -49,12 +50,12 @@ from fes_gym.errors import ConfigError
 
 from .allocation_base import AnyAllocationConfig, make_allocator
 
-FatigueSpec = Union[None, float, Sequence[float]]
+FatigueSpec = None | float | Sequence[float]
 MAX_ACTION_REPEAT = 1000
 _FATIGUE_STREAM = 0x5EED_FA71  # separates the fatigue draws from the env's own seed stream
 
 
-def parse_initial_fatigue(spec: FatigueSpec, where: str = "initial_fatigue") -> Optional[tuple[float, float]]:
+def parse_initial_fatigue(spec: FatigueSpec, where: str = "initial_fatigue") -> tuple[float, float] | None:
     """``None``, a value ``mu0`` or a range ``[low, high]`` in (0, 1] -> ``(low, high)`` or ``None``."""
     if spec is None:
         return None
@@ -67,7 +68,7 @@ def parse_initial_fatigue(spec: FatigueSpec, where: str = "initial_fatigue") -> 
     return lo, hi
 
 
-def fatigue_rng(seed: Optional[int]) -> np.random.Generator:
+def fatigue_rng(seed: int | None) -> np.random.Generator:
     """Generator of the initial-fatigue draws of an env seeded with ``seed``."""
     return np.random.default_rng(None if seed is None else [int(seed), _FATIGUE_STREAM])
 
@@ -90,9 +91,9 @@ class RandomInitialFatigue(gym.Wrapper):
         if bounds is None:
             raise ConfigError("RandomInitialFatigue needs initial_fatigue (a number or [low, high])")
         self.bounds = bounds
-        self._rng: Optional[np.random.Generator] = None
+        self._rng: np.random.Generator | None = None
 
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
         if seed is not None or self._rng is None:
             self._rng = fatigue_rng(seed)
         options = {"fatigue": draw_fatigue(self._rng, self.bounds), **(options or {})}
@@ -129,9 +130,9 @@ class FesSB3VecEnv(VecEnv):
         action_repeat: env steps per agent decision (module docstring).
     """
 
-    def __init__(self, env_id: str, num_envs: int = 1, env_kwargs: Optional[dict] = None,
-                 allocation: Optional[AnyAllocationConfig] = None, initial_fatigue: FatigueSpec = None,
-                 subjects: Optional[Sequence[Any]] = None, action_repeat: int = 1) -> None:
+    def __init__(self, env_id: str, num_envs: int = 1, env_kwargs: dict | None = None,
+                 allocation: AnyAllocationConfig | None = None, initial_fatigue: FatigueSpec = None,
+                 subjects: Sequence[Any] | None = None, action_repeat: int = 1) -> None:
         native = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
                               **dict(env_kwargs or {})).unwrapped
         if not callable(getattr(native, "reset_at", None)):
@@ -159,7 +160,7 @@ class FesSB3VecEnv(VecEnv):
         self.render_mode = None
         super().__init__(num_envs, obs_space, act_space)
         self._fatigue_rngs = [fatigue_rng(None) for _ in range(num_envs)]
-        self._actions: Optional[np.ndarray] = None
+        self._actions: np.ndarray | None = None
         self.step_info: dict[str, Any] = {}
         self.allocation_info: dict[str, np.ndarray] = {}
         self.record_steps = False
@@ -281,7 +282,7 @@ class ActionRepeat(gym.Wrapper):
         return obs, total, terminated, truncated, info
 
 
-def make_single_env(env_id: str, env_kwargs: Optional[dict] = None, allocation: Optional[AnyAllocationConfig] = None,
+def make_single_env(env_id: str, env_kwargs: dict | None = None, allocation: AnyAllocationConfig | None = None,
                     initial_fatigue: FatigueSpec = None, action_repeat: int = 1) -> gym.Env:
     """The single-env equivalent of one :class:`FesSB3VecEnv` sub-env (for tests and inspection)."""
     from .allocation_base import make_allocation_wrapper

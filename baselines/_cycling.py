@@ -17,7 +17,8 @@ regions) and never ``info["activation"]`` or ``info["fatigue"]``.
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, NamedTuple, Optional, Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -101,7 +102,7 @@ class CycleActionMap(ActionMap):
         n_motors: motors expected (1 coupled, 2 split crank); ``None`` accepts either.
     """
 
-    def __init__(self, actuators: Sequence[Actuator], n_motors: Optional[int] = None) -> None:
+    def __init__(self, actuators: Sequence[Actuator], n_motors: int | None = None) -> None:
         super().__init__(actuators)
         if self.stimulation_index.size != N_MUSCLES:
             raise ConfigError(f"description.actuators: a cycle needs {N_MUSCLES} stimulation channels, "
@@ -141,7 +142,7 @@ class PassiveTorqueFit:
         self.order = int(order)
         self.revolutions = check_number(revolutions, "fit_revolutions", 1.0, 100.0)
         self._k = np.arange(1, self.order + 1, dtype=float)
-        self.coefficients: Optional[np.ndarray] = None
+        self.coefficients: np.ndarray | None = None
         """``[c0, a_1..a_n, b_1..b_n]`` of ``c0 + sum a_k cos(k q) + b_k sin(k q)`` once fitted."""
         self.rms_residual = math.nan
         """RMS of the fit residual over the samples used (N m)."""

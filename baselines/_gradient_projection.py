@@ -42,8 +42,9 @@ to a casadi ``nlpsol`` (single shooting) for comparison of solve time and optima
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Optional, Sequence
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -325,7 +326,7 @@ class GradientProjectionSolver:
     def __init__(self, problem: HorizonProblem, params: Any, u_lb: Any, u_ub: Any, max_iterations: int = 5,
                  tolerance: float = 1e-6, step_init: float = 0.05, step_min: float = 1e-6,
                  step_max: float = 50.0, interval_factor: float = 0.85, adapt_factor: float = 1.5,
-                 interval_tolerance: float = 0.1, input_scale: Optional[Sequence[float]] = None) -> None:
+                 interval_tolerance: float = 0.1, input_scale: Sequence[float] | None = None) -> None:
         if not (isinstance(max_iterations, int) and max_iterations >= 1):
             raise ValueError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
         if not tolerance >= 0:

@@ -54,7 +54,8 @@ ripple. Results against Table 5-1: ``REPRODUCTION.md``, "Cousin ch. 5".
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, Optional, Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -62,8 +63,17 @@ from fes_gym.envs import EnvDescription
 from fes_gym.units import RPM_PER_RAD_S
 from fes_gym.validation import check_number
 
-from .admittance import (AdmittanceFilter, AdmittancePolicy, check_vector, desired_torque, fes_enabled,
-                         robust_cadence_law, sgn, stimulation_regions, task_admittance)
+from .admittance import (
+    AdmittanceFilter,
+    AdmittancePolicy,
+    check_vector,
+    desired_torque,
+    fes_enabled,
+    robust_cadence_law,
+    sgn,
+    stimulation_regions,
+    task_admittance,
+)
 
 GAMMA_CH5 = (0.315, 0.315, 0.105, 0.210, 0.525, 0.525, 0.105, 0.063)
 """``Gamma`` of ch. 5.3.2, ``0.1 diag(3.15, 3.15, 1.05, 2.10, 5.25, 5.25, 1.05, 0.63)``."""
@@ -111,12 +121,12 @@ class AdaptiveAdmittance(AdmittancePolicy):
     name = "adaptive_admittance"
     motors = (2,)
 
-    def __init__(self, B_d: Optional[float] = None, M_d: Optional[float] = None, tau_d: Optional[float] = None,
+    def __init__(self, B_d: float | None = None, M_d: float | None = None, tau_d: float | None = None,
                  k1: float = 4.0, k2: float = 0.1, k3: float = 0.1, k4: float = 0.1, alpha: float = 2.5,
                  k5: float = 10.0, k6: float = 0.001, k7: float = 0.001, k8: float = 0.001, beta: float = 0.2,
                  gamma: Sequence[float] = GAMMA_CH5, adaptation: bool = True,
                  theta_bounds: Sequence[Sequence[float]] = THETA_BOUNDS, B_M: float = 1.0,
-                 k_m: Any = 1.0, pw_max: float = 130.0, b_e: Optional[float] = None) -> None:
+                 k_m: Any = 1.0, pw_max: float = 130.0, b_e: float | None = None) -> None:
         self._check_muscle_config(M_d, tau_d, B_M, k_m, pw_max, b_e)
         self.B_d = None if B_d is None else check_number(B_d, "B_d", 0.0, low_open=True)
         self.k1, self.alpha = check_number(k1, "k1", 0.0, low_open=True), check_number(alpha, "alpha", 0.0, low_open=True)
@@ -126,13 +136,13 @@ class AdaptiveAdmittance(AdmittancePolicy):
         self.gamma = check_vector("gamma", gamma, len(THETA_NAMES))
         self._check_adaptation(adaptation, theta_bounds, len(THETA_NAMES))
 
-    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         super().reset(description, model)
         M_d, B_d, _ = task_admittance(description, self.M_d, self.B_d, 0.0, (2.0, 1.0, 0.0))
         self.filters = (AdmittanceFilter(M_d, B_d, self.dt), AdmittanceFilter(M_d, B_d, self.dt))
         self.theta_hat = [np.zeros(len(THETA_NAMES)), np.zeros(len(THETA_NAMES))]
         self._Gamma = self.gamma if self.adaptation else np.zeros(len(THETA_NAMES))
-        self._offset_L: Optional[float] = None
+        self._offset_L: float | None = None
         self._log: dict[str, list] = {k: [] for k in (
             "time", "cadence_error_rpm_R", "cadence_error_rpm_L", "admitted_cadence_rpm",
             "admitted_cadence_error_rpm_R", "admitted_cadence_error_rpm_L", "motor_current_R",

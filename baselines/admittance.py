@@ -47,7 +47,8 @@ ripple (spec sec. 14) meets the text's soft ``k1 = 6``. Results against Tables 4
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, Optional
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 from scipy.linalg import expm
@@ -99,7 +100,7 @@ def check_bounds(field: str, value: Any, n: int) -> tuple[np.ndarray, np.ndarray
     return arr[:, 0].copy(), arr[:, 1].copy()
 
 
-def resolve_damping(damping: Any) -> Optional[float]:
+def resolve_damping(damping: Any) -> float | None:
     """``B_d`` from a preset name (``low``/``medium``/``high``), an explicit value (N m s/rad) or
     ``None`` (the task's)."""
     if damping is None:
@@ -166,7 +167,7 @@ def stimulation_regions(info: Mapping[str, Any]) -> np.ndarray:
     return np.ones(N_MUSCLES) if sigma is None else np.asarray(sigma, dtype=float)
 
 
-def desired_torque(tau_d: Optional[float], info: Mapping[str, Any], default: float = DEFAULT_TAU_D) -> float:
+def desired_torque(tau_d: float | None, info: Mapping[str, Any], default: float = DEFAULT_TAU_D) -> float:
     """``tau_d``: the configured value, else the task's finite reference, else ``default`` (N m)."""
     if tau_d is not None:
         return tau_d
@@ -174,7 +175,7 @@ def desired_torque(tau_d: Optional[float], info: Mapping[str, Any], default: flo
     return float(ref) if ref is not None and math.isfinite(float(ref)) else default
 
 
-def task_admittance(description: EnvDescription, M_d: Optional[float], B_d: Optional[float], K_d: Optional[float],
+def task_admittance(description: EnvDescription, M_d: float | None, B_d: float | None, K_d: float | None,
                     defaults: tuple[float, float, float]) -> tuple[float, float, float]:
     """``(M_d, B_d, K_d)``: configured values, else the task's ``admittance``, else ``defaults``."""
     task_adm = getattr(getattr(description, "task", None), "admittance", None)
@@ -186,7 +187,7 @@ def task_admittance(description: EnvDescription, M_d: Optional[float], B_d: Opti
     return out[0], out[1], out[2]
 
 
-def motor_constant(b_e: Optional[float], description: EnvDescription) -> float:
+def motor_constant(b_e: float | None, description: EnvDescription) -> float:
     """``b_e`` (N m/A): the configured value, else the env's published ``K_m``, else 0.93."""
     if b_e is not None:
         return b_e
@@ -212,8 +213,8 @@ class AdmittancePolicy(Policy):
 
     plants = ("cycle",)
 
-    def _check_muscle_config(self, M_d: Optional[float], tau_d: Optional[float], B_M: float, k_m: Any,
-                             pw_max: float, b_e: Optional[float]) -> None:
+    def _check_muscle_config(self, M_d: float | None, tau_d: float | None, B_M: float, k_m: Any,
+                             pw_max: float, b_e: float | None) -> None:
         self.M_d = None if M_d is None else check_number(M_d, "M_d", 0.0, low_open=True)
         self.tau_d = None if tau_d is None else check_number(tau_d, "tau_d")
         self.B_M = check_number(B_M, "B_M", 0.0, low_open=True)
@@ -228,7 +229,7 @@ class AdmittancePolicy(Policy):
         if np.any(self.theta_low > 0.0) or np.any(self.theta_high < 0.0):
             raise ConfigError(f"theta_bounds must contain theta_hat(0) = 0 in every entry, got {theta_bounds!r}")
 
-    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         super().reset(description, model)
         n_stim = sum(a.kind == "stimulation" for a in description.actuators)
         if n_stim != N_MUSCLES:
@@ -270,11 +271,11 @@ class AdmittanceController(AdmittancePolicy):
     name = "admittance"
     motors = (1,)
 
-    def __init__(self, damping: Any = None, M_d: Optional[float] = None, tau_d: Optional[float] = None,
+    def __init__(self, damping: Any = None, M_d: float | None = None, tau_d: float | None = None,
                  k1: float = 6.0, k2: float = 0.01, k3: float = 0.01, k4: float = 0.01, beta: float = 1.0,
                  k5: float = 3.0, k6: float = 0.1, k7: float = 0.1, k8: float = 0.1, k9: float = 0.5,
                  alpha: float = 2.0, B_M: float = 1.0, k_m: Any = 1.0, pw_max: float = 110.0,
-                 b_e: Optional[float] = None) -> None:
+                 b_e: float | None = None) -> None:
         self.B_d = resolve_damping(damping)
         self._check_muscle_config(M_d, tau_d, B_M, k_m, pw_max, b_e)
         self.k1, self.beta = check_number(k1, "k1", 0.0, low_open=True), check_number(beta, "beta", 0.0, low_open=True)
@@ -283,7 +284,7 @@ class AdmittanceController(AdmittancePolicy):
         self.k6, self.k7, self.k8, self.k9 = (check_number(v, n, 0.0) for n, v in
                                               (("k6", k6), ("k7", k7), ("k8", k8), ("k9", k9)))
 
-    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         super().reset(description, model)
         M_d, B_d, _ = task_admittance(description, self.M_d, self.B_d, 0.0, (2.0, DAMPING_PRESETS["medium"], 0.0))
         self.filter = AdmittanceFilter(M_d, B_d, self.dt)

@@ -19,8 +19,9 @@ policy runs on and ``motors`` the numbers of motor actuators it needs; :meth:`Po
 
 from __future__ import annotations
 
-from functools import lru_cache
-from typing import Any, ClassVar, Mapping, Optional, cast
+from collections.abc import Mapping
+from functools import cache
+from typing import Any, ClassVar, cast
 
 import gymnasium as gym
 import numpy as np
@@ -31,7 +32,7 @@ from fes_gym.errors import ConfigError
 from fes_gym.registry import env_ids, plant_of_env
 
 
-@lru_cache(maxsize=None)
+@cache
 def default_description(env_id: str) -> EnvDescription:
     """The description of ``env_id`` built with its default kwargs (for applicability listings)."""
     env = gym.make(env_id)
@@ -47,7 +48,7 @@ class Policy:
     name: ClassVar[str] = "policy"
     plants: ClassVar[tuple[str, ...]] = ()
     """Registry plant names the policy runs on (empty: every plant)."""
-    motors: ClassVar[Optional[tuple[int, ...]]] = None
+    motors: ClassVar[tuple[int, ...] | None] = None
     """Numbers of ``motor`` actuators the env may have (``None``: any; ``(1,)``: exactly one)."""
     model_based: ClassVar[bool] = False
     """Whether :meth:`reset` expects a model instance."""
@@ -86,7 +87,7 @@ class Policy:
         motors = "" if cls.motors is None else f" with {' or '.join(str(m) for m in cls.motors)} motor(s)"
         return f"{plants}{motors}: {list(cls.supported_env_ids())}"
 
-    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         """Prepare for a new episode on an env described by ``description`` (checked applicable)."""
         type(self).check_applicable(description)
         self.description = description

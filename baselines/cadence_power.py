@@ -72,15 +72,24 @@ trike measures (encoder, power meter, applied inputs) or one fixed a priori (reg
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, Optional, Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
 from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 
-from ._cycling import (N_MUSCLES, CycleActionMap, CycleMeasurement, PassiveTorqueFit, cadence_errors,
-                       check_number, measure, robust_cadence_torque)
+from ._cycling import (
+    N_MUSCLES,
+    CycleActionMap,
+    CycleMeasurement,
+    PassiveTorqueFit,
+    cadence_errors,
+    check_number,
+    measure,
+    robust_cadence_torque,
+)
 from .base import Policy
 
 TORQUE_ESTIMATES = ("power_meter", "passive_removed")
@@ -123,9 +132,9 @@ class _CadencePower(Policy):
 
     def __init__(self, alpha: float, k1: float, k2: float, k3: float, k4: float, k5: float,
                  k6: float, k7: float, b_sigma: float, muscle_gains: Sequence[float] = (1.0,) * N_MUSCLES,
-                 power_W: Optional[float] = None, torque_estimate: str = "power_meter",
+                 power_W: float | None = None, torque_estimate: str = "power_meter",
                  error_signal: str = "torque", fourier_order: int = 8, fit_revolutions: float = 1.0,
-                 b_e: Optional[float] = None) -> None:
+                 b_e: float | None = None) -> None:
         self.alpha = check_number(alpha, "alpha", 0.0, 1e3, low_open=True)
         self.k1, self.k2, self.k3, self.k4, self.k5, self.k6, self.k7 = (
             check_number(v, f"k{i}", 0.0, 1e4) for i, v in enumerate((k1, k2, k3, k4, k5, k6, k7), 1))
@@ -149,7 +158,7 @@ class _CadencePower(Policy):
         self.b_e_config = None if b_e is None else check_number(b_e, "b_e", 0.0, 100.0, low_open=True)
 
     # --- episode ------------------------------------------------------------------------------
-    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         super().reset(description, model)
         self.actions = CycleActionMap(description.actuators, n_motors=1)
         self.dt = float(description.dt)
@@ -382,7 +391,7 @@ class CadencePowerC(_CadencePower):
     def _reset_controller(self) -> None:
         self.E = 0.0
         self.u_M = 0.0
-        self._q0: Optional[float] = None
+        self._q0: float | None = None
         self._cycle = 0
         self._sum = self._time = 0.0
         self._stats["cycle_torque_error"] = []

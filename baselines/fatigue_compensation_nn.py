@@ -51,7 +51,8 @@ sinusoid (0-45 deg, 2 s) peaks at 1.23 rad/s, so no controller tracks it closely
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, Optional, Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -120,10 +121,10 @@ class FatigueCompensationNN(Policy):
 
     def __init__(self, k_s: float = 0.1, alpha: float = 10.0, k: float = 6.25, hidden: int = 10,
                  gamma_w: float = 0.2, gamma_u: float = 2.0, w_bound: float = 2.0, u_bound: float = 20.0,
-                 init_scale: float = 1.0, seed: int = 0, leg: Optional[str] = None,
-                 w_hat: Optional[float] = None, T_f_hat: Optional[float] = None,
-                 T_r_hat: Optional[float] = None, mu_min_hat: Optional[float] = None,
-                 current_range: Optional[Sequence[float]] = None, mu_hat0: float = 1.0) -> None:
+                 init_scale: float = 1.0, seed: int = 0, leg: str | None = None,
+                 w_hat: float | None = None, T_f_hat: float | None = None,
+                 T_r_hat: float | None = None, mu_min_hat: float | None = None,
+                 current_range: Sequence[float] | None = None, mu_hat0: float = 1.0) -> None:
         self.k_s = _positive("k_s", k_s)
         self.alpha = _positive("alpha", alpha)
         self.k = _positive("k", k)
@@ -154,7 +155,7 @@ class FatigueCompensationNN(Policy):
         self.mu_hat0 = check_number(mu_hat0, "mu_hat0", 0.0, 1.0, low_open=True)
 
     # --- episode ---------------------------------------------------------------------------
-    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         if model is None:
             raise ConfigError(f"{type(self).__name__} is model-based: pass a model (KneePlant) to reset")
         super().reset(description, model)
@@ -175,7 +176,7 @@ class FatigueCompensationNN(Policy):
         self.W = np.zeros(self.hidden + 1)
         self.x_hat = 0.0
         self.mu_hat = self.mu_hat0
-        self._x_d_prev: Optional[float] = None
+        self._x_d_prev: float | None = None
         self._y = np.empty(N_INPUTS)
         self._y[0] = 1.0
         self._sigma = np.empty(self.hidden + 1)

@@ -60,7 +60,8 @@ the estimates need not converge to true values.
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, Optional, Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -68,8 +69,17 @@ from fes_gym.envs import EnvDescription
 from fes_gym.units import RPM_PER_RAD_S
 from fes_gym.validation import check_number
 
-from .admittance import (AdmittanceFilter, AdmittancePolicy, check_vector, desired_torque, fes_enabled,
-                         robust_cadence_law, sgn, stimulation_regions, task_admittance)
+from .admittance import (
+    AdmittanceFilter,
+    AdmittancePolicy,
+    check_vector,
+    desired_torque,
+    fes_enabled,
+    robust_cadence_law,
+    sgn,
+    stimulation_regions,
+    task_admittance,
+)
 
 N_NEURONS = 5  # L of ch. 6.3.2
 GAMMA1_CH6 = (0.175, 0.25, 0.125, 0.5, 1.25, 1.25, 0.05)
@@ -129,15 +139,15 @@ class NeuroadaptiveAdmittance(AdmittancePolicy):
     name = "neuroadaptive_admittance"
     motors = (1,)
 
-    def __init__(self, M_d: Optional[float] = None, B_d: Optional[float] = None, K_d: Optional[float] = None,
-                 tau_d: Optional[float] = None, k1: float = 4.0, k2: float = 0.1, k3: float = 0.1,
+    def __init__(self, M_d: float | None = None, B_d: float | None = None, K_d: float | None = None,
+                 tau_d: float | None = None, k1: float = 4.0, k2: float = 0.1, k3: float = 0.1,
                  k4: float = 0.1, alpha: float = 2.0, k5: float = 4.0, k6: float = 0.01, k7: float = 0.01,
                  k8: float = 0.001, k9: float = 0.001, beta: float = 0.1, gamma: float = 1.0,
                  gamma1: Sequence[float] = GAMMA1_CH6, gamma2: Sequence[float] = GAMMA2_CH6,
                  gamma3: Sequence[float] = GAMMA3_CH6, adaptation: bool = True,
                  theta_bounds: Sequence[Sequence[float]] = THETA_BOUNDS, w_max: float = 0.5,
                  v_max: float = 20.0, B_M: float = 1.0, k_m: Any = 1.0, pw_max: float = 110.0,
-                 b_e: Optional[float] = None) -> None:
+                 b_e: float | None = None) -> None:
         self._check_muscle_config(M_d, tau_d, B_M, k_m, pw_max, b_e)
         self.B_d = None if B_d is None else check_number(B_d, "B_d", 0.0, low_open=True)
         self.K_d = None if K_d is None else check_number(K_d, "K_d", 0.0)
@@ -157,7 +167,7 @@ class NeuroadaptiveAdmittance(AdmittancePolicy):
             raise ValueError(f"v_max must be >= {np.abs(initial_hidden_weights()).max():g} (the initial "
                              f"hidden weights), got {v_max!r}")
 
-    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         super().reset(description, model)
         M_d, B_d, K_d = task_admittance(description, self.M_d, self.B_d, self.K_d, (2.0, 2.0, 0.0))
         self.filter = AdmittanceFilter(M_d, B_d, self.dt, K_d)

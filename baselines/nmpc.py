@@ -50,19 +50,25 @@ or ``info["fatigue"]``.
 from __future__ import annotations
 
 import time
-from typing import Any, ClassVar, Mapping, Optional
+from collections.abc import Mapping
+from typing import Any, ClassVar
 
 import casadi as ca
 import numpy as np
 
 from fes_gym.envs import EnvDescription
-from fes_gym.plants import InfeasibleTargetError, KneePlant
 from fes_gym.estimation import MuscleObserver
+from fes_gym.plants import InfeasibleTargetError, KneePlant
 from fes_gym.plants.knee import DEFAULT_K_M, FATIGUE_ON, K_M, MU_MIN, N_PARAMS, T_A, T_F, T_R
 from fes_gym.validation import check_bool, check_int, check_number
 
 from ._gradient_projection import (
-    GradientProjectionSolver, HorizonProblem, ShootingNLPSolver, Solution, Target, weight_matrix,
+    GradientProjectionSolver,
+    HorizonProblem,
+    ShootingNLPSolver,
+    Solution,
+    Target,
+    weight_matrix,
 )
 from .base import Policy
 
@@ -154,7 +160,7 @@ class KneeMPC(Policy):
         raise NotImplementedError
 
     # --- episode -----------------------------------------------------------------------------
-    def reset(self, description: EnvDescription, model: Optional[KneePlant] = None) -> None:
+    def reset(self, description: EnvDescription, model: KneePlant | None = None) -> None:
         """Build (or fetch) the horizon problem for the env and model; reset observers.
 
         Without a model the controller uses the exact model of the env's subject.
@@ -183,11 +189,11 @@ class KneeMPC(Policy):
             u_lb, u_ub = np.array([0.0]), np.array([1.0])
         self._solver = self._make_solver(self._problem, self._params, u_lb, u_ub)
         self._targets: dict[float, Target] = {}
-        self.last_state: Optional[np.ndarray] = None
-        self.last_target: Optional[Target] = None
-        self.last_solution: Optional[Solution] = None
+        self.last_state: np.ndarray | None = None
+        self.last_target: Target | None = None
+        self.last_solution: Solution | None = None
         self._a_hat, self._mu_hat = 0.0, 1.0
-        self._last_time: Optional[float] = None
+        self._last_time: float | None = None
         self._log: dict[str, list] = {"solve_ms": [], "iterations": [], "cost": []}
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:

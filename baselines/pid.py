@@ -25,7 +25,8 @@ two coincide.
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, Optional, Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -47,7 +48,7 @@ def _check_gain(name: str, value: Any) -> float:
     return check_number(value, name, 0.0)
 
 
-def check_current_range(current_range: Optional[Sequence[float]]) -> Optional[tuple[float, float]]:
+def check_current_range(current_range: Sequence[float] | None) -> tuple[float, float] | None:
     """Validate an ``(I_t, I_s)`` pair in mA (``0 <= I_t < I_s``); ``None`` passes through."""
     if current_range is None:
         return None
@@ -60,7 +61,7 @@ def check_current_range(current_range: Optional[Sequence[float]]) -> Optional[tu
     return lo, hi
 
 
-def subject_current_range(description: EnvDescription, model: Optional[Any]) -> tuple[float, float]:
+def subject_current_range(description: EnvDescription, model: Any | None) -> tuple[float, float]:
     """``(I_t, I_s)`` of the model's subject, or of the env's subject without a model."""
     subject = model.subject if model is not None else description.subject
     return float(subject["I_t"]), float(subject["I_s"])
@@ -96,7 +97,7 @@ class PDController(Policy):
     plants = ("knee",)
 
     def __init__(self, kp: float = KP_S1_RL, kd: float = KD_S1_RL,
-                 current_range: Optional[Sequence[float]] = None, feedforward: bool = False,
+                 current_range: Sequence[float] | None = None, feedforward: bool = False,
                  motor_gains: Sequence[float] = (0.0, 0.0)) -> None:
         self.kp = _check_gain("kp", kp)
         self.kd = _check_gain("kd", kd)
@@ -107,7 +108,7 @@ class PDController(Policy):
         self.motor_kp = _check_gain("motor_gains[0]", motor_gains[0])
         self.motor_kd = _check_gain("motor_gains[1]", motor_gains[1])
 
-    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         super().reset(description, model)
         if self.feedforward and model is None:
             raise ConfigError(f"{type(self).__name__}: feedforward=True needs a model (KneePlant) at reset")

@@ -57,7 +57,8 @@ Two departures from ch. 5, both needed on this simulator:
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, Optional
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -154,7 +155,7 @@ class SwitchingSTSMC(Policy):
         self.internal_substeps = internal_substeps
         self.activation_compensation = bool(activation_compensation)
 
-    def reset(self, description: EnvDescription, model: Optional[Any] = None) -> None:
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         if model is None:
             raise ConfigError("model: SwitchingSTSMC is model-based; pass a KneePlant (its subject may "
                              "differ from the plant's)")

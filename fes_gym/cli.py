@@ -19,8 +19,9 @@ from __future__ import annotations
 import argparse
 import inspect
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Optional, Sequence
+from typing import Any
 
 import yaml
 
@@ -252,7 +253,7 @@ def _common(p: argparse.ArgumentParser, plots: bool = True) -> None:
         p.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
 
 
-def main(argv: Optional[Sequence[str]] = None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``fes-gym`` console script; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -17,9 +17,10 @@ are the models.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from importlib import import_module
-from typing import Any, Mapping, Optional
+from typing import Any
 
 from gymnasium.envs.registration import register, registry
 
@@ -83,10 +84,10 @@ class PlantRecord:
     metric_sets: Mapping[str, str]
     headline_metrics: Mapping[str, str]
     subject_schema: str
-    model_factory: Optional[str] = None
-    allocator: Optional[str] = None
-    plots: Optional[str] = None
-    subject_spread: Optional[str] = None
+    model_factory: str | None = None
+    allocator: str | None = None
+    plots: str | None = None
+    subject_spread: str | None = None
     conventions: Mapping[str, str] = field(default_factory=dict)
 
     def variant(self, env_id: str) -> EnvVariant:

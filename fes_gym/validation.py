@@ -9,8 +9,9 @@ as true).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from numbers import Integral, Real
-from typing import Any, Iterable, Optional
+from typing import Any
 
 import numpy as np
 
@@ -21,13 +22,13 @@ def _is_bool(value: Any) -> bool:
     return isinstance(value, (bool, np.bool_))
 
 
-def _range_text(low: Optional[float], high: Optional[float], low_open: bool, high_open: bool) -> str:
+def _range_text(low: float | None, high: float | None, low_open: bool, high_open: bool) -> str:
     lo = "(-inf" if low is None else f"{'(' if low_open else '['}{low:g}"
     hi = "inf)" if high is None else f"{high:g}{')' if high_open else ']'}"
     return f"{lo}, {hi}"
 
 
-def check_number(value: Any, name: str, low: Optional[float] = None, high: Optional[float] = None, *,
+def check_number(value: Any, name: str, low: float | None = None, high: float | None = None, *,
                  low_open: bool = False, high_open: bool = False, unit: str = "") -> float:
     """``value`` as a finite float inside the range; else ``ConfigError`` naming ``name``.
 
@@ -48,7 +49,7 @@ def check_number(value: Any, name: str, low: Optional[float] = None, high: Optio
     return v
 
 
-def check_int(value: Any, name: str, low: Optional[int] = None, high: Optional[int] = None) -> int:
+def check_int(value: Any, name: str, low: int | None = None, high: int | None = None) -> int:
     """``value`` as an int inside ``[low, high]`` (Python or numpy integers; no bool, no float)."""
     where = f"{name} must be an integer in {_range_text(low, high, False, False)}"
     if _is_bool(value) or not isinstance(value, Integral):

@@ -18,8 +18,8 @@ import pytest
 import fes_gym  # noqa: F401  (registers the envs)
 from baselines import make_policy
 from baselines.admittance import DAMPING_PRESETS, AdmittanceController, AdmittanceFilter
-from fes_gym.envs.actuators import ActionMap
 from baselines.neuroadaptive_admittance import NeuroadaptiveAdmittance, coupled_regressor
+from fes_gym.envs.actuators import ActionMap
 from fes_gym.tasks.cycle import Admittance, make_cycle_task
 
 CYCLE = "fes_gym/Cycle-v0"

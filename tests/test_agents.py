@@ -138,7 +138,7 @@ def _adapter_rollout(policy: TrainedPolicy, env_kwargs: dict, subject, seed: int
 
 
 def test_ppo_allocation_train_save_reload(tmp_path):
-    result = train(_base_config("ppo", n_steps=256, batch_size=256, n_epochs=2), tmp_path, command="pytest")
+    train(_base_config("ppo", n_steps=256, batch_size=256, n_epochs=2), tmp_path, command="pytest")
     for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "progress.csv", "monitor.csv", "eval.csv",
                  "training_curves.png", "train_info.json", "best_model.zip"):
         assert (tmp_path / name).is_file(), name

@@ -13,7 +13,11 @@ import pytest
 import fes_gym  # noqa: F401  (registers the envs)
 from agents.config import load_config
 from agents.cycle_allocation import (
-    CycleAllocationConfig, CycleAllocationWrapper, CycleTorqueAllocator, FixedShareAllocation, ding_inverse,
+    CycleAllocationConfig,
+    CycleAllocationWrapper,
+    CycleTorqueAllocator,
+    FixedShareAllocation,
+    ding_inverse,
 )
 from agents.policy import TrainedPolicy
 from agents.train import SubjectChoice, train

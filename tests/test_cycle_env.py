@@ -24,8 +24,8 @@ import fes_gym  # noqa: F401  (registers the ids)
 from fes_gym.envs import CycleEnv, SplitCrankCycleEnv
 from fes_gym.errors import ConfigError
 from fes_gym.evaluation.policies import make_model
-from fes_gym.registry import plant_of_env
 from fes_gym.plants.cycle import CyclePlant
+from fes_gym.registry import plant_of_env
 from fes_gym.subjects import load_subject
 from fes_gym.tasks import CYCLE_TASKS
 

@@ -12,7 +12,13 @@ from fes_gym.evaluation import config_from_mapping, evaluate
 from fes_gym.evaluation.cycle_metrics import CYCLE_HEADLINE_METRICS, CYCLE_METRICS, SPLIT_CYCLE_METRICS
 from fes_gym.evaluation.knee_metrics import KNEE_METRICS as METRICS
 from fes_gym.evaluation.metrics import (
-    MetricParams, compute_metrics, env_metric_kind, headline_metrics, list_metrics, metric_table, trajectory_kind,
+    MetricParams,
+    compute_metrics,
+    env_metric_kind,
+    headline_metrics,
+    list_metrics,
+    metric_table,
+    trajectory_kind,
 )
 
 DT = 0.01

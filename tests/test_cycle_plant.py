@@ -14,8 +14,19 @@ from fes_gym.envs.cycle import cycle_env_kernels
 from fes_gym.physiology import NUMPY, fatigue_rate
 from fes_gym.physiology.recruitment import ding_recruitment
 from fes_gym.plants.cycle import (
-    A0, MU0, MUSCLES, N_PARAMS, N_U, N_U_SPLIT, N_X, N_X_SPLIT, PARAM_NAMES, CyclePlant,
-    DelayLine, cycle_model, cycle_step_kernel,
+    A0,
+    MU0,
+    MUSCLES,
+    N_PARAMS,
+    N_U,
+    N_U_SPLIT,
+    N_X,
+    N_X_SPLIT,
+    PARAM_NAMES,
+    CyclePlant,
+    DelayLine,
+    cycle_model,
+    cycle_step_kernel,
 )
 from fes_gym.subjects import load_subject
 

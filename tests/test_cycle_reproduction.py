@@ -12,12 +12,16 @@ import numpy as np
 import pytest
 
 from fes_gym.errors import ConfigError
-from fes_gym.evaluation import config_from_mapping, load_config, plan, run_experiment
-from fes_gym.evaluation import policies
+from fes_gym.evaluation import config_from_mapping, load_config, plan, policies, run_experiment
 from fes_gym.evaluation.metrics import env_metric_kind
 from fes_gym.evaluation.reproduce import (
-    PARTS, ExperimentReport, check_acceptance, load_reproduction, render_reproduction,
-    reproduction_configs, subject_means,
+    PARTS,
+    ExperimentReport,
+    check_acceptance,
+    load_reproduction,
+    render_reproduction,
+    reproduction_configs,
+    subject_means,
 )
 from fes_gym.subjects import load_subject
 from fes_gym.tasks import list_cycle_tasks

@@ -14,11 +14,11 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
+from test_nmpc import FES, HYBRID, SCI, run_episode, ss_rmse_deg
 
 from baselines import make_policy
 from baselines._gradient_projection import GradientProjectionSolver, ShootingNLPSolver
 from fes_gym.plants import KneePlant
-from test_nmpc import FES, HYBRID, SCI, run_episode, ss_rmse_deg
 
 DEG40 = math.radians(40.0)
 

@@ -12,9 +12,15 @@ import baselines
 from baselines.simple import MotorOnlyPD, ZeroPolicy
 from fes_gym.errors import ConfigError
 from fes_gym.evaluation import (
-    POLICY_PREFIXES, config_from_mapping, evaluate, load_config, load_trajectory, plan, run_experiment,
+    POLICY_PREFIXES,
+    config_from_mapping,
+    evaluate,
+    load_config,
+    load_trajectory,
+    plan,
+    policies,
+    run_experiment,
 )
-from fes_gym.evaluation import policies
 from fes_gym.evaluation.metrics import list_metrics
 
 REPO = Path(__file__).resolve().parents[1]

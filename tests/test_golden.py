@@ -5,10 +5,9 @@ from __future__ import annotations
 import json
 
 import pytest
+from golden import GOLDEN_FILE, cases
 
 import fes_gym  # noqa: F401  (registers the envs)
-
-from golden import GOLDEN_FILE, cases
 
 GOLDEN = json.loads(GOLDEN_FILE.read_text())
 CASES = dict(cases())

@@ -9,7 +9,6 @@ import zlib
 import casadi as ca
 import numpy as np
 import pytest
-
 from scipy.integrate import solve_ivp
 
 from fes_gym.physiology import fatigue_rate, steady_fatigue

@@ -20,7 +20,11 @@ import pytest
 import fes_gym  # noqa: F401  (registers the ids)
 from baselines import make_policy
 from baselines._gradient_projection import (
-    GradientProjectionSolver, HorizonProblem, ShootingNLPSolver, Target, care_terminal_weight,
+    GradientProjectionSolver,
+    HorizonProblem,
+    ShootingNLPSolver,
+    Target,
+    care_terminal_weight,
 )
 from baselines.nmpc import CH4_Q, CH4_R, CH6_Q, CH6_R_DCA, CH6_R_FES, horizon_problem
 from fes_gym.plants import KneePlant

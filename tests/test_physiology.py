@@ -9,8 +9,18 @@ import numpy as np
 import pytest
 
 from fes_gym.physiology import (
-    CASADI, MATH, MUSCLE_FORMS, NUMPY, activation_rate, fatigue_after, fatigue_rate,
-    make_torque_functions, ops_for, recruitment, stimulation_level, steady_fatigue,
+    CASADI,
+    MATH,
+    MUSCLE_FORMS,
+    NUMPY,
+    activation_rate,
+    fatigue_after,
+    fatigue_rate,
+    make_torque_functions,
+    ops_for,
+    recruitment,
+    steady_fatigue,
+    stimulation_level,
     time_constant_from_calcium_frequency,
 )
 from fes_gym.subjects import load_subject

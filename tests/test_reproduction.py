@@ -16,10 +16,14 @@ import pytest
 from fes_gym.cli import main
 from fes_gym.envs.knee_config import subject_with_load
 from fes_gym.errors import ConfigError
-from fes_gym.evaluation import config_from_mapping, plan, run_experiment
-from fes_gym.evaluation import policies
+from fes_gym.evaluation import config_from_mapping, plan, policies, run_experiment
 from fes_gym.evaluation.reproduce import (
-    ExperimentReport, derived_values, load_reproduction, render_reproduction, reproduction_configs, subject_means,
+    ExperimentReport,
+    derived_values,
+    load_reproduction,
+    render_reproduction,
+    reproduction_configs,
+    subject_means,
 )
 from fes_gym.subjects import load_subject
 from fes_gym.tasks import KNEE_TASKS, list_tasks

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from fes_gym.plants import KneePlant
-from fes_gym.subjects import Subject, SubjectSampler, held_out_subjects, load_subject
 from fes_gym.plants.knee_spread import DEFAULT_SPREAD, SPREAD_NAMES
+from fes_gym.subjects import Subject, SubjectSampler, held_out_subjects, load_subject
 
 DEG40 = math.radians(40.0)
 HELD_OUT_IDS = [

@@ -10,7 +10,11 @@ import pytest
 import yaml
 
 from fes_gym.subjects import (
-    Subject, list_subjects, load_subject, load_subject_file, required_knee_parameters,
+    Subject,
+    list_subjects,
+    load_subject,
+    load_subject_file,
+    required_knee_parameters,
     subject_from_mapping,
 )
 

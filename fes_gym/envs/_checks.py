@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Any, Mapping, Optional
+from collections.abc import Mapping
+from typing import Any
 
 from ..errors import ConfigError
 from ..validation import check_choice, check_int, check_keys, check_number
@@ -10,7 +11,7 @@ from ..validation import check_choice, check_int, check_keys, check_number
 
 def check_timing_and_reward(duration: Any, dt: Any, dt_max: float, substeps: Any, observe: Any,
                             reward_weights: Mapping[str, Any], terms: tuple[str, ...],
-                            defaults: Mapping[str, float]) -> tuple[Optional[float], float, int, dict[str, float]]:
+                            defaults: Mapping[str, float]) -> tuple[float | None, float, int, dict[str, float]]:
     """Check the settings every env shares; return ``(duration, dt, substeps, weights)`` as Python
     numbers, the reward weights merged over the defaults."""
     if duration is not None:

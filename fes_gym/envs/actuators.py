@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Optional, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -100,7 +101,7 @@ class EnvDescription:
     observe: str
     subject: Any
     task: Any
-    K_m: Optional[float] = None
+    K_m: float | None = None
 
     @property
     def hybrid(self) -> bool:

@@ -24,7 +24,8 @@ registry kwargs; the env id of a flag set comes from the plant's record
 from __future__ import annotations
 
 import math
-from typing import Any, ClassVar, Optional, Sequence
+from collections.abc import Sequence
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -92,7 +93,7 @@ class PlantEnv(gym.Env):
     actuators: tuple
     observation_names: tuple[str, ...]
 
-    def _init_template(self, render_mode: Optional[str], backend: Optional[str], flags: dict[str, bool]) -> None:
+    def _init_template(self, render_mode: str | None, backend: str | None, flags: dict[str, bool]) -> None:
         """Checks shared by every plant's constructor; call first."""
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ConfigError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
@@ -100,7 +101,7 @@ class PlantEnv(gym.Env):
         self.backend = resolve_backend(backend)
         self.env_id = variant_with(self.plant_name, flags).id
         self._plant: Any = None
-        self._plant_subject: Optional[Subject] = None
+        self._plant_subject: Subject | None = None
         self._ended = False
 
     def _set_render_fps(self, dt: float) -> None:
@@ -116,11 +117,11 @@ class PlantEnv(gym.Env):
         return self._plant
 
     @property
-    def subject(self) -> Optional[Subject]:
+    def subject(self) -> Subject | None:
         """The subject of the current episode (the fixed subject before the first reset)."""
         return self._plant_subject or self.config.fixed_subject
 
-    def _begin_episode(self, options: Optional[dict]) -> Any:
+    def _begin_episode(self, options: dict | None) -> Any:
         """Check the reset options, resolve the subject and return the starting state."""
         options = check_keys(options or {}, "reset options", self.reset_options)
         cfg = self.config
@@ -142,7 +143,7 @@ class PlantEnv(gym.Env):
         return self._initial_state(options)
 
     # --- Gymnasium API ---------------------------------------------------------------------------
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=None if seed is None else check_seed(seed))
         self._start(self._begin_episode(options))
         self._ended = False
@@ -199,7 +200,7 @@ class PlantVectorEnv(VectorEnv):
     metadata: ClassVar[dict[str, Any]] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
     env_class: ClassVar[type[PlantEnv]]
 
-    def __init__(self, num_envs: int = 1, backend: Optional[str] = None, **kwargs: Any) -> None:
+    def __init__(self, num_envs: int = 1, backend: str | None = None, **kwargs: Any) -> None:
         self.num_envs = check_int(num_envs, "num_envs", 1)
         kwargs.pop("render_mode", None)
         # A single env validates the kwargs and supplies the spaces, the time grid and the
@@ -234,7 +235,7 @@ class PlantVectorEnv(VectorEnv):
         s = check_seed(seed, name)
         return [s + j for j in range(n)]
 
-    def _reset_one(self, j: int, options: Optional[dict]) -> None:
+    def _reset_one(self, j: int, options: dict | None) -> None:
         env = self.template
         env.np_random = self._rngs[j]
         x0 = env._begin_episode(options)
@@ -243,7 +244,7 @@ class PlantVectorEnv(VectorEnv):
         self._done[j] = False
 
     # --- Gymnasium API ---------------------------------------------------------------------------
-    def reset(self, *, seed: Optional[int | Sequence[int]] = None, options: Optional[dict] = None):
+    def reset(self, *, seed: int | Sequence[int] | None = None, options: dict | None = None):
         """Reset every sub-env; ``seed`` is one integer (sub-env ``k`` gets ``seed + k``) or a list."""
         if seed is not None:
             self._rngs = [seeding.np_random(s)[0] for s in self._seeds(seed, self.num_envs, "seed")]
@@ -252,8 +253,8 @@ class PlantVectorEnv(VectorEnv):
         self._started = True
         return self._observation(), self._info()
 
-    def reset_at(self, indices: Any, options: Optional[dict | list[dict]] = None,
-                 seeds: Optional[Sequence[int]] = None):
+    def reset_at(self, indices: Any, options: dict | list[dict] | None = None,
+                 seeds: Sequence[int] | None = None):
         """Reset the sub-environments ``indices`` now (same-step autoreset for wrappers).
 
         ``options`` is one dict for all or a list with one per index; ``seeds`` (one per index)

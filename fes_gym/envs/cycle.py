@@ -10,24 +10,33 @@ elementwise so a sub-environment of a batch computes bit for bit what a single e
 from __future__ import annotations
 
 import math
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 
 from ..errors import ConfigError
 from ..plants.cycle import (
-    B_E, MUSCLES, N_PARAMS, CyclePlant, DelayLine,
+    B_E,
+    MUSCLES,
+    N_PARAMS,
+    CyclePlant,
+    DelayLine,
 )
 from ..subjects import Subject
 from ..units import RPM_PER_RAD_S
 from ..validation import check_bool
 from .actuators import Actuator, EnvDescription
 from .base import PlantEnv
-from .cycle_kernels import _sum6, cycle_env_kernels, fused_step_kernel, info_row_names, state_rows
 from .cycle_config import (
-    ELECTRODE_RESISTANCE_OHM, MAX_CADENCE, STIM_AMPLITUDE_MA, STIM_FREQUENCY_HZ, CycleConfig,
+    ELECTRODE_RESISTANCE_OHM,
+    MAX_CADENCE,
+    STIM_AMPLITUDE_MA,
+    STIM_FREQUENCY_HZ,
+    CycleConfig,
 )
+from .cycle_kernels import _sum6, cycle_env_kernels, fused_step_kernel, info_row_names, state_rows
+
 MAX_RIDER_TORQUE = 500.0  # N m: observation bound of the power-meter torque
 MAX_POWER_TARGET = 500.0  # W: observation bound of a rider power target
 MAX_TORQUE_TARGET = 50.0  # N m: observation bound of a desired interaction torque
@@ -81,7 +90,7 @@ class CycleBatch:
         self._array_rows = [("pulse_width", rows["applied"]), ("pulse_width_commanded", rows["cmd"]),
                             ("pulse_width_muscle", rows["muscle"]), ("activation", slice(a, a + 6)),
                             ("fatigue", slice(a + 6, a + 12))] + ([("disturbance_torque", rows["tau"])] if self.split else [])
-        self.delay: Optional[DelayLine] = None
+        self.delay: DelayLine | None = None
         self._inv_pw = 1.0 / cfg.pw_max_us[:, None]
         self._fes_gain = _FES_POWER_GAIN[:, None]
         self._obs = np.zeros((len(observation_names), n))
@@ -131,7 +140,7 @@ class CycleBatch:
         self._fresh = False
 
     # --- one control step with its read-outs ---------------------------------------------------------
-    def advance(self, A: np.ndarray, tau: np.ndarray, active: Optional[np.ndarray] = None
+    def advance(self, A: np.ndarray, tau: np.ndarray, active: np.ndarray | None = None
                 ) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`step`, then the rewards and termination flags of the new state (new arrays).
 
@@ -151,7 +160,7 @@ class CycleBatch:
         return self._reward_row.copy(), self._bad_row > 0.5
 
     # --- one control step --------------------------------------------------------------------
-    def step(self, A: np.ndarray, tau: np.ndarray, active: Optional[np.ndarray] = None) -> None:
+    def step(self, A: np.ndarray, tau: np.ndarray, active: np.ndarray | None = None) -> None:
         """Apply validated normalized actions ``A (N, n_act)`` with disturbances ``tau (n_s, N)``.
 
         Columns where ``active`` is False are left as they are (their delay line receives zeros).
@@ -489,7 +498,7 @@ class CycleEnv(PlantEnv):
     plant_name = "cycle"
     split = False
 
-    def __init__(self, split: bool = False, render_mode: Optional[str] = None, backend: Optional[str] = None,
+    def __init__(self, split: bool = False, render_mode: str | None = None, backend: str | None = None,
                  **kwargs: Any) -> None:
         self.split = check_bool(split, "split")
         self._init_template(render_mode, backend, {"split": self.split})
@@ -584,7 +593,7 @@ class CycleEnv(PlantEnv):
         out["subject"] = self._plant_subject.id
         return out
 
-    def render(self) -> Optional[np.ndarray]:
+    def render(self) -> np.ndarray | None:
         if not self._check_render():
             return None
         from .rendering import render_cycle

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
-from typing import Any, Callable, Mapping, Optional
+from typing import Any
 
 import numpy as np
 
@@ -38,13 +39,13 @@ class CycleConfig:
     split: bool
     subject: Any = "cousin2019/AB"
     task: Any = None
-    duration: Optional[float] = None
+    duration: float | None = None
     dt: float = 0.002
     substeps: int = 2
     observe: str = "measured"
     reward_weights: Mapping[str, float] = field(default_factory=dict)
     pw_max: Any = PW_LIMIT
-    i_max: Optional[float] = None  # 10 A coupled, 20 A split (see __post_init__)
+    i_max: float | None = None  # 10 A coupled, 20 A split (see __post_init__)
     motor_resistance: float = 0.3
     stimulation_regions: bool = True
     t_lead: float = DEFAULT_T_LEAD
@@ -63,8 +64,8 @@ class CycleConfig:
     pw_max_us: np.ndarray = field(init=False)
     mu0: np.ndarray = field(init=False)
     safe_cadence: tuple[float, float] = field(init=False)
-    sampler: Optional[Callable] = field(init=False, default=None)
-    fixed_subject: Optional[Subject] = field(init=False, default=None)
+    sampler: Callable | None = field(init=False, default=None)
+    fixed_subject: Subject | None = field(init=False, default=None)
 
     def __post_init__(self) -> None:
         if self.task is None:
@@ -132,7 +133,7 @@ class CycleConfig:
         return mu
 
     @classmethod
-    def from_kwargs(cls, split: bool, kwargs: Mapping[str, Any]) -> "CycleConfig":
+    def from_kwargs(cls, split: bool, kwargs: Mapping[str, Any]) -> CycleConfig:
         allowed = [f.name for f in fields(cls) if f.init and f.name != "split"]
         unknown = sorted(set(kwargs) - set(allowed))
         if unknown:

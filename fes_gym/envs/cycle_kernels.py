@@ -10,8 +10,9 @@ path and the numpy backend), so both give the same bits.
 from __future__ import annotations
 
 import math
-from functools import lru_cache
-from typing import Any, Callable
+from collections.abc import Callable
+from functools import cache
+from typing import Any
 
 import numpy as np
 
@@ -25,7 +26,7 @@ def _sum6(v: Any) -> Any:
     return ((((v[0] + v[1]) + v[2]) + v[3]) + v[4]) + v[5]
 
 
-@lru_cache(maxsize=None)
+@cache
 def cycle_env_kernels(split: bool, backend: str) -> tuple[Callable, Callable]:
     """``(advance, measure)`` over a batch of cycles for ``backend`` in {"numba", "numpy"}.
 
@@ -149,8 +150,8 @@ def state_rows(split: bool) -> dict[str, slice]:
     return rows
 
 
-@lru_cache(maxsize=None)
-def fused_step_kernel(split: bool) -> Callable:
+@cache
+def fused_step_kernel(split: bool) -> Callable:  # noqa: C901  (one compiled call per step, by design)
     """One numba call for a whole control step of a batch (numba backend).
 
     ``fused(F, k, A, TAU, P, active, masked, C, T, buf, pos, h, n, obs)`` updates the state array
@@ -181,7 +182,7 @@ def fused_step_kernel(split: bool) -> Callable:
     n_x, n_m = rows["X"].stop - oX, rows["M"].stop - oM
     n_c = 15
 
-    def fused(F, k, A, TAU, P, active, masked, C, T, buf, pos, h, n, obs):
+    def fused(F, k, A, TAU, P, active, masked, C, T, buf, pos, h, n, obs):  # noqa: C901
         X, M = F[oX:oX + n_x], F[oM:oM + n_m]
         cmd, applied, muscle = F[oC:oC + 6], F[oA:oA + 6], F[oU:oU + 6]
         I, tau, S = F[oI:oI + n_s], F[oT:oT + n_s], F[oS:]

@@ -12,7 +12,7 @@ sub-environments share one electromechanical delay (subjects with another ``t_em
 
 from __future__ import annotations
 
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 
@@ -25,7 +25,7 @@ class CycleVectorEnv(PlantVectorEnv):
 
     env_class = CycleEnv
 
-    def __init__(self, num_envs: int = 1, backend: Optional[str] = None, **kwargs: Any) -> None:
+    def __init__(self, num_envs: int = 1, backend: str | None = None, **kwargs: Any) -> None:
         super().__init__(num_envs, backend, **kwargs)
         self.split = self.template.split
         self._core = CycleBatch(self.config, self.num_envs, self.backend, self.template._times,

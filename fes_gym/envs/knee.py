@@ -8,7 +8,8 @@ on values that may be Python floats (the single env) or arrays over a batch (the
 from __future__ import annotations
 
 import math
-from typing import Any, Callable, Optional
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -22,7 +23,10 @@ from ..validation import check_bool
 from .actuators import Actuator, EnvDescription
 from .base import PlantEnv, check_action, check_batch_action
 from .knee_config import (
-    ELECTRODE_RESISTANCE_OHM, PULSE_WIDTH_S, STIM_FREQUENCY_HZ, KneeConfig,
+    ELECTRODE_RESISTANCE_OHM,
+    PULSE_WIDTH_S,
+    STIM_FREQUENCY_HZ,
+    KneeConfig,
 )
 
 __all__ = ["KneeEnv", "KneeFESEnv", "KneeHybridEnv", "check_action", "check_batch_action", "fes_power"]
@@ -197,7 +201,7 @@ class KneeEnv(PlantEnv):
     plant_name = "knee"
     hybrid = False
 
-    def __init__(self, hybrid: bool = False, render_mode: Optional[str] = None, backend: Optional[str] = None,
+    def __init__(self, hybrid: bool = False, render_mode: str | None = None, backend: str | None = None,
                  **kwargs: Any) -> None:
         self.hybrid = check_bool(hybrid, "hybrid")
         self._init_template(render_mode, backend, {"hybrid": self.hybrid})
@@ -307,7 +311,7 @@ class KneeEnv(PlantEnv):
                          float(ref[1][k]), float(ref[2][k]), u, i, stim_mA, self._gain_kernel(phi, -thd, self._c),
                          float(self._tau_d[k - 1]) if k else 0.0, subj.id)
 
-    def render(self) -> Optional[np.ndarray]:
+    def render(self) -> np.ndarray | None:
         if not self._check_render():
             return None
         from .rendering import render_knee

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
-from typing import Any, Callable, Mapping, Optional
+from typing import Any
 
 import numpy as np
 
@@ -32,7 +33,7 @@ class KneeConfig:
     hybrid: bool
     subject: Any = None
     task: Any = None
-    duration: Optional[float] = None
+    duration: float | None = None
     dt: float = 0.01
     substeps: int = 2
     observe: str = "measured"
@@ -50,10 +51,10 @@ class KneeConfig:
     # Derived in __post_init__.
     task_obj: Task = field(init=False)
     weights: dict = field(init=False)
-    sampler: Optional[Callable] = field(init=False, default=None)
-    fixed_subject: Optional[Subject] = field(init=False, default=None)
-    extra_disturbance: Optional[Callable[[float], float]] = field(init=False, default=None)
-    load: Optional[AddedLoad] = field(init=False, default=None)
+    sampler: Callable | None = field(init=False, default=None)
+    fixed_subject: Subject | None = field(init=False, default=None)
+    extra_disturbance: Callable[[float], float] | None = field(init=False, default=None)
+    load: AddedLoad | None = field(init=False, default=None)
 
     def __post_init__(self) -> None:
         if self.subject is None:
@@ -94,7 +95,7 @@ class KneeConfig:
         self.motor_resistance = check_number(self.motor_resistance, "motor_resistance", 0.0, unit="ohm")
 
     @staticmethod
-    def _parse_disturbance(spec: Any) -> Optional[Callable[[float], float]]:
+    def _parse_disturbance(spec: Any) -> Callable[[float], float] | None:
         if spec is None:
             return None
         if callable(spec):
@@ -109,7 +110,7 @@ class KneeConfig:
                           f"or a function t -> torque (N m), got {type(spec).__name__}")
 
     @classmethod
-    def from_kwargs(cls, hybrid: bool, kwargs: Mapping[str, Any]) -> "KneeConfig":
+    def from_kwargs(cls, hybrid: bool, kwargs: Mapping[str, Any]) -> KneeConfig:
         allowed = [f.name for f in fields(cls) if f.init and f.name != "hybrid"]
         if not hybrid:
             allowed = [a for a in allowed if a not in ("i_max", "K_m", "motor_resistance")]

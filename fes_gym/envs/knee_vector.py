@@ -10,7 +10,7 @@ functions of :mod:`fes_gym.envs.knee` evaluated on arrays. Seeding, ``reset_at``
 
 from __future__ import annotations
 
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 
@@ -18,7 +18,13 @@ from ..errors import ConfigError
 from ..plants.knee import HALF_PI, M0, N_PARAMS, THETA_EQ, knee_batch_kernel, knee_gain_kernel, knee_step_kernel
 from .base import PlantVectorEnv
 from .knee import (
-    MAX_ANGULAR_VELOCITY, KneeEnv, knee_info, knee_observation, knee_reward, motor_power, termination_reason,
+    MAX_ANGULAR_VELOCITY,
+    KneeEnv,
+    knee_info,
+    knee_observation,
+    knee_reward,
+    motor_power,
+    termination_reason,
 )
 
 
@@ -27,7 +33,7 @@ class KneeVectorEnv(PlantVectorEnv):
 
     env_class = KneeEnv
 
-    def __init__(self, num_envs: int = 1, backend: Optional[str] = None, **kwargs: Any) -> None:
+    def __init__(self, num_envs: int = 1, backend: str | None = None, **kwargs: Any) -> None:
         super().__init__(num_envs, backend, **kwargs)
         n = self.num_envs
         self.hybrid = self.template.hybrid
@@ -41,7 +47,7 @@ class KneeVectorEnv(PlantVectorEnv):
         self._k = np.zeros(n, dtype=np.int64)
         self._last = np.zeros((self.n_act, n))
         self._applied = np.zeros((2, n))
-        self._form: Optional[str] = None
+        self._form: str | None = None
 
     def _load(self, j: int, x0: tuple[float, ...]) -> None:
         env = self.template

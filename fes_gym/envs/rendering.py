@@ -391,9 +391,9 @@ LEFT_LIMB = (150, 158, 200)  # the far (left) leg, drawn behind in a lighter sha
 _cycle_frame_cache: dict[int, object] = {}
 
 
-def render_cycle(hip_to_knee: "np.ndarray", hip_to_pedal: "np.ndarray", crank_centre: tuple[float, float],
-                 trunk_angle: float, stimulation: "np.ndarray", fatigue: "np.ndarray",
-                 motor_currents: "np.ndarray", i_max: float, time: float, size: int = 400) -> np.ndarray:
+def render_cycle(hip_to_knee: np.ndarray, hip_to_pedal: np.ndarray, crank_centre: tuple[float, float],
+                 trunk_angle: float, stimulation: np.ndarray, fatigue: np.ndarray,
+                 motor_currents: np.ndarray, i_max: float, time: float, size: int = 400) -> np.ndarray:
     """Draw one frame of the rider on the recumbent FES cycle as an RGB image.
 
     Seen from the rider's right (x forward, y up, hip at the origin, as in ``shared/spec/cycle.md``

@@ -16,8 +16,9 @@ batched allocator alike. The observer holds no state of its own: callers keep ``
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable, Optional
+from typing import Any
 
 import numpy as np
 
@@ -59,7 +60,7 @@ class MuscleObserver:
     T_f: Any
     T_r: Any
     mu_min: Any
-    T_deact: Optional[Any] = None
+    T_deact: Any | None = None
     fatigue_on: Any = 1.0
     ops: Ops = NUMPY
 

@@ -20,7 +20,14 @@ from .metrics import MetricParams, compute_metrics, env_metric_kind, headline_me
 from .policies import POLICY_PREFIXES, PolicySpec, build_policy, make_model, parse_policy_spec, register_policy_prefix
 from .results import load_trajectory
 from .runner import (
-    ExperimentResult, RunSpec, default_benchmark_config, evaluate, plan, run_benchmark, run_episode, run_experiment,
+    ExperimentResult,
+    RunSpec,
+    default_benchmark_config,
+    evaluate,
+    plan,
+    run_benchmark,
+    run_episode,
+    run_experiment,
 )
 
 __all__ = [

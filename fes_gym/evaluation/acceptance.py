@@ -7,7 +7,8 @@ those means. A ratio row divides per subject and averages the ratios.
 from __future__ import annotations
 
 import math
-from typing import Any, Callable, Mapping, Optional, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -69,26 +70,26 @@ def numbers(values: Sequence[Any]) -> list[float]:
 
 
 def subject_means(row: PaperRow, rows_by_id: Mapping[str, PaperRow], records: Sequence[Mapping[str, Any]],
-                  derived: Mapping[str, Mapping[str, Any]]) -> dict[str, Optional[float]]:
+                  derived: Mapping[str, Mapping[str, Any]]) -> dict[str, float | None]:
     """Subject id -> mean over seeds of the row's value (a ratio row: ratio of its rows' means)."""
     if row.ratio is not None:
         num, den = (subject_means(rows_by_id[r], rows_by_id, records, derived) for r in row.ratio)
         return {s: (num[s] / den[s] if num.get(s) is not None and den.get(s) not in (None, 0.0) else None)
                 for s in num if s in den}
-    out: dict[str, Optional[float]] = {}
+    out: dict[str, float | None] = {}
     for subject, values in row_values(row, records, derived).items():
         nums = numbers(values)
         out[subject] = float(np.mean(nums)) if nums else None
     return out
 
 
-def mean_of(values: Sequence[Optional[float]]) -> Optional[float]:
+def mean_of(values: Sequence[float | None]) -> float | None:
     """Mean of the finite numbers among ``values`` (``None`` if there are none)."""
     nums = numbers(list(values))
     return float(np.mean(nums)) if nums else None
 
 
-def check_acceptance(row: PaperRow, means: Mapping[str, Optional[float]]) -> tuple[Optional[bool], str]:
+def check_acceptance(row: PaperRow, means: Mapping[str, float | None]) -> tuple[bool | None, str]:
     """``(passed, text)`` of the row's acceptance claim on our per-subject means (``None``: no data)."""
     acc = row.acceptance
     if acc is None:

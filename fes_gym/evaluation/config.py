@@ -49,9 +49,10 @@ allowed values.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping, Optional, Sequence, Union
+from typing import Any
 
 import yaml
 
@@ -110,7 +111,7 @@ def _positive(value: Any, where: str, allow_zero: bool = False) -> float:
     return float(value)
 
 
-def _subject(value: Any, where: str) -> Optional[str]:
+def _subject(value: Any, where: str) -> str | None:
     if value is None:
         return None
     from ..subjects import load_subject
@@ -130,7 +131,7 @@ def _task_registry(plant_name: str) -> tuple[list[str], Any]:
     return list(load_entry(record.tasks)), load_entry(record.make_task)
 
 
-def _task(value: Any, where: str, duration: Optional[float], plants: Sequence[str]) -> Union[None, str, dict]:
+def _task(value: Any, where: str, duration: float | None, plants: Sequence[str]) -> None | str | dict:
     """Validate a task spec for every plant of the sweep's envs (registry plant names)."""
     if value is None:
         return None
@@ -150,7 +151,7 @@ def _task(value: Any, where: str, duration: Optional[float], plants: Sequence[st
     return dict(value) if isinstance(value, Mapping) else value
 
 
-def task_label(task: Union[None, str, Mapping[str, Any]]) -> Optional[str]:
+def task_label(task: None | str | Mapping[str, Any]) -> str | None:
     """The name results use for a task spec (a mapping's ``name``, default ``"custom"``)."""
     if isinstance(task, Mapping):
         return str(task.get("name", "custom"))
@@ -165,12 +166,12 @@ class SweepConfig:
     envs: tuple[str, ...]
     policies: tuple[PolicySpec, ...]
     seeds: tuple[int, ...] = (0,)
-    subjects: tuple[Optional[str], ...] = (None,)
-    tasks: tuple[Union[None, str, dict], ...] = (None,)
-    model_subjects: tuple[Optional[str], ...] = (None,)
+    subjects: tuple[str | None, ...] = (None,)
+    tasks: tuple[None | str | dict, ...] = (None,)
+    model_subjects: tuple[str | None, ...] = (None,)
     model_kwargs: Mapping[str, Any] = field(default_factory=dict)
     env_kwargs: Mapping[str, Any] = field(default_factory=dict)
-    ss_window: Optional[tuple[float, float]] = None
+    ss_window: tuple[float, float] | None = None
     failure_bound_deg: float = 5.0
     failure_hold_s: float = 2.0
     quick: Mapping[str, Any] = field(default_factory=dict)
@@ -201,9 +202,9 @@ class ExperimentConfig:
     summary_metrics: tuple[str, ...] = ()
     failure_bound_deg: float = 5.0
     failure_hold_s: float = 2.0
-    paper: Optional[PaperSection] = None
+    paper: PaperSection | None = None
 
-    def quick(self) -> "ExperimentConfig":
+    def quick(self) -> ExperimentConfig:
         """The config with every sweep's ``quick`` overrides applied (``env_kwargs`` merged)."""
         sweeps = []
         for sw in self.sweeps:
@@ -369,7 +370,7 @@ def config_from_mapping(data: Mapping[str, Any], where: str = "config") -> Exper
                             failure_hold_s=defaults["failure_hold_s"], paper=paper)
 
 
-def load_config(path: Union[str, Path]) -> ExperimentConfig:
+def load_config(path: str | Path) -> ExperimentConfig:
     """Read and validate a YAML experiment file (relative paths: :mod:`.config_paths`)."""
     path = Path(path)
     if not path.is_file():
@@ -388,8 +389,8 @@ def _seq(value: Any) -> list:
 
 
 def single_sweep_config(envs: Any, policies: Any, *, subjects: Any = None, tasks: Any = None, seeds: Any = 0,
-                        model_subjects: Any = None, env_kwargs: Optional[Mapping[str, Any]] = None,
-                        ss_window: Optional[Sequence[float]] = None, name: str = "evaluate",
+                        model_subjects: Any = None, env_kwargs: Mapping[str, Any] | None = None,
+                        ss_window: Sequence[float] | None = None, name: str = "evaluate",
                         **experiment: Any) -> ExperimentConfig:
     """An experiment of one sweep from plain arguments (each a value or a list; what the CLI builds).
 

@@ -12,8 +12,9 @@ rewritten policy keeps its original spec as its label, so results are named as b
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 SUBJECT_SUFFIXES = (".yaml", ".yml", ".json")
 

@@ -22,13 +22,20 @@ Conventions on top of :mod:`.metric_common` (the cycle envs' info keys are docum
 from __future__ import annotations
 
 import math
-from typing import Callable, Optional, Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from ..units import DEG_PER_RAD, RAD_S_PER_RPM
 from .metric_common import (
-    GENERIC_METRICS, MetricFn, MetricParams, Trajectory, rms, step_samples, time_step, window_mask,
+    GENERIC_METRICS,
+    MetricFn,
+    MetricParams,
+    Trajectory,
+    rms,
+    step_samples,
+    time_step,
+    window_mask,
 )
 
 TWO_REVOLUTIONS = 4.0 * math.pi  # rad: the averaging window of Table 3-2's power errors
@@ -36,7 +43,7 @@ PASSIVE_WINDOW_S = 4.8  # s before the FES start over which Cousin averages the 
 SIDES = ("R", "L")
 
 
-def _in_window(traj: Trajectory, key: str, params: MetricParams) -> Optional[np.ndarray]:
+def _in_window(traj: Trajectory, key: str, params: MetricParams) -> np.ndarray | None:
     """Step samples ``k = 1..N`` of ``key`` inside the window (``None`` if the key is absent)."""
     if key not in traj:
         return None
@@ -44,11 +51,11 @@ def _in_window(traj: Trajectory, key: str, params: MetricParams) -> Optional[np.
     return x[window_mask(step_samples(traj, "time"), params, time_step(traj))]
 
 
-def _mean(x: Optional[np.ndarray]) -> Optional[float]:
+def _mean(x: np.ndarray | None) -> float | None:
     return float(np.mean(x)) if x is not None and x.size else None
 
 
-def _std(x: Optional[np.ndarray]) -> Optional[float]:
+def _std(x: np.ndarray | None) -> float | None:
     return float(np.std(x)) if x is not None and x.size else None
 
 
@@ -56,7 +63,7 @@ def _is_split(traj: Trajectory) -> bool:
     return "cadence_R" in traj
 
 
-def _pooled(traj: Trajectory, keys: Sequence[str], params: MetricParams) -> Optional[np.ndarray]:
+def _pooled(traj: Trajectory, keys: Sequence[str], params: MetricParams) -> np.ndarray | None:
     """The window samples of several signals (e.g. both motors) pooled into one array."""
     parts = [_in_window(traj, k, params) for k in keys]
     if any(p is None for p in parts):
@@ -72,7 +79,7 @@ def _torques(traj: Trajectory) -> tuple[str, ...]:
     return ("rider_torque_R", "rider_torque_L") if _is_split(traj) else ("rider_torque",)
 
 
-def _stats_in_window(traj: Trajectory, key: str, params: MetricParams) -> Optional[np.ndarray]:
+def _stats_in_window(traj: Trajectory, key: str, params: MetricParams) -> np.ndarray | None:
     """A controller's per-act stats trace ``stats__key`` inside the window (``None`` if not reported)."""
     name = f"stats__{key}"
     if name not in traj:
@@ -85,7 +92,7 @@ def _stats_in_window(traj: Trajectory, key: str, params: MetricParams) -> Option
     return x[window_mask(t, params, time_step(traj))]
 
 
-def _fes_start(traj: Trajectory) -> Optional[float]:
+def _fes_start(traj: Trajectory) -> float | None:
     """The first sample time at which stimulation was allowed (``info["fes_enabled"]``)."""
     if "fes_enabled" not in traj:
         return None
@@ -93,7 +100,7 @@ def _fes_start(traj: Trajectory) -> Optional[float]:
     return float(np.asarray(traj["time"], dtype=float)[on[0]]) if on.size else None
 
 
-def _passive_torque(traj: Trajectory, key: str) -> Optional[float]:
+def _passive_torque(traj: Trajectory, key: str) -> float | None:
     """Mean of ``key`` over the step samples with ``fes_start - 4.8 s <= t_k < fes_start``."""
     start = _fes_start(traj)
     if start is None or key not in traj:
@@ -103,7 +110,7 @@ def _passive_torque(traj: Trajectory, key: str) -> Optional[float]:
     return _mean(step_samples(traj, key)[before])
 
 
-def _power_error(traj: Trajectory, params: MetricParams) -> Optional[np.ndarray]:
+def _power_error(traj: Trajectory, params: MetricParams) -> np.ndarray | None:
     """``P_d - P`` (W) in the window: the task's rider power target minus ``info["rider_power_W"]``."""
     target = _in_window(traj, "rider_power_reference_W", params)
     power = _in_window(traj, "rider_power_W", params)
@@ -112,55 +119,55 @@ def _power_error(traj: Trajectory, params: MetricParams) -> Optional[np.ndarray]
     return target - power
 
 
-def cadence_mean_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def cadence_mean_rpm(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean cadence (RPM) in the window (split crank: the mean of both sides), Cousin's q_dot."""
     return _mean(_in_window(traj, "cadence_rpm", params))
 
 
-def cadence_std_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def cadence_std_rpm(traj: Trajectory, params: MetricParams) -> float | None:
     """Standard deviation of the cadence (RPM) in the window: the ripple around the mean."""
     return _std(_in_window(traj, "cadence_rpm", params))
 
 
-def cadence_error_mean_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def cadence_error_mean_rpm(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean cadence error (RPM) in the window, ``mean_k (q_dot_d,k - q_dot_k) / RAD_S_PER_RPM`` (Table 3-2's e1 bar)."""
     return _mean(_in_window(traj, "cadence_error_rpm", params))
 
 
-def cadence_error_std_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def cadence_error_std_rpm(traj: Trajectory, params: MetricParams) -> float | None:
     """Standard deviation of the cadence error (RPM) in the window (Table 3-2's STD(e1_dot))."""
     return _std(_in_window(traj, "cadence_error_rpm", params))
 
 
-def cadence_rmse_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def cadence_rmse_rpm(traj: Trajectory, params: MetricParams) -> float | None:
     """Cadence RMSE (RPM) in the window, ``sqrt(mean_k e_k^2)``: ``sqrt(mean^2 + std^2)`` of the error."""
     e = _in_window(traj, "cadence_error_rpm", params)
     return rms(e) if e is not None else None
 
 
-def rider_power_mean_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def rider_power_mean_W(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean rider power (W) in the window: ``info["rider_power_W"]``, power-meter torque times cadence
     (split crank: summed over both sides); Cousin's P of ch. 3."""
     return _mean(_in_window(traj, "rider_power_W", params))
 
 
-def power_error_mean_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def power_error_mean_W(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean rider power error (W) in the window, ``mean_k (P_d,k - P_k)``; ``None`` without a power target."""
     return _mean(_power_error(traj, params))
 
 
-def power_error_std_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def power_error_std_W(traj: Trajectory, params: MetricParams) -> float | None:
     """Standard deviation of the rider power error (W) in the window, unfiltered."""
     return _std(_power_error(traj, params))
 
 
-def power_error_rms_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def power_error_rms_W(traj: Trajectory, params: MetricParams) -> float | None:
     """RMS of the rider power error (W) in the window, ``sqrt(mean_k (P_d,k - P_k)^2)``."""
     e = _power_error(traj, params)
     return rms(e) if e is not None else None
 
 
-def power_error_std_filtered_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def power_error_std_filtered_W(traj: Trajectory, params: MetricParams) -> float | None:
     """Std of the power error (W) after a two-crank-revolution moving average, as Table 3-2 (note ‡).
 
     The average runs over ``L = round(4 pi / (mean q_dot_d dt))`` consecutive window samples (2.4 s
@@ -176,7 +183,7 @@ def power_error_std_filtered_W(traj: Trajectory, params: MetricParams) -> Option
     return _std(np.convolve(e, np.full(n, 1.0 / n), mode="valid"))
 
 
-def passive_torque_Nm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def passive_torque_Nm(traj: Trajectory, params: MetricParams) -> float | None:
     """Cousin's passive torque tau_p (N m): the mean power-meter torque over the 4.8 s before ``fes_start``.
 
     Ch. 4.3.3: averaged "for 4.8 seconds prior to controller activation", while the motor alone
@@ -187,7 +194,7 @@ def passive_torque_Nm(traj: Trajectory, params: MetricParams) -> Optional[float]
     return None if any(v is None for v in values) else float(np.mean(values))
 
 
-def rider_power_est_W(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def rider_power_est_W(traj: Trajectory, params: MetricParams) -> float | None:
     """Cousin's estimated rider power (W): ``mean(q_dot) (mean(tau_int) - tau_p)`` (ch. 4.3.3, ch. 6.3.3).
 
     ``q_dot`` in rad/s and the power-meter torque ``tau_int`` averaged over the window,
@@ -207,17 +214,17 @@ def rider_power_est_W(traj: Trajectory, params: MetricParams) -> Optional[float]
     return total
 
 
-def interaction_torque_mean_Nm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def interaction_torque_mean_Nm(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean power-meter (interaction) torque tau_int (N m) in the window (split: both sides pooled)."""
     return _mean(_pooled(traj, _torques(traj), params))
 
 
-def interaction_torque_std_Nm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def interaction_torque_std_Nm(traj: Trajectory, params: MetricParams) -> float | None:
     """Standard deviation of the power-meter torque (N m) in the window (split: both sides pooled)."""
     return _std(_pooled(traj, _torques(traj), params))
 
 
-def interaction_torque_error_rms_Nm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def interaction_torque_error_rms_Nm(traj: Trajectory, params: MetricParams) -> float | None:
     """RMS of ``tau_int - tau_d`` (N m) in the window, the admittance filter's input (4-1), (5-6).
 
     ``tau_d`` is ``info["interaction_torque_reference"]``; split crank: both sides pooled.
@@ -232,23 +239,23 @@ def interaction_torque_error_rms_Nm(traj: Trajectory, params: MetricParams) -> O
     return rms(np.concatenate([x - ref for x in tau]))
 
 
-def motor_current_mean_cycle_A(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def motor_current_mean_cycle_A(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean motor current (A) in the window, Cousin's u_e (split crank: both motors pooled)."""
     return _mean(_pooled(traj, _currents(traj), params))
 
 
-def motor_current_std_A(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def motor_current_std_A(traj: Trajectory, params: MetricParams) -> float | None:
     """Standard deviation of the motor current (A) in the window (split crank: both motors pooled)."""
     return _std(_pooled(traj, _currents(traj), params))
 
 
-def motor_current_rms_cycle_A(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def motor_current_rms_cycle_A(traj: Trajectory, params: MetricParams) -> float | None:
     """RMS motor current (A) in the window, ``sqrt(mean_k i_k^2)`` (split crank: both motors pooled)."""
     i = _pooled(traj, _currents(traj), params)
     return rms(i) if i is not None else None
 
 
-def motor_energy_cycle_J(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def motor_energy_cycle_J(traj: Trajectory, params: MetricParams) -> float | None:
     """Electrical energy drawn by the motor(s) over the episode (J): ``dt * sum_k max(P_k, 0)``.
 
     ``P_k = info["motor_power_W"] = sum_s (R i_s^2 + b_e i_s q_dot_s)``; regenerated power is not
@@ -258,7 +265,7 @@ def motor_energy_cycle_J(traj: Trajectory, params: MetricParams) -> Optional[flo
     return float(time_step(traj) * np.sum(np.maximum(step_samples(traj, "motor_power_W"), 0.0)))
 
 
-def fes_energy_cycle_J(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def fes_energy_cycle_J(traj: Trajectory, params: MetricParams) -> float | None:
     """Stimulation electrical energy over the episode (J): ``dt * sum_k sum_m (f_s pw_m,k I_m)^2 R_s``.
 
     ``info["fes_power_W"]`` with ``f_s = 60`` Hz, the fixed amplitudes ``I_m`` = 90 / 80 / 70 mA
@@ -268,7 +275,7 @@ def fes_energy_cycle_J(traj: Trajectory, params: MetricParams) -> Optional[float
     return float(time_step(traj) * np.sum(step_samples(traj, "fes_power_W")))
 
 
-def _region_maxima(traj: Trajectory, params: MetricParams) -> Optional[np.ndarray]:
+def _region_maxima(traj: Trajectory, params: MetricParams) -> np.ndarray | None:
     """Per muscle and FES region, the largest emitted pulse width (us) inside the window.
 
     The gate of step ``k`` is ``stimulation_region_{k-1} & fes_enabled_{k-1}`` (the region the action
@@ -292,7 +299,7 @@ def _region_maxima(traj: Trajectory, params: MetricParams) -> Optional[np.ndarra
     return np.array(maxima)
 
 
-def pulse_width_region_max_mean_us(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def pulse_width_region_max_mean_us(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean over muscles and FES regions of the largest pulse width per region (us), Cousin's u_m.
 
     Tables 4-2/4-3: "calculated using the maximum stimulation delivered to each muscle group for
@@ -301,29 +308,29 @@ def pulse_width_region_max_mean_us(traj: Trajectory, params: MetricParams) -> Op
     return _mean(_region_maxima(traj, params))
 
 
-def pulse_width_region_max_std_us(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def pulse_width_region_max_std_us(traj: Trajectory, params: MetricParams) -> float | None:
     """Standard deviation of the per-region maximum pulse widths (us), as :func:`pulse_width_region_max_mean_us`."""
     return _std(_region_maxima(traj, params))
 
 
-def final_fatigue_min(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def final_fatigue_min(traj: Trajectory, params: MetricParams) -> float | None:
     """Lowest fatigue state of the six muscles at the end of the episode, ``min_m mu_m,N`` (1 = fresh)."""
     mu = np.asarray(traj["fatigue"], dtype=float)
     return float(mu[-1].min()) if mu.size else None
 
 
-def final_fatigue_mean(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def final_fatigue_mean(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean fatigue state of the six muscles at the end of the episode, ``mean_m mu_m,N``."""
     mu = np.asarray(traj["fatigue"], dtype=float)
     return float(mu[-1].mean()) if mu.size else None
 
 
-def _admitted_error(traj: Trajectory, params: MetricParams, side: Optional[str] = None) -> Optional[np.ndarray]:
+def _admitted_error(traj: Trajectory, params: MetricParams, side: str | None = None) -> np.ndarray | None:
     key = "admitted_cadence_error_rpm" + (f"_{side}" if side else "")
     return _stats_in_window(traj, key, params)
 
 
-def _admitted_velocity(traj: Trajectory, params: MetricParams) -> Optional[np.ndarray]:
+def _admitted_velocity(traj: Trajectory, params: MetricParams) -> np.ndarray | None:
     """``q_a_dot`` (RPM) from the stats: the admitted cadence minus the cadence reference it was built on."""
     adm = _stats_in_window(traj, "admitted_cadence_rpm", params)
     if adm is None:
@@ -335,7 +342,7 @@ def _admitted_velocity(traj: Trajectory, params: MetricParams) -> Optional[np.nd
     return adm - ref[window_mask(t, params, time_step(traj))]
 
 
-def admitted_cadence_mean_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def admitted_cadence_mean_rpm(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean admitted cadence ``q_dot_d + q_a_dot`` (RPM) in the window, from the controller's stats.
 
     Table 5-1/6-1's q_dot_alpha (split crank: the mean of both sides' filters). ``None`` if the
@@ -344,18 +351,18 @@ def admitted_cadence_mean_rpm(traj: Trajectory, params: MetricParams) -> Optiona
     return _mean(_stats_in_window(traj, "admitted_cadence_rpm", params))
 
 
-def admitted_velocity_mean_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def admitted_velocity_mean_rpm(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean admitted trajectory rate ``q_a_dot`` (RPM) in the window (Table 4-2's q_dot_a, < 0 when the
     rider gives less than tau_d), the admitted cadence minus the cadence reference."""
     return _mean(_admitted_velocity(traj, params))
 
 
-def admitted_velocity_std_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def admitted_velocity_std_rpm(traj: Trajectory, params: MetricParams) -> float | None:
     """Standard deviation of ``q_a_dot`` (RPM) in the window."""
     return _std(_admitted_velocity(traj, params))
 
 
-def admitted_cadence_error_mean_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def admitted_cadence_error_mean_rpm(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean admitted cadence error ``xi_dot = q_dot_d + q_a_dot - q_dot`` (RPM) in the window, from the stats.
 
     Tables 4-2, 5-1, 6-1 (the error the motor regulates, (4-3), (5-7)); split crank: the mean of
@@ -367,7 +374,7 @@ def admitted_cadence_error_mean_rpm(traj: Trajectory, params: MetricParams) -> O
     return _mean(_admitted_error(traj, params))
 
 
-def admitted_cadence_error_std_rpm(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def admitted_cadence_error_std_rpm(traj: Trajectory, params: MetricParams) -> float | None:
     """Standard deviation of the admitted cadence error ``xi_dot`` (RPM) in the window.
 
     Split crank: the mean of both sides' standard deviations, the quantity whose reduction by
@@ -379,7 +386,7 @@ def admitted_cadence_error_std_rpm(traj: Trajectory, params: MetricParams) -> Op
     return _std(_admitted_error(traj, params))
 
 
-def phase_error_rms_deg(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def phase_error_rms_deg(traj: Trajectory, params: MetricParams) -> float | None:
     """RMS deviation of the split cranks from anti-phase (deg) in the window.
 
     ``q_L - q_R - 180 deg`` wrapped to (-180, 180]; the admitted trajectory ``Xi`` is meant to keep
@@ -392,11 +399,11 @@ def phase_error_rms_deg(traj: Trajectory, params: MetricParams) -> Optional[floa
     return rms(wrapped * DEG_PER_RAD)
 
 
-def _per_side(name: str, doc: str, compute: Callable[[Trajectory, MetricParams, str], Optional[float]]) -> list[MetricFn]:
+def _per_side(name: str, doc: str, compute: Callable[[Trajectory, MetricParams, str], float | None]) -> list[MetricFn]:
     """The ``_R`` and ``_L`` versions of a split-crank metric."""
     fns = []
     for side in SIDES:
-        def fn(traj: Trajectory, params: MetricParams, side: str = side) -> Optional[float]:
+        def fn(traj: Trajectory, params: MetricParams, side: str = side) -> float | None:
             return compute(traj, params, side)
         fn.__name__ = fn.__qualname__ = f"{name}_{side}"
         fn.__doc__ = doc.format(side={"R": "right", "L": "left"}[side])
@@ -404,13 +411,13 @@ def _per_side(name: str, doc: str, compute: Callable[[Trajectory, MetricParams, 
     return fns
 
 
-def _side_error(traj: Trajectory, params: MetricParams, side: str) -> Optional[np.ndarray]:
+def _side_error(traj: Trajectory, params: MetricParams, side: str) -> np.ndarray | None:
     cad = _in_window(traj, f"cadence_{side}", params)
     ref = _in_window(traj, "cadence_reference", params)
     return None if cad is None or ref is None else (ref - cad) / RAD_S_PER_RPM
 
 
-def _side_cadence(traj: Trajectory, params: MetricParams, side: str) -> Optional[np.ndarray]:
+def _side_cadence(traj: Trajectory, params: MetricParams, side: str) -> np.ndarray | None:
     cad = _in_window(traj, f"cadence_{side}", params)
     return None if cad is None else cad / RAD_S_PER_RPM
 

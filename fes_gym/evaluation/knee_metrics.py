@@ -6,8 +6,6 @@ Conventions on top of :mod:`.metric_common`: the tracking error is ``e_k = refer
 
 from __future__ import annotations
 
-from typing import Optional
-
 import numpy as np
 
 from ..units import DEG_PER_RAD
@@ -18,12 +16,12 @@ def _error(traj: Trajectory) -> np.ndarray:
     return step_samples(traj, "error")
 
 
-def rmse_deg(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def rmse_deg(traj: Trajectory, params: MetricParams) -> float | None:
     """Tracking RMSE (deg): ``sqrt(mean_{k=1..N} e_k^2) * 180/pi``."""
     return rms(_error(traj) * DEG_PER_RAD)
 
 
-def ss_rmse_deg(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def ss_rmse_deg(traj: Trajectory, params: MetricParams) -> float | None:
     """Steady-state RMSE (deg): the RMSE over the samples with ``start <= t_k <= end``.
 
     ``(start, end)`` is ``params.ss_window`` (the task's window, e.g. 10-30 s for ``ch4_step``,
@@ -36,28 +34,28 @@ def ss_rmse_deg(traj: Trajectory, params: MetricParams) -> Optional[float]:
     return rms(_error(traj)[inside] * DEG_PER_RAD)
 
 
-def max_abs_error_deg(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def max_abs_error_deg(traj: Trajectory, params: MetricParams) -> float | None:
     """Largest tracking error (deg): ``max_{k=1..N} |e_k| * 180/pi``."""
     e = np.abs(_error(traj))
     return float(e.max() * DEG_PER_RAD) if e.size else None
 
 
-def stim_rms(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def stim_rms(traj: Trajectory, params: MetricParams) -> float | None:
     """RMS of the normalized stimulation ``u`` in [0, 1]: ``sqrt(mean_k u_k^2)``."""
     return rms(step_samples(traj, "stimulation"))
 
 
-def stim_rms_mA(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def stim_rms_mA(traj: Trajectory, params: MetricParams) -> float | None:
     """RMS of the stimulation amplitude (mA), ``info["stimulation_mA"]``."""
     return rms(step_samples(traj, "stimulation_mA"))
 
 
-def motor_current_rms_A(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def motor_current_rms_A(traj: Trajectory, params: MetricParams) -> float | None:
     """RMS of the motor current (A): ``sqrt(mean_k i_k^2)`` (0 without motor)."""
     return rms(step_samples(traj, "motor_current"))
 
 
-def motor_energy_J(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def motor_energy_J(traj: Trajectory, params: MetricParams) -> float | None:
     """Electrical energy drawn by the motor (J): ``dt * sum_k max(P_k, 0)``.
 
     ``P_k = info["motor_power_W"] = R i^2 + K_m i theta_dot``; regenerated power (``P < 0``) is
@@ -66,12 +64,12 @@ def motor_energy_J(traj: Trajectory, params: MetricParams) -> Optional[float]:
     return float(time_step(traj) * np.sum(np.maximum(step_samples(traj, "motor_power_W"), 0.0)))
 
 
-def fes_energy_J(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def fes_energy_J(traj: Trajectory, params: MetricParams) -> float | None:
     """Stimulation electrical energy (J): ``dt * sum_k P_fes,k`` with ``P_fes = (f_s w_p I)^2 R_s``."""
     return float(time_step(traj) * np.sum(step_samples(traj, "fes_power_W")))
 
 
-def fes_torque_share(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def fes_torque_share(traj: Trajectory, params: MetricParams) -> float | None:
     """Share of the delivered actuator torque produced by FES, in [0, 1].
 
     ``sum_k |tau_fes,k| / (sum_k |tau_fes,k| + sum_k |tau_motor,k|)`` (the common ``dt`` cancels);
@@ -83,19 +81,19 @@ def fes_torque_share(traj: Trajectory, params: MetricParams) -> Optional[float]:
     return fes / total if total > 0 else None
 
 
-def final_fatigue(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def final_fatigue(traj: Trajectory, params: MetricParams) -> float | None:
     """Fatigue state ``mu`` (1 = fresh, eq. 3.6) at the end of the episode, ``mu_N``."""
     mu = step_samples(traj, "fatigue")
     return float(mu[-1]) if mu.size else None
 
 
-def min_fatigue(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def min_fatigue(traj: Trajectory, params: MetricParams) -> float | None:
     """Lowest fatigue state over the episode, ``min_{k=1..N} mu_k``."""
     mu = step_samples(traj, "fatigue")
     return float(mu.min()) if mu.size else None
 
 
-def time_to_failure_s(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def time_to_failure_s(traj: Trajectory, params: MetricParams) -> float | None:
     """When the task fails (s): the first ``t_k`` after which ``|e|`` stays beyond the bound.
 
     A *violation run* is a maximal sequence of consecutive step samples ``k..m`` with

@@ -6,8 +6,9 @@ stimulation; motor current (A, only if a run has a motor); fatigue ``mu``.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 

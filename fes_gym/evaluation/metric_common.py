@@ -30,8 +30,9 @@ reaches, solve times of a non-optimizing policy).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass
-from typing import Any, Callable, Mapping, Optional
+from typing import Any
 
 import numpy as np
 
@@ -91,7 +92,7 @@ def time_step(traj: Trajectory) -> float:
     return float(np.asarray(traj["dt"]))
 
 
-def rms(x: np.ndarray) -> Optional[float]:
+def rms(x: np.ndarray) -> float | None:
     """Root mean square; ``None`` for no samples."""
     return float(np.sqrt(np.mean(np.square(x)))) if x.size else None
 
@@ -103,7 +104,7 @@ def window_mask(t: np.ndarray, params: MetricParams, dt: float) -> np.ndarray:
     return (t >= start - eps) & (t <= end + eps)
 
 
-def _percentile(traj: Trajectory, key: str, q: float) -> Optional[float]:
+def _percentile(traj: Trajectory, key: str, q: float) -> float | None:
     if key not in traj:
         return None
     x = np.asarray(traj[key], dtype=float).ravel()
@@ -111,7 +112,7 @@ def _percentile(traj: Trajectory, key: str, q: float) -> Optional[float]:
 
 
 # --- plant-independent metrics ---------------------------------------------------------------------
-def solve_ms_median(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def solve_ms_median(traj: Trajectory, params: MetricParams) -> float | None:
     """Median solve time per control step (ms) of an optimizing controller (``solve_ms``).
 
     ``None`` for policies that report no ``solve_ms``. Percentiles use linear interpolation
@@ -120,28 +121,28 @@ def solve_ms_median(traj: Trajectory, params: MetricParams) -> Optional[float]:
     return _percentile(traj, "solve_ms", 50.0)
 
 
-def solve_ms_p95(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def solve_ms_p95(traj: Trajectory, params: MetricParams) -> float | None:
     """95th percentile of the reported solve times (ms); ``None`` without ``solve_ms``."""
     return _percentile(traj, "solve_ms", 95.0)
 
 
-def act_ms_median(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def act_ms_median(traj: Trajectory, params: MetricParams) -> float | None:
     """Median wall time of one ``policy.act`` call (ms): the controller's compute time, any policy."""
     return _percentile(traj, "act_ms", 50.0)
 
 
-def act_ms_p95(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def act_ms_p95(traj: Trajectory, params: MetricParams) -> float | None:
     """95th percentile of the ``policy.act`` wall time (ms)."""
     return _percentile(traj, "act_ms", 95.0)
 
 
-def episode_time_s(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def episode_time_s(traj: Trajectory, params: MetricParams) -> float | None:
     """Simulated time at the end of the episode, ``t_N`` (s): shorter than the task if terminated."""
     t = np.asarray(traj["time"], dtype=float)
     return float(t[-1])
 
 
-def episode_return(traj: Trajectory, params: MetricParams) -> Optional[float]:
+def episode_return(traj: Trajectory, params: MetricParams) -> float | None:
     """Sum of the env's rewards over the episode (the RL objective, unitless)."""
     return float(np.sum(np.asarray(traj["reward"], dtype=float)))
 

@@ -13,8 +13,9 @@ nothing here infers the plant from the info keys.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from importlib import import_module
-from typing import Any, Mapping, Optional, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -81,7 +82,7 @@ def all_metrics() -> list[str]:
     return list(dict.fromkeys(name for kind in metric_kinds() for name in metric_table(kind)))
 
 
-def list_metrics(kind: Optional[str] = None) -> list[str]:
+def list_metrics(kind: str | None = None) -> list[str]:
     """Names of the metrics of ``kind`` (default: the first registered kind)."""
     return list(metric_table(kind if kind is not None else next(iter(metric_kinds()))))
 
@@ -97,8 +98,8 @@ def check_metric_names(names: Sequence[str], where: str = "metrics") -> tuple[st
     return tuple(names)
 
 
-def compute_metrics(traj: Trajectory, params: Optional[MetricParams] = None,
-                    names: Optional[Sequence[str]] = None, kind: Optional[str] = None) -> dict[str, Any]:
+def compute_metrics(traj: Trajectory, params: MetricParams | None = None,
+                    names: Sequence[str] | None = None, kind: str | None = None) -> dict[str, Any]:
     """Evaluate the metrics ``names`` (default: all of the kind's) on ``traj``.
 
     ``kind`` defaults to the kind stored with the trajectory (:func:`trajectory_kind`); a name of

@@ -37,8 +37,9 @@ recomputes the knee's ``ss_rmse_deg``.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, Optional, Sequence
+from typing import Any
 
 from ..errors import ConfigError
 from ..validation import check_keys
@@ -91,22 +92,22 @@ class PaperRow:
 
     quantity: str
     note: str
-    id: Optional[str] = None
+    id: str | None = None
     sweeps: tuple[str, ...] = ()
-    policy: Optional[str] = None
-    metric: Optional[str] = None
-    window: Optional[tuple[float, float]] = None
+    policy: str | None = None
+    metric: str | None = None
+    window: tuple[float, float] | None = None
     model_subject: Any = None
-    model_subject_ids: tuple[Optional[str], ...] = (None,)
+    model_subject_ids: tuple[str | None, ...] = (None,)
     paper: Mapping[str, float] = field(default_factory=dict)
     approx: bool = False
-    kind: Optional[str] = None
+    kind: str | None = None
     ref: str = ""
-    acceptance: Optional[Acceptance] = None
-    ratio: Optional[tuple[str, str]] = None
+    acceptance: Acceptance | None = None
+    ratio: tuple[str, str] | None = None
 
     @property
-    def key(self) -> Optional[str]:
+    def key(self) -> str | None:
         """The metric's name in a run's values (window metrics are named ``metric@start-end``)."""
         if self.metric is None:
             return None
@@ -149,7 +150,7 @@ class PaperSection:
     rows: tuple[PaperRow, ...]
     summary: str = ""
     notes: tuple[str, ...] = ()
-    order: Optional[int] = None
+    order: int | None = None
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"title": self.title, "source": self.source, "kind": self.kind}
@@ -189,7 +190,7 @@ def _subject_ids(sweep: Any) -> set[str]:
     return {load_subject(s).id for s in sweep.subjects if s is not None}
 
 
-def _model_ids(sweep: Any) -> set[Optional[str]]:
+def _model_ids(sweep: Any) -> set[str | None]:
     from ..subjects import load_subject
 
     return {None if s is None else load_subject(s).id for s in sweep.model_subjects}
@@ -296,7 +297,7 @@ def _parse_row(data: Any, index: int, sweeps: Mapping[str, Any], ids: Mapping[st
                                 if "acceptance" in data else None))
 
 
-def _model_id(value: Any, where: str) -> Optional[str]:
+def _model_id(value: Any, where: str) -> str | None:
     if value in (None, "same"):
         return None
     from ..subjects import load_subject

@@ -9,8 +9,9 @@ figures use matplotlib's Agg canvas directly, so no display or global backend is
 from __future__ import annotations
 
 from collections import defaultdict
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 from ..registry import load_entry, plant_of_env
 from . import results as rs
@@ -65,7 +66,7 @@ def plot_experiment(out_dir: Path, records: Sequence[Mapping[str, Any]]) -> list
     """One figure per plant x subject x task under ``out_dir/plots`` (plants with a ``plots`` entry); the paths."""
     out_dir = Path(out_dir)
     paths = []
-    for (plant, task, subject), recs in sorted(figure_groups(records).items()):
+    for (_plant, task, subject), recs in sorted(figure_groups(records).items()):
         entry = plant_of_env(recs[0]["spec"]["env"]).plots
         if entry is None:
             continue

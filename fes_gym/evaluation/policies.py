@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import importlib
 import inspect
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, Optional
+from typing import Any
 
 from ..errors import ConfigError
 from ..registry import env_ids, load_entry, plant_of_env, policy_library
@@ -108,7 +109,7 @@ class PolicySpec:
             object.__setattr__(self, "label", self.name)
 
     @property
-    def prefix(self) -> Optional[str]:
+    def prefix(self) -> str | None:
         """The loader prefix of a ``"PREFIX:ARG"`` spec, else ``None``."""
         return self.name.split(":", 1)[0] if ":" in self.name else None
 
@@ -141,7 +142,7 @@ def parse_policy_spec(spec: Any, where: str = "policy") -> PolicySpec:
     return PolicySpec(name=name, config=dict(config), label=label)
 
 
-def policy_class(spec: PolicySpec) -> Optional[type]:
+def policy_class(spec: PolicySpec) -> type | None:
     """The class of a registered-name spec (imports its module); ``None`` for prefixed specs.
 
     Raises whatever the import raises (a module that does not exist yet raises ``ImportError``).
@@ -151,7 +152,7 @@ def policy_class(spec: PolicySpec) -> Optional[type]:
     return policy_library().policy_class(spec.name)
 
 
-def unavailable_reason(spec: PolicySpec) -> Optional[str]:
+def unavailable_reason(spec: PolicySpec) -> str | None:
     """Why the policy cannot be built now (its module is missing or broken), or ``None``.
 
     Bad config keys of an importable policy raise :class:`ConfigError` instead: that is a
@@ -176,7 +177,7 @@ def _check_config_keys(cls: type, spec: PolicySpec) -> None:
         raise ConfigError(f"policy {spec.label!r}: unknown config key(s) {unknown}; allowed: {allowed}")
 
 
-def inapplicable_reason(policy: Any, env_id: str, description: Any) -> Optional[str]:
+def inapplicable_reason(policy: Any, env_id: str, description: Any) -> str | None:
     """Why ``policy`` (a policy class or instance) does not run on ``env_id``, or ``None`` if it does.
 
     Asks, in order: the declared ``env_ids`` (empty or absent: any env), the declared ``plants``

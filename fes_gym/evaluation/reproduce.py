@@ -15,16 +15,22 @@ from __future__ import annotations
 import math
 import os
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Optional, Sequence, Union
+from typing import Any
 
 from ..errors import ConfigError
 from . import results as rs
 from .acceptance import check_acceptance, derived_values, row_values, subject_means
 from .paper import DERIVED_METRICS, PaperRow, PaperSection, parse_paper_section
 from .reproduce_configs import (
-    PARTS, REPORT_FILE, ReproductionPart, default_reproduce_dir, load_reproduction, reproduction_configs,
+    PARTS,
+    REPORT_FILE,
+    ReproductionPart,
+    default_reproduce_dir,
+    load_reproduction,
+    reproduction_configs,
 )
 from .reproduce_report import ExperimentReport, render_experiment, render_reproduction
 from .runner import default_log, plan, run_experiment
@@ -38,7 +44,7 @@ class ReproductionResult:
     report_paths: list[Path]
     wall_s: float
 
-    def checks(self, outcome: Optional[bool]) -> list[str]:
+    def checks(self, outcome: bool | None) -> list[str]:
         """Acceptance claims with this outcome (``False``: fails, ``None``: no results yet), as
         ``experiment: quantity``."""
         return [f"{r.name}: {row.quantity}" for r in self.reports for row, ok, _ in r.acceptance() if ok is outcome]
@@ -62,16 +68,16 @@ def _stored_report(name: str, cfg: Any, path: Path, out: Path, part: str) -> Exp
 def _with_derived(report: ExperimentReport) -> ExperimentReport:
     for rec in report.records:
         run_dir = report.out_dir / "runs" / rec["run_id"]
-        values = derived_values(report.config.paper, rec, lambda: rs.load_trajectory(run_dir))
+        values = derived_values(report.config.paper, rec, lambda d=run_dir: rs.load_trajectory(d))
         if values:
             report.derived[rec["run_id"]] = values
     return report
 
 
-def run_reproduction(out_dir: Union[str, Path, None] = None, *, configs: Union[str, Path, None] = None,
-                     only: Optional[Sequence[str]] = None, force: bool = False, progress: bool = True,
-                     plots: bool = True, report_paths: Optional[Sequence[Union[str, Path]]] = None,
-                     log: Optional[Callable[[str], None]] = None) -> ReproductionResult:
+def run_reproduction(out_dir: str | Path | None = None, *, configs: str | Path | None = None,
+                     only: Sequence[str] | None = None, force: bool = False, progress: bool = True,
+                     plots: bool = True, report_paths: Sequence[str | Path] | None = None,
+                     log: Callable[[str], None] | None = None) -> ReproductionResult:
     """Run the reproduce configs (or only some) and write ``REPRODUCTION.md``.
 
     Args:

@@ -9,9 +9,9 @@ for example) are resolved against the working directory, else the repository roo
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping, Union
 
 import yaml
 
@@ -79,7 +79,7 @@ def default_reproduce_dir() -> Path:
     raise ConfigError(f"no {REPRODUCE_DIR} in {Path.cwd()} or the fes-gym source tree; pass --configs DIR")
 
 
-def reproduction_configs(directory: Union[str, Path, None] = None) -> dict[str, tuple[str, Path]]:
+def reproduction_configs(directory: str | Path | None = None) -> dict[str, tuple[str, Path]]:
     """Experiment name -> ``(part key, config file)`` over every part of :data:`PARTS`.
 
     A part's folder may be missing or empty; no config at all, or a name used by two parts,
@@ -99,7 +99,7 @@ def reproduction_configs(directory: Union[str, Path, None] = None) -> dict[str, 
     return out
 
 
-def load_reproduction(path: Union[str, Path]) -> ExperimentConfig:
+def load_reproduction(path: str | Path) -> ExperimentConfig:
     """Read a reproduce config (an experiment config that must have a ``paper`` section)."""
     path = Path(path)
     try:

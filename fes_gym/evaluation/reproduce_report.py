@@ -3,9 +3,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping, Optional, Sequence
+from typing import Any
 
 from .acceptance import check_acceptance, mean_of, numbers, row_values, subject_means
 from .paper import DERIVED_METRICS, PaperRow, PaperSection
@@ -34,8 +35,8 @@ class ExperimentReport:
     config: Any
     records: list[dict[str, Any]]
     derived: dict[str, dict[str, Any]] = field(default_factory=dict)
-    config_path: Optional[Path] = None
-    out_dir: Optional[Path] = None
+    config_path: Path | None = None
+    out_dir: Path | None = None
     missing: list[str] = field(default_factory=list)
     failed: list[dict[str, Any]] = field(default_factory=list)
     ran: list[str] = field(default_factory=list)
@@ -46,7 +47,7 @@ class ExperimentReport:
         """Summed wall time of the runs (as recorded when they were simulated)."""
         return float(sum(r.get("wall_s") or 0.0 for r in self.records))
 
-    def acceptance(self) -> list[tuple[PaperRow, Optional[bool], str]]:
+    def acceptance(self) -> list[tuple[PaperRow, bool | None, str]]:
         """Every acceptance claim of the section with its outcome."""
         section = self.config.paper
         by_id = {r.id: r for r in section.rows if r.id is not None}
@@ -68,7 +69,7 @@ def _cell(value: Any) -> str:
     return str(value).replace("|", "\\|")
 
 
-def _paper_text(row: PaperRow, value: Optional[float], printed: bool = True) -> str:
+def _paper_text(row: PaperRow, value: float | None, printed: bool = True) -> str:
     """A printed number as the text gives it (``:g``); a mean we derived in the report's format."""
     if value is None:
         return "–"
@@ -90,7 +91,7 @@ def _ours_cell(row: PaperRow, values: Sequence[Any]) -> str:
     return aggregate(list(values)).replace("|", "\\|")
 
 
-def _diff(ours: Optional[float], paper: Optional[float]) -> str:
+def _diff(ours: float | None, paper: float | None) -> str:
     if ours is None or paper is None:
         return "–"
     d = ours - paper
@@ -187,7 +188,7 @@ def render_experiment(report: ExperimentReport) -> list[str]:
     return lines
 
 
-def _render_part(part: ReproductionPart, reports: Sequence[ExperimentReport], results_dir: Optional[str]) -> list[str]:
+def _render_part(part: ReproductionPart, reports: Sequence[ExperimentReport], results_dir: str | None) -> list[str]:
     """One part of ``REPRODUCTION.md``: heading, how to read it, overview table, the experiments."""
     from .. import __version__
 
@@ -216,7 +217,7 @@ def _render_part(part: ReproductionPart, reports: Sequence[ExperimentReport], re
     return lines
 
 
-def render_reproduction(reports: Sequence[ExperimentReport], results_dir: Optional[str] = None) -> str:
+def render_reproduction(reports: Sequence[ExperimentReport], results_dir: str | None = None) -> str:
     """``REPRODUCTION.md``: per part of :data:`PARTS` with reports, an overview and one section per experiment."""
     lines: list[str] = []
     for part in PARTS:

@@ -23,8 +23,9 @@ import math
 import os
 import re
 import tempfile
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Optional, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -95,7 +96,7 @@ def load_trajectory(path: Path) -> dict[str, np.ndarray]:
         return {k: data[k] for k in data.files}
 
 
-def read_record(run_dir: Path) -> Optional[dict[str, Any]]:
+def read_record(run_dir: Path) -> dict[str, Any] | None:
     """The finished run's ``metrics.json`` (``None`` if the run has not finished)."""
     run_dir = Path(run_dir)
     if not (run_dir / RECORD_FILE).is_file() or not (run_dir / TRAJECTORY_FILE).is_file():

@@ -15,9 +15,10 @@ import random
 import sys
 import time
 import traceback
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping, Optional, Sequence, Union
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -51,13 +52,13 @@ class RunSpec:
     sweep: str
     env_id: str
     env_kwargs: Mapping[str, Any]
-    subject: Optional[str]
+    subject: str | None
     subject_id: str
     task: Any
     task_name: str
     policy: PolicySpec
-    model_subject: Optional[str]
-    model_subject_id: Optional[str]
+    model_subject: str | None
+    model_subject_id: str | None
     model_kwargs: Mapping[str, Any]
     seed: int
     metric_params: MetricParams
@@ -88,7 +89,7 @@ class Plan:
 
     runs: list[RunSpec]
     skipped: list[dict[str, Any]]
-    envs: "EnvCache"
+    envs: EnvCache
 
 
 class EnvCache:
@@ -128,7 +129,7 @@ def _subject_id(subject: Any) -> str:
     return str(getattr(subject, "id", subject))
 
 
-def metric_params_for(task: Any, dt: float, ss_window: Optional[Sequence[float]] = None,
+def metric_params_for(task: Any, dt: float, ss_window: Sequence[float] | None = None,
                       failure_bound_deg: float = 5.0, failure_hold_s: float = 2.0) -> tuple[MetricParams, bool]:
     """The metric parameters of an episode of ``task`` (control period ``dt``), and whether its
     steady-state window is reached.
@@ -149,7 +150,7 @@ def metric_params_for(task: Any, dt: float, ss_window: Optional[Sequence[float]]
                         failure_hold_s=failure_hold_s), reached
 
 
-def plan(config: ExperimentConfig, log: Log = default_log, envs: Optional[EnvCache] = None) -> Plan:
+def plan(config: ExperimentConfig, log: Log = default_log, envs: EnvCache | None = None) -> Plan:
     """Expand the sweeps into runs, validating every env setup (raises :class:`ConfigError`).
 
     A policy whose module cannot be imported yet is skipped (recorded with the reason), as is a
@@ -251,8 +252,8 @@ def _policy_stats(policy: Any) -> dict[str, Any]:
 
 
 def run_episode(env: gym.Env, policy: Any, seed: int, model: Any = None,
-                model_factory: Optional[Callable[[Any], Any]] = None,
-                on_step: Optional[Callable[[], None]] = None) -> tuple[dict[str, Any], dict[str, Any]]:
+                model_factory: Callable[[Any], Any] | None = None,
+                on_step: Callable[[], None] | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
     """Run one episode; returns ``(trajectory, extras)``.
 
     The policy is reset with the env's description after ``env.reset(seed=seed)`` and with
@@ -311,7 +312,7 @@ def _record(spec: RunSpec, traj: Mapping[str, Any], extras: Mapping[str, Any], w
 
 
 def execute_run(spec: RunSpec, envs: EnvCache, run_dir: Path,
-                on_step: Optional[Callable[[], None]] = None) -> dict[str, Any]:
+                on_step: Callable[[], None] | None = None) -> dict[str, Any]:
     """Run ``spec`` and write its trajectory and metrics; returns the record."""
     env = envs.get(spec.env_id, spec.subject, spec.task, spec.env_kwargs)
     # Controllers that draw from the global RNGs (e.g. random NN weights) become reproducible.
@@ -383,7 +384,7 @@ def conventions(config: ExperimentConfig) -> dict[str, Any]:
     return out
 
 
-def _load_or_reuse(spec: RunSpec, run_dir: Path, force: bool) -> Optional[dict[str, Any]]:
+def _load_or_reuse(spec: RunSpec, run_dir: Path, force: bool) -> dict[str, Any] | None:
     """The finished record for ``spec`` if an earlier call ran the same episode, else ``None``."""
     if force:
         return None
@@ -403,7 +404,7 @@ def _load_or_reuse(spec: RunSpec, run_dir: Path, force: bool) -> Optional[dict[s
     return rs.jsonable({**record, **kinds})
 
 
-def run_experiment(config: Union[ExperimentConfig, str, Path], out_dir: Union[str, Path], *, force: bool = False,
+def run_experiment(config: ExperimentConfig | str | Path, out_dir: str | Path, *, force: bool = False,
                    keep_going: bool = False, progress: bool = True, plots: bool = True,
                    log: Log = default_log) -> ExperimentResult:
     """Run (or resume) every run of ``config`` and write results, summary and plots under ``out_dir``.
@@ -488,7 +489,7 @@ def default_benchmark_config() -> Path:
     raise ConfigError(f"no {BENCHMARK_CONFIG} in {Path.cwd()} or the fes-gym source tree; pass --config FILE")
 
 
-def run_benchmark(out_dir: Optional[Union[str, Path]] = None, config: Optional[Union[str, Path]] = None, *,
+def run_benchmark(out_dir: str | Path | None = None, config: str | Path | None = None, *,
                   quick: bool = False, force: bool = False, progress: bool = True,
                   log: Log = default_log) -> ExperimentResult:
     """Run the paper-controller benchmark (``configs/benchmark.yaml``) and write its report.
@@ -504,9 +505,9 @@ def run_benchmark(out_dir: Optional[Union[str, Path]] = None, config: Optional[U
     return run_experiment(cfg, out, force=force, keep_going=True, progress=progress, log=log)
 
 
-def evaluate(envs: Any, policies: Any, out_dir: Union[str, Path], *, subjects: Any = None, tasks: Any = None,
-             seeds: Any = 0, model_subjects: Any = None, env_kwargs: Optional[Mapping[str, Any]] = None,
-             ss_window: Optional[Sequence[float]] = None, name: str = "evaluate", force: bool = False,
+def evaluate(envs: Any, policies: Any, out_dir: str | Path, *, subjects: Any = None, tasks: Any = None,
+             seeds: Any = 0, model_subjects: Any = None, env_kwargs: Mapping[str, Any] | None = None,
+             ss_window: Sequence[float] | None = None, name: str = "evaluate", force: bool = False,
              keep_going: bool = False, progress: bool = True, plots: bool = True, log: Log = default_log,
              **experiment: Any) -> ExperimentResult:
     """Evaluate ``policies x envs x subjects x tasks x seeds x model_subjects`` (each a value or a list).

@@ -13,8 +13,9 @@ directly for its arithmetic. It receives an :class:`Ops` namespace and calls ``o
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import casadi as ca
 import numpy as np

@@ -17,7 +17,8 @@ uses the saturating exponential of Ding et al. 2007 (:func:`ding_recruitment`, i
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 

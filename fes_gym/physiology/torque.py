@@ -20,7 +20,8 @@ backend's elementary functions (which lets numba compile them as well).
 
 from __future__ import annotations
 
-from typing import Any, Callable, NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 from .backend import MATH, Ops
 

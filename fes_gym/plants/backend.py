@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, Optional
+from typing import Any
 
 from ..validation import check_choice
 
@@ -19,7 +19,7 @@ def default_backend() -> str:
     return "numba"
 
 
-def resolve_backend(backend: Optional[Any] = None) -> str:
+def resolve_backend(backend: Any | None = None) -> str:
     """``backend`` checked against :data:`BACKENDS`; ``None`` picks :func:`default_backend`."""
     if backend is None:
         return default_backend()

@@ -49,9 +49,10 @@ evaluated on Python floats, numpy batches, casadi symbols and numba.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
-from typing import Any, Callable, NamedTuple
+from functools import cache
+from typing import Any, NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -396,7 +397,7 @@ def _numba_copy(x):
     return x.copy()
 
 
-@lru_cache(maxsize=None)
+@cache
 def cycle_model(backend: str = "math", split: bool = False) -> CycleModel:
     """Cached :class:`CycleModel` for ``backend`` in {"math", "numpy", "casadi", "numba"}."""
     if backend == "numba":
@@ -408,7 +409,7 @@ def cycle_model(backend: str = "math", split: bool = False) -> CycleModel:
     return make_cycle_model(ops, split)
 
 
-@lru_cache(maxsize=None)
+@cache
 def cycle_step_kernel(split: bool = False, backend: str = "math") -> Callable[..., Any]:
     """The RK4 step ``step(x, u, tau_d, p, h, n) -> x_next`` for ``backend``.
 
@@ -775,7 +776,7 @@ class DelayLine:
 
     @classmethod
     def from_time(cls, delay: float, dt: float, shape: tuple[int, ...] | int = (N_MUSCLES,),
-                  fill: float = 0.0) -> "DelayLine":
+                  fill: float = 0.0) -> DelayLine:
         """A line of ``delay / dt`` steps; ``delay`` must be a whole number of ``dt``."""
         if not (math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be > 0 s, got {dt!r}")

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Any, Mapping, Optional
+from collections.abc import Mapping
+from typing import Any
 
 from .cycle import DEFAULT_REGION_FRACTION, DEFAULT_T_LEAD, CyclePlant
 
 
-def cycle_model(subject: Any, description: Any, env_kwargs: Mapping[str, Any], fatigue: Optional[bool] = None,
-                t_lead: Optional[float] = None, region_fraction: Optional[float] = None) -> CyclePlant:
+def cycle_model(subject: Any, description: Any, env_kwargs: Mapping[str, Any], fatigue: bool | None = None,
+                t_lead: float | None = None, region_fraction: float | None = None) -> CyclePlant:
     """The controller's :class:`~fes_gym.plants.cycle.CyclePlant` of ``subject`` (seed 001 ch. 2).
 
     Split crank when the env drives one motor per crank (two motor actuators); ``fatigue``,

@@ -32,7 +32,7 @@ builds from it (coupled and split crank).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Optional
+from typing import TYPE_CHECKING
 
 from ..subjects.sampler import ABS, REL, SubjectSpread
 from ..subjects.schema import CYCLE_PARAMETERS, Subject
@@ -58,7 +58,7 @@ DEFAULT_SPREAD: dict[str, tuple[str, float]] = {
 assert set(DEFAULT_SPREAD) == set(CYCLE_PARAMETERS)
 
 
-def cycle_implausibility(subject: Subject, sampler: "SubjectSampler") -> Optional[str]:
+def cycle_implausibility(subject: Subject, sampler: SubjectSampler) -> str | None:
     """Why ``subject`` is not a plausible rider, or ``None`` if it is (see module docstring)."""
     from .cycle import CyclePlant
 

@@ -26,15 +26,23 @@ State ``x = [theta (rad), theta_dot (rad/s), a (1), mu (1)]``; input ``u = [stim
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
-from typing import Any, Callable
+from functools import cache
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from ..physiology import (
-    CASADI, MATH, NUMPY, Ops, activation_rate, fatigue_rate, make_torque_functions, steady_fatigue,
+    CASADI,
+    MATH,
+    NUMPY,
+    Ops,
+    activation_rate,
+    fatigue_rate,
+    make_torque_functions,
+    steady_fatigue,
 )
 from ..subjects import Subject, SubjectLike, load_subject
 
@@ -121,7 +129,7 @@ def make_knee_rk4(rhs: Callable[..., tuple]) -> Callable[..., tuple]:
     return step
 
 
-@lru_cache(maxsize=None)
+@cache
 def knee_step_kernel(form: str, backend: str = "math") -> Callable[..., tuple]:
     """The compiled (numba) or plain RK4 step for ``backend`` in {"math", "numpy", "numba"}."""
     if backend == "numpy":
@@ -134,7 +142,7 @@ def knee_step_kernel(form: str, backend: str = "math") -> Callable[..., tuple]:
     raise ValueError(f"backend must be 'math', 'numpy' or 'numba', got {backend!r}")
 
 
-@lru_cache(maxsize=None)
+@cache
 def knee_batch_kernel(form: str) -> Callable[..., np.ndarray]:
     """numba loop of the scalar RK4 step over a batch (the vector env's fast path).
 
@@ -159,7 +167,7 @@ def knee_batch_kernel(form: str) -> Callable[..., np.ndarray]:
     return njit(batch)
 
 
-@lru_cache(maxsize=None)
+@cache
 def knee_gain_kernel(form: str, backend: str = "math") -> Callable[..., Any]:
     """``gain(phi, phi_dot, c)``: FES torque per unit ``a * mu`` (N m), compiled like the step."""
     if backend == "numba":
@@ -322,7 +330,9 @@ class KneePlant:
                                             f"stimulation {need:.4f} > {u_max}")
             return need
         T_f, T_r, mu_min = self._p_tuple[T_F], self._p_tuple[T_R], self._p_tuple[MU_MIN]
-        held = lambda a: a * steady_fatigue(a, T_f, T_r, mu_min)
+        def held(a: Any) -> Any:
+            return a * steady_fatigue(a, T_f, T_r, mu_min)
+
         grid = np.linspace(0.0, u_max, 2001)
         values = held(grid)
         k = int(np.argmax(values))

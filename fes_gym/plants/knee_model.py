@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Any, Mapping, Optional
+from collections.abc import Mapping
+from typing import Any
 
 from .knee import DEFAULT_K_M, KneePlant
 
 
-def knee_model(subject: Any, description: Any, env_kwargs: Mapping[str, Any], K_m: Optional[float] = None,
-               fatigue: Optional[bool] = None) -> KneePlant:
+def knee_model(subject: Any, description: Any, env_kwargs: Mapping[str, Any], K_m: float | None = None,
+               fatigue: bool | None = None) -> KneePlant:
     """The controller's :class:`~fes_gym.plants.KneePlant` of ``subject``.
 
     ``K_m`` defaults to the env's motor constant (``description.K_m``; the plant default without

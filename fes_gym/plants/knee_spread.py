@@ -51,7 +51,7 @@ alone holds ``theta = 40 deg`` at rest with stimulation ``<= 0.9``
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Optional
+from typing import TYPE_CHECKING
 
 from ..subjects.sampler import ABS, REL, SubjectSpread
 from ..subjects.schema import KNEE_COMMON, KNEE_MUSCLE, Subject
@@ -78,7 +78,7 @@ DEFAULT_BASES = ("kirsch2016/P1", "kirsch2016/P2", "kirsch2016/P3")
 assert set(SPREAD_NAMES) == set(KNEE_COMMON) | {n for names in KNEE_MUSCLE.values() for n in names}
 
 
-def knee_implausibility(subject: Subject, sampler: "SubjectSampler") -> Optional[str]:
+def knee_implausibility(subject: Subject, sampler: SubjectSampler) -> str | None:
     """Why ``subject`` is not a plausible leg, or ``None`` if it is (see module docstring)."""
     from .knee import InfeasibleTargetError, KneePlant
 

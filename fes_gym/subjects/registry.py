@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import json
 import re
-from functools import lru_cache
+from collections.abc import Mapping
+from functools import cache
 from pathlib import Path
-from typing import Any, Mapping, Union
+from typing import Any
 
 import yaml
 
@@ -16,7 +17,7 @@ DATA_DIR = Path(__file__).parent / "data"
 _FILE_KEYS = {"id", "plant", "muscle_form", "description", "assumptions", "parameters"}
 _PARAM_KEYS = {"value", "unit", "source"}
 
-SubjectLike = Union[str, Path, Mapping[str, Any], Subject]
+SubjectLike = str | Path | Mapping[str, Any] | Subject
 
 
 class _Yaml12FloatLoader(yaml.SafeLoader):
@@ -30,7 +31,7 @@ _Yaml12FloatLoader.add_implicit_resolver(
 )
 
 
-@lru_cache(maxsize=None)
+@cache
 def _registered() -> dict[str, Path]:
     return {f"{p.parent.name}/{p.stem}": p for p in sorted(DATA_DIR.glob("*/*.yaml"))}
 
@@ -88,7 +89,7 @@ def subject_from_mapping(data: Mapping[str, Any], where: str = "subject mapping"
     )
 
 
-def load_subject_file(path: Union[str, Path]) -> Subject:
+def load_subject_file(path: str | Path) -> Subject:
     """Read a YAML or JSON subject file."""
     path = Path(path)
     if not path.is_file():
@@ -101,7 +102,7 @@ def load_subject_file(path: Union[str, Path]) -> Subject:
     return subject_from_mapping(data, where=f"subject file {path}")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _load_registered(subject_id: str) -> Subject:
     return load_subject_file(_registered()[subject_id])
 

@@ -19,8 +19,9 @@ each episode); the same generator state gives the same subject bit for bit.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, Optional, Sequence, Union
+from typing import Any
 
 import numpy as np
 
@@ -28,7 +29,7 @@ from .registry import SubjectLike, load_subject
 from .schema import Subject
 
 REL, ABS = "rel", "abs"
-SpreadValue = Union[float, tuple[str, float]]
+SpreadValue = float | tuple[str, float]
 
 
 @dataclass(frozen=True)
@@ -46,7 +47,7 @@ class SubjectSpread:
     default: Mapping[str, tuple[str, float]]
     bases: tuple[str, ...]
     clip: Mapping[str, tuple[float, float]] = field(default_factory=dict)
-    implausibility: Optional[Callable[[Subject, Any], Optional[str]]] = None
+    implausibility: Callable[[Subject, Any], str | None] | None = None
 
 
 def plant_spread(plant_name: str) -> SubjectSpread:

@@ -14,8 +14,9 @@ over the whole crank revolution.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
-from typing import Any, Mapping
+from typing import Any
 
 from ..physiology.torque import MUSCLE_FORMS
 from ..registry import PLANTS, load_entry
@@ -248,7 +249,7 @@ class Subject:
     def __getitem__(self, name: str) -> float:
         return self.values[name]
 
-    def with_values(self, id: str | None = None, **changes: float) -> "Subject":
+    def with_values(self, id: str | None = None, **changes: float) -> Subject:
         """A copy with some parameters replaced (re-validated); provenance marks the change."""
         sources = dict(self.sources)
         for k in changes:

@@ -19,8 +19,9 @@ Values the text leaves open are marked *assumed* in each task's ``notes``.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from typing import Any, Mapping, Optional, Union
+from typing import Any
 
 import numpy as np
 
@@ -78,9 +79,9 @@ class CycleTask:
     cadence_rpm: float = 50.0
     ramp_time: float = 10.0
     fes_start: float = 10.0
-    rider_power_W: Optional[float] = None
-    interaction_torque: Optional[float] = None
-    admittance: Optional[Admittance] = None
+    rider_power_W: float | None = None
+    interaction_torque: float | None = None
+    admittance: Admittance | None = None
     split: bool = False
     ss_window: tuple[float, float] = (0.0, math.inf)
     chapter: str = "user"
@@ -177,7 +178,7 @@ CYCLE_TASKS: dict[str, CycleTask] = {
     )
 }
 
-CycleTaskLike = Union[str, CycleTask, Mapping[str, Any]]
+CycleTaskLike = str | CycleTask | Mapping[str, Any]
 _TASK_FIELDS = {"name", "duration", "cadence_rpm", "ramp_time", "fes_start", "rider_power_W",
                 "interaction_torque", "admittance", "split", "ss_window", "notes"}
 
@@ -187,7 +188,7 @@ def list_cycle_tasks() -> list[str]:
     return list(CYCLE_TASKS)
 
 
-def make_cycle_task(task: CycleTaskLike, duration: Optional[float] = None) -> CycleTask:
+def make_cycle_task(task: CycleTaskLike, duration: float | None = None) -> CycleTask:
     """Resolve a task name, a :class:`CycleTask` or a mapping of its fields.
 
     A mapping may give ``admittance`` as ``{M_d, B_d, K_d}``; ``duration`` overrides the task's

@@ -7,12 +7,12 @@ Angles are the shank angle ``theta`` of ch. 4-6 (rad). Values the text leaves op
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
-from typing import Any, Callable, Mapping, Optional, Union
+from typing import Any
 
 from ..units import RAD_PER_DEG
 from .references import FunctionReference, Reference, Setpoints, Sinusoid, reference_from_mapping
-
 
 
 @dataclass(frozen=True)
@@ -58,7 +58,7 @@ class Task:
     reference: Reference
     duration: float
     impulses: tuple[Impulse, ...] = ()
-    added_load: Optional[AddedLoad] = None
+    added_load: AddedLoad | None = None
     ss_window: tuple[float, float] = (0.0, math.inf)
     chapter: str = "user"
     notes: str = ""
@@ -108,7 +108,7 @@ KNEE_TASKS: dict[str, Task] = {
     )
 }
 
-TaskLike = Union[str, Task, Mapping[str, Any], Callable[[float], Any]]
+TaskLike = str | Task | Mapping[str, Any] | Callable[[float], Any]
 _TASK_FIELDS = {"name", "reference", "duration", "impulses", "added_load", "ss_window", "notes"}
 
 
@@ -117,7 +117,7 @@ def list_tasks() -> list[str]:
     return list(KNEE_TASKS)
 
 
-def make_task(task: TaskLike, duration: Optional[float] = None) -> Task:
+def make_task(task: TaskLike, duration: float | None = None) -> Task:
     """Resolve a task name, a :class:`Task`, a mapping, or a reference function.
 
     A mapping has ``reference`` (a :func:`reference_from_mapping` spec or a :class:`Reference`),

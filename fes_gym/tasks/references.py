@@ -6,12 +6,13 @@ All references accept a float or a numpy array of times and return ``(r, r_dot, 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence, Union
+from typing import Any
 
 import numpy as np
 
-Number = Union[float, np.ndarray]
+Number = float | np.ndarray
 
 
 class Reference:
