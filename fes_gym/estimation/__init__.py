@@ -4,6 +4,7 @@
 electromechanical delay) and the generic RK4 it integrates with.
 """
 
-from .muscle_observer import DelayLine, MuscleObserver, rk4
+from ..plants.integrators import rk4
+from .muscle_observer import DelayLine, MuscleObserver
 
 __all__ = ["DelayLine", "MuscleObserver", "rk4"]
