@@ -148,10 +148,10 @@ class TrainConfig:
         return cfg
 
     def _validate(self) -> None:
-        from fes_gym import ENVIRONMENTS
+        from fes_gym import env_ids
 
-        if self.env_id not in ENVIRONMENTS:
-            raise ConfigError(f"env_id must be one of {sorted(ENVIRONMENTS)}, got {self.env_id!r}")
+        if self.env_id not in env_ids():
+            raise ConfigError(f"env_id must be one of {sorted(env_ids())}, got {self.env_id!r}")
         self.n_timesteps = _positive_int(self.n_timesteps, "n_timesteps")
         self.n_envs = _positive_int(self.n_envs, "n_envs")
         self.seed = _positive_int(self.seed, "seed", 0)

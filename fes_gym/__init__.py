@@ -9,7 +9,4 @@ from .registry import env_ids, plant, plant_of_env
 
 __version__ = "0.1.0"
 
-ENVIRONMENTS = {v: plant_of_env(v).variant(v).summary for v in env_ids()}
-"""Registered env id -> one-line summary."""
-
-__all__ = ["ENVIRONMENTS", "env_ids", "plant", "plant_of_env"]
+__all__ = ["env_ids", "plant", "plant_of_env"]

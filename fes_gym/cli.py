@@ -39,7 +39,7 @@ def _list_lines(section: str) -> list[str]:
     if section == "envs":
         import fes_gym
 
-        return [f"  {env_id:24s} {desc}" for env_id, desc in fes_gym.ENVIRONMENTS.items()]
+        return [f"  {env_id:24s} {fes_gym.registry.env_variant(env_id).summary}" for env_id in fes_gym.env_ids()]
     if section == "subjects":
         from .subjects import list_subjects, load_subject
 
@@ -48,7 +48,9 @@ def _list_lines(section: str) -> list[str]:
     if section == "tasks":
         from .registry import PLANTS, load_entry
 
-        return [f"  {name:24s} {record.name}, {task.duration:g} s, ch. {task.chapter}"
+        # a task names its duration; its chapter and whether it needs a motor where it has them
+        return [f"  {name:24s} {record.name}, {task.duration:g} s"
+                f"{f', ch. {task.chapter}' if getattr(task, 'chapter', None) else ''}"
                 f"{' (hybrid only)' if getattr(task, 'hybrid_only', False) else ''}"
                 for record in PLANTS.values() for name, task in load_entry(record.tasks).items()]
     if section == "policies":

@@ -74,7 +74,7 @@ RESERVED_ENV_KWARGS = ("subject", "task")
 def _known_envs() -> list[str]:
     import fes_gym
 
-    return list(fes_gym.ENVIRONMENTS)
+    return fes_gym.env_ids()
 
 
 def _as_list(value: Any, where: str) -> list:
