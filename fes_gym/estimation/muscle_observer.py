@@ -57,7 +57,7 @@ class MuscleObserver:
     def advance(self, a: Any, mu: Any, u: Any, duration: float, substeps: int = 1) -> tuple[Any, Any]:
         """``(a, mu)`` after ``duration`` (s) of recruitment ``u``: ``substeps`` RK4 steps."""
         h = duration / substeps
-        return rk4(lambda a_, mu_: self.rates(a_, mu_, u), (a, mu), h, substeps)  # type: ignore[return-value]
+        return rk4(lambda a_, mu_: self.rates(a_, mu_, u), (a, mu), h, substeps)
 
     def activation_decay(self, duration: float, substeps: int = 1) -> Any:
         """Factor by which :meth:`advance` multiplies ``a`` under ``u = 0`` (symmetric activation).

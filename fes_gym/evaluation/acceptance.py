@@ -38,10 +38,12 @@ def derived_values(section: PaperSection, record: Mapping[str, Any],
     out: dict[str, Any] = {}
     for row in rows:
         if row.window is not None:
+            metric, key = row.metric, row.key
+            assert metric is not None and key is not None  # rows were chosen with a metric
             params = dict(record["metric_params"])
             params["ss_window"] = row.window
             kind = record.get("metric_kind") or env_metric_kind(record["spec"]["env"])
-            out[row.key] = compute_metrics(traj, MetricParams(**params), [row.metric], kind=kind)[row.metric]
+            out[key] = compute_metrics(traj, MetricParams(**params), [metric], kind=kind)[metric]
         else:
             modes = [str(m) for m in np.asarray(traj.get("stats__modes", []))]
             times = [float(t) for t in np.asarray(traj.get("stats__switch_times", []), dtype=float)]
@@ -74,13 +76,16 @@ def subject_means(row: PaperRow, rows_by_id: Mapping[str, PaperRow], records: Se
     """Subject id -> mean over seeds of the row's value (a ratio row: ratio of its rows' means)."""
     if row.ratio is not None:
         num, den = (subject_means(rows_by_id[r], rows_by_id, records, derived) for r in row.ratio)
-        return {s: (num[s] / den[s] if num.get(s) is not None and den.get(s) not in (None, 0.0) else None)
-                for s in num if s in den}
+        return {s: _ratio(num[s], den[s]) for s in num if s in den}
     out: dict[str, float | None] = {}
     for subject, values in row_values(row, records, derived).items():
         nums = numbers(values)
         out[subject] = float(np.mean(nums)) if nums else None
     return out
+
+
+def _ratio(num: float | None, den: float | None) -> float | None:
+    return None if num is None or den is None or den == 0.0 else num / den
 
 
 def mean_of(values: Sequence[float | None]) -> float | None:
@@ -95,10 +100,11 @@ def check_acceptance(row: PaperRow, means: Mapping[str, float | None]) -> tuple[
     if acc is None:
         return None, ""
     subjects = list(acc.subjects) or sorted(means)
-    values = {s: means.get(s) for s in subjects}
-    missing = [s for s, v in values.items() if v is None]
+    found = {s: means.get(s) for s in subjects}
+    missing = [s for s, v in found.items() if v is None]
     if not subjects or missing:
         return None, f"{acc.describe()}: no value for {missing or 'any subject'}"
+    values = {s: v for s, v in found.items() if v is not None}
     failed = [s for s, v in values.items() if not OPERATORS[acc.op](v, acc.value)]
     detail = ", ".join(f"{s} {format_value(v)}" for s, v in values.items())
     return not failed, f"{acc.describe()} on {', '.join(subjects)}: {detail}"

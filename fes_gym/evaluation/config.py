@@ -52,7 +52,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 import yaml
 
@@ -228,7 +228,15 @@ class ExperimentConfig:
         return out
 
 
-def _sweep(data: Mapping[str, Any], index: int, defaults: Mapping[str, Any]) -> SweepConfig:
+class _SweepDefaults(TypedDict):
+    """The experiment-level values a sweep falls back to."""
+
+    seeds: tuple[int, ...]
+    failure_bound_deg: float
+    failure_hold_s: float
+
+
+def _sweep(data: Mapping[str, Any], index: int, defaults: _SweepDefaults) -> SweepConfig:
     where = f"sweeps[{index}]"
     _check_unknown(data, SWEEP_KEYS, where)
     name = data.get("name", f"sweep{index + 1}")
@@ -341,11 +349,11 @@ def config_from_mapping(data: Mapping[str, Any], where: str = "config") -> Exper
     name = data.get("name", "experiment")
     if not isinstance(name, str) or not name or "/" in name:
         raise ConfigError(f"{where}.name must be a non-empty string without '/', got {name!r}")
-    defaults = {
-        "seeds": _seeds(data.get("seeds", [0]), f"{where}.seeds"),
-        "failure_bound_deg": _positive(data.get("failure_bound_deg", 5.0), f"{where}.failure_bound_deg"),
-        "failure_hold_s": _positive(data.get("failure_hold_s", 2.0), f"{where}.failure_hold_s", allow_zero=True),
-    }
+    defaults = _SweepDefaults(
+        seeds=_seeds(data.get("seeds", [0]), f"{where}.seeds"),
+        failure_bound_deg=_positive(data.get("failure_bound_deg", 5.0), f"{where}.failure_bound_deg"),
+        failure_hold_s=_positive(data.get("failure_hold_s", 2.0), f"{where}.failure_hold_s", allow_zero=True),
+    )
     if "metrics" in data:
         check_metric_names(data["metrics"], f"{where}.metrics")
     if "summary_metrics" in data:

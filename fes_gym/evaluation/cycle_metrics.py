@@ -66,9 +66,16 @@ def _is_split(traj: Trajectory) -> bool:
 def _pooled(traj: Trajectory, keys: Sequence[str], params: MetricParams) -> np.ndarray | None:
     """The window samples of several signals (e.g. both motors) pooled into one array."""
     parts = [_in_window(traj, k, params) for k in keys]
-    if any(p is None for p in parts):
+    present = [p for p in parts if p is not None]
+    if len(present) < len(parts):
         return None
-    return np.concatenate(parts)
+    return np.concatenate(present)
+
+
+def _mean_of_sides(values: Sequence[float | None]) -> float | None:
+    """The mean of per-side values, ``None`` if any side has none."""
+    present = [v for v in values if v is not None]
+    return float(np.mean(present)) if len(present) == len(values) else None
 
 
 def _currents(traj: Trajectory) -> tuple[str, ...]:
@@ -190,8 +197,7 @@ def passive_torque_Nm(traj: Trajectory, params: MetricParams) -> float | None:
     turns the passive rider. Split crank: the mean of both sides' values. ``None`` if stimulation
     is allowed from the first sample.
     """
-    values = [_passive_torque(traj, k) for k in _torques(traj)]
-    return None if any(v is None for v in values) else float(np.mean(values))
+    return _mean_of_sides([_passive_torque(traj, k) for k in _torques(traj)])
 
 
 def rider_power_est_W(traj: Trajectory, params: MetricParams) -> float | None:
@@ -369,8 +375,7 @@ def admitted_cadence_error_mean_rpm(traj: Trajectory, params: MetricParams) -> f
     both sides' means. ``None`` if the policy reports no ``admitted_cadence_error_rpm`` stats.
     """
     if _is_split(traj):
-        means = [_mean(_admitted_error(traj, params, s)) for s in SIDES]
-        return None if any(v is None for v in means) else float(np.mean(means))
+        return _mean_of_sides([_mean(_admitted_error(traj, params, s)) for s in SIDES])
     return _mean(_admitted_error(traj, params))
 
 
@@ -381,8 +386,7 @@ def admitted_cadence_error_std_rpm(traj: Trajectory, params: MetricParams) -> fl
     adaptation (19-75 %) ch. 5.3.3 reports.
     """
     if _is_split(traj):
-        stds = [_std(_admitted_error(traj, params, s)) for s in SIDES]
-        return None if any(v is None for v in stds) else float(np.mean(stds))
+        return _mean_of_sides([_std(_admitted_error(traj, params, s)) for s in SIDES])
     return _std(_admitted_error(traj, params))
 
 
@@ -401,7 +405,7 @@ def phase_error_rms_deg(traj: Trajectory, params: MetricParams) -> float | None:
 
 def _per_side(name: str, doc: str, compute: Callable[[Trajectory, MetricParams, str], float | None]) -> list[MetricFn]:
     """The ``_R`` and ``_L`` versions of a split-crank metric."""
-    fns = []
+    fns: list[MetricFn] = []
     for side in SIDES:
         def fn(traj: Trajectory, params: MetricParams, side: str = side) -> float | None:
             return compute(traj, params, side)

@@ -41,9 +41,6 @@ from ..errors import ConfigError
 Trajectory = Mapping[str, Any]
 
 
-Trajectory = Mapping[str, Any]
-
-
 @dataclass(frozen=True)
 class MetricParams:
     """The stated choices behind the window- and threshold-based metrics.

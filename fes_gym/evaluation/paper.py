@@ -39,7 +39,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypedDict
 
 from ..errors import ConfigError
 from ..validation import check_keys
@@ -224,6 +224,17 @@ def _parse_paper_values(value: Any, where: str, subjects: set[str]) -> dict[str,
     return {str(k): _number(v, f"{where}.{k}") for k, v in value.items()}
 
 
+class _RowCommon(TypedDict):
+    """The fields a ratio row and a sweep row share."""
+
+    id: str | None
+    quantity: str
+    note: str
+    kind: str | None
+    ref: str
+    approx: bool
+
+
 def _parse_row(data: Any, index: int, sweeps: Mapping[str, Any], ids: Mapping[str, PaperRow],
                where: str) -> PaperRow:
     where = f"{where}.rows[{index}]"
@@ -240,7 +251,7 @@ def _parse_row(data: Any, index: int, sweeps: Mapping[str, Any], ids: Mapping[st
     approx = data.get("approx", False)
     if not isinstance(approx, bool):
         raise ConfigError(f"{where}.approx must be true or false, got {approx!r}")
-    common = dict(id=row_id, quantity=quantity, note=note, kind=kind, ref=ref, approx=approx)
+    common = _RowCommon(id=row_id, quantity=quantity, note=note, kind=kind, ref=ref, approx=approx)
     if "ratio" in data:
         clash = sorted({"sweeps", "policy", "metric", "window", "model_subject"} & set(data))
         if clash:

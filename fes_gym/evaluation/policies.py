@@ -167,7 +167,7 @@ def unavailable_reason(spec: PolicySpec) -> str | None:
     return None
 
 
-def _check_config_keys(cls: type, spec: PolicySpec) -> None:
+def _check_config_keys(cls: type[Any], spec: PolicySpec) -> None:
     params = inspect.signature(cls.__init__).parameters
     if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
         return

@@ -17,6 +17,7 @@ import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -65,10 +66,11 @@ def _stored_report(name: str, cfg: Any, path: Path, out: Path, part: str) -> Exp
                             part=part)
 
 
-def _with_derived(report: ExperimentReport) -> ExperimentReport:
+def _with_derived(report: ExperimentReport, out: Path) -> ExperimentReport:
+    """``report`` with the derived values of its runs stored under ``out``."""
     for rec in report.records:
-        run_dir = report.out_dir / "runs" / rec["run_id"]
-        values = derived_values(report.config.paper, rec, lambda d=run_dir: rs.load_trajectory(d))
+        run_dir = out / "runs" / rec["run_id"]
+        values = derived_values(report.config.paper, rec, partial(rs.load_trajectory, run_dir))
         if values:
             report.derived[rec["run_id"]] = values
     return report
@@ -115,7 +117,7 @@ def run_reproduction(out_dir: str | Path | None = None, *, configs: str | Path |
                                       out_dir=exp_out, failed=res.failed, ran=res.ran, part=parts[name][0])
         else:
             report = _stored_report(name, loaded[name], path, exp_out, parts[name][0])
-        reports.append(_with_derived(report))
+        reports.append(_with_derived(report, exp_out))
     wall = time.perf_counter() - start
     targets = [out / REPORT_FILE]
     if report_paths is not None:

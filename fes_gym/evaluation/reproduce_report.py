@@ -108,6 +108,7 @@ def _row_lines(n: int, row: PaperRow, report: ExperimentReport, by_id: Mapping[s
         policy = f"{by_id[row.ratio[0]].policy} / {by_id[row.ratio[1]].policy}"
     else:
         models = [m for m in row.model_subject_ids if m is not None]
+        assert row.policy is not None  # the paper parser gives every sweep row a policy
         policy = row.policy + (f" (model {', '.join(models)})" if models else "")
     head = f"| {n} | {row.quantity} | {policy} |"
     source = _source_cell(row, section)

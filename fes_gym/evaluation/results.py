@@ -84,7 +84,8 @@ def write_json(path: Path, obj: Any) -> None:
 def save_trajectory(path: Path, traj: Mapping[str, Any]) -> None:
     """``np.savez_compressed`` of the trajectory arrays, atomically."""
     arrays = {k: np.asarray(v) for k, v in traj.items()}
-    _atomic_write(Path(path), lambda fh: np.savez_compressed(fh, **arrays), suffix=".npz")
+    # numpy's stub lets the ``**`` of arrays meet the ``allow_pickle: bool`` keyword (no key has that name).
+    _atomic_write(Path(path), lambda fh: np.savez_compressed(fh, **arrays), suffix=".npz")  # type: ignore[arg-type]
 
 
 def load_trajectory(path: Path) -> dict[str, np.ndarray]:

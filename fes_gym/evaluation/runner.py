@@ -18,7 +18,7 @@ import traceback
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
@@ -29,6 +29,9 @@ from .config import ExperimentConfig, experiment_kinds, load_config, run_metrics
 from .metric_common import MetricParams
 from .metrics import compute_metrics, env_metric_kind, env_plant, metric_conventions, with_kind
 from .policies import PolicySpec, build_policy, inapplicable_reason, make_model, policy_class, unavailable_reason
+
+if TYPE_CHECKING:
+    from ..envs import EnvDescription
 
 Log = Callable[[str], None]
 
@@ -125,6 +128,15 @@ class EnvCache:
         self._envs.clear()
 
 
+def _env_description(env: gym.Env) -> EnvDescription:
+    """The description a policy is reset with: that of the fes_gym env under ``gym.make``'s wrappers."""
+    from ..envs import PlantEnv  # imported already: ``env`` is one of its envs
+
+    base = env.unwrapped
+    assert isinstance(base, PlantEnv), f"{type(base).__name__} is not a fes_gym env"
+    return base.description
+
+
 def _subject_id(subject: Any) -> str:
     return str(getattr(subject, "id", subject))
 
@@ -183,7 +195,7 @@ def plan(config: ExperimentConfig, log: Log = default_log, envs: EnvCache | None
                 for task in sw.tasks:
                     env = envs.get(env_id, subject, task, sw.env_kwargs, where)
                     env.reset(seed=0)
-                    desc = env.unwrapped.description
+                    desc = _env_description(env)
                     task_obj = desc.task
                     params, reached = metric_params_for(task_obj, float(desc.dt), sw.ss_window,
                                                         sw.failure_bound_deg, sw.failure_hold_s)
@@ -204,7 +216,7 @@ def plan(config: ExperimentConfig, log: Log = default_log, envs: EnvCache | None
                                 runs.append(RunSpec(
                                     sweep=sw.name, env_id=env_id, env_kwargs=dict(sw.env_kwargs),
                                     subject=subject, subject_id=_subject_id(desc.subject), task=task,
-                                    task_name=task_label(task) or getattr(task_obj, "name", "default"),
+                                    task_name=task_label(task) or str(getattr(task_obj, "name", "default")),
                                     policy=spec, model_subject=model_subject,
                                     model_subject_id=(load_subject(model_subject).id
                                                       if model_subject is not None else None),
@@ -264,7 +276,7 @@ def run_episode(env: gym.Env, policy: Any, seed: int, model: Any = None,
     policy's scalar and mapping stats (array stats go to the trajectory as ``stats__<key>``).
     """
     obs, info = env.reset(seed=seed)
-    description = env.unwrapped.description
+    description = _env_description(env)
     if model_factory is not None:
         model = model_factory(description)
     policy.reset(description, model)
@@ -320,7 +332,7 @@ def execute_run(spec: RunSpec, envs: EnvCache, run_dir: Path,
     np.random.seed(spec.seed)
     t0 = time.perf_counter()
     policy = build_policy(spec.policy)
-    reason = inapplicable_reason(policy, spec.env_id, env.unwrapped.description)
+    reason = inapplicable_reason(policy, spec.env_id, _env_description(env))
     if reason is not None:
         raise ConfigError(f"policy {spec.policy.label!r} does not run on {spec.env_id!r}: {reason}")
     factory = None
@@ -437,7 +449,7 @@ def run_experiment(config: ExperimentConfig | str | Path, out_dir: str | Path, *
                 result.reused.append(spec.run_id)
                 continue
             env = the_plan.envs.get(spec.env_id, spec.subject, spec.task, spec.env_kwargs)
-            desc = env.unwrapped.description
+            desc = _env_description(env)
             total = int(round(getattr(desc.task, "duration", 0.0) / desc.dt)) or None
             with tqdm(total=total, unit="step", leave=False, disable=not progress, file=sys.stderr) as steps:
                 try:

@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from ..units import RAD_PER_DEG
-from .references import FunctionReference, Reference, Setpoints, Sinusoid, reference_from_mapping
+from .references import FunctionReference, Number, Reference, Setpoints, Sinusoid, reference_from_mapping
 
 
 @dataclass(frozen=True)
@@ -108,7 +108,7 @@ KNEE_TASKS: dict[str, Task] = {
     )
 }
 
-TaskLike = str | Task | Mapping[str, Any] | Callable[[float], Any]
+TaskLike = str | Task | Mapping[str, Any] | Callable[[Number], Any]
 _TASK_FIELDS = {"name", "reference", "duration", "impulses", "added_load", "ss_window", "notes"}
 
 

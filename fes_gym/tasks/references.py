@@ -103,9 +103,12 @@ class Samples(Reference):
 
 @dataclass(frozen=True)
 class FunctionReference(Reference):
-    """Wrap a user function ``f(t) -> r`` or ``f(t) -> (r, r_dot, r_ddot)``."""
+    """Wrap a user function ``f(t) -> r`` or ``f(t) -> (r, r_dot, r_ddot)``.
 
-    fn: Callable[[float], Any]
+    ``t`` is a float or an array of times (envs evaluate the reference on their whole time grid).
+    """
+
+    fn: Callable[[Number], Any]
 
     def __call__(self, t: Number) -> tuple[Number, Number, Number]:
         out = self.fn(t)
