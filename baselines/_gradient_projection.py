@@ -183,12 +183,12 @@ class HorizonProblem:
         h, Q, R = self.h, ca.DM(self.Q), ca.DM(self.R)
         dxN = X[-1] - self.x_des
         lam = ca.mtimes(self.P + self.P.T, dxN) + h * ca.mtimes(Q, dxN)
-        G = [None] * self.N
+        G_reversed: list[ca.SX] = []
         for k in range(self.N - 1, -1, -1):
             lam_x, lam_u = self._step_adjoint(X[k], U[:, k], self.p, lam)
-            G[k] = 2.0 * h * ca.mtimes(R, U[:, k] - self.u_des) + lam_u
+            G_reversed.append(2.0 * h * ca.mtimes(R, U[:, k] - self.u_des) + lam_u)
             lam = lam_x + 2.0 * h * ca.mtimes(Q, X[k] - self.x_des)
-        return ca.horzcat(*G)
+        return ca.horzcat(*reversed(G_reversed))
 
     # --- numeric evaluation ---------------------------------------------------------------------
     def _evaluate(self, U: np.ndarray, x0: np.ndarray, target: Target, p: np.ndarray) -> list:
@@ -207,17 +207,17 @@ class HorizonProblem:
         """Predicted states ``x_0..x_N`` (``nx x (N+1)``)."""
         return np.array(self._evaluate(U, x0, target, p)[2])
 
-    def linearize(self, x: Sequence[float], u: Sequence[float], p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def linearize(self, x: np.ndarray | Sequence[float], u: np.ndarray | Sequence[float], p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Jacobians ``A = df/dx`` and ``B = df/du`` of the prediction model (4.13), (6.12)."""
         A, B = self._jacobians(x, u, p)
         return np.array(A), np.array(B)
 
     def target(self, x_des: Sequence[float], u_des: Sequence[float], p: np.ndarray) -> Target:
         """Desired point with the Riccati terminal weight of its linearization (4.12)-(4.16)."""
-        x_des = np.asarray(x_des, dtype=np.float64).reshape(self.nx)
-        u_des = np.asarray(u_des, dtype=np.float64).reshape(self.nu)
-        A, B = self.linearize(x_des, u_des, p)
-        return Target(x_des, u_des, care_terminal_weight(A, B, self.Q, self.R))
+        x_point = np.asarray(x_des, dtype=np.float64).reshape(self.nx)
+        u_point = np.asarray(u_des, dtype=np.float64).reshape(self.nu)
+        A, B = self.linearize(x_point, u_point, p)
+        return Target(x_point, u_point, care_terminal_weight(A, B, self.Q, self.R))
 
     @staticmethod
     def shift(U: np.ndarray) -> np.ndarray:

@@ -330,8 +330,9 @@ class CadencePowerB(_CadencePower):
         if len(gains) != 4:
             raise ConfigError(f"motor_cadence_gains must be 4 numbers (k1, k2, k3, k4) >= 0, got "
                               f"{motor_cadence_gains!r}")
-        self.motor_cadence_gains = tuple(check_number(v, f"motor_cadence_gains[{i}]", 0.0, 1e4)
-                                         for i, v in enumerate(gains))
+        k1m, k2m, k3m, k4m = (check_number(v, f"motor_cadence_gains[{i}]", 0.0, 1e4)
+                              for i, v in enumerate(gains))
+        self.motor_cadence_gains: tuple[float, float, float, float] = (k1m, k2m, k3m, k4m)
 
     def _reset_controller(self) -> None:
         self.e3 = 0.0

@@ -290,12 +290,12 @@ class GradientProjectionNMPC(KneeMPC):
         check_int(max_iterations, "max_iterations", 1)
         check_number(tolerance, "tolerance", 0.0)
         check_number(step_init, "step_init", 0.0, low_open=True)
-        self.solver_options = {"max_iterations": max_iterations, "tolerance": float(tolerance),
-                               "step_init": float(step_init)}
+        self.max_iterations, self.tolerance, self.step_init = max_iterations, float(tolerance), float(step_init)
 
     def _make_solver(self, problem: HorizonProblem, params: np.ndarray, u_lb: np.ndarray,
                      u_ub: np.ndarray) -> GradientProjectionSolver:
-        return GradientProjectionSolver(problem, params, u_lb, u_ub, **self.solver_options)
+        return GradientProjectionSolver(problem, params, u_lb, u_ub, max_iterations=self.max_iterations,
+                                        tolerance=self.tolerance, step_init=self.step_init)
 
 
 class CasadiNMPC(KneeMPC):
@@ -317,8 +317,9 @@ class CasadiNMPC(KneeMPC):
             raise ValueError(f"solver must be one of {ShootingNLPSolver.SOLVERS}, got {solver!r}")
         check_int(max_iterations, "max_iterations", 1)
         check_number(tolerance, "tolerance", 0.0, low_open=True)
-        self.solver_options = {"solver": solver, "tolerance": float(tolerance), "max_iterations": max_iterations}
+        self.solver, self.tolerance, self.max_iterations = solver, float(tolerance), max_iterations
 
     def _make_solver(self, problem: HorizonProblem, params: np.ndarray, u_lb: np.ndarray,
                      u_ub: np.ndarray) -> ShootingNLPSolver:
-        return ShootingNLPSolver(problem, params, u_lb, u_ub, **self.solver_options)
+        return ShootingNLPSolver(problem, params, u_lb, u_ub, solver=self.solver, tolerance=self.tolerance,
+                                 max_iterations=self.max_iterations)

@@ -174,7 +174,7 @@ class SwitchingSTSMC(Policy):
         self._u_lim, self._i_lim = (stim_act.low, stim_act.high), (motor_act.low, motor_act.high)
         self.mode = "fes"
         self.z = 0.0
-        self._t_prev = None
+        self._t_prev: float | None = None
         self._switch_times: list[float] = []
         self._modes: list[str] = []
         self._mode_trace: list[str] = []
