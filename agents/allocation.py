@@ -152,6 +152,12 @@ class AllocationConfig:
         check_number(self.initial_fatigue_estimate, "allocation.initial_fatigue_estimate", 0.0, 1.0, low_open=True)
         check_int(self.observer_substeps, "allocation.observer_substeps", 1, 100)
 
+    @property
+    def gains(self) -> tuple[float, float, float]:
+        """``(kp, kd, ki)``; ``__post_init__`` has replaced a ``None`` by the law's default."""
+        assert self.kp is not None and self.kd is not None and self.ki is not None
+        return self.kp, self.kd, self.ki
+
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any] | None) -> AllocationConfig:
         """Build from a YAML mapping; unknown keys raise naming the allowed ones."""
@@ -196,6 +202,9 @@ class TorqueAllocator:
         self.description = description
         self.num_envs = int(num_envs)
         self.dt = float(description.dt)
+        if description.K_m is None:
+            raise ConfigError(f"allocation mode needs the motor constant: {description.env_id}'s description "
+                              "has no K_m")
         motor = next(a for a in description.actuators if a.kind == "motor")
         self.i_max = float(motor.high)
         # The scale is the device's (not the model's), so the observation is the same whatever model.
@@ -279,15 +288,16 @@ class TorqueAllocator:
         rdd = _as_array(info["reference_ddot"], n)[idx]
         e, ed = r - th, rd - thd
         cfg = self.config
+        kp, kd, ki = cfg.gains
         scale = self._J if cfg.outer_law == "feedback_linearization" else 1.0  # N m per unit gain term
-        if integrate and cfg.ki > 0:
-            bound = cfg.integral_limit / (scale * cfg.ki)
+        if integrate and ki > 0:
+            bound = cfg.integral_limit / (scale * ki)
             self.error_integral[idx] = np.clip(self.error_integral[idx] + e * self.dt, -bound, bound)
-        integral = cfg.ki * self.error_integral[idx]
+        integral = ki * self.error_integral[idx]
         if cfg.outer_law == "feedback_linearization":  # eq. (5.14), linear u_2
-            tau = -self.natural_torque(th, thd) + self._J * (rdd + cfg.kd * ed + cfg.kp * e + integral)
+            tau = -self.natural_torque(th, thd) + self._J * (rdd + kd * ed + kp * e + integral)
         else:
-            tau = -self.natural_torque(r, np.zeros_like(r)) + cfg.kp * e + cfg.kd * ed + integral
+            tau = -self.natural_torque(r, np.zeros_like(r)) + kp * e + kd * ed + integral
         self.tau_outer[idx] = tau
         self.gain[idx] = self.fes_gain(th, thd)
 

@@ -45,7 +45,7 @@ import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
@@ -55,6 +55,9 @@ from fes_gym.registry import plant_of_env
 
 from .allocation_base import AnyAllocationConfig, allocation_config_for
 from .vec_env import check_action_repeat, parse_initial_fatigue
+
+if TYPE_CHECKING:
+    from stable_baselines3.common.base_class import BaseAlgorithm
 
 MODES = ("direct", "allocation")
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu", "silu")
@@ -67,14 +70,14 @@ CHOICE_KEY = "choice"  # domain_randomization.subjects: {choice: [ids]} (a rider
 _RESERVED = ("self", "policy", "env", "seed", "verbose", "device", "tensorboard_log", "_init_setup_model")
 
 
-def algorithms() -> dict[str, type]:
+def algorithms() -> dict[str, type[BaseAlgorithm]]:
     """Supported algorithms: name -> SB3 class (Box action spaces)."""
     from stable_baselines3 import A2C, PPO, SAC, TD3
 
     return {"ppo": PPO, "a2c": A2C, "sac": SAC, "td3": TD3}
 
 
-def algo_class(name: str) -> type:
+def algo_class(name: str) -> type[BaseAlgorithm]:
     algos = algorithms()
     if name not in algos:
         raise ConfigError(f"algo must be one of {sorted(algos)}, got {name!r}")
@@ -83,7 +86,7 @@ def algo_class(name: str) -> type:
 
 def algo_hyperparameters(name: str) -> list[str]:
     """Constructor arguments of algorithm ``name`` a config may set."""
-    params = inspect.signature(algo_class(name).__init__).parameters
+    params = inspect.signature(algo_class(name)).parameters
     return [p for p in params if p not in _RESERVED]
 
 
@@ -120,30 +123,30 @@ class TrainConfig:
     def from_mapping(cls, values: Mapping[str, Any]) -> TrainConfig:
         if not isinstance(values, Mapping):
             raise ConfigError(f"a training config is a mapping of keys, got {type(values).__name__}")
-        values = copy.deepcopy(dict(values))
+        given: dict[str, Any] = copy.deepcopy(dict(values))
         for key in ("env_id", "algo", "n_timesteps"):
-            if key not in values:
+            if key not in given:
                 raise ConfigError(f"training config: missing required key {key!r}")
-        algo = values.pop("algo")
+        algo = given.pop("algo")
         if not isinstance(algo, str):
             raise ConfigError(f"algo must be one of {sorted(algorithms())}, got {algo!r}")
         algo = algo.lower()
         hyper_names = algo_hyperparameters(algo)
         own = [f for f in cls.__dataclass_fields__ if f not in ("algo", "hyperparams")]
-        unknown = sorted(set(values) - set(own) - set(hyper_names))
+        unknown = sorted(set(given) - set(own) - set(hyper_names))
         if unknown:
             raise ConfigError(f"training config: unknown key(s) {unknown}; allowed: {sorted(own)} and the "
                               f"{algo} hyperparameters {hyper_names}")
-        hyper = {k: values.pop(k) for k in list(values) if k in hyper_names}
-        mode = values.pop("mode", "direct")
+        hyper = {k: given.pop(k) for k in list(given) if k in hyper_names}
+        mode = given.pop("mode", "direct")
         if mode not in MODES:
             raise ConfigError(f"mode must be one of {list(MODES)}, got {mode!r}")
-        alloc_values = values.pop("allocation", None)
+        alloc_values = given.pop("allocation", None)
         if mode == "direct" and alloc_values:
             raise ConfigError("allocation: settings given but mode is 'direct' (set mode: allocation)")
-        env_id = values.get("env_id")
+        env_id = given["env_id"]
         allocation = allocation_config_for(env_id, alloc_values) if mode == "allocation" else None
-        cfg = cls(algo=algo, mode=mode, allocation=allocation, hyperparams=hyper, **values)
+        cfg = cls(algo=algo, mode=mode, allocation=allocation, hyperparams=hyper, **given)
         cfg._validate()
         return cfg
 

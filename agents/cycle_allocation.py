@@ -177,6 +177,12 @@ class CycleAllocationConfig:
                                   "the cycle needs plant 'cycle' (e.g. 'cousin2019/AB')")
 
     @property
+    def gains(self) -> tuple[float, float]:
+        """``(kp, ki)``; ``__post_init__`` has replaced a ``None`` by the law's default."""
+        assert self.kp is not None and self.ki is not None
+        return self.kp, self.ki
+
+    @property
     def n_shares(self) -> int:
         """Entries of the agent's action."""
         return 1 if self.shares == "single" else len(GROUPS)
@@ -206,7 +212,7 @@ def _gain_kernel(backend: str) -> Callable[[np.ndarray, np.ndarray, np.ndarray, 
         model = cycle_model("numba")
         torques, terms = model.muscle_torques, model.crank_terms
 
-        def kernel(Q, QD, P_rows, out):
+        def compiled_kernel(Q, QD, P_rows, out):
             x = np.ones(14)
             for j in range(QD.shape[0]):
                 p = P_rows[j]
@@ -220,7 +226,7 @@ def _gain_kernel(backend: str) -> Callable[[np.ndarray, np.ndarray, np.ndarray, 
                 for i in range(4):
                     out[12 + i, j] = t[i]
 
-        return njit(kernel)
+        return njit(compiled_kernel)
 
     model = cycle_model("numpy")
 
@@ -337,7 +343,7 @@ class CycleTorqueAllocator:
             self.delay = DelayLine(steps, (_N, self.num_envs))
         elif steps != self.delay_steps:
             raise ConfigError(f"all models of a batch must share one electromechanical delay ({self.delay_steps} "
-                              f"steps); {model.subject.id!r} has {steps}")
+                              f"steps); {load_subject(model.subject).id!r} has {steps}")
         for j in idx:
             self.models[j] = model
         p = model.p
@@ -427,18 +433,19 @@ class CycleTorqueAllocator:
 
     def _measure(self, info: Mapping[str, Any], idx: np.ndarray, integrate: bool = True) -> None:
         n, cfg = self.num_envs, self.config
+        kp, ki = cfg.gains
         q = _as_rows(info["crank_angle"], n)[idx]
         qd = _as_rows(info["cadence"], n)[idx]
         qd_ref = _as_rows(info["cadence_reference"], n)[idx]
         e = qd_ref - qd
-        if integrate and cfg.ki > 0:
-            bound = cfg.integral_limit / (cfg.ki * self._inertia_max[idx])
+        if integrate and ki > 0:
+            bound = cfg.integral_limit / (ki * self._inertia_max[idx])
             self.error_integral[idx] = np.clip(self.error_integral[idx] + e * self.dt, -bound, bound)
         Q = np.stack([q, q + qd * self._lead[idx]])
         out = np.empty((16, len(idx)))
         self._kernel(Q, qd, np.ascontiguousarray(self.P_rows[idx]), out)
         self._terms[:, idx] = out
-        feedback = cfg.kp * e + cfg.ki * self.error_integral[idx]
+        feedback = kp * e + ki * self.error_integral[idx]
         if cfg.cadence_law == "pi":
             tau = feedback
         else:  # (2-1) solved for the actuator torque, muscles left out
@@ -569,6 +576,8 @@ class FixedShareAllocation(Policy):
         self._limits = {}
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
+        if self.allocator is None:
+            raise RuntimeError("call reset() before act()")
         obs = np.asarray(obs, dtype=np.float32)[None]
         if self._fresh:
             self.allocator.start(obs, info)

@@ -35,6 +35,7 @@ import numpy as np
 import yaml
 
 from baselines.base import Policy
+from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 
 from .allocation_base import make_allocator
@@ -94,7 +95,7 @@ class TrainedPolicy(Policy):
     def mode(self) -> str:
         return self.config.mode
 
-    def reset(self, description: Any, model: Any | None = None) -> None:
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         super().reset(description, model)
         if description.env_id != self.config.env_id:
             raise ConfigError(f"trained policy for {self.config.env_id} cannot act on {description.env_id}")
@@ -103,8 +104,10 @@ class TrainedPolicy(Policy):
             n_obs = len(self.allocator.observation_names)
         else:
             n_obs = len(description.observation_names)
-        if (n_obs,) != self.agent.observation_space.shape:
-            raise ConfigError(f"trained policy {self.path}: the agent observes {self.agent.observation_space.shape[0]} "
+        agent_shape = self.agent.observation_space.shape
+        if (n_obs,) != agent_shape:
+            n_agent = "unshaped" if agent_shape is None else agent_shape[0]
+            raise ConfigError(f"trained policy {self.path}: the agent observes {n_agent} "
                               f"entries but this env gives {n_obs} ({list(description.observation_names)}); was it "
                               f"trained on another task (training env_kwargs {self.config.env_kwargs})?")
         self._fresh = True
@@ -134,6 +137,7 @@ class TrainedPolicy(Policy):
             self._held = self.predict(agent_obs)
         self._step += 1
         action = self._held
+        assert action is not None  # set at the first step of every episode
         self._counts["steps"] += 1
         if self.allocator is None:
             return action[0]

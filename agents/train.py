@@ -40,7 +40,7 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
@@ -49,7 +49,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, Check
 from stable_baselines3.common.logger import configure
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.utils import set_random_seed
-from stable_baselines3.common.vec_env import VecEnv, VecMonitor, VecNormalize
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecMonitor, VecNormalize
 
 from fes_gym.errors import ConfigError
 from fes_gym.evaluation.metrics import compute_metrics, env_metric_kind, headline_metrics
@@ -58,6 +58,9 @@ from fes_gym.subjects import SubjectSampler, held_out_subjects, load_subject
 
 from .config import CHOICE_KEY, TrainConfig, algo_class, load_config
 from .vec_env import FesSB3VecEnv
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
 MODEL_FILE, VECNORM_FILE, CONFIG_FILE, INFO_FILE = "model.zip", "vecnormalize.pkl", "config.yaml", "train_info.json"
 REPLAY_FILE = "replay_buffer.pkl"
@@ -140,6 +143,8 @@ def make_eval_venv(cfg: TrainConfig) -> FesSB3VecEnv:
 
 def _unwrap_adapter(venv: VecEnv) -> FesSB3VecEnv:
     while not isinstance(venv, FesSB3VecEnv):
+        if not isinstance(venv, VecEnvWrapper):
+            raise TypeError(f"{venv!r} is neither a FesSB3VecEnv nor a VecEnvWrapper around one")
         venv = venv.venv
     return venv
 
@@ -183,6 +188,7 @@ def evaluation_trajectories(model: BaseAlgorithm, venv: VecEnv, seed: int) -> tu
     adapter.record_steps = True
     try:
         while active.any():
+            assert isinstance(obs, np.ndarray)  # the adapter's observations are Box arrays
             action, _ = model.predict(obs, deterministic=True)
             obs, reward, dones, infos = venv.step(action)
             ret += np.where(active, reward, 0.0)
@@ -254,7 +260,7 @@ class ProgressCallback(BaseCallback):
     def __init__(self, total: int) -> None:
         super().__init__()
         self.total = total
-        self.bar = None
+        self.bar: tqdm | None = None
 
     def _on_training_start(self) -> None:
         from tqdm.auto import tqdm
@@ -262,11 +268,13 @@ class ProgressCallback(BaseCallback):
         self.bar = tqdm(total=self.total, unit="step", dynamic_ncols=True)
 
     def _on_step(self) -> bool:
-        self.bar.update(self.training_env.num_envs)
+        if self.bar is not None:
+            self.bar.update(self.training_env.num_envs)
         return True
 
     def _on_training_end(self) -> None:
-        self.bar.close()
+        if self.bar is not None:
+            self.bar.close()
 
 
 class HeldOutEvalCallback(BaseCallback):
@@ -296,7 +304,10 @@ class HeldOutEvalCallback(BaseCallback):
     def run(self) -> dict[str, Any]:
         """Evaluate now (also called once after training)."""
         if isinstance(self.eval_venv, VecNormalize):
-            self.eval_venv.obs_rms = copy.deepcopy(self.model.get_env().obs_rms)
+            train_env = self.model.get_env()
+            if not isinstance(train_env, VecNormalize):
+                raise TypeError("a normalized evaluation env needs the training env's VecNormalize statistics")
+            self.eval_venv.obs_rms = copy.deepcopy(train_env.obs_rms)
         result = evaluate(self.model, self.eval_venv, self.seed)
         steps = int(self.model.num_timesteps)
         result["timesteps"] = steps
@@ -468,6 +479,7 @@ def train(config: ConfigLike, out_dir: str | Path, *, seed: int | None = None,
     final_eval = evaluator.run()
     model.logger.close()  # flush progress.csv and release it (an open file warns when collected)
     plot_curves(out, tracking_metric(cfg.env_id))
+    steps_per_s = steps / wall if wall > 0 else math.nan
     info = {
         "command": command if command is not None else shlex.join(sys.argv),
         "seed": cfg.seed,
@@ -480,7 +492,7 @@ def train(config: ConfigLike, out_dir: str | Path, *, seed: int | None = None,
         "timesteps": int(model.num_timesteps),
         "timesteps_this_run": int(steps),
         "wall_s": wall,
-        "steps_per_s": steps / wall if wall > 0 else math.nan,
+        "steps_per_s": steps_per_s,
         "env_steps_per_s": steps * cfg.action_repeat / wall if wall > 0 else math.nan,
         "resumed_from": str(resume_from[0]) if resume_from is not None else None,
         "torch_threads": cfg.torch_threads,
@@ -495,7 +507,7 @@ def train(config: ConfigLike, out_dir: str | Path, *, seed: int | None = None,
     venv.close()
     eval_venv.close()
     return TrainResult(out, out / MODEL_FILE, vecnorm_path, int(model.num_timesteps), wall,
-                       info["steps_per_s"], final_eval)
+                       steps_per_s, final_eval)
 
 
 # --- records ------------------------------------------------------------------------------

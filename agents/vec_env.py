@@ -46,6 +46,7 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
 import fes_gym  # noqa: F401  (registers the envs)
+from fes_gym.envs import EnvDescription, PlantVectorEnv
 from fes_gym.errors import ConfigError
 
 from .allocation_base import AnyAllocationConfig, make_allocator
@@ -59,7 +60,9 @@ def parse_initial_fatigue(spec: FatigueSpec, where: str = "initial_fatigue") -> 
     """``None``, a value ``mu0`` or a range ``[low, high]`` in (0, 1] -> ``(low, high)`` or ``None``."""
     if spec is None:
         return None
-    values = [spec] * 2 if isinstance(spec, (int, float)) and not isinstance(spec, bool) else list(spec)
+    if isinstance(spec, bool):
+        raise ConfigError(f"{where} must be a number or [low, high], got {spec!r}")
+    values = [spec] * 2 if isinstance(spec, (int, float)) else list(spec)
     if len(values) != 2 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values):
         raise ConfigError(f"{where} must be a number or [low, high], got {spec!r}")
     lo, hi = float(values[0]), float(values[1])
@@ -108,9 +111,10 @@ def check_action_repeat(value: Any, where: str = "action_repeat") -> int:
     return int(value)
 
 
-def idle_action(action_space: Any, description: Any, allocation: bool) -> np.ndarray:
+def idle_action(action_space: gym.Space, description: EnvDescription, allocation: bool) -> np.ndarray:
     """The action of a sub-env between an episode end and the next decision (module docstring)."""
     if allocation:
+        assert isinstance(action_space, gym.spaces.Box)  # every allocator's action space is a Box
         return -np.ones(action_space.shape, dtype=np.float32)  # FES share 0
     return np.array([-1.0 if a.kind == "stimulation" else 0.0 for a in description.actuators], dtype=np.float32)
 
@@ -135,9 +139,9 @@ class FesSB3VecEnv(VecEnv):
                  subjects: Sequence[Any] | None = None, action_repeat: int = 1) -> None:
         native = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
                               **dict(env_kwargs or {})).unwrapped
-        if not callable(getattr(native, "reset_at", None)):
-            raise ConfigError(f"env_id {env_id!r}: its vector env has no reset_at(indices, options, seeds), "
-                              "which the SB3 adapter needs")
+        if not isinstance(native, PlantVectorEnv):
+            raise ConfigError(f"env_id {env_id!r}: its vector env is no fes_gym PlantVectorEnv (with "
+                              "reset_at(indices, options, seeds)), which the SB3 adapter needs")
         native.reset()  # a vector env is reset before its first reset_at; reset() below reseeds and redraws
         self.native = native
         self.env_id = env_id
@@ -171,12 +175,12 @@ class FesSB3VecEnv(VecEnv):
         episode (not to an episode begun inside the decision)."""
 
     @property
-    def description(self) -> Any:
+    def description(self) -> EnvDescription:
         """The env's :class:`~fes_gym.envs.EnvDescription` (plant side, not the agent's spaces)."""
         return self.native.description
 
     # --- episodes ---------------------------------------------------------------------------
-    def _reset_options(self, j: int) -> dict:
+    def _episode_options(self, j: int) -> dict[str, Any]:
         opts: dict[str, Any] = {}
         if self.subjects is not None:
             opts["subject"] = self.subjects[j]
@@ -187,14 +191,14 @@ class FesSB3VecEnv(VecEnv):
     def reset(self) -> np.ndarray:
         if any(self._options):
             raise NotImplementedError("FesSB3VecEnv takes its reset options from its constructor")
-        seeds = self._seeds
-        reseed = seeds[0] is not None
+        seeds = [s for s in self._seeds if s is not None]  # SB3 sets every sub-env's seed or none
+        reseed = bool(seeds)
         if reseed:
             self._fatigue_rngs = [fatigue_rng(s) for s in seeds]
         self._reset_seeds()
         indices = list(range(self.num_envs))
-        obs, info = self.native.reset_at(indices, options=[self._reset_options(j) for j in indices],
-                                         seeds=[int(s) for s in seeds] if reseed else None)
+        obs, info = self.native.reset_at(indices, options=[self._episode_options(j) for j in indices],
+                                         seeds=seeds if reseed else None)
         self.step_info = info
         return self.allocator.start(obs, info) if self.allocator is not None else obs
 
@@ -230,7 +234,7 @@ class FesSB3VecEnv(VecEnv):
             dones |= ending
             ended = np.flatnonzero(ending)
             if len(ended):
-                new_obs, new_info = self.native.reset_at(ended, options=[self._reset_options(j) for j in ended])
+                new_obs, new_info = self.native.reset_at(ended, options=[self._episode_options(j) for j in ended])
                 if self.allocator is not None:
                     new_obs = self.allocator.start(new_obs, new_info, ended)
                 obs[ended] = new_obs[ended]
@@ -276,7 +280,7 @@ class ActionRepeat(gym.Wrapper):
         total = 0.0
         for _ in range(self.n):
             obs, reward, terminated, truncated, info = self.env.step(action)
-            total += reward
+            total += float(reward)
             if terminated or truncated:
                 break
         return obs, total, terminated, truncated, info

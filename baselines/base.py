@@ -52,8 +52,9 @@ class Policy:
     """Numbers of ``motor`` actuators the env may have (``None``: any; ``(1,)``: exactly one)."""
     model_based: ClassVar[bool] = False
     """Whether :meth:`reset` expects a model instance."""
-    needs_full_state: ClassVar[bool] = False
-    """Whether the policy reads the true activation/fatigue (oracle baselines only)."""
+    needs_full_state: bool = False
+    """Whether the policy reads the true activation/fatigue (oracle baselines only; a class default
+    that an instance may override, e.g. a trained agent from its training config)."""
 
     description: EnvDescription
     model: Any
