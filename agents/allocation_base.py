@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Protocol, cast
+from typing import Any, Protocol, SupportsFloat, cast
 
 import gymnasium as gym
 import numpy as np
@@ -60,13 +60,13 @@ class AllocationWrapperBase(gym.Wrapper):
         self.action_space = self.allocator.action_space
         self.observation_space = self.allocator.observation_space(env.observation_space)
 
-    def reset(self, **kwargs: Any):
+    def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
         obs, info = self.env.reset(**kwargs)
         aug = self.allocator.start(obs[None], info)
         self._add_estimates(info)
         return aug[0], info
 
-    def step(self, action: Any):
+    def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
         env_action, diag = self.allocator.command(np.asarray(action)[None])
         obs, reward, terminated, truncated, info = self.env.step(env_action[0])
         aug = self.allocator.update(obs[None], info)

@@ -200,7 +200,7 @@ class CycleAllocationConfig:
 
 
 @cache
-def _gain_kernel(backend: str) -> Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
+def _gain_kernel(backend: str) -> Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], None]:
     """``kernel(Q (2, N), QD (N,), P_rows (N, N_PARAMS), out (2 * 6 + 4, N))``.
 
     Rows of ``out``: the muscle gains ``g_m`` at crank angle ``Q[0]`` and at ``Q[1]`` (both with
@@ -212,7 +212,7 @@ def _gain_kernel(backend: str) -> Callable[[np.ndarray, np.ndarray, np.ndarray, 
         model = cycle_model("numba")
         torques, terms = model.muscle_torques, model.crank_terms
 
-        def compiled_kernel(Q, QD, P_rows, out):
+        def compiled_kernel(Q: np.ndarray, QD: np.ndarray, P_rows: np.ndarray, out: np.ndarray) -> None:
             x = np.ones(14)
             for j in range(QD.shape[0]):
                 p = P_rows[j]
@@ -230,7 +230,7 @@ def _gain_kernel(backend: str) -> Callable[[np.ndarray, np.ndarray, np.ndarray, 
 
     model = cycle_model("numpy")
 
-    def kernel(Q, QD, P_rows, out):
+    def kernel(Q: np.ndarray, QD: np.ndarray, P_rows: np.ndarray, out: np.ndarray) -> None:
         P = P_rows.T
         x = np.ones((14, QD.shape[0]))
         x[1] = QD

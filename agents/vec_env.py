@@ -44,6 +44,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
+from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
 import fes_gym  # noqa: F401  (registers the envs)
 from fes_gym.envs import EnvDescription, PlantVectorEnv
@@ -96,7 +97,7 @@ class RandomInitialFatigue(gym.Wrapper):
         self.bounds = bounds
         self._rng: np.random.Generator | None = None
 
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         if seed is not None or self._rng is None:
             self._rng = fatigue_rng(seed)
         options = {"fatigue": draw_fatigue(self._rng, self.bounds), **(options or {})}
@@ -205,7 +206,7 @@ class FesSB3VecEnv(VecEnv):
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = np.asarray(actions)
 
-    def step_wait(self):
+    def step_wait(self) -> VecEnvStepReturn:
         held = np.array(self._actions).reshape(self.num_envs, -1)  # a copy in the agent's dtype
         n = self.num_envs
         rewards = np.zeros(n)
@@ -234,7 +235,7 @@ class FesSB3VecEnv(VecEnv):
             dones |= ending
             ended = np.flatnonzero(ending)
             if len(ended):
-                new_obs, new_info = self.native.reset_at(ended, options=[self._episode_options(j) for j in ended])
+                new_obs, new_info = self.native.reset_at(ended, options=[self._episode_options(int(j)) for j in ended])
                 if self.allocator is not None:
                     new_obs = self.allocator.start(new_obs, new_info, ended)
                 obs[ended] = new_obs[ended]
@@ -258,7 +259,8 @@ class FesSB3VecEnv(VecEnv):
     def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
         raise NotImplementedError("FesSB3VecEnv: sub-envs share one native env; set attributes on .native")
 
-    def env_method(self, method_name: str, *method_args, indices: Any = None, **method_kwargs) -> list[Any]:
+    def env_method(self, method_name: str, *method_args: Any, indices: Any = None,
+                   **method_kwargs: Any) -> list[Any]:
         raise NotImplementedError("FesSB3VecEnv: sub-envs share one native env; call methods on .native")
 
     def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
@@ -276,7 +278,7 @@ class ActionRepeat(gym.Wrapper):
         super().__init__(env)
         self.n = check_action_repeat(n)
 
-    def step(self, action: Any):
+    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
         total = 0.0
         for _ in range(self.n):
             obs, reward, terminated, truncated, info = self.env.step(action)
