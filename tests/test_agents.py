@@ -254,6 +254,7 @@ def _minimal(**extra) -> dict:
     (_minimal(allocation={"kp": 1.0}), "mode is 'direct'"),
     (_minimal(mode="allocation", allocation={"kq": 1.0}), r"allocation: unknown key"),
     (_minimal(domain_randomization={"initial_fatigue": [0.5, 1.5]}), "initial_fatigue"),
+    (_minimal(domain_randomization={"initial_fatigue": True}), r"initial_fatigue must be a number or \[low, high\]"),
     (_minimal(normalize={"norm_obs": True, "clip": 5}), r"normalize: unknown key"),
     (_minimal(learning_rate="fast"), "learning_rate must be a number"),
     (_minimal(policy_kwargs={"activation_fn": "swish"}), "activation_fn"),
