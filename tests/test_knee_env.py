@@ -1,29 +1,27 @@
 """Single knee environments ``fes_gym/KneeFES-v0`` and ``fes_gym/KneeHybrid-v0``.
 
-Covers the Gymnasium contract (``check_env`` without warnings), seeding, input validation and the
-physics seen through the env: the passive rest, the equilibrium stimulation of seed 000 ch. 4.2
+Covers what is the knee's own: its spaces and observation names, its kwargs, config fields and
+reset states, and the physics seen through the env: the passive rest, the equilibrium stimulation of seed 000 ch. 4.2
 (eq. 4.1 at rest), fatigue (eq. 3.6), the FES torque (2.3), the motor map ``tau = K_m i`` (Table
 5.1), the stimulation current (4.5 inverse), the ch. 4.3 impulse disturbances and the added load
-of the ch. 4 60 s experiment.
+of the ch. 4 60 s experiment, and its termination rules. The generic env behaviour (Gymnasium
+contract, seeding, vector env, bad actions and kwargs every env shares, rendering) is checked for
+every registered id in ``tests/test_envs_generic.py``.
 """
 
 from __future__ import annotations
 
-import gc
 import math
-import warnings
 
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 
 import fes_gym  # noqa: F401  (registers the ids)
-from fes_gym.envs import KneeFESEnv, KneeHybridEnv
+from fes_gym.envs import KneeFESEnv
 from fes_gym.envs.knee_config import ELECTRODE_RESISTANCE_OHM, PULSE_WIDTH_S, STIM_FREQUENCY_HZ
 from fes_gym.errors import ConfigError
 from fes_gym.plants.knee import KneePlant
-from fes_gym.subjects import SubjectSampler, load_subject
 
 FES, HYBRID = "fes_gym/KneeFES-v0", "fes_gym/KneeHybrid-v0"
 IDS = (FES, HYBRID)
@@ -32,10 +30,7 @@ INFO_KEYS = {
     "error", "stimulation", "stimulation_mA", "activation", "fatigue", "fes_torque", "motor_current",
     "motor_torque", "motor_power_W", "fes_power_W", "disturbance_torque", "subject",
 }
-COMMON_KWARGS = [
-    "subject", "task", "duration", "dt", "substeps", "observe", "reward_weights", "disturbance",
-    "added_load", "fatigue", "initial_fatigue", "initial_angle_noise", "safe_knee_angle", "render_mode",
-]
+KNEE_KWARGS = ["added_load", "safe_knee_angle"]  # on top of the kwargs every env accepts
 HYBRID_ONLY_KWARGS = ["i_max", "K_m", "motor_resistance"]
 DEG40 = math.radians(40.0)
 
@@ -58,40 +53,7 @@ def rollout(env: gym.Env, a: np.ndarray, n: int) -> list[dict]:
     return infos
 
 
-def random_episodes(env: gym.Env, seed: int, episodes: int, action_seed: int = 0) -> list:
-    """Observations, rewards, flags and infos of ``episodes`` episodes under random actions."""
-    rng = np.random.default_rng(action_seed)
-    trace = []
-    for ep in range(episodes):
-        obs, info = env.reset(seed=seed if ep == 0 else None)
-        trace.append((obs, info))
-        done = False
-        while not done:
-            obs, r, term, trunc, info = env.step(rng.uniform(-1.0, 1.0, env.action_space.shape))
-            trace.append((obs, r, term, trunc, info))
-            done = term or trunc
-    return trace
-
-
-def assert_traces_equal(t1: list, t2: list) -> None:
-    assert len(t1) == len(t2)
-    for a, b in zip(t1, t2):
-        assert np.array_equal(a[0], b[0])  # observation, bit for bit
-        assert a[1:-1] == b[1:-1]
-        assert a[-1] == b[-1]  # info, exact floats
-
-
-# --- Gymnasium contract ------------------------------------------------------------------------
-@pytest.mark.parametrize("env_id", IDS)
-def test_check_env_passes_without_warnings(env_id):
-    gc.collect()  # finalizers of earlier tests (unclosed files) warn now, not inside the check
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        check_env(gym.make(env_id).unwrapped)
-        check_env(gym.make(env_id, render_mode="rgb_array", observe="full").unwrapped, skip_render_check=False)
-    assert [str(w.message) for w in caught] == []
-
-
+# --- spaces --------------------------------------------------------------------------------------
 @pytest.mark.parametrize("env_id, n_act, n_obs", [(FES, 1, 6), (HYBRID, 2, 7)])
 @pytest.mark.parametrize("observe", ["measured", "full"])
 def test_spaces_and_observation_names(env_id, n_act, n_obs, observe):
@@ -106,67 +68,13 @@ def test_spaces_and_observation_names(env_id, n_act, n_obs, observe):
     assert [a.kind for a in env.unwrapped.actuators] == ["stimulation", "motor"][:n_act]
 
 
-# --- seeding -------------------------------------------------------------------------------------
-@pytest.mark.parametrize("env_id, bases", [(FES, ("kirsch2016/P1", "kirsch2016/P2", "kirsch2016/P3")),
-                                           (HYBRID, ("kirsch2016/SCI",))])
-def test_same_seed_same_trajectory_bit_for_bit(env_id, bases):
-    kw = dict(subject=SubjectSampler(bases=bases), initial_angle_noise=0.1, duration=0.5)
-    t1 = random_episodes(gym.make(env_id, **kw), seed=7, episodes=3)
-    t2 = random_episodes(gym.make(env_id, **kw), seed=7, episodes=3)
-    assert_traces_equal(t1, t2)
-    subjects = {step[-1]["subject"] for step in t1}
-    assert len(subjects) == 3 and all(s.startswith("sampled/") for s in subjects)  # one per episode
-    t3 = random_episodes(gym.make(env_id, **kw), seed=8, episodes=3)
-    assert t3[0][0][0] != t1[0][0][0]  # other initial angle
-    assert t3[0][1]["subject"] != t1[0][1]["subject"]
-
-
-def test_callable_subject_is_drawn_from_the_env_rng():
-    ids = ["kirsch2016/P1", "kirsch2016/P2", "kirsch2016/P3"]
-    kw = dict(subject=lambda rng: load_subject(rng.choice(ids)), initial_angle_noise=0.05, duration=0.2)
-    t1 = random_episodes(gym.make(FES, **kw), seed=3, episodes=6)
-    t2 = random_episodes(gym.make(FES, **kw), seed=3, episodes=6)
-    assert_traces_equal(t1, t2)
-    assert len({step[-1]["subject"] for step in t1}) > 1
-
-
 # --- bad input -----------------------------------------------------------------------------------
-BAD_ACTIONS = [[math.nan], [math.inf], [-math.inf], [1.0001], [-1.5], [0.0, 0.0, 0.0], [[0.0]], 0.0, []]
-
-
 @pytest.mark.parametrize("env_id", IDS)
-@pytest.mark.parametrize("bad", BAD_ACTIONS, ids=str)
-def test_bad_actions_raise_and_leave_the_state_alone(env_id, bad):
-    env = gym.make(env_id)
-    env.reset(seed=0)
-    n = env.action_space.shape[0]
-    if isinstance(bad, list) and len(bad) == 1 and not isinstance(bad[0], list) and n == 2:
-        bad = bad + [0.0]  # right shape, bad value
-    with pytest.raises(ValueError, match="action"):
-        env.step(np.array(bad))
-    ref = gym.make(env_id)
-    ref.reset(seed=0)
-    a = np.full(n, 0.3)
-    assert np.array_equal(env.step(a)[0], ref.step(a)[0])  # nothing was applied
-
-
-@pytest.mark.parametrize("bad", [[0.0, math.nan], [0.0, 1.2], [0.0, -math.inf], [0.0]], ids=str)
-def test_bad_motor_action_raises(bad):
-    env = gym.make(HYBRID)
-    env.reset(seed=0)
-    with pytest.raises(ValueError, match="action"):
-        env.step(np.array(bad))
-
-
-@pytest.mark.parametrize("env_id", IDS)
-def test_unknown_kwarg_raises_config_error_listing_allowed_names(env_id):
-    with pytest.raises(ConfigError) as exc:
+def test_unknown_kwarg_lists_the_knee_kwargs(env_id):
+    with pytest.raises(ConfigError, match="stimulation_gain") as exc:
         gym.make(env_id, stimulation_gain=2.0)
-    assert isinstance(exc.value, ValueError) and isinstance(exc.value, TypeError)
-    msg = str(exc.value)
-    assert "stimulation_gain" in msg
-    allowed = COMMON_KWARGS + (HYBRID_ONLY_KWARGS if env_id == HYBRID else [])
-    assert all(f"'{name}'" in msg for name in allowed)
+    allowed = KNEE_KWARGS + (HYBRID_ONLY_KWARGS if env_id == HYBRID else [])
+    assert all(f"'{name}'" in str(exc.value) for name in allowed)
 
 
 @pytest.mark.parametrize("name, value", [("i_max", 5.0), ("K_m", 4.0), ("motor_resistance", 0.5)])
@@ -177,19 +85,6 @@ def test_hybrid_only_kwargs_rejected_on_fes_env(name, value):
 
 
 @pytest.mark.parametrize("kwargs, field", [
-    (dict(task="ch4_stepp"), "ch4_step"),  # lists the built-in tasks
-    (dict(observe="everything"), "observe"),
-    (dict(dt=0.0), "dt"),
-    (dict(dt=-0.01), "dt"),
-    (dict(dt=math.nan), "dt"),
-    (dict(dt=0.5), "dt"),
-    (dict(reward_weights={"trackng": 1.0}), "tracking"),
-    (dict(reward_weights={"tracking": -1.0}), "reward_weights"),
-    (dict(duration=0.0), "duration"),
-    (dict(subject="kirsch2016/P9"), "subject"),
-    (dict(initial_fatigue=0.0), "initial_fatigue"),
-    (dict(initial_angle_noise=-0.1), "initial_angle_noise"),
-    (dict(substeps=0), "substeps"),
     (dict(safe_knee_angle=(1.0, 0.5)), "safe_knee_angle"),
     (dict(disturbance=3.0), "disturbance"),
     (dict(disturbance=[{"at": 1.0}]), "disturbance"),
@@ -197,11 +92,6 @@ def test_hybrid_only_kwargs_rejected_on_fes_env(name, value):
 def test_bad_config_raises_naming_the_field(kwargs, field):
     with pytest.raises(ConfigError, match=field):
         gym.make(FES, **kwargs)
-
-
-def test_bad_render_mode_raises():
-    with pytest.raises(ConfigError, match="render_mode"):
-        KneeFESEnv(render_mode="human")
 
 
 def test_added_load_missing_field_raises_config_error():
@@ -218,18 +108,13 @@ def test_hybrid_kwarg_ranges():
         gym.make(HYBRID, motor_resistance=-1.0)
 
 
-@pytest.mark.parametrize("options, field", [
-    ({"seed": 3}, "allowed"),
-    ({"fatigue": 0.0}, "fatigue"),
-    ({"fatigue": 1.5}, "fatigue"),
-    ({"fatigue": math.nan}, "fatigue"),
+@pytest.mark.parametrize("options, field", [  # the knee's state [theta, theta_dot, a, mu]
     ({"state": [0.0, 0.0, 0.0]}, "state"),
     ({"state": [0.0, math.nan, 0.0, 1.0]}, "state"),
     ({"state": [0.0, 0.0, 1.5, 1.0]}, "state"),
     ({"state": [0.0, 0.0, 0.0, 0.0]}, "state"),
-    ({"subject": "kirsch2016/P9"}, "subject"),
 ])
-def test_bad_reset_options_raise_naming_the_field(options, field):
+def test_bad_reset_states_raise_naming_the_field(options, field):
     env = gym.make(FES)
     with pytest.raises(ValueError, match=field):
         env.reset(options=options)
@@ -456,17 +341,6 @@ def test_full_observation_appends_activation_and_fatigue(env_id):
     assert info["activation"] > 0 and info["fatigue"] < 1
 
 
-@pytest.mark.parametrize("duration, dt", [(0.5, 0.01), (0.5, 0.02), (1.0, 0.005)])
-def test_truncation_after_duration_over_dt_steps(duration, dt):
-    env = gym.make(FES, duration=duration, dt=dt)
-    env.reset(seed=0)
-    n = round(duration / dt)
-    for k in range(1, n + 1):
-        _, _, terminated, truncated, info = env.step(np.array([-0.5]))
-        assert not terminated and truncated == (k == n)
-    assert info["time"] == pytest.approx(duration)
-
-
 def test_termination_when_fes_extends_past_the_safe_range():
     lo = math.radians(30.0)
     env = gym.make(FES, safe_knee_angle=(lo, math.radians(115.0)))
@@ -507,20 +381,3 @@ def test_termination_on_runaway_velocity():
     _, _, terminated, _, info = env.step(np.array([-1.0]))
     assert terminated and "rad/s" in info["termination_reason"]
 
-
-@pytest.mark.parametrize("env_id", IDS)
-def test_rgb_array_render(env_id):
-    env = gym.make(env_id, render_mode="rgb_array")
-    env.reset(seed=0)
-    first = env.render()
-    assert isinstance(first, np.ndarray) and first.dtype == np.uint8
-    assert first.ndim == 3 and first.shape[2] == 3 and min(first.shape[:2]) > 0
-    rollout(env, action(env, 0.8), 100)
-    moved = env.render()
-    assert moved.shape == first.shape and not np.array_equal(moved, first)
-    assert gym.make(env_id).unwrapped.render() is None
-
-
-def test_step_before_reset_raises():
-    with pytest.raises(gym.error.ResetNeeded):
-        KneeHybridEnv().step(np.zeros(2))
