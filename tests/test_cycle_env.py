@@ -1,24 +1,23 @@
 """Single FES-cycling environments ``fes_gym/Cycle-v0`` and ``fes_gym/SplitCrankCycle-v0``.
 
-Covers the Gymnasium contract (``check_env`` without warnings), seeding, input validation, the
-signal path regions -> electromechanical delay -> muscles (seed 001 eqs. 2-4, 2-7, line 760), and
+Covers what is the cycle's own: its spaces, info keys, kwargs, config fields and reset options,
+disturbance noise drawn from the seed, the signal path regions -> electromechanical delay -> muscles (seed 001 eqs. 2-4, 2-7, line 760), and
 the physics seen through the env: the motor current a PI loop needs to hold 50 RPM with a passive
 rider (shared/spec/cycle.md sec. 14), the power meter of spec sec. 9, fatigue under sustained
 stimulation (spec sec. 12), and the split crank of ch. 5 (own motor and power meter per side,
-cranks free to drift out of phase).
+cranks free to drift out of phase), its termination rules and renderer. The generic env
+behaviour (Gymnasium contract, seeding, vector env, bad actions and kwargs every env shares,
+rendering) is checked for every registered id in ``tests/test_envs_generic.py``.
 """
 
 from __future__ import annotations
 
-import gc
 import math
-import warnings
 from dataclasses import replace
 
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 
 import fes_gym  # noqa: F401  (registers the ids)
 from fes_gym.envs import CycleEnv, SplitCrankCycleEnv
@@ -26,7 +25,6 @@ from fes_gym.errors import ConfigError
 from fes_gym.evaluation.policies import make_model
 from fes_gym.plants.cycle import CyclePlant
 from fes_gym.registry import plant_of_env
-from fes_gym.subjects import load_subject
 from fes_gym.tasks import CYCLE_TASKS
 
 CYCLE, SPLIT = "fes_gym/Cycle-v0", "fes_gym/SplitCrankCycle-v0"
@@ -46,33 +44,6 @@ SPLIT_INFO = COMMON_INFO | {
 }
 # A short protocol for the physics checks: 2 s motor-only ramp to 50 RPM, stimulation from 2 s.
 SHORT = {"name": "short", "duration": 14.0, "ramp_time": 2.0, "fes_start": 2.0}
-
-
-def sampler(rng: np.random.Generator):
-    """Per-episode rider: AB or SCI preset with scaled strength (drawn from the env's rng)."""
-    base = load_subject(("cousin2019/AB", "cousin2019/SCI")[int(rng.integers(2))])
-    f = float(rng.uniform(0.7, 1.3))
-    return base.with_values(id=f"{base.id}x{f:.3f}", tau_max_Q=f * base["tau_max_Q"])
-
-
-def random_episodes(env: gym.Env, seed: int, episodes: int, action_seed: int = 0) -> list:
-    rng = np.random.default_rng(action_seed)
-    trace = []
-    for ep in range(episodes):
-        obs, info = env.reset(seed=seed if ep == 0 else None)
-        trace.append((obs, info))
-        done = False
-        while not done:
-            obs, r, term, trunc, info = env.step(rng.uniform(-1.0, 1.0, env.action_space.shape))
-            trace.append((obs, r, term, trunc, info))
-            done = term or trunc
-    return trace
-
-
-def assert_info_equal(a: dict, b: dict) -> None:
-    assert a.keys() == b.keys()
-    for key in a:
-        assert np.array_equal(a[key], b[key]), key
 
 
 def pi_rollout(env: gym.Env, pw_norm: float, until: float, kp: float = 5.0, ki: float = 20.0,
@@ -97,18 +68,7 @@ def window(infos: list[dict], key: str, t0: float) -> np.ndarray:
     return np.array([i[key] for i in infos if i["time"] >= t0])
 
 
-# --- Gymnasium contract ------------------------------------------------------------------------
-@pytest.mark.parametrize("env_id", IDS)
-def test_check_env_passes_without_warnings(env_id):
-    gc.collect()  # finalizers of earlier tests (unclosed files) warn now, not inside the check
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        check_env(gym.make(env_id).unwrapped)
-        check_env(gym.make(env_id, render_mode="rgb_array", observe="full", task=SHORT).unwrapped,
-                  skip_render_check=False)
-    assert [str(w.message) for w in caught] == []
-
-
+# --- spaces and info -------------------------------------------------------------------------------
 @pytest.mark.parametrize("env_id, task, n_obs", [
     (CYCLE, "cycle_cadence", 12), (CYCLE, "cycle_power", 13), (CYCLE, "cycle_admittance", 13),
     (SPLIT, "split_admittance", 18), (SPLIT, "cycle_cadence", 17),
@@ -140,59 +100,35 @@ def test_spaces_and_observation_names(env_id, task, n_obs, observe):
 
 # --- seeding -------------------------------------------------------------------------------------
 @pytest.mark.parametrize("env_id", IDS)
-def test_same_seed_same_trajectory_bit_for_bit(env_id):
-    kw = dict(subject=sampler, initial_angle_noise=math.pi, disturbance_noise=0.3, duration=0.2)
-    t1 = random_episodes(gym.make(env_id, **kw), seed=7, episodes=3)
-    t2 = random_episodes(gym.make(env_id, **kw), seed=7, episodes=3)
-    assert len(t1) == len(t2)
-    for a, b in zip(t1, t2):
-        assert np.array_equal(a[0], b[0]) and a[1:-1] == b[1:-1]
-        assert_info_equal(a[-1], b[-1])
-    assert len({step[-1]["subject"] for step in t1}) == 3  # one rider per episode
-    t3 = random_episodes(gym.make(env_id, **kw), seed=8, episodes=1)
-    assert t3[0][1]["crank_angle"] != t1[0][1]["crank_angle"]
-    assert not np.array_equal(t3[1][-1]["disturbance_torque"], t1[1][-1]["disturbance_torque"])
+def test_disturbance_noise_follows_the_seed(env_id):
+    def torques(seed):
+        env = gym.make(env_id, disturbance_noise=0.3)
+        env.reset(seed=seed)
+        return np.array([env.step(np.zeros(env.action_space.shape))[-1]["disturbance_torque"] for _ in range(20)])
+
+    a = torques(7)
+    assert np.array_equal(a, torques(7)) and np.ptp(a, axis=0).min() > 0  # bit for bit, and it varies
+    assert np.all(torques(8)[0] != a[0])
 
 
 # --- input validation ------------------------------------------------------------------------------
 @pytest.mark.parametrize("env_id", IDS)
-@pytest.mark.parametrize("bad", [np.nan, np.inf, 1.5, -1.01])
-def test_bad_actions_raise_and_leave_the_state_alone(env_id, bad):
-    env = gym.make(env_id).unwrapped
-    env.reset(seed=0)
-    env.step(np.zeros(env.n_act))
-    x = env._core.X.copy()
-    for index in (0, env.n_act - 1):
-        a = np.zeros(env.n_act)
-        a[index] = bad
-        with pytest.raises(ValueError, match="action must be"):
-            env.step(a)
-    with pytest.raises(ValueError, match="shape"):
-        env.step(np.zeros(env.n_act + 1))
-    assert np.array_equal(env._core.X, x)
-
-
-@pytest.mark.parametrize("env_id", IDS)
-def test_unknown_kwarg_raises_config_error_listing_allowed_names(env_id):
+def test_unknown_kwarg_lists_the_cycle_kwargs(env_id):
     with pytest.raises(ConfigError, match="unknown keyword argument.*'stimulus'.*allowed:.*'pw_max'.*'safe_cadence_rpm'"):
-        gym.make(env_id, stimulus=1.0)
-    with pytest.raises(TypeError):  # ConfigError is a TypeError too
         gym.make(env_id, stimulus=1.0)
 
 
 @pytest.mark.parametrize("kwargs, field", [
-    ({"dt": 0.0}, "dt"), ({"substeps": 0}, "substeps"), ({"observe": "all"}, "observe"),
-    ({"reward_weights": {"speed": 1.0}}, "reward_weights"), ({"reward_weights": {"cadence": -1.0}}, "reward_weights"),
     ({"pw_max": 600.0}, "pw_max"), ({"pw_max": [100.0] * 5}, "pw_max"), ({"i_max": 0.0}, "i_max"),
     ({"motor_resistance": -1.0}, "motor_resistance"), ({"stimulation_regions": 1}, "stimulation_regions"),
     ({"t_lead": -0.1}, "t_lead"), ({"region_fraction": 0.0}, "region_fraction"),
-    ({"initial_fatigue": 0.0}, "initial_fatigue"), ({"initial_fatigue": [1.0] * 4}, "initial_fatigue"),
+    ({"initial_fatigue": [1.0] * 4}, "initial_fatigue"),
     ({"initial_angle_noise": 4.0}, "initial_angle_noise"), ({"disturbance": "wind"}, "disturbance"),
     ({"disturbance_noise": -0.1}, "disturbance_noise"), ({"safe_cadence_rpm": (10.0, 100.0)}, "safe_cadence_rpm"),
-    ({"safe_cadence_rpm": (-20.0, 400.0)}, "safe_cadence_rpm"), ({"subject": "kirsch2016/P1"}, "subject"),
-    ({"subject": "nobody/X"}, "subject"), ({"task": "ch4_step"}, "unknown cycling task"),
-    ({"task": "split_admittance"}, "split crank"), ({"task": {"duration": 10, "speed": 3}}, "unknown field"),
-    ({"duration": -1.0}, "duration"), ({"render_mode": "human"}, "render_mode"),
+    ({"safe_cadence_rpm": (-20.0, 400.0)}, "safe_cadence_rpm"),
+    # refused at construction (the knee refuses another plant's subject at the first reset)
+    ({"subject": "kirsch2016/P1"}, "subject"), ({"task": "ch4_step"}, "unknown cycling task"),
+    ({"task": "split_admittance"}, "split crank"),
 ])
 def test_bad_config_raises_naming_the_field(kwargs, field):
     with pytest.raises(ConfigError, match=field):
@@ -200,9 +136,7 @@ def test_bad_config_raises_naming_the_field(kwargs, field):
 
 
 @pytest.mark.parametrize("options, field", [
-    ({"speed": 1}, "unknown key"), ({"fatigue": 1.5}, "fatigue"), ({"fatigue": [0.5] * 3}, "fatigue"),
-    ({"state": [0.0] * 5}, "state"), ({"state": [0.0, 50.0] + [0.0] * 6 + [1.0] * 6}, "state"),
-    ({"subject": "kirsch2016/P1"}, "cycle"),
+    ({"fatigue": [0.5] * 3}, "fatigue"), ({"state": [0.0, 50.0] + [0.0] * 6 + [1.0] * 6}, "state"),
 ])
 def test_bad_reset_options_raise_naming_the_field(options, field):
     with pytest.raises(ConfigError, match=field):
@@ -220,11 +154,6 @@ def test_reset_options_subject_fatigue_state():
     assert info["crank_angle"] == 1.0 and info["cadence"] == 2.0 and info["activation"][0] == 0.3
     _, info = env.reset()
     assert info["subject"] == "cousin2019/AB" and info["crank_angle"] == 0.0 and info["cadence"] == 0.0
-
-
-def test_step_before_reset_raises():
-    with pytest.raises(gym.error.ResetNeeded):
-        CycleEnv().step(np.zeros(7))
 
 
 # --- signal path: regions, fes_start, delay -------------------------------------------------------
@@ -443,8 +372,5 @@ def test_model_factory_builds_the_controllers_cycle_plant():
     assert not make_model(CYCLE, "cousin2019/AB", gym.make(CYCLE).unwrapped.description, {}, {}).split
 
 
-def test_classes_behind_the_ids():
-    # one class per plant; the registry kwargs choose the variant
-    assert type(gym.make(CYCLE).unwrapped) is CycleEnv and not gym.make(CYCLE).unwrapped.split
-    assert type(gym.make(SPLIT).unwrapped) is CycleEnv and gym.make(SPLIT).unwrapped.split
+def test_split_crank_class_is_the_split_variant():
     assert SplitCrankCycleEnv().split and SplitCrankCycleEnv().env_id == SPLIT

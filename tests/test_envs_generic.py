@@ -441,7 +441,7 @@ def test_bad_actions_raise_and_leave_the_state_alone(env_id):
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_bad_reset_options_raise(env_id):
     env = gym.make(env_id)
-    with pytest.raises(ConfigError, match=r"reset options.*\['colour'\].*allowed"):
+    with pytest.raises(ConfigError, match=r"reset options: unknown key.*\['colour'\].*allowed"):
         env.reset(seed=0, options={"colour": 1})
     with pytest.raises(ConfigError, match="allowed"):
         env.reset(seed=0, options={"seed": 3})

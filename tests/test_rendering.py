@@ -1,4 +1,8 @@
-"""Tests of the off-screen knee-rig renderer (fes_gym.envs.rendering)."""
+"""Tests of the off-screen knee-rig renderer (fes_gym.envs.rendering): what it draws where.
+
+That every env's frames are fresh C-contiguous ``uint8`` RGB arrays (copies, not the cached
+surface) that follow the state is checked for every registered id in ``tests/test_envs_generic.py``.
+"""
 
 from __future__ import annotations
 
@@ -37,11 +41,9 @@ def is_white(px):
     return bool(np.all(px >= 250))
 
 
-def test_shape_and_dtype():
+def test_size_and_background():
     img = frame()
     assert img.shape == (SIZE, SIZE, 3)
-    assert img.dtype == np.uint8
-    assert img.flags["C_CONTIGUOUS"]
     small = frame(size=120)
     assert small.shape == (120, 120, 3)
     # mostly white background
@@ -54,13 +56,6 @@ def test_image_changes_with_theta_and_reference():
     assert not np.array_equal(a, b)
     c = frame(theta=0.1, reference=0.5)
     assert not np.array_equal(a, c)
-
-
-def test_returned_array_is_a_copy():
-    a = frame(theta=0.1)
-    a_copy = a.copy()
-    frame(theta=1.0)                            # reuses the cached surface
-    assert np.array_equal(a, a_copy)
 
 
 @pytest.mark.parametrize("theta", [0.2, 0.7])
