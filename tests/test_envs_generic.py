@@ -398,7 +398,7 @@ def test_numpy_scalars_are_accepted(env_id):
     assert env.unwrapped.config.dt == dt and type(env.unwrapped.config.dt) is float
 
 
-BAD_VALUES = [np.nan, np.inf, -np.inf, 1.0001, 1.5, -1.01, -2.0]
+BAD_VALUES = [np.nan, np.inf, -np.inf, 1.0001, 1.5, -1.01, -1.5]
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -414,9 +414,9 @@ def test_bad_actions_raise_and_leave_the_state_alone(env_id):
             a[index] = value
             with pytest.raises(ValueError, match="action must be"):
                 env.step(a)
-    for bad in ([0.0] * (n + 1), [0.0] * (n - 1), [[0.0] * n], ["a"] * n, 0.0, []):
+    for bad in (np.zeros(n + 1), np.zeros(n - 1), np.zeros((1, n)), ["a"] * n, 0.0, []):
         with pytest.raises(ValueError, match="action"):
-            env.step(np.array(bad) if not isinstance(bad[0] if bad else 0, str) else bad)
+            env.step(bad)
     ref = gym.make(env_id)
     ref.reset(seed=0)
     a = np.full(n, 0.3)
