@@ -1,13 +1,14 @@
 """Single FES-cycling environments ``fes_gym/Cycle-v0`` and ``fes_gym/SplitCrankCycle-v0``.
 
 Covers what is the cycle's own: its spaces, info keys, kwargs, config fields and reset options,
-disturbance noise drawn from the seed, the signal path regions -> electromechanical delay -> muscles (seed 001 eqs. 2-4, 2-7, line 760), and
-the physics seen through the env: the motor current a PI loop needs to hold 50 RPM with a passive
-rider (shared/spec/cycle.md sec. 14), the power meter of spec sec. 9, fatigue under sustained
-stimulation (spec sec. 12), and the split crank of ch. 5 (own motor and power meter per side,
-cranks free to drift out of phase), its termination rules and renderer. The generic env
-behaviour (Gymnasium contract, seeding, vector env, bad actions and kwargs every env shares,
-rendering) is checked for every registered id in ``tests/test_envs_generic.py``.
+disturbance noise drawn from the seed, the signal path regions -> electromechanical delay ->
+muscles (seed 001 eqs. 2-4, 2-7, line 760), and the physics seen through the env: the motor
+current a PI loop needs to hold 50 RPM with a passive rider (shared/spec/cycle.md sec. 14), the
+power meter of spec sec. 9, fatigue under sustained stimulation (spec sec. 12), and the split crank
+of ch. 5 (own motor and power meter per side, cranks free to drift out of phase), its termination
+rules and renderer. The generic env behaviour (Gymnasium contract, seeding, vector env, bad
+actions and kwargs every env shares, rendering) is checked for every registered id in
+``tests/test_envs_generic.py``.
 """
 
 from __future__ import annotations

@@ -414,9 +414,11 @@ def test_bad_actions_raise_and_leave_the_state_alone(env_id):
             a[index] = value
             with pytest.raises(ValueError, match="action must be"):
                 env.step(a)
-    for bad in (np.zeros(n + 1), np.zeros(n - 1), np.zeros((1, n)), ["a"] * n, 0.0, []):
-        with pytest.raises(ValueError, match="action"):
+    for bad in (np.zeros(n + 1), np.zeros(n - 1), np.zeros((1, n)), 0.0, []):
+        with pytest.raises(ValueError, match="action.*shape"):
             env.step(bad)
+    with pytest.raises(ValueError, match="action must be"):
+        env.step(["a"] * n)
     ref = gym.make(env_id)
     ref.reset(seed=0)
     a = np.full(n, 0.3)
@@ -434,8 +436,9 @@ def test_bad_actions_raise_and_leave_the_state_alone(env_id):
     for shape in ((2, n + 1), (2, n - 1), (3, n), (1, n), (n,), (2, 1, n)):
         with pytest.raises(ValueError, match="action.*shape"):
             venv.step(np.zeros(shape))
-    with pytest.raises(ValueError, match="action"):
-        venv.step(np.full((2, n), 2.0))
+    for bad in (np.full((2, n), np.nan), np.full((2, n), 2.0)):
+        with pytest.raises(ValueError, match="action"):
+            venv.step(bad)
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

@@ -1,12 +1,12 @@
 """Single knee environments ``fes_gym/KneeFES-v0`` and ``fes_gym/KneeHybrid-v0``.
 
 Covers what is the knee's own: its spaces and observation names, its kwargs, config fields and
-reset states, and the physics seen through the env: the passive rest, the equilibrium stimulation of seed 000 ch. 4.2
-(eq. 4.1 at rest), fatigue (eq. 3.6), the FES torque (2.3), the motor map ``tau = K_m i`` (Table
-5.1), the stimulation current (4.5 inverse), the ch. 4.3 impulse disturbances and the added load
-of the ch. 4 60 s experiment, and its termination rules. The generic env behaviour (Gymnasium
-contract, seeding, vector env, bad actions and kwargs every env shares, rendering) is checked for
-every registered id in ``tests/test_envs_generic.py``.
+reset states, and the physics seen through the env: the passive rest, the equilibrium stimulation
+of seed 000 ch. 4.2 (eq. 4.1 at rest), fatigue (eq. 3.6), the FES torque (2.3), the motor map
+``tau = K_m i`` (Table 5.1), the stimulation current (4.5 inverse), the ch. 4.3 impulse
+disturbances and the added load of the ch. 4 60 s experiment, and its termination rules. The
+generic env behaviour (Gymnasium contract, seeding, vector env, bad actions and kwargs every env
+shares, rendering) is checked for every registered id in ``tests/test_envs_generic.py``.
 """
 
 from __future__ import annotations
