@@ -24,7 +24,7 @@ registry kwargs; the env id of a flag set comes from the plant's record
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -38,6 +38,7 @@ from ..plants.backend import resolve_backend
 from ..registry import variant_with
 from ..subjects import Subject, load_subject
 from ..validation import check_int, check_keys
+from .actuators import Actuator, EnvDescription
 
 RESET_OPTIONS = ("subject", "fatigue", "state")
 
@@ -86,11 +87,11 @@ class PlantEnv(gym.Env):
     ``variant_flags`` (the constructor flags that choose the env id, in registry-kwargs form).
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 50}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 50}
     plant_name: ClassVar[str] = ""
     reset_options: ClassVar[tuple[str, ...]] = RESET_OPTIONS
     config: Any
-    actuators: tuple
+    actuators: tuple[Actuator, ...]
     observation_names: tuple[str, ...]
 
     def _init_template(self, render_mode: str | None, backend: str | None, flags: dict[str, bool]) -> None:
@@ -169,6 +170,11 @@ class PlantEnv(gym.Env):
     # --- hooks ---------------------------------------------------------------------------------
     n_act: int
 
+    @property
+    def description(self) -> EnvDescription:
+        """What a policy may know before acting (see :mod:`baselines.base`)."""
+        raise NotImplementedError
+
     def _use_subject(self, subject: Subject) -> None:
         raise NotImplementedError
 
@@ -197,8 +203,9 @@ class PlantVectorEnv(VectorEnv):
     that sub-environment, ignores its action and returns reward 0.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
-    env_class: ClassVar[type[PlantEnv]]
+    metadata: dict[str, Any] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+    env_class: ClassVar[Callable[..., PlantEnv]]
+    """The plant's single-env class, called with the vector env's ``backend`` and kwargs."""
 
     def __init__(self, num_envs: int = 1, backend: str | None = None, **kwargs: Any) -> None:
         self.num_envs = check_int(num_envs, "num_envs", 1)
@@ -223,7 +230,7 @@ class PlantVectorEnv(VectorEnv):
         self._started = False
 
     @property
-    def description(self) -> Any:
+    def description(self) -> EnvDescription:
         """What a policy may know before acting (the template single env's description)."""
         return self.template.description
 
@@ -240,6 +247,7 @@ class PlantVectorEnv(VectorEnv):
         env.np_random = self._rngs[j]
         x0 = env._begin_episode(options)
         self._load(j, x0)
+        assert env._plant_subject is not None  # _begin_episode set it
         self._ids[j] = env._plant_subject.id
         self._done[j] = False
 
@@ -285,7 +293,7 @@ class PlantVectorEnv(VectorEnv):
         # NEXT_STEP autoreset: sub-envs that ended on the previous step start over now and
         # ignore their action.
         pending = self._done.copy()
-        for j in np.flatnonzero(pending):
+        for j in np.flatnonzero(pending).tolist():
             self._reset_one(j, None)
         reward, terminated, truncated, reason = self._step_batch(A, pending)
         reward[pending] = 0.0

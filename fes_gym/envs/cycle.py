@@ -92,6 +92,8 @@ class CycleBatch:
                             ("fatigue", slice(a + 6, a + 12))] + ([("disturbance_torque", rows["tau"])] if self.split else [])
         self.delay: DelayLine | None = None
         self._inv_pw = 1.0 / cfg.pw_max_us[:, None]
+        assert cfg.i_max is not None  # resolved by CycleConfig.__post_init__
+        self._inv_i_max = 1.0 / cfg.i_max
         self._fes_gain = _FES_POWER_GAIN[:, None]
         self._obs = np.zeros((len(observation_names), n))
         space = _observation_space(observation_names)
@@ -151,6 +153,7 @@ class CycleBatch:
             self.step(A, tau, active)
             return self.reward(), self.terminations()[0]
         d = self.delay
+        assert d is not None  # set_column made it
         self._fused(self.F, self.k, A, np.ascontiguousarray(tau), self.P_rows, self._all if active is None else active,
                     active is not None, self._C, self._T, d._buf if d.steps else self._no_delay, d._i,
                     self._h, self.config.substeps, self._obs_out)
@@ -171,6 +174,7 @@ class CycleBatch:
         gated = cmd * self.M[-6:] if cfg.stimulation_regions else cmd
         on = self.fes_on[k] if active is None else self.fes_on[k] & active
         applied = np.where(on, gated, 0.0)
+        assert self.delay is not None  # set_column made it
         muscle = self.delay.push(applied)
         current = A[:, 6:].T * cfg.i_max
         U = np.concatenate((muscle, current), axis=0)
@@ -257,7 +261,7 @@ class CycleBatch:
             i = 5
         obs[i:i + 6] = self.applied * self._inv_pw
         i += 6
-        obs[i:i + self.n_s] = self.I * (1.0 / self.config.i_max)
+        obs[i:i + self.n_s] = self.I * self._inv_i_max
         i += self.n_s
         if self.config.task_obj.rider_power_W is not None:
             obs[i] = self.power_ref[k]
@@ -516,6 +520,7 @@ class CycleEnv(PlantEnv):
     def _make_actuators(cfg: CycleConfig) -> tuple[Actuator, ...]:
         acts = tuple(Actuator(f"pw_{m}", "stimulation", "us", 0.0, float(pw)) for m, pw in zip(MUSCLES, cfg.pw_max_us))
         motors = ("motor_R", "motor_L") if cfg.split else ("motor",)
+        assert cfg.i_max is not None  # resolved by CycleConfig.__post_init__
         return acts + tuple(Actuator(name, "motor", "A", -cfg.i_max, cfg.i_max) for name in motors)
 
     @property
@@ -590,6 +595,7 @@ class CycleEnv(PlantEnv):
 
     def _info(self) -> dict[str, Any]:
         out = self._core.column_info(0)
+        assert self._plant_subject is not None  # set by reset before any info
         out["subject"] = self._plant_subject.id
         return out
 

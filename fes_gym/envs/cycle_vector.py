@@ -24,6 +24,7 @@ class CycleVectorEnv(PlantVectorEnv):
     """Batched :class:`~fes_gym.envs.cycle.CycleEnv`; see that class for spaces, reward and info."""
 
     env_class = CycleEnv
+    template: CycleEnv
 
     def __init__(self, num_envs: int = 1, backend: str | None = None, **kwargs: Any) -> None:
         super().__init__(num_envs, backend, **kwargs)

@@ -108,7 +108,7 @@ def knee_info(cfg: KneeConfig, zero: Any, t: Any, th: Any, thd: Any, act: Any, m
 
 
 def knee_actuators(cfg: KneeConfig) -> tuple[Actuator, ...]:
-    acts = (Actuator("stimulation", "stimulation", "1", 0.0, 1.0),)
+    acts: tuple[Actuator, ...] = (Actuator("stimulation", "stimulation", "1", 0.0, 1.0),)
     if cfg.hybrid:
         acts += (Actuator("motor", "motor", "A", -cfg.i_max, cfg.i_max),)
     return acts
@@ -222,7 +222,7 @@ class KneeEnv(PlantEnv):
         self._tau_d = cfg.disturbance_grid(self._times)
         # Python floats through ``math`` are faster than numpy on one env.
         self._scalar_backend = "numba" if self.backend == "numba" else "math"
-        self._x = (0.0, 0.0, 0.0, 1.0)
+        self._x: tuple[float, ...] = (0.0, 0.0, 0.0, 1.0)
         self._k = 0
         self._last = self._rest_action
 
@@ -259,7 +259,7 @@ class KneeEnv(PlantEnv):
         theta0 = self._rest
         if cfg.initial_angle_noise > 0:
             theta0 += float(self.np_random.uniform(-cfg.initial_angle_noise, cfg.initial_angle_noise))
-        x = (theta0, 0.0, 0.0, mu0)
+        x: tuple[float, ...] = (theta0, 0.0, 0.0, mu0)
         if "state" in options:
             x = tuple(float(v) for v in options["state"])
             if (len(x) != 4 or not all(math.isfinite(v) for v in x) or abs(x[1]) > MAX_ANGULAR_VELOCITY
@@ -305,6 +305,7 @@ class KneeEnv(PlantEnv):
         u, i = self._applied if k else (0.0, 0.0)
         phi = HALF_PI - th - self._theta_eq
         subj = self._plant_subject
+        assert subj is not None  # set by reset before any info
         stim_mA = float(stimulation_level(u, subj["I_t"], subj["I_s"])) if u > 0 else 0.0
         ref = self._ref
         return knee_info(self.config, 0.0, float(self._times[k]), th, thd, act, mu, phi, float(ref[0][k]),

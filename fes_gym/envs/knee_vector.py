@@ -32,6 +32,7 @@ class KneeVectorEnv(PlantVectorEnv):
     """Batched :class:`~fes_gym.envs.knee.KneeEnv`; see that class for spaces, reward and info."""
 
     env_class = KneeEnv
+    template: KneeEnv
 
     def __init__(self, num_envs: int = 1, backend: str | None = None, **kwargs: Any) -> None:
         super().__init__(num_envs, backend, **kwargs)
@@ -63,7 +64,9 @@ class KneeVectorEnv(PlantVectorEnv):
                               f"({self._form!r}); got {env.plant.form!r}")
         self._P[:, j] = env.plant.p
         self._P_rows[j] = env.plant.p
-        self._I[:, j] = (env._plant_subject["I_t"], env._plant_subject["I_s"])
+        subject = env._plant_subject
+        assert subject is not None  # the template's episode has begun
+        self._I[:, j] = (subject["I_t"], subject["I_s"])
         self._X[:, j] = x0
         self._k[j] = 0
         self._last[:, j] = env._rest_action

@@ -24,8 +24,12 @@ from __future__ import annotations
 
 import math
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:  # imported lazily at run time (rendering is optional)
+    import pygame
 
 __all__ = ["render_knee", "STIM_COLOR_OFF", "STIM_COLOR_ON"]
 
@@ -67,10 +71,10 @@ _GAUGE_H = 0.30
 # Module-level lazy caches.
 _pygame = None
 _gfxdraw = None
-_font_cache: dict[int, object] = {}
+_font_cache: dict[int, pygame.font.Font] = {}
 _font_ok: bool | None = None
-_static_cache: dict[int, object] = {}
-_frame_cache: dict[int, object] = {}
+_static_cache: dict[int, pygame.Surface] = {}
+_frame_cache: dict[int, pygame.Surface] = {}
 
 
 def _import_pygame():
@@ -115,8 +119,12 @@ def _unit(x: float | None) -> float:
     return min(max(float(x), 0.0), 1.0)
 
 
-def _lerp(c0, c1, t: float) -> tuple[int, int, int]:
-    return tuple(int(round(a + (b - a) * t)) for a, b in zip(c0, c1))
+RGB = tuple[int, int, int]
+
+
+def _lerp(c0: RGB, c1: RGB, t: float) -> RGB:
+    (r0, g0, b0), (r1, g1, b1) = c0, c1
+    return int(round(r0 + (r1 - r0) * t)), int(round(g0 + (g1 - g0) * t)), int(round(b0 + (b1 - b0) * t))
 
 
 def _ipt(p) -> tuple[int, int]:
@@ -388,7 +396,7 @@ __all__ += ["render_cycle"]
 _CYCLE_VIEW = (-0.45, 1.05, -0.55, 0.85)  # x_min, x_max, y_min, y_max (m, hip at the origin)
 CRANK = (90, 90, 90)
 LEFT_LIMB = (150, 158, 200)  # the far (left) leg, drawn behind in a lighter shade
-_cycle_frame_cache: dict[int, object] = {}
+_cycle_frame_cache: dict[int, pygame.Surface] = {}
 
 
 def render_cycle(hip_to_knee: np.ndarray, hip_to_pedal: np.ndarray, crank_centre: tuple[float, float],

@@ -116,7 +116,7 @@ def _identity(f: Callable) -> Callable:
 
 def _sqrt_atan2(ops: Ops) -> tuple[Callable, Callable]:
     """The two elementary functions the chain needs beyond :class:`Ops`, per backend."""
-    table = {"math": (math.sqrt, math.atan2), "numba": (math.sqrt, math.atan2),
+    table: dict[str, tuple[Callable[..., Any], Callable[..., Any]]] = {"math": (math.sqrt, math.atan2), "numba": (math.sqrt, math.atan2),
              "numpy": (np.sqrt, np.arctan2), "casadi": (ca.sqrt, ca.atan2)}
     if ops.name not in table:
         raise ValueError(f"no sqrt/atan2 for backend {ops.name!r}; known: {sorted(table)}")
@@ -256,17 +256,22 @@ def make_cycle_model(ops: Ops, split: bool = False, compile: Callable = _identit
 
     leg_sigma = compile(leg_sigma)
 
+    # the two variants' crank terms and regions take different arguments
+    crank_terms: Callable[..., tuple]
+    sigma: Callable[..., tuple]
     if not split:
-        def crank_terms(q, qd, p):
+        def coupled_crank_terms(q, qd, p):
             R, L = leg(q, p), leg(q + PI, p)
             return (p[J_C] + R[4] + L[4], R[5] + L[5], R[6] + L[6],
                     R[7] + L[7] + (R[8] + L[8]) * qd)
 
-        crank_terms = compile(crank_terms)
+        crank_terms = compile(coupled_crank_terms)
 
-        def sigma(q, qd, p):
+        def coupled_sigma(q, qd, p):
             sR, sL = leg_sigma(q, qd, p, 0), leg_sigma(q + PI, qd, p, 3)
             return sR[0], sR[1], sR[2], sL[0], sL[1], sL[2]
+
+        sigma = coupled_sigma
 
         def legs(x, p):
             R, L = leg(x[0], p), leg(x[0] + PI, p)
@@ -298,16 +303,18 @@ def make_cycle_model(ops: Ops, split: bool = False, compile: Callable = _identit
         def power_meter(x, u, tau_d, p):
             return accel(x, u, tau_d, p)[1]
     else:
-        def crank_terms(qR, qdR, qL, qdL, p):
+        def split_crank_terms(qR, qdR, qL, qdL, p):
             R, L = leg(qR, p), leg(qL, p)
             return (0.5 * p[J_C] + R[4], R[5], R[6], R[7] + R[8] * qdR,
                     0.5 * p[J_C] + L[4], L[5], L[6], L[7] + L[8] * qdL)
 
-        crank_terms = compile(crank_terms)
+        crank_terms = compile(split_crank_terms)
 
-        def sigma(qR, qdR, qL, qdL, p):
+        def split_sigma(qR, qdR, qL, qdL, p):
             sR, sL = leg_sigma(qR, qdR, p, 0), leg_sigma(qL, qdL, p, 3)
             return sR[0], sR[1], sR[2], sL[0], sL[1], sL[2]
+
+        sigma = split_sigma
 
         def side_accel(K, qd, tau_mus, i, tau_d, p):
             # spec sec. 11: J_c/2, b_c/2 and the full motor constant per side [A]
@@ -495,6 +502,10 @@ class CyclePlant:
             raise ValueError(f"pw_max must be in (0, {PW_LIMIT:g}] us, got {self.pw_max!r}")
         self.p = cycle_parameter_vector(self.subject, self.fatigue, self.t_lead, self.region_fraction)
         self._p_tuple = tuple(float(v) for v in self.p)
+        self.state_names: tuple[str, ...]
+        self.state_units: tuple[str, ...]
+        self.input_names: tuple[str, ...]
+        self.input_units: tuple[str, ...]
         if self.split:
             self.state_names, self.state_units = SPLIT_STATE_NAMES, SPLIT_STATE_UNITS
             self.input_names, self.input_units = SPLIT_INPUT_NAMES, SPLIT_INPUT_UNITS
@@ -510,6 +521,7 @@ class CyclePlant:
     @property
     def emd(self) -> float:
         """Electromechanical delay ``t_emd`` (s) that the env's :class:`DelayLine` applies."""
+        assert isinstance(self.subject, Subject)  # loaded by __post_init__
         return float(self.subject["t_emd"])
 
     @property
