@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
 
-from fes_gym.envs.cycle import cycle_env_kernels
+from fes_gym.envs.cycle_kernels import cycle_env_kernels
 from fes_gym.physiology import NUMPY, fatigue_rate
 from fes_gym.physiology.recruitment import ding_recruitment
 from fes_gym.plants.cycle import (

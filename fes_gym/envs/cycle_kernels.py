@@ -1,4 +1,4 @@
-"""Compiled kernels of the cycling envs' batch core (:class:`fes_gym.envs.cycle.CycleBatch`).
+"""Compiled kernels of the cycling envs' batch core (:class:`fes_gym.envs.cycle_batch.CycleBatch`).
 
 :func:`cycle_env_kernels` integrates and measures a batch; :func:`fused_step_kernel` is the whole
 control step in one numba call (gating, delay line, RK4, measurements, reward, termination flag,

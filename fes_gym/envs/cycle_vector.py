@@ -1,7 +1,7 @@
 """Native batched cycling environment: every sub-environment a column of one batch core.
 
 ``gym.make_vec("fes_gym/Cycle-v0", num_envs=N, vectorization_mode="vector_entry_point")``.
-Every sub-environment is a column of the same :class:`~fes_gym.envs.cycle.CycleBatch` the
+Every sub-environment is a column of the same :class:`~fes_gym.envs.cycle_batch.CycleBatch` the
 single env runs with one column, so with ``backend="numba"`` (default where numba imports)
 sub-environment ``k`` reset with ``seed=s`` follows the single env reset with ``seed=s + k`` bit
 for bit; ``backend="numpy"`` evaluates the same dynamics code on numpy arrays and agrees to
@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 
 from .base import PlantVectorEnv
-from .cycle import CycleBatch, CycleEnv
+from .cycle import CycleEnv
+from .cycle_batch import CycleBatch
 
 
 class CycleVectorEnv(PlantVectorEnv):
