@@ -48,6 +48,16 @@ def check_action(action: Any, n: int) -> list[float]:
 
     Returns the action as Python floats.
     """
+    return _validated_action(action, n)[1]
+
+
+def check_action_array(action: Any, n: int) -> np.ndarray:
+    """:func:`check_action` returning the action as a float64 array of shape ``(n,)`` (not a copy
+    where it already is one)."""
+    return _validated_action(action, n)[0]
+
+
+def _validated_action(action: Any, n: int) -> tuple[np.ndarray, list[float]]:
     try:
         a = np.asarray(action, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -59,7 +69,7 @@ def check_action(action: Any, n: int) -> list[float]:
         if not -1.0 <= v <= 1.0:  # also false for NaN
             what = "finite" if not math.isfinite(v) else "in [-1, 1] (normalized; not clipped)"
             raise ValueError(f"action must be {what}, got {values}")
-    return values
+    return a, values
 
 
 def check_batch_action(actions: Any, num_envs: int, n: int) -> np.ndarray:
@@ -155,9 +165,13 @@ class PlantEnv(gym.Env):
             raise gym.error.ResetNeeded("call reset() before step()")
         if self._ended:
             raise gym.error.ResetNeeded("the episode was truncated (its duration elapsed): call reset()")
-        out = self._step(check_action(action, self.n_act))
+        out = self._step(self._check_action(action))
         self._ended = out[3]
         return out
+
+    def _check_action(self, action: Any) -> Any:
+        """The validated action in the form ``_step`` takes: Python floats (a plant may override)."""
+        return check_action(action, self.n_act)
 
     def _check_render(self) -> bool:
         """Whether to draw a frame (rgb_array mode, after a reset)."""
@@ -184,7 +198,7 @@ class PlantEnv(gym.Env):
     def _start(self, x0: Any) -> None:
         raise NotImplementedError
 
-    def _step(self, action: list[float]) -> tuple:
+    def _step(self, action: Any) -> tuple:
         raise NotImplementedError
 
     def _observation(self) -> np.ndarray:

@@ -18,7 +18,7 @@ from ..plants.cycle import MUSCLES, CyclePlant
 from ..subjects import Subject
 from ..validation import check_bool
 from .actuators import Actuator, EnvDescription
-from .base import PlantEnv
+from .base import PlantEnv, check_action_array
 from .cycle_batch import CycleBatch, cycle_observation_space, observation_names
 from .cycle_config import CycleConfig
 
@@ -156,6 +156,9 @@ class CycleEnv(PlantEnv):
         self.observation_space = cycle_observation_space(self.observation_names)
         self._times = cfg.time_grid()
         self._core = CycleBatch(cfg, 1, self.backend, self._times, self.observation_names)
+        # the disturbance of each step as the core's (n_s, 1) column, where no noise is drawn
+        self._tau_columns = (None if cfg.disturbance_noise > 0
+                             else np.ascontiguousarray(self._core.tau_grid[:, :, None]))
 
     @staticmethod
     def _make_actuators(cfg: CycleConfig) -> tuple[Actuator, ...]:
@@ -222,14 +225,19 @@ class CycleEnv(PlantEnv):
     def _start(self, x0: np.ndarray) -> None:
         self._core.set_column(0, self._plant.p, x0, self._delay_steps)
 
-    def _step(self, action: list[float]):
+    def _check_action(self, action: Any) -> np.ndarray:
+        """The validated action as the core's batch of one, float64 ``(1, n_act)``."""
+        return np.ascontiguousarray(check_action_array(action, self.n_act)).reshape(1, self.n_act)
+
+    def _step(self, action: np.ndarray):
         core = self._core
-        reward, bad = core.advance(np.array([action]), self.disturbance(int(core.k[0]))[:, None])
+        k = core.k.item(0)
+        tau = self._tau_columns[k] if self._tau_columns is not None else self.disturbance(k)[:, None]
+        reward, bad = core.advance_one(action, tau)
         info = self._info()
-        if bad[0]:
+        if bad:
             info["termination_reason"] = core.terminations()[1][0]
-        truncated = bool(core.k[0] >= core.n_steps)
-        return self._observation(), float(reward[0]), bool(bad[0]), truncated, info
+        return self._observation(), reward, bad, core.k.item(0) >= core.n_steps, info
 
     def _observation(self) -> np.ndarray:
         return self._core.observation()[0]

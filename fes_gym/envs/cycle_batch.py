@@ -55,6 +55,7 @@ class CycleBatch:
         task = cfg.task_obj
         self.q_ref, self.qd_ref, self.qdd_ref = (np.asarray(v, dtype=float) for v in task.reference(times))
         self.fes_on = task.fes_enabled(times)
+        self._fes_on_list: list[bool] = self.fes_on.tolist()
         self.power_ref = task.rider_power_reference(times)
         self.torque_ref = task.interaction_torque_reference(times)
         self.tau_grid = cfg.disturbance_grid(times).reshape(len(times), -1)  # (steps + 1, n_s)
@@ -142,6 +143,18 @@ class CycleBatch:
         if self._fused is None:
             self.step(A, tau, active)
             return self.reward(), self.terminations()[0]
+        self._advance_fused(A, tau, active)
+        return self._reward_row.copy(), self._bad_row > 0.5
+
+    def advance_one(self, A: np.ndarray, tau: np.ndarray) -> tuple[float, bool]:
+        """:meth:`advance` of a batch of one: its reward and termination flag as Python values."""
+        if self._fused is None:
+            reward, bad = self.advance(A, tau)
+            return float(reward[0]), bool(bad[0])
+        self._advance_fused(A, tau, None)
+        return self._reward_row.item(0), self._bad_row.item(0) > 0.5
+
+    def _advance_fused(self, A: np.ndarray, tau: np.ndarray, active: np.ndarray | None) -> None:
         d = self.delay
         assert d is not None  # set_column made it
         self._fused(self.F, self.k, A, np.ascontiguousarray(tau), self.P_rows, self._all if active is None else active,
@@ -150,7 +163,6 @@ class CycleBatch:
         if d.steps:
             d._i = (d._i + 1) % d.steps
         self._fresh = True
-        return self._reward_row.copy(), self._bad_row > 0.5
 
     # --- one control step --------------------------------------------------------------------
     def step(self, A: np.ndarray, tau: np.ndarray, active: np.ndarray | None = None) -> None:
@@ -323,8 +335,8 @@ class CycleBatch:
         out = dict(zip(self._row_names, col[self._s_rows].tolist()))
         for key, rows in self._array_rows:
             out[key] = col[rows]
-        out["stimulation_region"] = col[self._region_rows] > 0.5
-        out["fes_enabled"] = bool(self.fes_on[self.k[j]])
+        out["stimulation_region"] = col[self._region_rows].astype(bool)  # the kernel writes 0.0 or 1.0
+        out["fes_enabled"] = self._fes_on_list[self.k.item(j)]
         return out
 
     def _info_arrays(self) -> dict[str, np.ndarray]:
