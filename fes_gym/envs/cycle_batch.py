@@ -155,11 +155,11 @@ class CycleBatch:
         return self._reward_row.item(0), self._bad_row.item(0) > 0.5
 
     def _advance_fused(self, A: np.ndarray, tau: np.ndarray, active: np.ndarray | None) -> None:
-        d = self.delay
-        assert d is not None  # set_column made it
-        self._fused(self.F, self.k, A, np.ascontiguousarray(tau), self.P_rows, self._all if active is None else active,
-                    active is not None, self._C, self._T, d._buf if d.steps else self._no_delay, d._i,
-                    self._h, self.config.substeps, self._obs_out)
+        d, fused = self.delay, self._fused
+        assert d is not None and fused is not None  # set_column made the line; numba backend
+        fused(self.F, self.k, A, np.ascontiguousarray(tau), self.P_rows, self._all if active is None else active,
+              active is not None, self._C, self._T, d._buf if d.steps else self._no_delay, d._i,
+              self._h, self.config.substeps, self._obs_out)
         if d.steps:
             d._i = (d._i + 1) % d.steps
         self._fresh = True
