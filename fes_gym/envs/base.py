@@ -171,7 +171,7 @@ class PlantEnv(gym.Env):
 
     def _check_action(self, action: Any) -> Any:
         """The validated action in the form ``_step`` takes: Python floats (a plant may override)."""
-        return check_action(action, self.n_act)
+        return _validated_action(action, self.n_act)[1]
 
     def _check_render(self) -> bool:
         """Whether to draw a frame (rgb_array mode, after a reset)."""
