@@ -24,7 +24,7 @@ registry kwargs; the env id of a flag set comes from the plant's record
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -38,6 +38,7 @@ from ..plants.backend import resolve_backend
 from ..registry import variant_with
 from ..subjects import Subject, load_subject
 from ..validation import check_int, check_keys
+from .actuators import Actuator, EnvDescription
 
 RESET_OPTIONS = ("subject", "fatigue", "state")
 
@@ -47,6 +48,16 @@ def check_action(action: Any, n: int) -> list[float]:
 
     Returns the action as Python floats.
     """
+    return _validated_action(action, n)[1]
+
+
+def check_action_array(action: Any, n: int) -> np.ndarray:
+    """:func:`check_action` returning the action as a float64 array of shape ``(n,)`` (not a copy
+    where it already is one)."""
+    return _validated_action(action, n)[0]
+
+
+def _validated_action(action: Any, n: int) -> tuple[np.ndarray, list[float]]:
     try:
         a = np.asarray(action, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -58,7 +69,7 @@ def check_action(action: Any, n: int) -> list[float]:
         if not -1.0 <= v <= 1.0:  # also false for NaN
             what = "finite" if not math.isfinite(v) else "in [-1, 1] (normalized; not clipped)"
             raise ValueError(f"action must be {what}, got {values}")
-    return values
+    return a, values
 
 
 def check_batch_action(actions: Any, num_envs: int, n: int) -> np.ndarray:
@@ -86,11 +97,11 @@ class PlantEnv(gym.Env):
     ``variant_flags`` (the constructor flags that choose the env id, in registry-kwargs form).
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 50}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 50}
     plant_name: ClassVar[str] = ""
     reset_options: ClassVar[tuple[str, ...]] = RESET_OPTIONS
     config: Any
-    actuators: tuple
+    actuators: tuple[Actuator, ...]
     observation_names: tuple[str, ...]
 
     def _init_template(self, render_mode: str | None, backend: str | None, flags: dict[str, bool]) -> None:
@@ -154,9 +165,13 @@ class PlantEnv(gym.Env):
             raise gym.error.ResetNeeded("call reset() before step()")
         if self._ended:
             raise gym.error.ResetNeeded("the episode was truncated (its duration elapsed): call reset()")
-        out = self._step(check_action(action, self.n_act))
+        out = self._step(self._check_action(action))
         self._ended = out[3]
         return out
+
+    def _check_action(self, action: Any) -> Any:
+        """The validated action in the form ``_step`` takes: Python floats (a plant may override)."""
+        return _validated_action(action, self.n_act)[1]
 
     def _check_render(self) -> bool:
         """Whether to draw a frame (rgb_array mode, after a reset)."""
@@ -169,6 +184,11 @@ class PlantEnv(gym.Env):
     # --- hooks ---------------------------------------------------------------------------------
     n_act: int
 
+    @property
+    def description(self) -> EnvDescription:
+        """What a policy may know before acting (see :mod:`baselines.base`)."""
+        raise NotImplementedError
+
     def _use_subject(self, subject: Subject) -> None:
         raise NotImplementedError
 
@@ -178,7 +198,7 @@ class PlantEnv(gym.Env):
     def _start(self, x0: Any) -> None:
         raise NotImplementedError
 
-    def _step(self, action: list[float]) -> tuple:
+    def _step(self, action: Any) -> tuple:
         raise NotImplementedError
 
     def _observation(self) -> np.ndarray:
@@ -197,8 +217,9 @@ class PlantVectorEnv(VectorEnv):
     that sub-environment, ignores its action and returns reward 0.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
-    env_class: ClassVar[type[PlantEnv]]
+    metadata: dict[str, Any] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+    env_class: ClassVar[Callable[..., PlantEnv]]
+    """The plant's single-env class, called with the vector env's ``backend`` and kwargs."""
 
     def __init__(self, num_envs: int = 1, backend: str | None = None, **kwargs: Any) -> None:
         self.num_envs = check_int(num_envs, "num_envs", 1)
@@ -223,7 +244,7 @@ class PlantVectorEnv(VectorEnv):
         self._started = False
 
     @property
-    def description(self) -> Any:
+    def description(self) -> EnvDescription:
         """What a policy may know before acting (the template single env's description)."""
         return self.template.description
 
@@ -240,6 +261,7 @@ class PlantVectorEnv(VectorEnv):
         env.np_random = self._rngs[j]
         x0 = env._begin_episode(options)
         self._load(j, x0)
+        assert env._plant_subject is not None  # _begin_episode set it
         self._ids[j] = env._plant_subject.id
         self._done[j] = False
 
@@ -285,7 +307,7 @@ class PlantVectorEnv(VectorEnv):
         # NEXT_STEP autoreset: sub-envs that ended on the previous step start over now and
         # ignore their action.
         pending = self._done.copy()
-        for j in np.flatnonzero(pending):
+        for j in np.flatnonzero(pending).tolist():
             self._reset_one(j, None)
         reward, terminated, truncated, reason = self._step_batch(A, pending)
         reward[pending] = 0.0
