@@ -68,6 +68,8 @@ class PlantRecord:
         allocator: entry point of the plant's ``agents.allocation_base.AllocationKind`` (config,
             allocator and wrapper classes of learned allocation, in :mod:`agents`); ``None`` if none.
         plots: entry point of ``plot_trajectories(trajs, path, ...)``; ``None`` if none.
+        subject_data: folder of the plant's subject files ``<source>/<name>.yaml`` (ids
+            ``"<source>/<name>"``) when they do not live in ``fes_gym/subjects/data/``; ``None`` if none.
         subject_spread: entry point of the plant's
             :class:`~fes_gym.subjects.sampler.SubjectSpread` (how its subjects vary, for
             :class:`~fes_gym.subjects.SubjectSampler`); ``None`` if its subjects cannot be sampled.
@@ -88,6 +90,7 @@ class PlantRecord:
     allocator: str | None = None
     plots: str | None = None
     subject_spread: str | None = None
+    subject_data: str | None = None
     conventions: Mapping[str, str] = field(default_factory=dict)
 
     def variant(self, env_id: str) -> EnvVariant:

@@ -31,13 +31,21 @@ _Yaml12FloatLoader.add_implicit_resolver(
 )
 
 
-@cache
 def _registered() -> dict[str, Path]:
-    return {f"{p.parent.name}/{p.stem}": p for p in sorted(DATA_DIR.glob("*/*.yaml"))}
+    """Subject id -> file, over fes-gym's data and every registered plant's ``subject_data``."""
+    from ..registry import PLANTS
+
+    return _scan((DATA_DIR, *(Path(r.subject_data) for r in PLANTS.values() if r.subject_data)))
+
+
+@cache
+def _scan(folders: tuple[Path, ...]) -> dict[str, Path]:
+    return {f"{p.parent.name}/{p.stem}": p for folder in folders for p in sorted(folder.glob("*/*.yaml"))}
 
 
 def list_subjects(plant: str | None = None) -> list[str]:
-    """Ids of the subjects shipped with fes-gym (``kirsch2016/P1`` ...), optionally of one plant."""
+    """Ids of the registered subjects (``kirsch2016/P1`` ...: fes-gym's and the plants' own
+    ``subject_data``), optionally of one plant."""
     ids = list(_registered())
     return ids if plant is None else [i for i in ids if _load_registered(i).plant == plant]
 
