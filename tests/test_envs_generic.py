@@ -529,10 +529,11 @@ def test_without_numba_every_env_falls_back_to_numpy():
     from pathlib import Path
 
     root = str(Path(fes_gym.__file__).resolve().parents[1])
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([root, os.environ.get("PYTHONPATH", "")])}
+    tests = str(Path(__file__).resolve().parent)  # conftest registers the test session's plants
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([root, tests, os.environ.get("PYTHONPATH", "")])}
 
     code = ("import sys; sys.modules['numba'] = None\n"
-            "import gymnasium as gym, numpy as np, fes_gym\n"
+            "import gymnasium as gym, numpy as np, fes_gym, conftest\n"
             "for e in fes_gym.env_ids():\n"
             "    v = gym.make_vec(e, num_envs=2, vectorization_mode='vector_entry_point', duration=0.1)\n"
             "    v.reset(seed=0); v.step(np.zeros(v.action_space.shape))\n"
