@@ -8,9 +8,8 @@ native vector env alike, over the template bases of :mod:`fes_gym.envs.base`.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -23,10 +22,10 @@ from fes_gym.errors import ConfigError
 from fes_gym.subjects import Subject, load_subject
 from fes_gym.validation import check_bool, check_number
 
-from .plant import NAMES, elbow_step, rest_angle
+from .plant import NAMES, ElbowPlant, elbow_step
 from .tasks import ElbowTask, make_task
 
-DEMO_SUBJECT = str(Path(__file__).parent / "subjects" / "demo.yaml")
+DEMO_SUBJECT = "example/elbow-demo"  # in subjects/, the record's subject_data
 REWARD_TERMS = ("tracking", "stimulation", "motor_power", "fatigue")
 DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1}
 OBSERVATIONS = ("theta", "omega", "reference", "last_stimulation", "last_motor")
@@ -44,6 +43,7 @@ class ElbowConfig:
     substeps: int = 2
     observe: str = "measured"
     reward_weights: Mapping[str, float] = field(default_factory=dict)
+    disturbance: Callable[[float], float] | None = None  # external elbow torque t -> N m
     fatigue: bool = True
     initial_fatigue: float = 1.0
     initial_angle_noise: float = 0.0
@@ -72,6 +72,8 @@ class ElbowConfig:
             self.task_obj = make_task(self.task, self.duration)
         except ValueError as exc:
             raise ConfigError(str(exc)) from exc
+        if self.disturbance is not None and not callable(self.disturbance):
+            raise ConfigError(f"disturbance must be None or a function t -> torque (N m), got {self.disturbance!r}")
         self.fatigue = check_bool(self.fatigue, "fatigue")
         self.initial_fatigue = check_number(self.initial_fatigue, "initial_fatigue", 0.0, 1.0, low_open=True)
         self.initial_angle_noise = check_number(self.initial_angle_noise, "initial_angle_noise", 0.0, 0.5, unit="rad")
@@ -92,6 +94,12 @@ class ElbowConfig:
     def time_grid(self) -> np.ndarray:
         return np.arange(int(round(self.task_obj.duration / self.dt)) + 1) * self.dt
 
+    def disturbance_grid(self, times: np.ndarray) -> np.ndarray:
+        """External torque per step (held over the step that starts at each time), N m."""
+        if self.disturbance is None:
+            return np.zeros(len(times))
+        return np.array([float(self.disturbance(t)) for t in times])
+
 
 class ElbowBatch:
     """``N`` elbows as columns: state ``X (4, N)``, parameters ``P (10, N)``, step index ``k``."""
@@ -99,23 +107,24 @@ class ElbowBatch:
     def __init__(self, cfg: ElbowConfig, n: int) -> None:
         self.cfg, self.n = cfg, n
         self.times = cfg.time_grid()
+        self.tau_d = cfg.disturbance_grid(self.times)
         self.X, self.P = np.zeros((4, n)), np.zeros((len(NAMES), n))
         self.ref, self.k = np.zeros((len(self.times), n)), np.zeros(n, dtype=np.int64)
         self.last = np.zeros((2, n))  # last normalized action, for the observation
         self.u, self.i = np.zeros(n), np.zeros(n)  # applied over the last step
         self.ids = np.full(n, "", dtype=object)
 
-    def load(self, j: int, subject: Subject, x0: np.ndarray) -> None:
-        self.P[:, j] = [subject[name] for name in NAMES]
-        self.ref[:, j] = self.cfg.task_obj.reference(self.times, rest_angle(subject.values))
-        self.X[:, j], self.k[j], self.ids[j] = x0, 0, subject.id
+    def load(self, j: int, plant: ElbowPlant, x0: np.ndarray) -> None:
+        self.P[:, j] = plant.p
+        self.ref[:, j] = self.cfg.task_obj.reference(self.times, plant.rest_angle())
+        self.X[:, j], self.k[j], self.ids[j] = x0, 0, plant.subject.id
         self.last[:, j], self.u[j], self.i[j] = (-1.0, 0.0), 0.0, 0.0
 
     def step(self, A: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Advance the ``active`` columns by one control step; ``(reward, terminated, truncated, reason)``."""
         cfg = self.cfg
         u, i = 0.5 * (A[:, 0] + 1.0), A[:, 1] * cfg.i_max
-        X = np.array(elbow_step(tuple(self.X), u, i, 0.0, self.P, cfg.K_m, cfg.fatigue, cfg.dt / cfg.substeps,
+        X = np.array(elbow_step(tuple(self.X), u, i, self.tau_d[self.k], self.P, cfg.K_m, cfg.fatigue, cfg.dt / cfg.substeps,
                                 cfg.substeps))
         self.X = np.where(active, X, self.X)
         self.k = np.where(active, self.k + 1, self.k)
@@ -199,13 +208,13 @@ class ElbowEnv(PlantEnv):
                               subject=self.subject, task=self.config.task_obj, K_m=self.config.K_m)
 
     def _use_subject(self, subject: Subject) -> None:
-        self._plant = subject  # the parameters are the plant of this minimal example
+        self._plant = ElbowPlant(subject, K_m=self.config.K_m, fatigue=self.config.fatigue)
 
     def _initial_state(self, options: dict) -> np.ndarray:
         cfg = self.config
         mu0 = check_number(options.get("fatigue", cfg.initial_fatigue), "reset option 'fatigue'", 0.0, 1.0,
                            low_open=True)
-        theta0 = rest_angle(self._plant.values)
+        theta0 = self._plant.rest_angle()
         if cfg.initial_angle_noise > 0:
             theta0 += float(self.np_random.uniform(-cfg.initial_angle_noise, cfg.initial_angle_noise))
         x = np.array([theta0, 0.0, 0.0, mu0])

@@ -17,12 +17,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from fes_gym.physiology import activation_rate, fatigue_rate
 from fes_gym.plants.integrators import rk4
+from fes_gym.subjects import Subject
 from fes_gym.validation import check_keys, check_number
 
 # name -> (low, high) of the physically meaningful range (low exclusive where 0)
@@ -68,6 +70,26 @@ def elbow_step(x: tuple[Any, ...], u: Any, i: Any, tau_d: Any, p: Any, K_m: floa
                h: float, n: int) -> tuple[Any, ...]:
     """``n`` RK4 substeps of ``h`` with the inputs held."""
     return rk4(lambda th, om, a, mu: elbow_rates(th, om, a, mu, u, i, tau_d, p, K_m, fatigue), x, h, n)
+
+
+@dataclass(frozen=True)
+class ElbowPlant:
+    """The elbow of one subject: its parameter vector, motor constant and fatigue switch."""
+
+    subject: Subject
+    K_m: float = 2.0
+    fatigue: bool = True
+
+    @property
+    def p(self) -> np.ndarray:
+        return np.array([self.subject[name] for name in NAMES])
+
+    def rest_angle(self) -> float:
+        return rest_angle(self.subject.values)
+
+    def step(self, x: tuple[Any, ...], u: Any, i: Any, tau_d: Any, dt: float, substeps: int) -> tuple[Any, ...]:
+        """Advance ``x`` by ``dt`` (RK4 over ``substeps``, inputs held)."""
+        return elbow_step(x, u, i, tau_d, self.p, self.K_m, self.fatigue, dt / substeps, substeps)
 
 
 def rest_angle(p: Mapping[str, float]) -> float:

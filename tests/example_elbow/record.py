@@ -1,5 +1,7 @@
 """Registry record of the example elbow: the one place the rest of fes-gym learns about it."""
 
+from pathlib import Path
+
 from fes_gym.registry import EnvVariant, PlantRecord, register_plant
 
 RECORD = register_plant(PlantRecord(
@@ -14,5 +16,7 @@ RECORD = register_plant(PlantRecord(
     metric_sets={"elbow": "example_elbow.metrics:ELBOW_METRICS"},
     headline_metrics={"elbow": "example_elbow.metrics:ELBOW_HEADLINE_METRICS"},
     subject_schema="example_elbow.plant:validate_elbow_parameters",
+    subject_spread="example_elbow.spread:ELBOW_SPREAD",
+    subject_data=str(Path(__file__).parent / "subjects"),
     conventions={"angle": "elbow flexion (rad), 0 = arm hanging straight", "torque": "N m"},
 ))

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from fes_gym.units import RAD_PER_DEG
-from fes_gym.validation import check_keys, check_number
+from fes_gym.validation import check_number
 
 
 @dataclass(frozen=True)
@@ -39,8 +39,11 @@ def make_task(task: str | ElbowTask | Mapping[str, Any], duration: float | None 
             raise ValueError(f"unknown elbow task {task!r}; known: {list(ELBOW_TASKS)}")
         task = ELBOW_TASKS[task]
     elif isinstance(task, Mapping):
-        fields = check_keys(task, "task", ("name", "duration", "target_deg", "t_step", "ss_window"))
-        task = replace(ELBOW_TASKS["elbow_hold"], **{"name": "custom", **fields})
+        allowed = ("name", "duration", "target_deg", "t_step", "ss_window")
+        unknown = sorted(set(task) - set(allowed))
+        if unknown:
+            raise ValueError(f"task: unknown field(s) {unknown}; allowed: {list(allowed)}")
+        task = replace(ELBOW_TASKS["elbow_hold"], **{"name": "custom", **task})
     elif not isinstance(task, ElbowTask):
         raise ValueError(f"task must be a name of {list(ELBOW_TASKS)}, an ElbowTask or a mapping, got {task!r}")
     if duration is not None:
