@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from ..errors import ConfigError
+from ..subjects import Subject, load_subject
 from ..validation import check_choice, check_int, check_keys, check_number
 
 
@@ -24,6 +25,18 @@ def check_timing_and_reward(duration: Any, dt: Any, dt_max: float, substeps: Any
     given = check_keys(reward_weights, "reward_weights", terms)
     weights = {**defaults, **{k: check_number(v, f"reward_weights[{k!r}]", 0.0) for k, v in given.items()}}
     return duration, dt, substeps, weights
+
+
+def resolve_subject(subject: Any) -> tuple[Callable[[Any], Any] | None, Subject | None]:
+    """``(sampler, fixed_subject)`` of an env's ``subject`` kwarg: a callable ``rng -> subject``
+    (drawn per episode, e.g. a :class:`~fes_gym.subjects.SubjectSampler`) or anything
+    :func:`~fes_gym.subjects.load_subject` reads (an id, a path, a mapping, a Subject)."""
+    if callable(subject) and not isinstance(subject, (str, Subject)):
+        return subject, None
+    try:
+        return None, load_subject(subject)
+    except ValueError as exc:
+        raise ConfigError(f"subject: {exc}") from exc
 
 
 def check_interval(value: Any, name: str, unit: str) -> tuple[float, float]:

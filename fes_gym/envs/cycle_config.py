@@ -11,11 +11,11 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..plants.cycle import DEFAULT_REGION_FRACTION, DEFAULT_T_LEAD, MUSCLES, PW_LIMIT, CyclePlant
-from ..subjects import Subject, load_subject
+from ..subjects import Subject
 from ..tasks.cycle import CycleTask, make_cycle_task
 from ..units import RAD_S_PER_RPM
 from ..validation import check_bool, check_number
-from ._checks import check_interval, check_timing_and_reward
+from ._checks import check_interval, check_timing_and_reward, resolve_subject
 
 REWARD_TERMS = ("cadence", "stimulation", "motor_power", "fatigue", "rider_power", "interaction_torque")
 DEFAULT_REWARD_WEIGHTS = {"cadence": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1,
@@ -70,16 +70,10 @@ class CycleConfig:
     def __post_init__(self) -> None:
         if self.task is None:
             self.task = "split_admittance" if self.split else "cycle_cadence"
-        if callable(self.subject) and not isinstance(self.subject, (str, Subject)):
-            self.sampler = self.subject
-        else:
-            try:
-                self.fixed_subject = load_subject(self.subject)
-            except ValueError as exc:
-                raise ConfigError(f"subject: {exc}") from exc
-            if self.fixed_subject.plant != "cycle":
-                raise ConfigError(f"subject: {self.fixed_subject.id!r} is a {self.fixed_subject.plant!r} subject; "
-                                  "the cycle needs plant 'cycle' (e.g. 'cousin2019/AB', 'cousin2019/SCI')")
+        self.sampler, self.fixed_subject = resolve_subject(self.subject)
+        if self.fixed_subject is not None and self.fixed_subject.plant != "cycle":
+            raise ConfigError(f"subject: {self.fixed_subject.id!r} is a {self.fixed_subject.plant!r} subject; "
+                              "the cycle needs plant 'cycle' (e.g. 'cousin2019/AB', 'cousin2019/SCI')")
         self.duration, self.dt, self.substeps, self.weights = check_timing_and_reward(
             self.duration, self.dt, 0.05, self.substeps, self.observe, self.reward_weights, REWARD_TERMS,
             DEFAULT_REWARD_WEIGHTS)

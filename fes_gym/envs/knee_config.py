@@ -11,10 +11,10 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..plants.knee import DEFAULT_K_M, KneePlant
-from ..subjects import Subject, load_subject
+from ..subjects import Subject
 from ..tasks import AddedLoad, Impulse, Task, make_task
 from ..validation import check_bool, check_number
-from ._checks import check_interval, check_timing_and_reward
+from ._checks import check_interval, check_timing_and_reward, resolve_subject
 
 REWARD_TERMS = ("tracking", "stimulation", "motor_power", "fatigue")
 DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1}
@@ -61,13 +61,7 @@ class KneeConfig:
             self.subject = "kirsch2016/SCI" if self.hybrid else "kirsch2016/P1"
         if self.task is None:
             self.task = "ch6_step" if self.hybrid else "ch4_step"
-        if callable(self.subject) and not isinstance(self.subject, (str, Subject)):
-            self.sampler = self.subject
-        else:
-            try:
-                self.fixed_subject = load_subject(self.subject)
-            except ValueError as exc:
-                raise ConfigError(f"subject: {exc}") from exc
+        self.sampler, self.fixed_subject = resolve_subject(self.subject)
         self.duration, self.dt, self.substeps, self.weights = check_timing_and_reward(
             self.duration, self.dt, 0.1, self.substeps, self.observe, self.reward_weights, REWARD_TERMS,
             DEFAULT_REWARD_WEIGHTS)
