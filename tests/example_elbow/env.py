@@ -15,11 +15,11 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from fes_gym.envs._checks import check_interval, check_timing_and_reward
+from fes_gym.envs._checks import check_interval, check_timing_and_reward, resolve_subject
 from fes_gym.envs.actuators import Actuator, EnvDescription
 from fes_gym.envs.base import PlantEnv, PlantVectorEnv
 from fes_gym.errors import ConfigError
-from fes_gym.subjects import Subject, load_subject
+from fes_gym.subjects import Subject
 from fes_gym.validation import check_bool, check_number
 
 from .plant import NAMES, ElbowPlant, elbow_step
@@ -58,13 +58,7 @@ class ElbowConfig:
     fixed_subject: Subject | None = field(init=False, default=None)
 
     def __post_init__(self) -> None:
-        if callable(self.subject) and not isinstance(self.subject, (str, Subject)):
-            self.sampler = self.subject
-        else:
-            try:
-                self.fixed_subject = load_subject(self.subject)
-            except ValueError as exc:
-                raise ConfigError(f"subject: {exc}") from exc
+        self.sampler, self.fixed_subject = resolve_subject(self.subject)
         self.duration, self.dt, self.substeps, self.weights = check_timing_and_reward(
             self.duration, self.dt, 0.05, self.substeps, self.observe, self.reward_weights, REWARD_TERMS,
             DEFAULT_REWARD_WEIGHTS)
