@@ -156,6 +156,8 @@ class CycleEnv(PlantEnv):
         self.observation_space = cycle_observation_space(self.observation_names)
         self._times = cfg.time_grid()
         self._core = CycleBatch(cfg, 1, self.backend, self._times, self.observation_names)
+        self._range_in_kernel = self.backend == "numba"  # the fused step checks the action's range
+        self._action_shape = (self.n_act,)
         # the disturbance of each step as the core's (n_s, 1) column, where no noise is drawn
         self._tau_columns = (None if cfg.disturbance_noise > 0
                              else np.ascontiguousarray(self._core.tau_grid[:, :, None]))
@@ -226,7 +228,16 @@ class CycleEnv(PlantEnv):
         self._core.set_column(0, self._plant.p, x0, self._delay_steps)
 
     def _check_action(self, action: Any) -> np.ndarray:
-        """The validated action as the core's batch of one, float64 ``(1, n_act)``."""
+        """The action as the core's batch of one: float64 ``(1, n_act)``, or on numba a C-contiguous
+        float32 ``(n_act,)`` array as it is; there the compiled step checks the range (raising the same
+        ``ValueError``). Two array types only, so numba compiles the step twice at most."""
+        if (self._range_in_kernel and type(action) is np.ndarray and action.shape == self._action_shape
+                and action.flags.c_contiguous):
+            char = action.dtype.char
+            if char == "f":
+                return action
+            if char == "d":
+                return action.reshape(1, self.n_act)
         return np.ascontiguousarray(check_action_array(action, self.n_act)).reshape(1, self.n_act)
 
     def _step(self, action: np.ndarray):
@@ -237,10 +248,10 @@ class CycleEnv(PlantEnv):
         info = self._info()
         if bad:
             info["termination_reason"] = core.terminations()[1][0]
-        return self._observation(), reward, bad, core.k.item(0) >= core.n_steps, info
+        return core.observation_one(), reward, bad, k + 1 >= core.n_steps, info
 
     def _observation(self) -> np.ndarray:
-        return self._core.observation()[0]
+        return self._core.observation_one()
 
     def _info(self) -> dict[str, Any]:
         out = self._core.column_info(0)

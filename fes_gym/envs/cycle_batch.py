@@ -18,6 +18,7 @@ from gymnasium import spaces
 from ..errors import ConfigError
 from ..plants.cycle import B_E, MUSCLES, N_PARAMS, DelayLine
 from ..units import RPM_PER_RAD_S
+from .base import check_action
 from .cycle_config import (
     ELECTRODE_RESISTANCE_OHM,
     MAX_CADENCE,
@@ -78,9 +79,10 @@ class CycleBatch:
         self.M = self.F[self.rows["M"]]
         rows, a = self.rows, self.rows["X"].start + self.a0
         self._s_rows, self._region_rows = rows["S"], slice(rows["M"].stop - 6, rows["M"].stop)
-        self._array_rows = [("pulse_width", rows["applied"]), ("pulse_width_commanded", rows["cmd"]),
-                            ("pulse_width_muscle", rows["muscle"]), ("activation", slice(a, a + 6)),
-                            ("fatigue", slice(a + 6, a + 12))] + ([("disturbance_torque", rows["tau"])] if self.split else [])
+        self._column_one = self.F[:, 0]
+        # rows of the per-muscle info entries in their key order, the region masks, then (split) tau
+        self._gather = np.r_[rows["applied"], rows["cmd"], rows["muscle"], a:a + 12, self._region_rows,
+                             rows["tau"] if self.split else slice(0, 0)]
         self.delay: DelayLine | None = None
         self._inv_pw = 1.0 / cfg.pw_max_us[:, None]
         assert cfg.i_max is not None  # resolved by CycleConfig.__post_init__
@@ -100,16 +102,18 @@ class CycleBatch:
         self._C = np.concatenate([
             [cfg.i_max, cfg.motor_resistance, *cfg.safe_cadence, w["cadence"], w["stimulation"], w["motor_power"],
              w["fatigue"], w["rider_power"], w["interaction_torque"], task.interaction_torque if torque else 0.0,
-             float(cfg.stimulation_regions), float(power), float(torque), float(cfg.observe == "full")],
+             float(cfg.stimulation_regions), float(power), float(torque), float(cfg.observe == "full"),
+             cfg.dt / cfg.substeps, float(cfg.substeps)],
             self.half_pw[:, 0], self._inv_pw[:, 0], self._fes_gain[:, 0],
             self._obs_low.astype(np.float64), self._obs_high.astype(np.float64)])
         self._T = np.ascontiguousarray(np.stack([
             self.qd_ref, self.qdd_ref, self.q_ref, self.power_ref if power else np.zeros(len(times)),
             self.torque_ref if torque else np.zeros(len(times)), self.fes_on.astype(float), times]))
         self._obs_out = np.zeros((n, len(self.observation_names)), dtype=np.float32)
+        self._obs_one = self._obs_out.reshape(-1)  # the observation of a batch of one, as a flat view
         self._reward_row, self._bad_row = self.F[self.rows["reward"].start], self.F[self.rows["bad"].start]
-        self._h = cfg.dt / cfg.substeps
         self._all, self._no_delay = np.ones(n, dtype=bool), np.zeros((0, 6, n))
+        self._delay_buf: np.ndarray = self._no_delay  # the delay line of the fused call (none: 0 steps)
 
     # --- per-column setup ------------------------------------------------------------------
     def set_column(self, j: int, p: np.ndarray, x0: np.ndarray, delay_steps: int) -> None:
@@ -120,6 +124,7 @@ class CycleBatch:
             raise ConfigError("all sub-environments must share one electromechanical delay "
                               f"({self.delay.steps} steps); got {delay_steps} steps")
         self.delay.reset(index=j)
+        self._delay_buf = self.delay._buf if self.delay.steps else self._no_delay
         self.P[:, j] = p
         self.P_rows[j] = p
         self.X[:, j] = x0
@@ -143,23 +148,28 @@ class CycleBatch:
         if self._fused is None:
             self.step(A, tau, active)
             return self.reward(), self.terminations()[0]
-        self._advance_fused(A, tau, active)
+        self._advance_fused(A, np.ascontiguousarray(tau), self._all if active is None else active)
         return self._reward_row.copy(), self._bad_row > 0.5
 
     def advance_one(self, A: np.ndarray, tau: np.ndarray) -> tuple[float, bool]:
-        """:meth:`advance` of a batch of one: its reward and termination flag as Python values."""
+        """:meth:`advance` of a batch of one: its reward and termination flag as Python values.
+
+        On numba ``A`` may also be a flat float32 ``(n_act,)`` array, and need not be checked: the
+        compiled call checks the range (and this raises ``ValueError`` like
+        :func:`~fes_gym.envs.base.check_action`); ``A`` and ``tau (n_s, 1)`` must be C-contiguous.
+        """
         if self._fused is None:
             reward, bad = self.advance(A, tau)
             return float(reward[0]), bool(bad[0])
-        self._advance_fused(A, tau, None)
+        self._advance_fused(A, tau, self._all)
         return self._reward_row.item(0), self._bad_row.item(0) > 0.5
 
-    def _advance_fused(self, A: np.ndarray, tau: np.ndarray, active: np.ndarray | None) -> None:
+    def _advance_fused(self, A: np.ndarray, tau: np.ndarray, active: np.ndarray) -> None:
         d, fused = self.delay, self._fused
         assert d is not None and fused is not None  # set_column made the line; numba backend
-        fused(self.F, self.k, A, np.ascontiguousarray(tau), self.P_rows, self._all if active is None else active,
-              active is not None, self._C, self._T, d._buf if d.steps else self._no_delay, d._i,
-              self._h, self.config.substeps, self._obs_out)
+        if not fused(self.F, self.k, A, tau, self.P_rows, active, self._C, self._T, self._delay_buf, d._i,
+                     self._obs_out):
+            check_action(A.reshape(-1), A.size)  # raises with the offending values
         if d.steps:
             d._i = (d._i + 1) % d.steps
         self._fresh = True
@@ -248,6 +258,10 @@ class CycleBatch:
                 reasons[j] = f"cadence {rpm} RPM beyond the safe {hi * RPM_PER_RAD_S:.1f} RPM"
         return bad, reasons
 
+    def observation_one(self) -> np.ndarray:
+        """The observation ``(n_obs,)`` of a batch of one (:meth:`observation` of its column)."""
+        return self._obs_one.copy() if self._fresh else self.observation()[0]
+
     def observation(self) -> np.ndarray:
         """Observations ``(N, n_obs)`` in float32, clipped to the bounds (layout: env docstring)."""
         if self._fresh:
@@ -331,11 +345,14 @@ class CycleBatch:
             for key, v in arrays.items():
                 out[key] = v[:, j].copy() if v.ndim == 2 else v[j].item()
             return out
-        col = self.F[:, j].copy()  # one copy; the entries are views of it
+        col = self._column_one if j == 0 else self.F[:, j]
         out = dict(zip(self._row_names, col[self._s_rows].tolist()))
-        for key, rows in self._array_rows:
-            out[key] = col[rows]
-        out["stimulation_region"] = col[self._region_rows].astype(bool)  # the kernel writes 0.0 or 1.0
+        block = col[self._gather]  # one gather copies the array entries; they are views of it
+        out["pulse_width"], out["pulse_width_commanded"] = block[0:6], block[6:12]
+        out["pulse_width_muscle"], out["activation"], out["fatigue"] = block[12:18], block[18:24], block[24:30]
+        if self.split:
+            out["disturbance_torque"] = block[36:]
+        out["stimulation_region"] = block[30:36].astype(bool)  # the kernel writes 0.0 or 1.0
         out["fes_enabled"] = self._fes_on_list[self.k.item(j)]
         return out
 

@@ -133,7 +133,9 @@ def info_row_names(split: bool, power_target: bool, torque_target: bool) -> list
 
 
 # Layout of the fused kernel's constants ``c`` and time series ``T``.
-C_I_MAX, C_R, C_LO, C_HI, C_WC, C_WS, C_WM, C_WF, C_WP, C_WT, C_TAU_INT, C_REGIONS, C_POWER, C_TORQUE, C_FULL = range(15)
+(C_I_MAX, C_R, C_LO, C_HI, C_WC, C_WS, C_WM, C_WF, C_WP, C_WT, C_TAU_INT, C_REGIONS, C_POWER, C_TORQUE, C_FULL,
+ C_H, C_SUBSTEPS) = range(17)
+N_CONSTANTS = 17
 T_QD_REF, T_QDD_REF, T_Q_REF, T_POWER, T_TORQUE, T_FES_ON, T_TIME = range(7)
 
 
@@ -154,15 +156,17 @@ def state_rows(split: bool) -> dict[str, slice]:
 def fused_step_kernel(split: bool) -> Callable:  # noqa: C901  (one compiled call per step, by design)
     """One numba call for a whole control step of a batch (numba backend).
 
-    ``fused(F, k, A, TAU, P, active, masked, C, T, buf, pos, h, n, obs)`` updates the state array
-    ``F`` (row blocks :func:`state_rows`: ``X``, ``M``, ``cmd``, ``applied``, ``muscle``, ``I``,
-    ``tau``), the step counters ``k`` and the delay line ``buf (steps, 6, N)`` at position ``pos``
-    in place, and fills the rows ``reward``, ``bad`` (1.0 where terminated) and ``S`` of ``F`` and
-    ``obs (N, n_obs)`` (float32, clipped). ``A (N, n_act)`` are the validated normalized actions,
-    ``TAU (n_s, N)`` the disturbances; where ``masked`` and not ``active`` a column keeps its state
-    (its delay line receives zeros). ``C`` holds the constants (layout ``C_*``), then half the
-    pulse-width limits, their inverses and the FES power gains (6 each), then the observation
-    bounds (low, high); ``T`` the time series (layout ``T_*``).
+    ``fused(F, k, A, TAU, P, active, C, T, buf, pos, obs) -> bool`` updates the state array ``F``
+    (row blocks :func:`state_rows`: ``X``, ``M``, ``cmd``, ``applied``, ``muscle``, ``I``, ``tau``),
+    the step counters ``k`` and the delay line ``buf (steps, 6, N)`` at position ``pos`` in place,
+    and fills the rows ``reward``, ``bad`` (1.0 where terminated) and ``S`` of ``F`` and ``obs (N,
+    n_obs)`` (float32, clipped). ``A (N, n_act)`` (or flat, C-contiguous) are the normalized actions;
+    if any is outside [-1, 1] or NaN it returns False before touching anything (the caller raises),
+    else True. ``TAU (n_s, N)`` are the disturbances; where ``active`` is False a column keeps its
+    state (its delay line receives zeros). ``C`` holds the constants (layout ``C_*``: few arrays, as
+    each argument costs the call time), then half the pulse-width limits, their inverses and the FES
+    power gains (6 each), then the observation bounds (low, high); ``T`` the time series (layout
+    ``T_*``).
     """
     from ..plants._jit import njit
 
@@ -180,10 +184,11 @@ def fused_step_kernel(split: bool) -> Callable:  # noqa: C901  (one compiled cal
     oX, oM, oC, oA, oU = rows["X"].start, rows["M"].start, rows["cmd"].start, rows["applied"].start, rows["muscle"].start
     oI, oT, oR, oB, oS = rows["I"].start, rows["tau"].start, rows["reward"].start, rows["bad"].start, rows["S"].start
     n_x, n_m = rows["X"].stop - oX, rows["M"].stop - oM
-    n_c = 15
+    n_c = N_CONSTANTS
 
-    def fused(F, k, A, TAU, P, active, masked, C, T, buf, pos, h, n, obs):  # noqa: C901
+    def fused(F, k, A, TAU, P, active, C, T, buf, pos, obs):  # noqa: C901
         X, M = F[oX:oX + n_x], F[oM:oM + n_m]
+        A = A.reshape((X.shape[1], A.size // X.shape[1]))
         cmd, applied, muscle = F[oC:oC + 6], F[oA:oA + 6], F[oU:oU + 6]
         I, tau, S = F[oI:oI + n_s], F[oT:oT + n_s], F[oS:]
         c = C[:n_c]
@@ -191,10 +196,15 @@ def fused_step_kernel(split: bool) -> Callable:  # noqa: C901  (one compiled cal
         n_obs = obs.shape[1]
         low, high = C[n_c + 18:n_c + 18 + n_obs], C[n_c + 18 + n_obs:n_c + 18 + 2 * n_obs]
         N = X.shape[1]
+        for j in range(N):
+            for i in range(A.shape[1]):
+                if not (A[j, i] >= -1.0 and A[j, i] <= 1.0):  # also true for NaN
+                    return False
+        h, n = C[C_H], int(C[C_SUBSTEPS])
         steps = buf.shape[0]
         u = np.empty(n_u)
         for j in range(N):
-            act = active[j] or not masked
+            act = active[j]
             kj = k[j]
             on = T[T_FES_ON, kj] > 0.5 and act
             for m in range(6):
@@ -340,6 +350,7 @@ def fused_step_kernel(split: bool) -> Callable:  # noqa: C901  (one compiled cal
                 S[row, j] = T[T_TORQUE, kj]
                 row += 1
             S[row, j] = ((((fp[0] + fp[1]) + fp[2]) + fp[3]) + fp[4]) + fp[5]
+        return True
 
     return njit(fused)
 
