@@ -220,6 +220,11 @@ class KneeEnv(PlantEnv):
         r, rd, rdd = cfg.task_obj.reference(self._times)
         self._ref = (np.asarray(r, float), np.asarray(rd, float), np.asarray(rdd, float))
         self._tau_d = cfg.disturbance_grid(self._times)
+        # the same grids as Python floats: a step reads them without numpy scalar calls
+        self._times_list: list[float] = self._times.tolist()
+        self._ref_lists: tuple[list[float], ...] = tuple(v.tolist() for v in self._ref)
+        self._tau_list: list[float] = np.asarray(self._tau_d, dtype=float).tolist()
+        self._h = cfg.dt / cfg.substeps
         # Python floats through ``math`` are faster than numpy on one env.
         self._scalar_backend = "numba" if self.backend == "numba" else "math"
         self._x: tuple[float, ...] = (0.0, 0.0, 0.0, 1.0)
@@ -279,14 +284,13 @@ class KneeEnv(PlantEnv):
         u = 0.5 * (a[0] + 1.0)
         i = a[1] * cfg.i_max if self.hybrid else 0.0
         th, thd, act, mu = self._x
-        self._x = self._step_kernel(th, thd, act, mu, u, i, self._tau_d[self._k], self._p,
-                                    cfg.dt / cfg.substeps, cfg.substeps)
+        self._x = self._step_kernel(th, thd, act, mu, u, i, self._tau_list[self._k], self._p, self._h, cfg.substeps)
         self._k += 1
         self._last = a
         self._applied = (u, i)
         th, thd, act, mu = self._x
         p_motor = motor_power(cfg, i, thd) if self.hybrid else 0.0
-        reward = knee_reward(cfg, self._ref[0][self._k] - th, u, p_motor, mu)
+        reward = knee_reward(cfg, self._ref_lists[0][self._k] - th, u, p_motor, mu)
         info = self._info()
         reason = termination_reason(cfg, info["knee_angle"], thd)
         if reason:
@@ -295,7 +299,7 @@ class KneeEnv(PlantEnv):
 
     def _observation(self) -> np.ndarray:
         th, thd, act, mu = self._x
-        k, ref, last = self._k, self._ref, self._last
+        k, ref, last = self._k, self._ref_lists, self._last
         return np.array(knee_observation(self.hybrid, self._full, th, thd, act, mu, ref[0][k], ref[1][k], ref[2][k],
                                          last[0], last[-1]), dtype=np.float32)
 
@@ -307,10 +311,10 @@ class KneeEnv(PlantEnv):
         subj = self._plant_subject
         assert subj is not None  # set by reset before any info
         stim_mA = float(stimulation_level(u, subj["I_t"], subj["I_s"])) if u > 0 else 0.0
-        ref = self._ref
-        return knee_info(self.config, 0.0, float(self._times[k]), th, thd, act, mu, phi, float(ref[0][k]),
-                         float(ref[1][k]), float(ref[2][k]), u, i, stim_mA, self._gain_kernel(phi, -thd, self._c),
-                         float(self._tau_d[k - 1]) if k else 0.0, subj.id)
+        ref = self._ref_lists
+        return knee_info(self.config, 0.0, self._times_list[k], th, thd, act, mu, phi, ref[0][k], ref[1][k], ref[2][k],
+                         u, i, stim_mA, self._gain_kernel(phi, -thd, self._c), self._tau_list[k - 1] if k else 0.0,
+                         subj.id)
 
     def render(self) -> np.ndarray | None:
         if not self._check_render():
