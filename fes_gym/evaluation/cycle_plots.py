@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from ..units import RAD_S_PER_RPM
-from .plots import line_label, save_figure, varying_labels
+from .plots import finish_figure, line_label, varying_labels
 
 SMOOTH_S = 1.0  # s: smoothing window when the cadence reference is zero throughout
 MUSCLE_NAMES = ("RQ", "RH", "RG", "LQ", "LH", "LG")  # fes_gym.plants.cycle.MUSCLES
@@ -101,10 +101,4 @@ def plot_cycle_group(path: Path, task: str, subject: str, recs: Sequence[Mapping
             ax.tick_params(labelleft=False)
     fatigue[0].set_ylabel("fatigue mu")
     fatigue[0].set_xlabel("time (s)", fontsize=8)
-    for ax in axes.values():
-        ax.grid(True, alpha=0.3)
-    axes["cadence"].legend(loc="best", fontsize=8)
-    seeds = sorted({r["spec"]["seed"] for r in recs})
-    ended = "; dotted: terminated" if any(r["metrics"].get("terminated") for r in recs) else ""
-    fig.suptitle(f"{task} - rider {subject} (seed {', '.join(map(str, seeds))}{ended})")
-    return save_figure(fig, path)
+    return finish_figure(fig, axes.values(), axes["cadence"], f"{task} - rider {subject}", recs, path)

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from ..units import DEG_PER_RAD
-from .plots import line_label, save_figure, varying_labels
+from .plots import finish_figure, line_label, varying_labels
 
 
 def plot_knee_group(path: Path, task: str, subject: str, recs: Sequence[Mapping[str, Any]],
@@ -52,10 +52,4 @@ def plot_knee_group(path: Path, task: str, subject: str, recs: Sequence[Mapping[
     axes["fatigue"].set_ylabel("fatigue mu")
     axes["fatigue"].set_ylim(0.0, 1.05)
     axes[panels[-1]].set_xlabel("time (s)")
-    for ax in axes.values():
-        ax.grid(True, alpha=0.3)
-    axes["angle"].legend(loc="best", fontsize=8)
-    seeds = sorted({r["spec"]["seed"] for r in recs})
-    ended = "; dotted: terminated" if any(r["metrics"].get("terminated") for r in recs) else ""
-    fig.suptitle(f"{task} - plant {subject} (seed {', '.join(map(str, seeds))}{ended})")
-    return save_figure(fig, path)
+    return finish_figure(fig, axes.values(), axes["angle"], f"{task} - plant {subject}", recs, path)

@@ -54,6 +54,19 @@ def varying_labels(recs: Sequence[Mapping[str, Any]]) -> set[str]:
     return varying
 
 
+def finish_figure(fig: Any, axes: Any, legend_ax: Any, title: str, recs: Sequence[Mapping[str, Any]],
+                  path: Path) -> Path:
+    """Grid every axis, the legend on ``legend_ax``, the title with the runs' seeds (and a note when a
+    run terminated, drawn dotted), then save."""
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    legend_ax.legend(loc="best", fontsize=8)
+    seeds = sorted({r["spec"]["seed"] for r in recs})
+    ended = "; dotted: terminated" if any(r["metrics"].get("terminated") for r in recs) else ""
+    fig.suptitle(f"{title} (seed {', '.join(map(str, seeds))}{ended})")
+    return save_figure(fig, path)
+
+
 def save_figure(fig: Any, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp.png")
