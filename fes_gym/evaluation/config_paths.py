@@ -16,7 +16,22 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from ..errors import ConfigError
+
 SUBJECT_SUFFIXES = (".yaml", ".yml", ".json")
+
+
+SOURCE_TREE = Path(__file__).resolve().parents[2]
+"""The checkout fes-gym runs from (configs/ and models/ ship beside the package there)."""
+
+
+def shipped_path(relative: str, directory: bool, flag: str) -> Path:
+    """``relative`` in the working directory, else in the fes-gym source tree; ``ConfigError``
+    naming ``flag`` (the option that picks another one) when neither has it."""
+    for candidate in (Path(relative), SOURCE_TREE / relative):
+        if candidate.is_dir() if directory else candidate.is_file():
+            return candidate
+    raise ConfigError(f"no {relative} in {Path.cwd()} or the fes-gym source tree; pass {flag}")
 
 
 def repository_root(path: Path) -> Path:

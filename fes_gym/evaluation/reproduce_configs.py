@@ -17,7 +17,7 @@ import yaml
 
 from ..errors import ConfigError
 from .config import ExperimentConfig, config_from_mapping
-from .config_paths import repository_root, resolve_config_paths
+from .config_paths import repository_root, resolve_config_paths, shipped_path
 
 REPRODUCE_DIR = "configs/reproduce"
 REPORT_FILE = "REPRODUCTION.md"
@@ -70,13 +70,7 @@ PARTS: tuple[ReproductionPart, ...] = (
 
 def default_reproduce_dir() -> Path:
     """``configs/reproduce`` in the working directory, else in the fes-gym source tree."""
-    local = Path(REPRODUCE_DIR)
-    if local.is_dir():
-        return local
-    source_tree = Path(__file__).resolve().parents[2] / REPRODUCE_DIR
-    if source_tree.is_dir():
-        return source_tree
-    raise ConfigError(f"no {REPRODUCE_DIR} in {Path.cwd()} or the fes-gym source tree; pass --configs DIR")
+    return shipped_path(REPRODUCE_DIR, directory=True, flag="--configs DIR")
 
 
 def reproduction_configs(directory: str | Path | None = None) -> dict[str, tuple[str, Path]]:

@@ -26,6 +26,7 @@ import numpy as np
 from ..errors import ConfigError
 from . import results as rs
 from .config import ExperimentConfig, experiment_kinds, load_config, run_metrics, task_label
+from .config_paths import shipped_path
 from .metric_common import MetricParams
 from .metrics import compute_metrics, env_metric_kind, env_plant, metric_conventions, with_kind
 from .policies import PolicySpec, build_policy, inapplicable_reason, make_model, policy_class, unavailable_reason
@@ -492,13 +493,7 @@ BENCHMARK_CONFIG = "configs/benchmark.yaml"
 
 def default_benchmark_config() -> Path:
     """``configs/benchmark.yaml`` in the working directory, else in the fes-gym source tree."""
-    local = Path(BENCHMARK_CONFIG)
-    if local.is_file():
-        return local
-    source_tree = Path(__file__).resolve().parents[2] / BENCHMARK_CONFIG
-    if source_tree.is_file():
-        return source_tree
-    raise ConfigError(f"no {BENCHMARK_CONFIG} in {Path.cwd()} or the fes-gym source tree; pass --config FILE")
+    return shipped_path(BENCHMARK_CONFIG, directory=False, flag="--config FILE")
 
 
 def run_benchmark(out_dir: str | Path | None = None, config: str | Path | None = None, *,
