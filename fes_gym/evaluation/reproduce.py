@@ -90,8 +90,9 @@ def run_reproduction(out_dir: str | Path | None = None, *, configs: str | Path |
         force: rerun finished runs.
         progress, plots: as for :func:`~fes_gym.evaluation.run_experiment`.
         report_paths: where to write the report besides ``out_dir/REPRODUCTION.md``. Default: nowhere
-            else when ``out_dir`` is given; otherwise, with the default ``configs`` of a git checkout,
-            also the checkout's ``REPRODUCTION.md`` (an installed package's tree is never written).
+            else when ``out_dir`` is given; otherwise, with the default ``configs`` of a git checkout
+            that is the working directory, also the checkout's ``REPRODUCTION.md`` (an installed
+            package, or a checkout run from another folder, is never written).
         log: skip and failure messages (stderr by default).
 
     Runs that raise are recorded as failed (the report says so) rather than stopping the others.
@@ -122,12 +123,18 @@ def run_reproduction(out_dir: str | Path | None = None, *, configs: str | Path |
     targets = [out / REPORT_FILE]
     if report_paths is not None:
         targets += [Path(p) for p in report_paths]
-    elif configs is None and out_dir is None and (config_dir.resolve().parents[1] / ".git").exists():
+    elif configs is None and out_dir is None and _is_checkout_here(config_dir.resolve().parents[1]):
         targets.append(config_dir.resolve().parents[1] / REPORT_FILE)
     text = render_reproduction(reports, results_dir=_display_path(out)) + "\n"
     for target in dict.fromkeys(targets):
         rs.write_text(target, text)
     return ReproductionResult(reports=reports, report_paths=list(dict.fromkeys(targets)), wall_s=wall)
+
+
+def _is_checkout_here(root: Path) -> bool:
+    """Whether ``root`` (the default configs' repository) is a git checkout and the working
+    directory: only then is its ``REPRODUCTION.md`` the report being regenerated."""
+    return root == Path.cwd().resolve() and (root / ".git").exists()
 
 
 def _order(cfg: Any) -> float:
