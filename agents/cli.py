@@ -24,8 +24,8 @@ def add_train_parser(subparsers: Any) -> argparse.ArgumentParser:
                     "vecnormalize.pkl, config.yaml, progress.csv, eval.csv, training_curves.png and "
                     "train_info.json to --out.")
     p.add_argument("--config", required=True, type=Path,
-                   help="training config (YAML); a relative path missing here is looked up in the fes-gym "
-                        "source tree (configs/agents/...)")
+                   help="training config (YAML); a relative path missing here is looked up among the configs "
+                        "shipped with fes-gym (configs/agents/...)")
     p.add_argument("--out", type=Path, default=None,
                    help="output folder (default: runs/<config name>-seed<seed>)")
     p.add_argument("--seed", type=int, default=None, help="override the config's seed")
@@ -38,15 +38,12 @@ def add_train_parser(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
-SOURCE_TREE = Path(__file__).resolve().parents[1]
-"""The fes-gym source tree (its ``configs/`` ship with it)."""
-
-
 def config_path(path: Path) -> Path:
-    """``path`` if it exists, else the same relative path in the fes-gym source tree (when it is there)."""
-    if path.is_file() or path.is_absolute() or not (SOURCE_TREE / path).is_file():
-        return path
-    return SOURCE_TREE / path
+    """``path`` if it exists here, else the shipped config of that relative path (``configs/agents/...``,
+    :func:`fes_gym.evaluation.config_paths.find_shipped`) when there is one, else ``path``."""
+    from fes_gym.evaluation.config_paths import find_shipped
+
+    return find_shipped(path) or path
 
 
 def train_main(args: argparse.Namespace) -> int:

@@ -189,7 +189,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_list)
 
     p = sub.add_parser("evaluate", help="run policies x envs x subjects x tasks x seeds and write a report")
-    p.add_argument("--config", help="YAML experiment file (instead of the sweep flags)")
+    p.add_argument("--config", help="YAML experiment file (instead of the sweep flags); a relative path missing "
+                                    "here is looked up among the shipped configs (configs/...)")
     p.add_argument("--env", nargs="+", help="env ids (fes-gym list envs)")
     p.add_argument("--policy", nargs="+", help="policy names, PREFIX:PATH specs or inline YAML {name, config, label}")
     p.add_argument("--subject", nargs="+", help="plant subjects (default: the env's)")
@@ -210,7 +211,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_evaluate)
 
     p = sub.add_parser("benchmark", help="the paper controllers on the knee tasks (configs/benchmark.yaml; cycling: --config configs/benchmark_cycle.yaml)")
-    p.add_argument("--config", help="benchmark config (default: configs/benchmark.yaml)")
+    p.add_argument("--config", help="benchmark config (default: configs/benchmark.yaml; a relative path missing "
+                                    "here is looked up among the shipped configs)")
     p.add_argument("--out", help="output folder (default: results/benchmark[-quick])")
     p.add_argument("--quick", action="store_true", help="shortened episodes (each sweep's quick overrides)")
     _common(p, plots=False)
@@ -219,9 +221,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("reproduce", help="the dissertations' knee and cycling experiments beside their numbers (REPRODUCTION.md)")
     p.add_argument("--only", nargs="+", metavar="NAME",
                    help="experiments to run (config file stems); the report still covers all, from stored runs")
-    p.add_argument("--out", help="results folder, where REPRODUCTION.md is written (default: results/reproduce, "
-                                 "and then also the git checkout's REPRODUCTION.md)")
-    p.add_argument("--configs", help="folder of reproduce configs (default: configs/reproduce)")
+    p.add_argument("--out", help="results folder, where REPRODUCTION.md is written (default: results/reproduce "
+                                 "in the working directory; run from the root of a git checkout without --out "
+                                 "or --configs, also the checkout's REPRODUCTION.md)")
+    p.add_argument("--configs", help="folder of reproduce configs (default: configs/reproduce, here or shipped)")
     _common(p)
     p.set_defaults(func=cmd_reproduce)
     _add_provided_subcommands(sub)
@@ -255,11 +258,27 @@ def _common(p: argparse.ArgumentParser, plots: bool = True) -> None:
         p.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
 
 
+SHIPPED_ARGS: dict[str, tuple[str, bool]] = {"evaluate": ("config", False), "benchmark": ("config", False),
+                                             "reproduce": ("configs", True)}
+"""Sub-command -> (its path option, whether a folder): a relative path missing in the working
+directory is the shipped one (``fes-gym train`` does the same in :mod:`agents.cli`)."""
+
+
+def _resolve_shipped(args: argparse.Namespace) -> None:
+    from .evaluation.config_paths import find_shipped
+
+    name, directory = SHIPPED_ARGS.get(args.command, ("", False))
+    found = find_shipped(getattr(args, name), directory) if getattr(args, name, None) is not None else None
+    if found is not None:  # else the command says that the path is missing
+        setattr(args, name, str(found))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``fes-gym`` console script; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        _resolve_shipped(args)
         return args.func(args)
     except ConfigError as exc:
         print(f"fes-gym {args.command}: error: {exc}", file=sys.stderr)

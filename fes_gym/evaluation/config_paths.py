@@ -1,18 +1,23 @@
-"""Relative paths in experiment configs: resolved against the working directory, else the config's
-repository root, so that shipped configs (``configs/benchmark.yaml`` naming ``models/...``) run from
-any folder.
+"""Where the shipped configs and models are, and relative paths in experiment configs.
 
-The root of a config file is the folder holding the ``configs/`` folder above it (else the file's
-grandparent). Subject files (``subjects``, ``model_subjects``, a ``paper`` row's ``model_subject``)
-and the paths of prefixed policy specs (``ppo:models/...``) that do not exist relative to the
-working directory but do under the root are rewritten relative to the working directory; a
-rewritten policy keeps its original spec as its label, so results are named as before.
+fes-gym ships ``configs/`` and ``models/`` with the package: a wheel holds them as
+``fes_gym/shipped/{configs,models}`` (pyproject ``package-dir``), a source checkout (editable
+install, ``PYTHONPATH``) beside the package, at the repository root. :func:`shipped_root` is that
+folder; :func:`shipped_path` looks a relative path up in the working directory first, then there.
+
+Relative paths inside a config are resolved against the working directory, else the config's
+root: the folder holding the ``configs/`` folder above it (else the file's grandparent). Subject
+files (``subjects``, ``model_subjects``, a ``paper`` row's ``model_subject``) and the paths of
+prefixed policy specs (``ppo:models/...``) that do not exist relative to the working directory but
+do under the root are rewritten relative to the working directory; a rewritten policy keeps its
+original spec as its label, so results are named as before.
 """
 
 from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -20,18 +25,37 @@ from ..errors import ConfigError
 
 SUBJECT_SUFFIXES = (".yaml", ".yml", ".json")
 
+PACKAGE = "fes_gym"
+SHIPPED_FOLDER = "shipped"
+"""The folder of the package that holds ``configs/`` and ``models/`` in a wheel."""
 
-SOURCE_TREE = Path(__file__).resolve().parents[2]
-"""The checkout fes-gym runs from (configs/ and models/ ship beside the package there)."""
+
+def shipped_root() -> Path:
+    """The folder holding the shipped ``configs/`` and ``models/``: the installed package's
+    ``shipped`` folder (a wheel), else the source checkout the package was imported from."""
+    package = resources.files(PACKAGE)
+    data = package / SHIPPED_FOLDER
+    if isinstance(data, Path) and data.is_dir():
+        return data
+    return Path(str(package)).resolve().parent
 
 
-def shipped_path(relative: str, directory: bool, flag: str) -> Path:
-    """``relative`` in the working directory, else in the fes-gym source tree; ``ConfigError``
-    naming ``flag`` (the option that picks another one) when neither has it."""
-    for candidate in (Path(relative), SOURCE_TREE / relative):
+def find_shipped(relative: str | Path, directory: bool = False) -> Path | None:
+    """``relative`` in the working directory, else among the shipped files (:func:`shipped_root`;
+    an absolute path is itself), else ``None``."""
+    for candidate in (Path(relative), shipped_root() / relative):
         if candidate.is_dir() if directory else candidate.is_file():
             return candidate
-    raise ConfigError(f"no {relative} in {Path.cwd()} or the fes-gym source tree; pass {flag}")
+    return None
+
+
+def shipped_path(relative: str | Path, directory: bool, flag: str) -> Path:
+    """:func:`find_shipped`, or ``ConfigError`` naming ``flag`` (the option that picks another one)."""
+    found = find_shipped(relative, directory)
+    if found is None:
+        raise ConfigError(f"no {relative} in {Path.cwd()} or among the files shipped with fes-gym "
+                          f"({shipped_root()}); pass {flag}")
+    return found
 
 
 def repository_root(path: Path) -> Path:
