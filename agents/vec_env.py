@@ -291,9 +291,15 @@ class ActionRepeat(gym.Wrapper):
 def make_single_env(env_id: str, env_kwargs: dict | None = None, allocation: AnyAllocationConfig | None = None,
                     initial_fatigue: FatigueSpec = None, action_repeat: int = 1) -> gym.Env:
     """The single-env equivalent of one :class:`FesSB3VecEnv` sub-env (for tests and inspection)."""
+    return wrap_single_env(gym.make(env_id, **dict(env_kwargs or {})), allocation, initial_fatigue, action_repeat)
+
+
+def wrap_single_env(env: gym.Env, allocation: AnyAllocationConfig | None = None, initial_fatigue: FatigueSpec = None,
+                    action_repeat: int = 1) -> gym.Env:
+    """``env`` wrapped as one :class:`FesSB3VecEnv` sub-env: :class:`RandomInitialFatigue`, the
+    allocation wrapper, :class:`ActionRepeat` (each only where it applies)."""
     from .allocation_base import make_allocation_wrapper
 
-    env = gym.make(env_id, **dict(env_kwargs or {}))
     if parse_initial_fatigue(initial_fatigue) is not None:
         env = RandomInitialFatigue(env, initial_fatigue)
     if allocation is not None:
@@ -304,4 +310,4 @@ def make_single_env(env_id: str, env_kwargs: dict | None = None, allocation: Any
 
 
 __all__ = ["ActionRepeat", "FesSB3VecEnv", "RandomInitialFatigue", "make_single_env",
-           "parse_initial_fatigue"]
+           "parse_initial_fatigue", "wrap_single_env"]
