@@ -6,6 +6,7 @@
   evaluation scores with the evaluation harness's metrics).
 * :mod:`agents.policy`: :class:`~agents.policy.TrainedPolicy` for the evaluation harness.
 * :mod:`agents.cli`: the ``fes-gym train`` sub-command.
+* :mod:`agents.rl_zoo`: the RL Baselines3 Zoo files (``configs/rl_zoo/``) and their env wrapper.
 
 Submodules import Stable-Baselines3 and torch; import them explicitly.
 """

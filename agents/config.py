@@ -1,4 +1,6 @@
-"""Training configuration: one YAML file per experiment, in the style of RL Baselines3 Zoo.
+"""Training configuration: one YAML file per experiment (SB3 hyperparameter names, the Zoo's ``lin_`` schedules).
+
+RL Baselines3 Zoo reads its own format, generated from these files (:mod:`agents.rl_zoo`).
 
 Keys (``n_timesteps`` and ``algo`` and ``env_id`` required; everything else has a default)::
 

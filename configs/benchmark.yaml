@@ -43,7 +43,8 @@ sweeps:
     quick: {env_kwargs: {duration: 20}}
 
   # Learned allocation (LEARNED.md): the shipped PPO/SAC agents choose the FES share of an outer
-  # PD + I torque demand. Paths are relative to the repository root (run the benchmark from there).
+  # PD + I torque demand. Paths are relative to the folder holding configs/ (the repository root, or
+  # the installed package's shipped folder) and resolve from any working directory.
   - name: ch6_step_learned
     envs: fes_gym/KneeHybrid-v0
     subjects: kirsch2016/SCI
