@@ -160,7 +160,7 @@ def test_installed_benchmark_quick_runs_from_an_empty_folder(target, tmp_path):
          target, timeout=1800)
     summary = (tmp_path / "bench" / "summary.md").read_text()
     assert "ppo_allocation" in summary and "sac_allocation" in summary  # the shipped models ran
-    assert "failed" not in summary.lower()
+    assert " 0 failed" in summary  # (and the exit status 0 above says the same)
 
 
 # --- a source checkout (editable install, PYTHONPATH) used from another folder ------------------
