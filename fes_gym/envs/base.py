@@ -35,6 +35,7 @@ from gymnasium.vector.utils import batch_space
 
 from ..errors import ConfigError
 from ..plants.backend import resolve_backend
+from ..plants.kernel_cache import HoldsKernels
 from ..registry import variant_with
 from ..subjects import Subject, load_subject
 from ..validation import check_int, check_keys
@@ -90,7 +91,7 @@ def check_seed(seed: Any, name: str = "seed") -> int:
     return check_int(seed, name, 0)
 
 
-class PlantEnv(gym.Env):
+class PlantEnv(gym.Env, HoldsKernels):
     """Single-env template; see the module docstring for the hooks a plant provides.
 
     Subclasses set ``plant_name`` (the registry record and the subjects' ``plant``) and
@@ -208,7 +209,7 @@ class PlantEnv(gym.Env):
         raise NotImplementedError
 
 
-class PlantVectorEnv(VectorEnv):
+class PlantVectorEnv(VectorEnv, HoldsKernels):
     """Native vector-env template; see the module docstring for the hooks a plant provides.
 
     ``info`` holds one array per key of the single env with the batch first (no ``_key`` masks:

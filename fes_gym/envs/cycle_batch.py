@@ -17,6 +17,7 @@ from gymnasium import spaces
 
 from ..errors import ConfigError
 from ..plants.cycle import B_E, MUSCLES, N_PARAMS, DelayLine
+from ..plants.kernel_cache import HoldsKernels
 from ..units import RPM_PER_RAD_S
 from .base import check_action
 from .cycle_config import (
@@ -34,7 +35,7 @@ MAX_TORQUE_TARGET = 50.0  # N m: observation bound of a desired interaction torq
 _FES_POWER_GAIN = (STIM_FREQUENCY_HZ * 1e-6 * STIM_AMPLITUDE_MA * 1e-3) ** 2 * ELECTRODE_RESISTANCE_OHM  # W/us^2
 
 
-class CycleBatch:
+class CycleBatch(HoldsKernels):
     """``N`` cycles stepped together: the computation shared by the single and vector envs.
 
     Holds the states ``X (n_x, N)``, parameters, the delay line of the gated pulse widths and the

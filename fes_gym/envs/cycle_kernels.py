@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from functools import cache
 from typing import Any
 
 import numpy as np
 
 from ..errors import ConfigError
 from ..plants.cycle import B_E, cycle_model, cycle_step_kernel
+from ..plants.kernel_cache import kernel_factory
 from ..units import RPM_PER_RAD_S
 
 
@@ -26,7 +26,7 @@ def _sum6(v: Any) -> Any:
     return ((((v[0] + v[1]) + v[2]) + v[3]) + v[4]) + v[5]
 
 
-@cache
+@kernel_factory
 def cycle_env_kernels(split: bool, backend: str) -> tuple[Callable, Callable]:
     """``(advance, measure)`` over a batch of cycles for ``backend`` in {"numba", "numpy"}.
 
@@ -152,7 +152,7 @@ def state_rows(split: bool) -> dict[str, slice]:
     return rows
 
 
-@cache
+@kernel_factory
 def fused_step_kernel(split: bool) -> Callable:  # noqa: C901  (one compiled call per step, by design)
     """One numba call for a whole control step of a batch (numba backend).
 

@@ -90,6 +90,7 @@ from .cycle_layout import (
     X_C,
     Y_C,
 )
+from .kernel_cache import HoldsKernels
 
 __all__ = [
     "A0", "A0_SPLIT", "B_C", "B_E", "B_H", "B_K", "C_V", "DEFAULT_REGION_FRACTION", "DEFAULT_T_LEAD", "EPS",
@@ -146,7 +147,7 @@ def cycle_parameter_vector(subject: Subject, fatigue: bool = True, t_lead: float
 
 
 @dataclass
-class CyclePlant:
+class CyclePlant(HoldsKernels):
     """The FES cycle for one rider: dynamics, crank terms, regions, power meter, casadi views.
 
     A model-based controller builds its own ``CyclePlant`` (possibly of another rider) so that

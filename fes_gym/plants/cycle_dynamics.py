@@ -42,7 +42,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from functools import cache
 from typing import Any, NamedTuple
 
 import casadi as ca
@@ -96,6 +95,7 @@ from .cycle_layout import (
     X_C,
     Y_C,
 )
+from .kernel_cache import kernel_factory
 
 
 def _identity(f: Callable) -> Callable:
@@ -392,7 +392,7 @@ def _numba_copy(x):
     return x.copy()
 
 
-@cache
+@kernel_factory
 def cycle_model(backend: str = "math", split: bool = False) -> CycleModel:
     """Cached :class:`CycleModel` for ``backend`` in {"math", "numpy", "casadi", "numba"}."""
     if backend == "numba":
@@ -404,7 +404,7 @@ def cycle_model(backend: str = "math", split: bool = False) -> CycleModel:
     return make_cycle_model(ops, split)
 
 
-@cache
+@kernel_factory
 def cycle_step_kernel(split: bool = False, backend: str = "math") -> Callable[..., Any]:
     """The RK4 step ``step(x, u, tau_d, p, h, n) -> x_next`` for ``backend``.
 

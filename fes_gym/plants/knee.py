@@ -28,7 +28,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cache
 from typing import Any
 
 import casadi as ca
@@ -45,6 +44,7 @@ from ..physiology import (
     steady_fatigue,
 )
 from ..subjects import Subject, SubjectLike, load_subject
+from .kernel_cache import HoldsKernels, kernel_factory
 
 STATE_NAMES = ("theta", "theta_dot", "activation", "fatigue")
 STATE_UNITS = ("rad", "rad/s", "1", "1")
@@ -129,7 +129,13 @@ def make_knee_rk4(rhs: Callable[..., tuple]) -> Callable[..., tuple]:
     return step
 
 
-@cache
+@kernel_factory
+def knee_rhs_kernel(form: str) -> Callable[..., tuple]:
+    """The plain (``math``) right-hand side of :func:`make_knee_rhs` for a muscle form."""
+    return make_knee_rhs(MATH, form)
+
+
+@kernel_factory
 def knee_step_kernel(form: str, backend: str = "math") -> Callable[..., tuple]:
     """The compiled (numba) or plain RK4 step for ``backend`` in {"math", "numpy", "numba"}."""
     if backend == "numpy":
@@ -142,7 +148,7 @@ def knee_step_kernel(form: str, backend: str = "math") -> Callable[..., tuple]:
     raise ValueError(f"backend must be 'math', 'numpy' or 'numba', got {backend!r}")
 
 
-@cache
+@kernel_factory
 def knee_batch_kernel(form: str) -> Callable[..., np.ndarray]:
     """numba loop of the scalar RK4 step over a batch (the vector env's fast path).
 
@@ -167,7 +173,7 @@ def knee_batch_kernel(form: str) -> Callable[..., np.ndarray]:
     return njit(batch)
 
 
-@cache
+@kernel_factory
 def knee_gain_kernel(form: str, backend: str = "math") -> Callable[..., Any]:
     """``gain(phi, phi_dot, c)``: FES torque per unit ``a * mu`` (N m), compiled like the step."""
     if backend == "numba":
@@ -181,7 +187,7 @@ class InfeasibleTargetError(ValueError):
 
 
 @dataclass
-class KneePlant:
+class KneePlant(HoldsKernels):
     """The knee rig for one subject: dynamics, torques, equilibria and casadi views.
 
     A model-based controller builds its own ``KneePlant`` (possibly of another subject) so that
@@ -209,8 +215,8 @@ class KneePlant:
         self.form = self.subject.muscle_form
         self.p = knee_parameter_vector(self.subject, self.K_m, self.fatigue)
         self._p_tuple = tuple(float(v) for v in self.p)
-        self._rhs = make_knee_rhs(MATH, self.form)
-        self._gain = make_torque_functions(self.form, MATH).gain
+        self._rhs = knee_rhs_kernel(self.form)
+        self._gain = knee_gain_kernel(self.form)
 
     # --- evaluation -------------------------------------------------------------------------
     def rhs(self, x: Any, u: Any, tau_d: float = 0.0) -> np.ndarray:
