@@ -39,7 +39,7 @@ def njit(f: Callable) -> Any:
     fingerprint = kernel_fingerprint(f)
     setattr(dispatcher, _FINGERPRINT, fingerprint)
     try:
-        dispatcher._cache = _FingerprintCache(f, fingerprint)
+        dispatcher._cache = _FingerprintCache(f, fingerprint)  # type: ignore[attr-defined]  # numba's, set by enable_caching
     except RuntimeError as exc:  # numba found no writable cache folder
         warnings.warn(f"fes_gym compiles its numba kernels in every process: {exc}; set NUMBA_CACHE_DIR "
                       "to a writable folder", RuntimeWarning, stacklevel=2)

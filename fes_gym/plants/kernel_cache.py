@@ -23,15 +23,15 @@ T = TypeVar("T")
 
 
 class KernelRef(NamedTuple):
-    """A kernel named by the factory call that made it (``index``: an item of a tuple result)."""
+    """A kernel named by the factory call that made it (``item``: its position in a tuple result)."""
 
     factory: Callable[..., Any]
     args: tuple
-    index: int | None = None
+    item: int | None = None
 
     def resolve(self) -> Any:
         out = self.factory(*self.args)
-        return out if self.index is None else out[self.index]
+        return out if self.item is None else out[self.item]
 
 
 _ORIGINS: dict[int, tuple[Any, KernelRef]] = {}
@@ -43,10 +43,13 @@ def kernel_factory(f: Callable[P, T]) -> Callable[P, T]:
     """Cache ``f`` per configuration (its arguments, defaults filled in) and record each result,
     and each item of a tuple result, so that :class:`HoldsKernels` can pickle it by reference."""
     signature = inspect.signature(f)
+    if any(p.kind not in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) for p in signature.parameters.values()):
+        raise TypeError(f"kernel_factory: {f.__qualname__} may take only positional-or-keyword parameters")
+    call: Callable[..., T] = f  # called with the bound arguments, all positional
 
     @functools.cache
     def build(*args: Any) -> Any:
-        out = f(*args)
+        out = call(*args)
         _ORIGINS.setdefault(id(out), (out, KernelRef(factory, args)))
         if isinstance(out, tuple):
             for i, item in enumerate(out):
@@ -85,6 +88,7 @@ class HoldsKernels:
                 state[name] = origin[1]
             elif isinstance(value, np.ndarray) and id(value.base) in owners:
                 base = value.base
+                assert base is not None  # owned arrays are not views
                 offset = value.__array_interface__["data"][0] - base.__array_interface__["data"][0]
                 state[name] = _ViewOf(owners[id(base)], offset, value.shape, value.strides, value.dtype)
         return state
