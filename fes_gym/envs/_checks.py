@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
+import numpy as np
+
 from ..errors import ConfigError
+from ..plants.stability import max_rk4_step
 from ..subjects import Subject, load_subject
 from ..validation import check_choice, check_int, check_keys, check_number
+
+MAX_SUBSTEPS = 100
 
 
 def check_timing_and_reward(duration: Any, dt: Any, dt_max: float, substeps: Any, observe: Any,
@@ -20,7 +26,7 @@ def check_timing_and_reward(duration: Any, dt: Any, dt_max: float, substeps: Any
     dt = check_number(dt, "dt", 1e-4, dt_max, unit="s")
     if duration is not None and duration < dt:
         raise ConfigError(f"duration must be at least one control step dt = {dt:g} s, got {duration!r}")
-    substeps = check_int(substeps, "substeps", 1, 100)
+    substeps = check_int(substeps, "substeps", 1, MAX_SUBSTEPS)
     check_choice(observe, "observe", ("measured", "full"))
     given = check_keys(reward_weights, "reward_weights", terms)
     weights = {**defaults, **{k: check_number(v, f"reward_weights[{k!r}]", 0.0) for k, v in given.items()}}
@@ -49,3 +55,23 @@ def check_interval(value: Any, name: str, unit: str) -> tuple[float, float]:
     if not lo < hi:
         raise ConfigError(f"{name} must be (low, high) with low < high ({unit}), got {value!r}")
     return lo, hi
+
+
+def check_rk4_step(rates: Callable[[np.ndarray, np.ndarray], np.ndarray], X: np.ndarray, U: np.ndarray,
+                   dt: float, substeps: int, subject_id: str, describe: Callable[[int], str]) -> None:
+    """Refuse an RK4 step ``h = dt / substeps`` beyond the stability limit of the plant's linearized
+    dynamics at the states ``X`` (columns) with inputs ``U`` (:func:`~fes_gym.plants.stability.max_rk4_step`);
+    ``describe(k)`` names state ``k`` in the message."""
+    h = dt / substeps
+    h_max, k, rate = max_rk4_step(rates, X, U)
+    if h <= h_max:
+        return
+    if h_max == 0.0:
+        raise ConfigError(f"subject {subject_id!r}: the dynamics are not finite at {describe(k)}")
+    fix = f"dt <= {h_max * substeps:.3g} s"
+    if math.ceil(dt / h_max) <= MAX_SUBSTEPS:
+        fix = f"substeps >= {math.ceil(dt / h_max)} or " + fix
+    raise ConfigError(
+        f"dt = {dt:g} s with substeps = {substeps} gives an RK4 step dt/substeps = {h:.3g} s, beyond the "
+        f"stability limit {h_max:.3g} s of subject {subject_id!r} (fastest mode {rate:.3g} 1/s at {describe(k)}); "
+        f"the integration would diverge: use {fix}")

@@ -10,12 +10,12 @@ from typing import Any
 import numpy as np
 
 from ..errors import ConfigError
-from ..plants.cycle import DEFAULT_REGION_FRACTION, DEFAULT_T_LEAD, MUSCLES, PW_LIMIT, CyclePlant
+from ..plants.cycle import DEFAULT_REGION_FRACTION, DEFAULT_T_LEAD, MUSCLES, PI, PW_LIMIT, CyclePlant, cycle_model
 from ..subjects import Subject
 from ..tasks.cycle import CycleTask, make_cycle_task
 from ..units import RAD_S_PER_RPM
 from ..validation import check_bool, check_number
-from ._checks import check_interval, check_timing_and_reward, resolve_subject
+from ._checks import check_interval, check_rk4_step, check_timing_and_reward, resolve_subject
 
 REWARD_TERMS = ("cadence", "stimulation", "motor_power", "fatigue", "rider_power", "interaction_torque")
 DEFAULT_REWARD_WEIGHTS = {"cadence": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1,
@@ -27,6 +27,10 @@ DEFAULT_REWARD_WEIGHTS = {"cadence": 1.0, "stimulation": 0.05, "motor_power": 0.
 STIM_FREQUENCY_HZ = 60.0
 STIM_AMPLITUDE_MA = np.array([90.0, 80.0, 70.0, 90.0, 80.0, 70.0])
 ELECTRODE_RESISTANCE_OHM = 1000.0  # assumed, as for the knee env
+
+# States of the RK4 stability check: crank angles over a revolution at rest and at the fastest
+# safe cadence, muscles at rest without stimulation and fully activated at the pulse-width limit.
+_STABILITY_ANGLES = 24
 
 MAX_CADENCE = 30.0  # rad/s (286 RPM): observation bound of cadences and their reference
 MAX_SAFE_CADENCE_RPM = 250.0  # safe_cadence_rpm must lie inside, so one step cannot pass MAX_CADENCE
@@ -115,6 +119,8 @@ class CycleConfig:
             raise ConfigError(f"safe_cadence_rpm must be (low, high) with -{MAX_SAFE_CADENCE_RPM:g} <= low < 0 < "
                               f"high <= {MAX_SAFE_CADENCE_RPM:g} RPM, got {self.safe_cadence_rpm!r}")
         self.safe_cadence = (lo * RAD_S_PER_RPM, hi * RAD_S_PER_RPM)
+        if self.fixed_subject is not None:
+            self.plant_for(self.fixed_subject)  # refuses an unstable dt/substeps now, not at reset
 
     @staticmethod
     def parse_fatigue(value: Any, where: str) -> np.ndarray:
@@ -138,8 +144,37 @@ class CycleConfig:
     # --- per-episode pieces ----------------------------------------------------------------
     def plant_for(self, subject: Subject) -> CyclePlant:
         """The simulated plant for ``subject`` with this env's lead, regions and fatigue switch."""
-        return CyclePlant(subject, split=self.split, fatigue=self.fatigue, t_lead=float(self.t_lead),
-                          region_fraction=float(self.region_fraction), pw_max=float(self.pw_max_us.max()))
+        plant = CyclePlant(subject, split=self.split, fatigue=self.fatigue, t_lead=float(self.t_lead),
+                           region_fraction=float(self.region_fraction), pw_max=float(self.pw_max_us.max()))
+        self.check_integration(plant)
+        return plant
+
+    def check_integration(self, plant: CyclePlant) -> None:
+        """Refuse ``dt``/``substeps`` whose RK4 step is unstable for this rider (see
+        :mod:`fes_gym.plants.stability`): at crank angles over a revolution, at rest and at the high
+        end of ``safe_cadence_rpm``, with the muscles at rest (no stimulation) and fully activated at
+        ``pw_max``, ``mu = 1``."""
+        n = _STABILITY_ANGLES
+        q = np.tile(np.linspace(0.0, 2.0 * PI, n, endpoint=False), 4)
+        qd = np.tile(np.repeat([0.0, self.safe_cadence[1]], n), 2)
+        on = np.repeat([0.0, 1.0], 2 * n)
+        X = np.repeat(plant.initial_state()[:, None], len(q), axis=1)
+        X[0], X[1] = q, qd
+        if self.split:
+            X[2], X[3] = q + PI, qd
+        X[plant.a0:plant.mu0] = on
+        U = np.zeros((plant.n_u, len(q)))
+        U[:6] = on * self.pw_max_us[:, None]
+        rhs, p = cycle_model("numpy", self.split).rhs, plant.p
+
+        def rates(X: np.ndarray, U: np.ndarray) -> np.ndarray:
+            return np.array(rhs(X, U, (0.0, 0.0) if self.split else 0.0, p))
+
+        def describe(k: int) -> str:
+            return (f"crank angle {math.degrees(q[k]):.0f} deg, cadence {qd[k] / RAD_S_PER_RPM:.0f} RPM, "
+                    f"{'full' if on[k] else 'no'} stimulation")
+
+        check_rk4_step(rates, X, U, self.dt, self.substeps, plant.subject.id, describe)
 
     def time_grid(self) -> np.ndarray:
         n = int(round(self.task_obj.duration / self.dt))

@@ -10,17 +10,23 @@ from typing import Any
 import numpy as np
 
 from ..errors import ConfigError
-from ..plants.knee import DEFAULT_K_M, KneePlant
+from ..physiology import NUMPY
+from ..plants.knee import DEFAULT_K_M, HALF_PI, THETA_EQ, KneePlant, make_knee_rhs
 from ..subjects import Subject
 from ..tasks import AddedLoad, Impulse, Task, make_task
 from ..validation import check_bool, check_number
-from ._checks import check_interval, check_timing_and_reward, resolve_subject
+from ._checks import check_interval, check_rk4_step, check_timing_and_reward, resolve_subject
 
 REWARD_TERMS = ("tracking", "stimulation", "motor_power", "fatigue")
 DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1}
 
 # Stimulation pulse train of Table 2.1 and an assumed skin-electrode load, for FES power
 # P = (f_s * w_p * I)^2 * R_s (shared/design.md, "Metrics the field reports").
+# States of the RK4 stability check: knee angles across the safe range from full extension (the
+# passive torque stiffens exponentially in hyperextension, which an episode only grazes before it
+# terminates), at rest without stimulation and fully activated under full stimulation.
+_STABILITY_ANGLES = 25
+
 STIM_FREQUENCY_HZ = 35.0
 PULSE_WIDTH_S = 400e-6
 ELECTRODE_RESISTANCE_OHM = 1000.0  # assumed
@@ -87,6 +93,11 @@ class KneeConfig:
         self.i_max = check_number(self.i_max, "i_max", 0.0, low_open=True, unit="A")
         self.K_m = check_number(self.K_m, "K_m", 0.0, low_open=True, unit="N m/A")
         self.motor_resistance = check_number(self.motor_resistance, "motor_resistance", 0.0, unit="ohm")
+        if self.fixed_subject is not None:
+            if self.fixed_subject.plant != "knee":
+                raise ConfigError(f"subject: {self.fixed_subject.id!r} is a {self.fixed_subject.plant!r} subject; "
+                                  "the knee needs plant 'knee' (e.g. 'kirsch2016/P1', 'kirsch2016/SCI')")
+            self.plant_for(self.fixed_subject)  # refuses an unstable dt/substeps now, not at reset
 
     @staticmethod
     def _parse_disturbance(spec: Any) -> Callable[[float], float] | None:
@@ -119,7 +130,31 @@ class KneeConfig:
         """The simulated plant for ``subject``, including any added load."""
         if self.load is not None and self.load.mass > 0:
             subject = subject_with_load(subject, self.load)
-        return KneePlant(subject, K_m=self.K_m, fatigue=self.fatigue)
+        plant = KneePlant(subject, K_m=self.K_m, fatigue=self.fatigue)
+        self.check_integration(plant)
+        return plant
+
+    def check_integration(self, plant: KneePlant) -> None:
+        """Refuse ``dt``/``substeps`` whose RK4 step is unstable for this subject (see
+        :mod:`fes_gym.plants.stability`): at knee angles from ``max(0, low)`` to the flexed end of
+        ``safe_knee_angle``, at rest (``u = a = 0``) and under full stimulation (``u = a = 1``),
+        ``mu = 1``."""
+        lo, hi = self.safe_knee_angle
+        phi = np.tile(np.linspace(max(lo, 0.0), hi, _STABILITY_ANGLES), 2)
+        on = np.repeat([0.0, 1.0], _STABILITY_ANGLES)
+        zero = np.zeros_like(phi)
+        X = np.array([HALF_PI - plant.p[THETA_EQ] - phi, zero, on, zero + 1.0])
+        U = np.array([on, zero])
+        rhs = make_knee_rhs(NUMPY, plant.form)
+        p = plant.p
+
+        def rates(X: np.ndarray, U: np.ndarray) -> np.ndarray:
+            return np.array(rhs(X[0], X[1], X[2], X[3], U[0], U[1], 0.0, p))
+
+        def describe(k: int) -> str:
+            return f"knee angle {math.degrees(phi[k]):.1f} deg, stimulation {on[k]:g}"
+
+        check_rk4_step(rates, X, U, self.dt, self.substeps, plant.subject.id, describe)
 
     def time_grid(self) -> np.ndarray:
         n = int(round(self.task_obj.duration / self.dt))
