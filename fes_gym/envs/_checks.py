@@ -45,6 +45,21 @@ def resolve_subject(subject: Any) -> tuple[Callable[[Any], Any] | None, Subject 
         raise ConfigError(f"subject: {exc}") from exc
 
 
+def subjects_to_check(fixed_subject: Subject | None, sampler: Any, plant: str) -> list[Subject]:
+    """The subjects of ``plant`` a config checks at construction: the fixed subject, or a sampler's
+    ``bases`` (:class:`~fes_gym.subjects.SubjectSampler`). Subjects drawn per episode and
+    ``reset(options={"subject": ...})`` are not checked: a draw at the edge of the spread must not
+    end a training run."""
+    if fixed_subject is not None:
+        subjects = [fixed_subject]
+    else:
+        try:
+            subjects = [load_subject(b) for b in getattr(sampler, "bases", ())]
+        except ValueError as exc:
+            raise ConfigError(f"subject: {exc}") from exc
+    return [s for s in subjects if s.plant == plant]
+
+
 def check_interval(value: Any, name: str, unit: str) -> tuple[float, float]:
     """``(low, high)`` with ``low < high``, both finite numbers; else ``ConfigError`` naming ``name``."""
     try:
@@ -73,5 +88,5 @@ def check_rk4_step(rates: Callable[[np.ndarray, np.ndarray], np.ndarray], X: np.
         fix = f"substeps >= {math.ceil(dt / h_max)} or " + fix
     raise ConfigError(
         f"dt = {dt:g} s with substeps = {substeps} gives an RK4 step dt/substeps = {h:.3g} s, beyond the "
-        f"stability limit {h_max:.3g} s of subject {subject_id!r} (fastest mode {rate:.3g} 1/s at {describe(k)}); "
-        f"the integration would diverge: use {fix}")
+        f"RK4 stability limit {h_max:.3g} s of subject {subject_id!r} (its fastest mode, {rate:.3g} 1/s at "
+        f"{describe(k)}, would oscillate or diverge): use {fix}")

@@ -113,7 +113,7 @@ class PlantEnv(gym.Env):
         self.env_id = variant_with(self.plant_name, flags).id
         self._plant: Any = None
         self._plant_subject: Subject | None = None
-        self._ended = False
+        self._ended = ""  # how the episode ended ("" while it runs): stepping on raises ResetNeeded
 
     def _set_render_fps(self, dt: float) -> None:
         """Frames per second of real time: one frame per control step (RecordVideo plays at 1x)."""
@@ -157,17 +157,29 @@ class PlantEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=None if seed is None else check_seed(seed))
         self._start(self._begin_episode(options))
-        self._ended = False
+        self._ended = ""
         return self._observation(), self._info()
 
     def step(self, action: Any):
         if self._plant is None:
             raise gym.error.ResetNeeded("call reset() before step()")
         if self._ended:
-            raise gym.error.ResetNeeded("the episode was truncated (its duration elapsed): call reset()")
+            raise gym.error.ResetNeeded(f"the episode {self._ended}: call reset() before step()")
         out = self._step(self._check_action(action))
-        self._ended = out[3]
+        if out[2]:
+            self._ended = f"terminated ({out[4].get('termination_reason', '')})"
+        elif out[3]:
+            self._ended = "was truncated (its duration elapsed)"
         return out
+
+    @property
+    def max_episode_steps(self) -> int:
+        """Control steps until the episode is truncated, ``round(duration / dt)``.
+
+        The registered spec's ``max_episode_steps`` stays ``None``: the episode length follows the
+        ``duration`` kwarg (or the task's), so a fixed ``TimeLimit`` would disagree with it.
+        """
+        return int(round(self.config.task_obj.duration / self.config.dt))
 
     def _check_action(self, action: Any) -> Any:
         """The validated action in the form ``_step`` takes: Python floats (a plant may override)."""
@@ -247,6 +259,11 @@ class PlantVectorEnv(VectorEnv):
     def description(self) -> EnvDescription:
         """What a policy may know before acting (the template single env's description)."""
         return self.template.description
+
+    @property
+    def max_episode_steps(self) -> int:
+        """Control steps of each sub-env's episode (see :attr:`PlantEnv.max_episode_steps`)."""
+        return self.template.max_episode_steps
 
     def _seeds(self, seed: Any, n: int, name: str) -> list[int]:
         if isinstance(seed, (list, tuple, np.ndarray)):

@@ -92,6 +92,12 @@ class CycleEnv(PlantEnv):
     | a cadence leaves ``safe_cadence_rpm`` (default -20 to 100 RPM: running backwards faster than 20 RPM or forwards faster than 100 RPM), or the state is not finite | ``terminated``, ``info["termination_reason"]`` |
     | the task duration elapses | ``truncated`` |
 
+    After ``terminated`` or ``truncated`` the episode is over: ``step`` raises
+    ``gymnasium.error.ResetNeeded`` until ``reset`` (the vector envs reset that sub-env on its next
+    step instead, ``NEXT_STEP`` autoreset). ``env.unwrapped.max_episode_steps`` is the episode's
+    length in steps, ``round(duration / dt)``; the registered ``spec.max_episode_steps`` is ``None``
+    because the length follows ``duration``, and a ``TimeLimit`` fixed at registration would not.
+
     ## Arguments
     | name | default | meaning |
     |---|---|---|
@@ -137,7 +143,10 @@ class CycleEnv(PlantEnv):
     inputs of the step. On termination ``termination_reason`` says why.
 
     ## Version History
-    * v0: initial release.
+    * v0: initial release. Stepping after termination raises ``ResetNeeded`` (it was allowed);
+      ``dt``/``substeps`` beyond the rider's RK4 stability limit (checked over a crank revolution
+      at rest and at the high end of ``safe_cadence_rpm``, muscles at rest and fully stimulated,
+      :mod:`fes_gym.plants.stability`) and implausible rider values are refused at construction.
     """
 
     plant_name = "cycle"

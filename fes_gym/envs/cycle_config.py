@@ -15,7 +15,7 @@ from ..subjects import Subject
 from ..tasks.cycle import CycleTask, make_cycle_task
 from ..units import RAD_S_PER_RPM
 from ..validation import check_bool, check_number
-from ._checks import check_interval, check_rk4_step, check_timing_and_reward, resolve_subject
+from ._checks import check_interval, check_rk4_step, check_timing_and_reward, resolve_subject, subjects_to_check
 
 REWARD_TERMS = ("cadence", "stimulation", "motor_power", "fatigue", "rider_power", "interaction_torque")
 DEFAULT_REWARD_WEIGHTS = {"cadence": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1,
@@ -119,8 +119,8 @@ class CycleConfig:
             raise ConfigError(f"safe_cadence_rpm must be (low, high) with -{MAX_SAFE_CADENCE_RPM:g} <= low < 0 < "
                               f"high <= {MAX_SAFE_CADENCE_RPM:g} RPM, got {self.safe_cadence_rpm!r}")
         self.safe_cadence = (lo * RAD_S_PER_RPM, hi * RAD_S_PER_RPM)
-        if self.fixed_subject is not None:
-            self.plant_for(self.fixed_subject)  # refuses an unstable dt/substeps now, not at reset
+        for subject in subjects_to_check(self.fixed_subject, self.sampler, "cycle"):
+            self.check_integration(self.plant_for(subject))
 
     @staticmethod
     def parse_fatigue(value: Any, where: str) -> np.ndarray:
@@ -144,10 +144,8 @@ class CycleConfig:
     # --- per-episode pieces ----------------------------------------------------------------
     def plant_for(self, subject: Subject) -> CyclePlant:
         """The simulated plant for ``subject`` with this env's lead, regions and fatigue switch."""
-        plant = CyclePlant(subject, split=self.split, fatigue=self.fatigue, t_lead=float(self.t_lead),
-                           region_fraction=float(self.region_fraction), pw_max=float(self.pw_max_us.max()))
-        self.check_integration(plant)
-        return plant
+        return CyclePlant(subject, split=self.split, fatigue=self.fatigue, t_lead=float(self.t_lead),
+                          region_fraction=float(self.region_fraction), pw_max=float(self.pw_max_us.max()))
 
     def check_integration(self, plant: CyclePlant) -> None:
         """Refuse ``dt``/``substeps`` whose RK4 step is unstable for this rider (see

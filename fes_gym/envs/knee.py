@@ -175,6 +175,12 @@ class KneeEnv(PlantEnv):
     | knee angle leaves ``safe_knee_angle`` (default -5 to 115 deg), ``abs(theta_dot) > 50`` rad/s, or the state is not finite | ``terminated``, ``info["termination_reason"]`` |
     | the task duration elapses | ``truncated`` |
 
+    After ``terminated`` or ``truncated`` the episode is over: ``step`` raises
+    ``gymnasium.error.ResetNeeded`` until ``reset`` (the vector envs reset that sub-env on its next
+    step instead, ``NEXT_STEP`` autoreset). ``env.unwrapped.max_episode_steps`` is the episode's
+    length in steps, ``round(duration / dt)``; the registered ``spec.max_episode_steps`` is ``None``
+    because the length follows ``duration``, and a ``TimeLimit`` fixed at registration would not.
+
     ## Arguments
     ``subject`` (id, path, mapping, Subject, or a callable ``rng -> Subject`` such as
     :class:`~fes_gym.subjects.SubjectSampler` for per-episode subjects), ``task`` (name of
@@ -187,6 +193,21 @@ class KneeEnv(PlantEnv):
     the registry: False for ``KneeFES-v0``, True for ``KneeHybrid-v0``); hybrid only: ``i_max`` (9 A), ``K_m`` (6 N m/A), ``motor_resistance``
     (1 ohm, assumed). Unknown names raise with the allowed list.
 
+    ``task`` forms: a built-in name; a :class:`~fes_gym.tasks.Task`; a function ``t -> theta`` (rad)
+    or ``t -> (theta, rate, acceleration)``, evaluated per time (a constant such as ``lambda t:
+    0.5`` or a scalar-only ``lambda t: 0.3 * math.sin(t)`` works), over ``duration`` or 30 s; or a
+    mapping with ``reference`` (``{"type": "setpoints" | "sinusoid" | "samples", ...}`` with angles in
+    rad or ``*_deg``, a Reference or a function) and optionally ``duration``, ``impulses``,
+    ``added_load``, ``ss_window``, ``name``, ``notes`` (see :func:`fes_gym.tasks.make_task`).
+
+    ``dt`` and ``substeps`` must keep the RK4 step ``dt / substeps`` inside the stability limit of
+    the subject's linearized dynamics (knee angles across ``safe_knee_angle`` within 0-115 deg, at
+    rest and under full stimulation; :mod:`fes_gym.plants.stability`); the fixed subject, or a
+    sampler's base subjects, are checked at construction and a ``ConfigError`` gives the limit and
+    the substeps that meet it. Subjects drawn per episode are not checked. A subject with a
+    parameter outside its plausible range (:mod:`fes_gym.subjects.schema`), a NaN or an infinity is
+    refused naming the field; so is a non-finite disturbance torque.
+
     ## Info
     Every ``reset``/``step`` returns, in SI units (angles in rad): ``time``, ``angle``,
     ``knee_angle``, ``angular_velocity``, ``reference``, ``reference_dot``, ``reference_ddot``,
@@ -195,7 +216,9 @@ class KneeEnv(PlantEnv):
     ``motor_power_W``, ``fes_power_W``, ``disturbance_torque``, ``subject``.
 
     ## Version History
-    * v0: initial release.
+    * v0: initial release. Stepping after termination raises ``ResetNeeded`` (it was allowed);
+      ``dt``/``substeps`` beyond the subject's RK4 stability limit and implausible subject values
+      are refused at construction.
     """
 
     plant_name = "knee"

@@ -15,17 +15,18 @@ from ..plants.knee import DEFAULT_K_M, HALF_PI, THETA_EQ, KneePlant, make_knee_r
 from ..subjects import Subject
 from ..tasks import AddedLoad, Impulse, Task, make_task
 from ..validation import check_bool, check_number
-from ._checks import check_interval, check_rk4_step, check_timing_and_reward, resolve_subject
+from ._checks import check_interval, check_rk4_step, check_timing_and_reward, resolve_subject, subjects_to_check
 
 REWARD_TERMS = ("tracking", "stimulation", "motor_power", "fatigue")
 DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1}
 
 # Stimulation pulse train of Table 2.1 and an assumed skin-electrode load, for FES power
 # P = (f_s * w_p * I)^2 * R_s (shared/design.md, "Metrics the field reports").
-# States of the RK4 stability check: knee angles across the safe range from full extension (the
-# passive torque stiffens exponentially in hyperextension, which an episode only grazes before it
-# terminates), at rest without stimulation and fully activated under full stimulation.
+# States of the RK4 stability check: knee angles across the safe range within the default one,
+# 0-115 deg (the passive torque stiffens exponentially towards full flexion and into hyperextension,
+# where the default range ends the episode), at rest and fully activated under full stimulation.
 _STABILITY_ANGLES = 25
+_CHECKED_KNEE_ANGLE = (0.0, math.radians(115.0))
 
 STIM_FREQUENCY_HZ = 35.0
 PULSE_WIDTH_S = 400e-6
@@ -97,7 +98,8 @@ class KneeConfig:
             if self.fixed_subject.plant != "knee":
                 raise ConfigError(f"subject: {self.fixed_subject.id!r} is a {self.fixed_subject.plant!r} subject; "
                                   "the knee needs plant 'knee' (e.g. 'kirsch2016/P1', 'kirsch2016/SCI')")
-            self.plant_for(self.fixed_subject)  # refuses an unstable dt/substeps now, not at reset
+        for subject in subjects_to_check(self.fixed_subject, self.sampler, "knee"):
+            self.check_integration(self.plant_for(subject))
 
     @staticmethod
     def _parse_disturbance(spec: Any) -> Callable[[float], float] | None:
@@ -130,17 +132,15 @@ class KneeConfig:
         """The simulated plant for ``subject``, including any added load."""
         if self.load is not None and self.load.mass > 0:
             subject = subject_with_load(subject, self.load)
-        plant = KneePlant(subject, K_m=self.K_m, fatigue=self.fatigue)
-        self.check_integration(plant)
-        return plant
+        return KneePlant(subject, K_m=self.K_m, fatigue=self.fatigue)
 
     def check_integration(self, plant: KneePlant) -> None:
         """Refuse ``dt``/``substeps`` whose RK4 step is unstable for this subject (see
-        :mod:`fes_gym.plants.stability`): at knee angles from ``max(0, low)`` to the flexed end of
-        ``safe_knee_angle``, at rest (``u = a = 0``) and under full stimulation (``u = a = 1``),
-        ``mu = 1``."""
-        lo, hi = self.safe_knee_angle
-        phi = np.tile(np.linspace(max(lo, 0.0), hi, _STABILITY_ANGLES), 2)
+        :mod:`fes_gym.plants.stability`): at knee angles across ``safe_knee_angle`` within 0-115 deg,
+        at rest (``u = a = 0``) and under full stimulation (``u = a = 1``), ``mu = 1``."""
+        lo = max(self.safe_knee_angle[0], _CHECKED_KNEE_ANGLE[0])
+        hi = min(self.safe_knee_angle[1], _CHECKED_KNEE_ANGLE[1])
+        phi = np.tile(np.linspace(lo, max(lo, hi), _STABILITY_ANGLES), 2)
         on = np.repeat([0.0, 1.0], _STABILITY_ANGLES)
         zero = np.zeros_like(phi)
         X = np.array([HALF_PI - plant.p[THETA_EQ] - phi, zero, on, zero + 1.0])
@@ -161,9 +161,16 @@ class KneeConfig:
         return np.arange(n + 1) * self.dt
 
     def disturbance_grid(self, times: np.ndarray) -> np.ndarray:
-        tau = np.array([self.task_obj.disturbance(t) for t in times])
+        tau = np.array([self.task_obj.disturbance(t) for t in times], dtype=float)
         if self.extra_disturbance is not None:
-            tau = tau + np.array([float(self.extra_disturbance(t)) for t in times])
+            try:
+                tau = tau + np.array([float(self.extra_disturbance(t)) for t in times])
+            except (TypeError, ValueError) as exc:
+                raise ConfigError(f"disturbance: the function must return a torque (N m): {exc}") from exc
+        bad = np.flatnonzero(~np.isfinite(tau))
+        if bad.size:
+            raise ConfigError(f"disturbance: the torque must be finite (N m), got {tau[bad[0]]!r} at t = "
+                              f"{times[bad[0]]:g} s")
         return tau
 
 

@@ -29,27 +29,53 @@ KNEE_COMMON = (
 )
 KNEE_MUSCLE = {"quadratic": ("c0", "c1", "c2", "c3"), "gaussian": ("c1", "c2", "c3", "c4", "c5")}
 
-# (low, high, low_inclusive, high_inclusive); None = unbounded.
+# (low, high, low_inclusive, high_inclusive); None = unbounded. Each range is what a person in the
+# rig could have, with room for the sampler's spread (fes_gym/plants/knee_spread.py: log-normal
+# sigma <= 0.5, i.e. a factor 4.5 at 3 sigma) around the shipped subjects (seed 000 Tables 2.1,
+# 3.1, 5.1, 6.1 and the held-out draws); a value outside is a unit or typing error, not a subject.
 _RANGES: dict[str, tuple[float | None, float | None, bool, bool]] = {
-    "alpha": (0.0, None, False, False),
-    "beta": (0.0, None, False, False),
+    # 1/J: shank, foot and rig arm about the knee 0.05-5 kg m^2 (shipped 0.25-0.85)
+    "alpha": (0.2, 20.0, True, True),
+    # m g l_c / J = the pendulum's omega^2: small-swing periods 0.3-6 s (shipped 40-80 1/s^2)
+    "beta": (1.0, 500.0, True, True),
     "theta_eq": (-math.pi / 2, math.pi / 2, False, False),
-    "d2": (0.0, None, True, False),
-    "d3": (0.0, None, True, False),
-    "d5": (0.0, None, True, False),
-    "T_a": (0.0, None, False, False),
-    "I_t": (0.0, None, True, False),
-    "I_s": (0.0, None, False, False),
-    "T_f": (0.0, None, False, False),
-    "T_r": (0.0, None, False, False),
+    # slack angle of the passive elastic torque, inside the joint's range (shipped 0-0.58 rad)
+    "phi0": (-math.pi / 2, math.pi, True, True),
+    # passive stiffness and damping: shipped d1 0.9-27 N m/rad, d2 0.4-5.5 N m s/rad
+    "d1": (0.0, 500.0, True, True),
+    "d2": (0.0, 50.0, True, True),
+    # flexion wall d3 exp(d4 phi) and extension wall d5 exp(d6 phi): shipped d3 <= 0.012 N m,
+    # d4 4.3-16 1/rad, d5 <= 177 N m, d6 -94 to -1.7 1/rad (a wall that rises into its end)
+    "d3": (0.0, 100.0, True, True),
+    "d4": (0.0, 50.0, False, True),
+    "d5": (0.0, 1000.0, True, True),
+    "d6": (-500.0, 0.0, True, False),
+    # activation time constant: twitch rise 10-300 ms (shipped 0.016-0.24 s)
+    "T_a": (1e-3, 2.0, True, True),
+    # stimulation threshold and saturation currents within a stimulator's output (<= 150 mA)
+    # with room for the spread (shipped 23-102 mA)
+    "I_t": (0.0, 250.0, True, True),
+    "I_s": (0.0, 250.0, False, True),
+    # fatigue and recovery time constants: seconds to an hour (shipped T_f 2-102 s, T_r 19-183 s)
+    "T_f": (0.0, 3600.0, False, True),
+    "T_r": (0.0, 3600.0, False, True),
     "mu_min": (0.0, 1.0, True, False),
 }
+# Muscle coefficients: the strongest knee extensors reach ~300 N m isometric; 1000 N m (and per
+# rad, per rad^2) bounds a torque-angle curve that a quadriceps could produce (shipped c0 37-58,
+# c1 21-356, c2 -125 to 1.4 N m; c3 0.04-1.28 s/rad).
+_QUADRATIC_RANGES = {
+    "c0": (-1000.0, 1000.0, True, True),
+    "c1": (-2000.0, 2000.0, True, True),
+    "c2": (-2000.0, 2000.0, True, True),
+    "c3": (0.0, 10.0, True, True),
+}
 _GAUSSIAN_RANGES = {
-    "c1": (0.0, None, False, False),
-    "c2": (0.0, None, True, False),
-    "c3": (0.0, None, False, False),
-    "c4": (0.0, None, False, False),
-    "c5": (0.0, None, False, False),
+    "c1": (0.0, 1000.0, False, True),  # peak torque (N m)
+    "c2": (0.0, math.pi, True, True),  # optimal knee angle (rad)
+    "c3": (0.0, 10.0, False, True),  # width (rad^2)
+    "c4": (0.0, 10.0, False, True),  # velocity-factor scale (shipped 0.59)
+    "c5": (0.0, 100.0, False, True),  # velocity-factor slope (s/rad, shipped 1.1)
 }
 
 
@@ -104,9 +130,8 @@ def validate_knee_parameters(values: Mapping[str, Any], muscle_form: str, where:
     out = _numbers(values, required_knee_parameters(muscle_form), where, f"muscle_form '{muscle_form}'")
     for name, rng in _RANGES.items():
         _check_range(where, name, out[name], rng)
-    if muscle_form == "gaussian":
-        for name, rng in _GAUSSIAN_RANGES.items():
-            _check_range(where, name, out[name], rng)
+    for name, rng in (_GAUSSIAN_RANGES if muscle_form == "gaussian" else _QUADRATIC_RANGES).items():
+        _check_range(where, name, out[name], rng)
     if not out["I_s"] > out["I_t"]:
         raise ValueError(f"{where}: parameter 'I_s' = {out['I_s']!r} must exceed "
                          f"'I_t' = {out['I_t']!r} (saturation above threshold)")
@@ -135,21 +160,37 @@ CYCLE_PARAMETERS = (
     "T_act", "T_deact", "t_emd", "T_f", "T_r", "mu_min",
 )
 
-_POS = (0.0, None, False, False)
-_NONNEG = (0.0, None, True, False)
+# Ranges as for the knee: what a rider on a recumbent trike could have, with room for the sampler's
+# spread (fes_gym/plants/cycle_spread.py, sigma <= 0.3) around cousin2019/AB and SCI (spec cycle.md
+# sec. 13: Winter's anthropometry for 1.75 m, 75 kg; sec. 7, 9, 12 for the rest).
 _CYCLE_RANGES: dict[str, tuple[float | None, float | None, bool, bool]] = {
-    "l_t": _POS, "l_s": _POS, "l_c": _POS,
+    # segment lengths of adults (thigh 0.43, knee-to-pedal 0.50 m shipped), crank 0.17 m
+    "l_t": (0.1, 1.0, True, True), "l_s": (0.1, 1.0, True, True), "l_c": (0.05, 0.5, True, True),
+    # crank centre from the hip (0.74, 0.08 m shipped); the chain check below binds first
+    "x_c": (-2.0, 2.0, True, True), "y_c": (-2.0, 2.0, True, True),
     "psi": (0.0, math.pi / 2, True, True),
-    "m_t": _POS, "I_t": _NONNEG, "m_s": _POS, "I_s": _NONNEG,
-    "J_c": _POS, "b_c": _NONNEG, "b_e": _POS,
-    "b_h": _NONNEG, "b_k": _NONNEG, "k_P": _NONNEG,
-    "tau_max_Q": _NONNEG, "tau_max_H": _NONNEG, "tau_max_G": _NONNEG, "strength_L": _NONNEG,
-    "kappa_H": _NONNEG, "pd0": _NONNEG, "pdt": _POS,
+    # thigh ~10 % and shank + foot ~6 % of a body up to 200 kg (7.5, 4.58 kg shipped)
+    "m_t": (0.5, 40.0, True, True), "I_t": (0.0, 2.0, True, True),
+    "m_s": (0.3, 25.0, True, True), "I_s": (0.0, 2.0, True, True),
+    # cycle inertia at the crank (spec sec. 9: 0.2-1.5 kg m^2), friction, motor constant (0.93 N m/A)
+    "J_c": (0.01, 10.0, True, True), "b_c": (0.0, 10.0, True, True), "b_e": (0.0, 5.0, False, True),
+    # passive joint damping (0.15 N m s/rad) and elastic scale (1 = able-bodied)
+    "b_h": (0.0, 10.0, True, True), "b_k": (0.0, 10.0, True, True), "k_P": (0.0, 10.0, True, True),
+    # per-leg muscle strength at full recruitment (12-40 N m shipped; quadriceps up to ~300 N m)
+    "tau_max_Q": (0.0, 300.0, True, True), "tau_max_H": (0.0, 300.0, True, True),
+    "tau_max_G": (0.0, 300.0, True, True),
+    "strength_L": (0.0, 3.0, True, True), "kappa_H": (0.0, 3.0, True, True),
+    # recruitment threshold and scale within the stimulator's 500 us (40-131, 194-200 us shipped)
+    "pd0": (0.0, 500.0, True, True), "pdt": (0.0, 1000.0, False, True),
     "theta_opt_Q": (0.0, math.pi, True, True), "theta_opt_H": (0.0, math.pi, True, True),
     "theta_opt_G": (0.0, math.pi, True, True),
-    "width_Q": _POS, "width_H": _POS, "width_G": _POS,
-    "c_v": _NONNEG, "f_v_max": (1.0, None, True, False),
-    "T_act": _POS, "T_deact": _POS, "t_emd": _NONNEG, "T_f": _POS, "T_r": _POS,
+    "width_Q": (0.0, math.pi, False, True), "width_H": (0.0, math.pi, False, True),
+    "width_G": (0.0, math.pi, False, True),
+    # force-velocity slope (0.12 s/rad) and eccentric cap (1.3)
+    "c_v": (0.0, 2.0, True, True), "f_v_max": (1.0, 3.0, True, True),
+    # activation 10-300 ms, electromechanical delay 25-150 ms (0.1 s shipped), fatigue/recovery
+    "T_act": (1e-3, 2.0, True, True), "T_deact": (1e-3, 2.0, True, True), "t_emd": (0.0, 0.5, True, True),
+    "T_f": (0.0, 3600.0, False, True), "T_r": (0.0, 3600.0, False, True),
     "mu_min": (0.0, 1.0, True, False),
 }
 MIN_KNEE_FLEXION_DEG = 15.0

@@ -11,7 +11,10 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
+import numpy as np
+
 from ..units import RAD_PER_DEG
+from ..validation import check_number
 from .references import FunctionReference, Number, Reference, Setpoints, Sinusoid, reference_from_mapping
 
 
@@ -110,6 +113,8 @@ KNEE_TASKS: dict[str, Task] = {
 
 TaskLike = str | Task | Mapping[str, Any] | Callable[[Number], Any]
 _TASK_FIELDS = {"name", "reference", "duration", "impulses", "added_load", "ss_window", "notes"}
+DEFAULT_DURATION_S = 30.0
+"""Episode length of a task given as a bare reference function (the ch. 3-4 tasks' 30 s)."""
 
 
 def list_tasks() -> list[str]:
@@ -120,10 +125,13 @@ def list_tasks() -> list[str]:
 def make_task(task: TaskLike, duration: float | None = None) -> Task:
     """Resolve a task name, a :class:`Task`, a mapping, or a reference function.
 
-    A mapping has ``reference`` (a :func:`reference_from_mapping` spec or a :class:`Reference`),
-    ``duration`` and optionally ``impulses`` (list of ``{time, torque, duration}``),
-    ``added_load`` (``{mass, distance}``), ``ss_window``, ``name``, ``notes``. A bare callable
-    ``f(t) -> theta`` needs ``duration``. ``duration`` overrides the task's own.
+    A mapping has ``reference`` (a :func:`reference_from_mapping` spec such as ``{"type":
+    "sinusoid", "low_deg": 10, "high_deg": 50, "period": 4}``, a :class:`Reference` or a function)
+    and optionally ``duration`` (s, default :data:`DEFAULT_DURATION_S`), ``impulses`` (list of
+    ``{time, torque, duration}``), ``added_load`` (``{mass, distance}``), ``ss_window`` (``(start,
+    end)`` s), ``name``, ``notes``. A bare function ``f(t) -> theta`` (rad; or ``(theta, rate,
+    acceleration)``) is evaluated per time (:class:`FunctionReference`: a constant or a scalar-only
+    function works) over :data:`DEFAULT_DURATION_S`. ``duration`` overrides the task's own.
     """
     if isinstance(task, str):
         if task not in KNEE_TASKS:
@@ -133,28 +141,62 @@ def make_task(task: TaskLike, duration: float | None = None) -> Task:
     elif isinstance(task, Task):
         base = task
     elif isinstance(task, Mapping):
-        unknown = sorted(set(task) - _TASK_FIELDS)
-        if unknown:
-            raise ValueError(f"task: unknown field(s) {unknown}; allowed: {sorted(_TASK_FIELDS)}")
-        if "reference" not in task:
-            raise ValueError("task: missing field 'reference'")
-        ref = task["reference"]
-        ref = ref if isinstance(ref, Reference) else reference_from_mapping(ref, "task.reference")
-        dur = task.get("duration", duration)
-        if dur is None:
-            raise ValueError("task: missing field 'duration' (s)")
-        base = Task(
-            name=task.get("name", "custom"), reference=ref, duration=float(dur),
-            impulses=tuple(Impulse(**imp) for imp in task.get("impulses", ())),
-            added_load=AddedLoad(**task["added_load"]) if task.get("added_load") else None,
-            ss_window=tuple(task.get("ss_window", (0.0, math.inf))), notes=task.get("notes", ""),
-        )
+        base = _task_from_mapping(task, duration)
     elif callable(task):
-        if duration is None:
-            raise ValueError("task: a reference function needs 'duration'")
-        base = Task("custom", FunctionReference(task), float(duration))
+        base = Task("custom", FunctionReference(task), DEFAULT_DURATION_S if duration is None else float(duration))
     else:
         raise ValueError(f"task must be a name, a Task, a mapping or a function, got {type(task).__name__}")
     if duration is not None and duration != base.duration:
         base = replace(base, duration=float(duration))
+    _check_reference(base)
     return base
+
+
+def _task_from_mapping(task: Mapping[str, Any], duration: float | None) -> Task:
+    unknown = sorted(str(k) for k in set(task) - _TASK_FIELDS)
+    if unknown:
+        raise ValueError(f"task: unknown field(s) {unknown}; allowed: {sorted(_TASK_FIELDS)}")
+    if "reference" not in task:
+        raise ValueError("task: missing field 'reference' (a mapping {'type': ...}, a Reference or a function t -> rad)")
+    ref = task["reference"]
+    if not isinstance(ref, Reference):
+        ref = FunctionReference(ref) if callable(ref) else reference_from_mapping(ref, "task 'reference'")
+    dur = task.get("duration", DEFAULT_DURATION_S if duration is None else duration)
+    dur = check_number(dur, "task 'duration'", 0.0, low_open=True, unit="s")
+    try:
+        impulses = tuple(i if isinstance(i, Impulse) else Impulse(**i) for i in task.get("impulses", ()))
+    except TypeError as exc:
+        raise ValueError(f"task 'impulses' must be a list of {{time, torque, duration}} (s, N m, s): {exc}") from exc
+    for k, imp in enumerate(impulses):
+        for name in ("time", "torque", "duration"):
+            check_number(getattr(imp, name), f"task 'impulses'[{k}].{name}")
+    load = task.get("added_load")
+    if load is not None and not isinstance(load, AddedLoad):
+        try:
+            load = AddedLoad(**load)
+        except TypeError as exc:
+            raise ValueError(f"task 'added_load' must be {{mass (kg), distance (m)}}: {exc}") from exc
+    window = task.get("ss_window", (0.0, math.inf))
+    try:
+        lo, hi = window
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"task 'ss_window' must be (start, end) in s, got {window!r}") from exc
+    lo = check_number(lo, "task 'ss_window' start", 0.0, unit="s")
+    if not (isinstance(hi, float) and hi == math.inf):
+        hi = check_number(hi, "task 'ss_window' end", lo, unit="s")
+    return Task(name=str(task.get("name", "custom")), reference=ref, duration=dur, impulses=impulses,
+                added_load=load or None, ss_window=(lo, hi), notes=str(task.get("notes", "")))
+
+
+def _check_reference(task: Task) -> None:
+    """Evaluate the reference once at the start: a failing or non-numeric user reference is refused
+    here, naming the task, rather than on the env's time grid."""
+    try:
+        values = task.reference(np.array([0.0, task.duration]))
+        ok = all(np.all(np.isfinite(np.asarray(v, dtype=float))) for v in values)
+    except (TypeError, ValueError, ArithmeticError) as exc:
+        raise ValueError(f"task {task.name!r}: the reference must map a time (s) to theta (rad) or "
+                         f"(theta, rate, acceleration), finite: {type(exc).__name__}: {exc}") from exc
+    if not ok:
+        raise ValueError(f"task {task.name!r}: the reference must be finite, got {values!r} at t = 0 and "
+                         f"{task.duration:g} s")

@@ -6,8 +6,8 @@ All references accept a float or a numpy array of times and return ``(r, r_dot, 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -103,45 +103,65 @@ class Samples(Reference):
 
 @dataclass(frozen=True)
 class FunctionReference(Reference):
-    """Wrap a user function ``f(t) -> r`` or ``f(t) -> (r, r_dot, r_ddot)``.
+    """Wrap a user function ``f(t) -> r`` or ``f(t) -> (r, r_dot, r_ddot)`` (rad, rad/s, rad/s^2).
 
-    ``t`` is a float or an array of times (envs evaluate the reference on their whole time grid).
+    The function is evaluated per time: it is first called on the whole array of times (envs
+    evaluate the reference on their time grid); a function that fails on an array (``lambda t:
+    0.3 * math.sin(t)``) or returns one value for it (``lambda t: 0.5``) is called once per time
+    instead, so a scalar-only function and a constant both work. Rates left out are 0.
     """
 
     fn: Callable[[Number], Any]
 
     def __call__(self, t: Number) -> tuple[Number, Number, Number]:
-        out = self.fn(t)
+        if np.ndim(t) == 0:
+            r, rd, rdd = self._parts(self.fn(t))
+            return float(r), float(rd), float(rdd)
+        ts = np.asarray(t, dtype=float)
+        try:
+            parts = self._parts(self.fn(ts))
+            if any(np.shape(v) != ts.shape for v in parts):
+                raise ValueError("not one value per time")
+        except (TypeError, ValueError):
+            per_time = [tuple(float(v) for v in self._parts(self.fn(float(x)))) for x in ts.ravel()]
+            parts = tuple(np.array(col, dtype=float).reshape(ts.shape) for col in zip(*per_time)) if per_time \
+                else (np.zeros(ts.shape),) * 3
+        return tuple(np.asarray(v, dtype=float) for v in parts)  # type: ignore[return-value]
+
+    @staticmethod
+    def _parts(out: Any) -> tuple[Any, Any, Any]:
         if isinstance(out, tuple):
             if len(out) != 3:
                 raise ValueError("a reference function must return r or (r, r_dot, r_ddot)")
             return out
-        if np.ndim(t) == 0:
-            return float(out), 0.0, 0.0
-        return out, np.zeros_like(out), np.zeros_like(out)
+        return out, np.zeros_like(out, dtype=float), np.zeros_like(out, dtype=float)
 
 
 _REFERENCE_TYPES = {"setpoints": Setpoints, "sinusoid": Sinusoid, "samples": Samples}
 _ANGLE_FIELDS = {"setpoints": ("values",), "sinusoid": ("low", "high"), "samples": ("values",)}
 
 
-def reference_from_mapping(spec: dict, where: str = "reference") -> Reference:
+def reference_from_mapping(spec: Any, where: str = "reference") -> Reference:
     """Build a reference from ``{"type": ..., <fields>}``; angles given in degrees with ``*_deg``.
 
     Example: ``{"type": "sinusoid", "low_deg": 10, "high_deg": 50, "period": 4}``.
     """
+    if not isinstance(spec, Mapping):
+        raise ValueError(f"{where} must be a Reference, a function t -> theta (rad) or a mapping "
+                         f"{{'type': one of {sorted(_REFERENCE_TYPES)}, <its fields>}}, got {spec!r}")
     spec = dict(spec)
     kind = spec.pop("type", None)
     if kind not in _REFERENCE_TYPES:
         raise ValueError(f"{where}: field 'type' must be one of {sorted(_REFERENCE_TYPES)}, got {kind!r}")
-    for name in _ANGLE_FIELDS[kind]:
-        if f"{name}_deg" in spec:
-            v = spec.pop(f"{name}_deg")
-            spec[name] = tuple(math.radians(x) for x in v) if isinstance(v, Sequence) else math.radians(v)
-    for k in ("times", "values"):
-        if k in spec:
-            spec[k] = tuple(float(x) for x in spec[k])
+    form = [f.name for f in fields(_REFERENCE_TYPES[kind])] + [f"{n}_deg" for n in _ANGLE_FIELDS[kind]]
     try:
+        for name in _ANGLE_FIELDS[kind]:
+            if f"{name}_deg" in spec:
+                v = spec.pop(f"{name}_deg")
+                spec[name] = tuple(math.radians(x) for x in v) if isinstance(v, Sequence) else math.radians(v)
+        for k in ("times", "values"):
+            if k in spec:
+                spec[k] = tuple(float(x) for x in spec[k])
         return _REFERENCE_TYPES[kind](**spec)
-    except TypeError as exc:
-        raise ValueError(f"{where}: {exc}") from exc
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{where}: a {kind!r} reference takes numbers in the fields {form}: {exc}") from exc
