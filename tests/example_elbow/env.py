@@ -92,7 +92,10 @@ class ElbowConfig:
         """External torque per step (held over the step that starts at each time), N m."""
         if self.disturbance is None:
             return np.zeros(len(times))
-        return np.array([float(self.disturbance(t)) for t in times])
+        tau = np.array([float(self.disturbance(t)) for t in times])
+        if not np.all(np.isfinite(tau)):
+            raise ConfigError("disturbance: the function must return a finite torque (N m)")
+        return tau
 
 
 class ElbowBatch:
