@@ -163,3 +163,20 @@ def test_max_episode_steps_follows_duration_and_survives_a_spec_round_trip(env_i
     assert default.max_episode_steps == round(default.config.task_obj.duration / default.config.dt)
     assert gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", duration=1.0).unwrapped.max_episode_steps == n
 
+
+
+def test_readme_dt_table_matches_the_envs():
+    from pathlib import Path
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    rows = {}
+    for line in readme.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 5 and cells[0].startswith("`fes_gym/") and cells[1].replace(".", "").isdigit():
+            rows[cells[0].strip("`")] = cells[1:]
+    shipped = {i for i in ENV_IDS if fes_gym.plant_of_env(i).env.startswith("fes_gym.")}  # not tests' plants
+    assert set(rows) == shipped
+    for env_id, (dt, substeps, task, steps) in rows.items():
+        env = gym.make(env_id).unwrapped
+        assert (float(dt), int(substeps), task, int(steps)) == (
+            env.config.dt, env.config.substeps, env.config.task_obj.name, env.max_episode_steps), env_id
