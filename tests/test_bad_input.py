@@ -7,6 +7,8 @@ limit and the knee's task forms: test_stability, test_knee_tasks)."""
 
 from __future__ import annotations
 
+from dataclasses import fields
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -73,6 +75,22 @@ def test_every_subject_parameter_outside_its_range_is_refused(env_id, value):
         mapping = {**base, "id": "bad", "parameters": {**base["parameters"], name: {"value": value}}}
         with pytest.raises(ConfigError, match=rf"'?{name}'?"):
             _env(env_id, subject=mapping)
+
+
+def _safe_range_fields(env_id) -> list[str]:
+    """The env's safe-range kwargs (``safe_*`` fields of its config: the knee's ``safe_knee_angle``,
+    the cycle's ``safe_cadence_rpm`` ...)."""
+    return [f.name for f in fields(_env(env_id).config) if f.init and f.name.startswith("safe_")]
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+@pytest.mark.parametrize("value", [5, "a", (1.0,), (1.0, 0.5), (0.0, float("nan")), ("a", 1.0)])
+def test_safe_ranges_name_the_field_and_the_form(env_id, value):
+    names = _safe_range_fields(env_id)
+    assert names, "every env has a safe range that ends its episodes"
+    for name in names:
+        with pytest.raises(ConfigError, match=rf"{name}.* must be .*\(low, high\)|{name} (low|high) must be a number"):
+            _env(env_id, **{name: value})
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

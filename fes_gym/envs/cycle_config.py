@@ -172,6 +172,7 @@ class CycleConfig:
             return (f"crank angle {math.degrees(q[k]):.0f} deg, cadence {qd[k] / RAD_S_PER_RPM:.0f} RPM, "
                     f"{'full' if on[k] else 'no'} stimulation")
 
+        assert isinstance(plant.subject, Subject)  # the plant loaded it
         check_rk4_step(rates, X, U, self.dt, self.substeps, plant.subject.id, describe)
 
     def time_grid(self) -> np.ndarray:

@@ -154,6 +154,7 @@ class KneeConfig:
         def describe(k: int) -> str:
             return f"knee angle {math.degrees(phi[k]):.1f} deg, stimulation {on[k]:g}"
 
+        assert isinstance(plant.subject, Subject)  # the plant loaded it
         check_rk4_step(rates, X, U, self.dt, self.substeps, plant.subject.id, describe)
 
     def time_grid(self) -> np.ndarray:

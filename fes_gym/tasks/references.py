@@ -119,14 +119,15 @@ class FunctionReference(Reference):
             return float(r), float(rd), float(rdd)
         ts = np.asarray(t, dtype=float)
         try:
-            parts = self._parts(self.fn(ts))
-            if any(np.shape(v) != ts.shape for v in parts):
+            r, rd, rdd = self._parts(self.fn(ts))
+            if np.shape(r) != ts.shape:
                 raise ValueError("not one value per time")
+            rd, rdd = np.broadcast_to(rd, ts.shape), np.broadcast_to(rdd, ts.shape)  # constant rates
         except (TypeError, ValueError):
-            per_time = [tuple(float(v) for v in self._parts(self.fn(float(x)))) for x in ts.ravel()]
-            parts = tuple(np.array(col, dtype=float).reshape(ts.shape) for col in zip(*per_time)) if per_time \
-                else (np.zeros(ts.shape),) * 3
-        return tuple(np.asarray(v, dtype=float) for v in parts)  # type: ignore[return-value]
+            per_time = np.array([[float(v) for v in self._parts(self.fn(float(x)))] for x in ts.ravel()],
+                                dtype=float).reshape(ts.size, 3)
+            r, rd, rdd = (per_time[:, j].reshape(ts.shape) for j in range(3))
+        return np.asarray(r, dtype=float), np.asarray(rd, dtype=float), np.asarray(rdd, dtype=float)
 
     @staticmethod
     def _parts(out: Any) -> tuple[Any, Any, Any]:
