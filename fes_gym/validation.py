@@ -60,6 +60,25 @@ def check_int(value: Any, name: str, low: int | None = None, high: int | None = 
     return v
 
 
+def check_numbers(value: Any, name: str, ndims: tuple[int, ...] = (0, 1)) -> np.ndarray:
+    """``value`` as a float array of finite numbers with ``ndim`` in ``ndims`` (a number or a
+    sequence of numbers; no bool, no str, no None anywhere); else ``ConfigError`` naming ``name``."""
+    form = " or ".join({0: "a number", 1: "a sequence of numbers", 2: "a table of numbers"}.get(d, f"{d}-d numbers")
+                       for d in ndims)
+    where = f"{name} must be {form}, finite"
+    items = value if isinstance(value, (list, tuple, np.ndarray)) else [value]
+    flat = np.asarray(items, dtype=object).ravel().tolist() if len(items) else []
+    if any(_is_bool(v) or not isinstance(v, Real) for v in flat):
+        raise ConfigError(f"{where}, got {value!r}")
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"{where}, got {value!r}") from exc
+    if a.ndim not in ndims or not np.all(np.isfinite(a)):
+        raise ConfigError(f"{where}, got {value!r}")
+    return a
+
+
 def check_bool(value: Any, name: str) -> bool:
     """``value`` as a bool (Python or numpy bool only: ``"false"`` and ``0`` are refused)."""
     if not _is_bool(value):

@@ -68,7 +68,7 @@ def test_a_task_mapping_with_a_wrong_value_names_the_task(env_id):
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
-@pytest.mark.parametrize("value", [float("nan"), float("inf"), -float("inf"), 1e12, -1e12])
+@pytest.mark.parametrize("value", [float("nan"), float("inf"), -float("inf"), 1e6, 1e12, -1e12])
 def test_every_subject_parameter_outside_its_range_is_refused(env_id, value):
     base = _env(env_id).subject.to_mapping()
     for name in base["parameters"]:
@@ -198,3 +198,17 @@ def test_readme_dt_table_matches_the_envs():
         env = gym.make(env_id).unwrapped
         assert (float(dt), int(substeps), task, int(steps)) == (
             env.config.dt, env.config.substeps, env.config.task_obj.name, env.max_episode_steps), env_id
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+@pytest.mark.parametrize("options, field", [
+    ({"fatigue": "a"}, "fatigue"), ({"fatigue": True}, "fatigue"), ({"fatigue": float("nan")}, "fatigue"),
+    ({"fatigue": 0.0}, "fatigue"), ({"fatigue": [[0.5]]}, "fatigue"), ({"state": "abc"}, "state"),
+    ({"state": None}, "state"), ({"state": 1.0}, "state"), ({"state": [1.0, 2.0]}, "state"),
+    ({"subject": 5}, "subject"), ({"subject": "nope/x"}, "subject"), ({"colour": 1}, "colour"),
+])
+def test_bad_reset_options_name_the_option(env_id, options, field):
+    env = _env(env_id)
+    with pytest.raises(ConfigError, match=field):
+        env.reset(seed=0, options=options)
+    env.reset(seed=0)  # the env is still usable

@@ -37,7 +37,7 @@ from ..errors import ConfigError
 from ..plants.backend import resolve_backend
 from ..registry import variant_with
 from ..subjects import Subject, load_subject
-from ..validation import check_int, check_keys
+from ..validation import check_int, check_keys, check_numbers
 from .actuators import Actuator, EnvDescription
 
 RESET_OPTIONS = ("subject", "fatigue", "state")
@@ -135,6 +135,9 @@ class PlantEnv(gym.Env):
     def _begin_episode(self, options: dict | None) -> Any:
         """Check the reset options, resolve the subject and return the starting state."""
         options = check_keys(options or {}, "reset options", self.reset_options)
+        for name, ndims in (("fatigue", (0, 1)), ("state", (1,))):  # the plant checks shape and range
+            if name in options:
+                check_numbers(options[name], f"reset option {name!r}", ndims)
         cfg = self.config
         if "subject" in options:
             try:

@@ -19,7 +19,7 @@ from ..physiology.recruitment import stimulation_level
 from ..plants.knee import HALF_PI, M0, THETA_EQ, KneePlant, knee_gain_kernel, knee_step_kernel
 from ..subjects import Subject
 from ..units import DEG_PER_RAD
-from ..validation import check_bool
+from ..validation import check_bool, check_number
 from .actuators import Actuator, EnvDescription
 from .base import PlantEnv, check_action, check_batch_action
 from .knee_config import (
@@ -281,9 +281,8 @@ class KneeEnv(PlantEnv):
 
     def _initial_state(self, options: dict) -> tuple[float, ...]:
         cfg = self.config
-        mu0 = float(options.get("fatigue", cfg.initial_fatigue))
-        if not 0.0 < mu0 <= 1.0:
-            raise ConfigError(f"reset option 'fatigue' must be in (0, 1], got {mu0!r}")
+        mu0 = check_number(options.get("fatigue", cfg.initial_fatigue), "reset option 'fatigue'", 0.0, 1.0,
+                           low_open=True)
         theta0 = self._rest
         if cfg.initial_angle_noise > 0:
             theta0 += float(self.np_random.uniform(-cfg.initial_angle_noise, cfg.initial_angle_noise))
