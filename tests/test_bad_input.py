@@ -151,11 +151,14 @@ def test_step_after_termination_needs_a_reset(env_id):
 def test_vector_autoreset_after_termination_still_runs(env_id):
     venv = gym.make_vec(env_id, num_envs=2, vectorization_mode="vector_entry_point", disturbance=lambda t: 500.0)
     venv.reset(seed=0)
-    ended = 0
+    ended, after = 0, 0
     for _ in range(venv.unwrapped.max_episode_steps + 2):
         _, reward, terminated, truncated, _ = venv.step(np.zeros(venv.action_space.shape))
         ended += int(np.sum(terminated | truncated))
-    assert ended >= 2  # episodes ended and the envs went on (NEXT_STEP autoreset), no ResetNeeded
+        after += ended >= 2
+        if after == 3:
+            break
+    assert after == 3  # both episodes ended and the envs went on (NEXT_STEP autoreset), no ResetNeeded
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
