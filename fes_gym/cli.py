@@ -8,6 +8,8 @@
     fes-gym evaluate --config configs/examples/mismatch.yaml --out results/mismatch
     fes-gym benchmark [--out DIR] [--config configs/benchmark.yaml] [--quick]
     fes-gym reproduce [--only NAME ...] [--out DIR] [--force]
+    fes-gym evaluate|benchmark|reproduce ... --workers 2          # runs in 2 local processes
+    fes-gym evaluate|benchmark|reproduce ... --executor ray [--address auto]   # runs as Ray tasks
 
 Bad arguments exit with status 2 and a message naming the problem and the allowed values; runs
 that fail under ``--keep-going`` (always for ``benchmark`` and ``reproduce``) make the status 1, as
@@ -142,16 +144,19 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             model_subjects=[None if m.lower() in ("same", "none") else m for m in (args.model_subject or ["same"])],
             env_kwargs=_env_kwargs(args.env_kwarg or []), ss_window=args.ss_window, name=args.name, **experiment)
     out = Path(args.out) if args.out else Path("results") / cfg.name
-    result = run_experiment(cfg, out, force=args.force, keep_going=args.keep_going, progress=not args.no_progress,
-                            plots=not args.no_plots)
+    with _executor(args) as executor:
+        result = run_experiment(cfg, out, force=args.force, keep_going=args.keep_going,
+                                progress=not args.no_progress, plots=not args.no_plots, executor=executor)
     return _print_result(result)
 
 
 def cmd_benchmark(args: argparse.Namespace) -> int:
     from .evaluation import run_benchmark
 
-    return _print_result(run_benchmark(args.out, args.config, quick=args.quick, force=args.force,
-                                       progress=not args.no_progress))
+    with _executor(args) as executor:
+        result = run_benchmark(args.out, args.config, quick=args.quick, force=args.force,
+                               progress=not args.no_progress, executor=executor)
+    return _print_result(result)
 
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
@@ -160,8 +165,9 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     from .evaluation.reproduce import run_reproduction
 
     start = time.perf_counter()
-    result = run_reproduction(args.out, configs=args.configs, only=args.only, force=args.force,
-                              progress=not args.no_progress, plots=not args.no_plots)
+    with _executor(args) as executor:
+        result = run_reproduction(args.out, configs=args.configs, only=args.only, force=args.force,
+                                  progress=not args.no_progress, plots=not args.no_plots, executor=executor)
     for report in result.reports:
         status = f"{len(report.ran)} simulated, {len(report.records) - len(report.ran)} reused"
         if report.missing:
@@ -228,10 +234,10 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-SUBCOMMAND_PROVIDERS: list[str] = ["agents.cli:add_train_parser"]
-"""``"module:function"`` hooks that add sub-commands: ``function(subparsers)`` adds a parser whose
-``func`` default takes the parsed args and returns the exit status (``fes-gym train``). Missing
-modules are ignored."""
+SUBCOMMAND_PROVIDERS: list[str] = ["agents.cli:add_train_parser", "agents.sweep:add_sweep_parsers"]
+"""``"module:function"`` hooks that add sub-commands: ``function(subparsers)`` adds parsers whose
+``func`` default takes the parsed args and returns the exit status (``fes-gym train``,
+``train-sweep``, ``search``). Missing modules are ignored."""
 
 
 def _add_provided_subcommands(sub: Any) -> None:
@@ -253,6 +259,16 @@ def _common(p: argparse.ArgumentParser, plots: bool = True) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     if plots:
         p.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
+    from .evaluation.executors import add_executor_options
+
+    add_executor_options(p)
+
+
+def _executor(args: argparse.Namespace) -> Any:
+    """The executor of the parsed options, as a context manager (a null one for the serial path)."""
+    from .evaluation.executors import executor_from_args
+
+    return executor_from_args(args)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -24,6 +24,7 @@ from typing import Any
 from ..errors import ConfigError
 from . import results as rs
 from .acceptance import check_acceptance, derived_values, row_values, subject_means
+from .executors import Executor
 from .paper import DERIVED_METRICS, PaperRow, PaperSection, parse_paper_section
 from .reproduce_configs import (
     PARTS,
@@ -79,7 +80,7 @@ def _with_derived(report: ExperimentReport, out: Path) -> ExperimentReport:
 def run_reproduction(out_dir: str | Path | None = None, *, configs: str | Path | None = None,
                      only: Sequence[str] | None = None, force: bool = False, progress: bool = True,
                      plots: bool = True, report_paths: Sequence[str | Path] | None = None,
-                     log: Callable[[str], None] | None = None) -> ReproductionResult:
+                     log: Callable[[str], None] | None = None, executor: Executor | None = None) -> ReproductionResult:
     """Run the reproduce configs (or only some) and write ``REPRODUCTION.md``.
 
     Args:
@@ -93,6 +94,7 @@ def run_reproduction(out_dir: str | Path | None = None, *, configs: str | Path |
             else when ``out_dir`` is given; otherwise, with the default ``configs`` of a git checkout,
             also the checkout's ``REPRODUCTION.md`` (an installed package's tree is never written).
         log: skip and failure messages (stderr by default).
+        executor: where the runs execute (:mod:`.executors`), shared by the experiments; ``None``: here.
 
     Runs that raise are recorded as failed (the report says so) rather than stopping the others.
     """
@@ -112,7 +114,7 @@ def run_reproduction(out_dir: str | Path | None = None, *, configs: str | Path |
         exp_out = out / name
         if name in selected:
             res = run_experiment(loaded[name], exp_out, force=force, keep_going=True, progress=progress,
-                                 plots=plots, log=log)
+                                 plots=plots, log=log, executor=executor)
             report = ExperimentReport(name=name, config=loaded[name], records=res.records, config_path=path,
                                       out_dir=exp_out, failed=res.failed, ran=res.ran, part=parts[name][0])
         else:

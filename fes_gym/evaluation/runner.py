@@ -27,6 +27,7 @@ from ..errors import ConfigError
 from . import results as rs
 from .config import ExperimentConfig, experiment_kinds, load_config, run_metrics, task_label
 from .config_paths import shipped_path
+from .executors import Executor
 from .metric_common import MetricParams
 from .metrics import compute_metrics, env_metric_kind, env_plant, metric_conventions, with_kind
 from .policies import PolicySpec, build_policy, inapplicable_reason, make_model, policy_class, unavailable_reason
@@ -324,9 +325,9 @@ def _record(spec: RunSpec, traj: Mapping[str, Any], extras: Mapping[str, Any], w
     }
 
 
-def execute_run(spec: RunSpec, envs: EnvCache, run_dir: Path,
-                on_step: Callable[[], None] | None = None) -> dict[str, Any]:
-    """Run ``spec`` and write its trajectory and metrics; returns the record."""
+def simulate_run(spec: RunSpec, envs: EnvCache,
+                 on_step: Callable[[], None] | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Run the episode of ``spec``; returns its trajectory and record (nothing is written)."""
     env = envs.get(spec.env_id, spec.subject, spec.task, spec.env_kwargs)
     # Controllers that draw from the global RNGs (e.g. random NN weights) become reproducible.
     random.seed(spec.seed)
@@ -343,10 +344,30 @@ def execute_run(spec: RunSpec, envs: EnvCache, run_dir: Path,
                               spec.model_kwargs)
     traj, extras = run_episode(env, policy, spec.seed, model_factory=factory, on_step=on_step)
     traj = with_kind(traj, spec.env_id)
-    record = _record(spec, traj, extras, time.perf_counter() - t0)
+    return traj, rs.jsonable(_record(spec, traj, extras, time.perf_counter() - t0))
+
+
+def write_run(run_dir: Path, traj: Mapping[str, Any], record: Mapping[str, Any]) -> None:
+    """Store a finished run: the trajectory first, then ``metrics.json``, which marks it finished."""
     rs.save_trajectory(run_dir / rs.TRAJECTORY_FILE, traj)
     rs.write_json(run_dir / rs.RECORD_FILE, record)
-    return rs.jsonable(record)
+
+
+def execute_run(spec: RunSpec, envs: EnvCache, run_dir: Path,
+                on_step: Callable[[], None] | None = None) -> dict[str, Any]:
+    """Run ``spec`` and write its trajectory and metrics; returns the record."""
+    traj, record = simulate_run(spec, envs, on_step)
+    write_run(run_dir, traj, record)
+    return record
+
+
+_WORKER_ENVS = EnvCache()
+"""The envs of a worker process (:func:`simulate_in_worker`), reused across the runs it is given."""
+
+
+def simulate_in_worker(spec: RunSpec) -> tuple[dict[str, Any], dict[str, Any]]:
+    """:func:`simulate_run` in an executor's worker process (the driver writes the files)."""
+    return simulate_run(spec, _WORKER_ENVS)
 
 
 # --- an experiment --------------------------------------------------------------------------------
@@ -419,7 +440,7 @@ def _load_or_reuse(spec: RunSpec, run_dir: Path, force: bool) -> dict[str, Any] 
 
 def run_experiment(config: ExperimentConfig | str | Path, out_dir: str | Path, *, force: bool = False,
                    keep_going: bool = False, progress: bool = True, plots: bool = True,
-                   log: Log = default_log) -> ExperimentResult:
+                   log: Log = default_log, executor: Executor | None = None) -> ExperimentResult:
     """Run (or resume) every run of ``config`` and write results, summary and plots under ``out_dir``.
 
     Args:
@@ -428,9 +449,13 @@ def run_experiment(config: ExperimentConfig | str | Path, out_dir: str | Path, *
         force: rerun finished runs instead of reusing them.
         keep_going: record a run that raises under ``failed`` and go on; by default the error
             propagates (finished runs keep their files, a rerun resumes after them).
-        progress: show tqdm progress bars (runs, and steps of the current run).
+        progress: show tqdm progress bars (runs, and in this process the steps of the current run).
         plots: write the PNG figures.
         log: where skip and failure messages go (stderr by default).
+        executor: where the runs not finished yet execute (:mod:`.executors`: local worker
+            processes, Ray tasks); ``None`` runs them here, one after the other. Each finished run
+            is written by this process as it arrives, to the same files, and the records keep the
+            plan's order, so the results are those of the serial path.
     """
     from tqdm import tqdm
 
@@ -438,35 +463,61 @@ def run_experiment(config: ExperimentConfig | str | Path, out_dir: str | Path, *
         config = load_config(config)
     out_dir = Path(out_dir)
     the_plan = plan(config, log)
+    runs = the_plan.runs
     result = ExperimentResult(config=config, out_dir=out_dir, records=[], skipped=the_plan.skipped)
+    records: dict[int, dict[str, Any]] = {}
+    failed: dict[int, dict[str, Any]] = {}
+    ran: set[int] = set()
+
+    def fail(i: int, exc: BaseException, trace: str) -> None:
+        if not keep_going:
+            raise exc
+        failed[i] = {"run_id": runs[i].run_id, "error": f"{type(exc).__name__}: {exc}", "traceback": trace}
+        log(f"[fes-gym] run {runs[i].run_id} failed: {type(exc).__name__}: {exc}")
+
     try:
-        bar = tqdm(the_plan.runs, desc=config.name, unit="run", disable=not progress, file=sys.stderr)
-        for spec in bar:
-            bar.set_postfix_str(spec.run_id, refresh=True)
-            run_dir = out_dir / "runs" / spec.run_id
-            record = _load_or_reuse(spec, run_dir, force)
-            if record is not None:
-                result.records.append(record)
-                result.reused.append(spec.run_id)
-                continue
-            env = the_plan.envs.get(spec.env_id, spec.subject, spec.task, spec.env_kwargs)
-            desc = _env_description(env)
-            total = int(round(getattr(desc.task, "duration", 0.0) / desc.dt)) or None
-            with tqdm(total=total, unit="step", leave=False, disable=not progress, file=sys.stderr) as steps:
-                try:
-                    record = execute_run(spec, the_plan.envs, run_dir, on_step=lambda: steps.update())
-                except Exception as exc:
-                    if not keep_going:
-                        raise
-                    result.failed.append({"run_id": spec.run_id, "error": f"{type(exc).__name__}: {exc}",
-                                          "traceback": traceback.format_exc(limit=5)})
-                    log(f"[fes-gym] run {spec.run_id} failed: {type(exc).__name__}: {exc}")
-                    continue
-            result.records.append(record)
-            result.ran.append(spec.run_id)
-        bar.close()
+        with tqdm(total=len(runs), desc=config.name, unit="run", disable=not progress, file=sys.stderr) as bar:
+            todo = []
+            for i, spec in enumerate(runs):
+                record = _load_or_reuse(spec, out_dir / "runs" / spec.run_id, force)
+                if record is None:
+                    todo.append(i)
+                else:
+                    records[i] = record
+                    bar.update()
+            if executor is None:
+                for i in todo:
+                    spec = runs[i]
+                    bar.set_postfix_str(spec.run_id, refresh=True)
+                    env = the_plan.envs.get(spec.env_id, spec.subject, spec.task, spec.env_kwargs)
+                    desc = _env_description(env)
+                    total = int(round(getattr(desc.task, "duration", 0.0) / desc.dt)) or None
+                    with tqdm(total=total, unit="step", leave=False, disable=not progress, file=sys.stderr) as steps:
+                        try:
+                            records[i] = execute_run(spec, the_plan.envs, out_dir / "runs" / spec.run_id,
+                                                     on_step=lambda: steps.update())
+                            ran.add(i)
+                        except Exception as exc:
+                            fail(i, exc, traceback.format_exc(limit=5))
+                    bar.update()
+            else:
+                the_plan.envs.close()  # the workers build their own
+                for outcome in executor.imap_unordered(simulate_in_worker, [runs[i] for i in todo]):
+                    i = todo[outcome.index]
+                    if outcome.error is not None:
+                        fail(i, outcome.error, outcome.trace)
+                    else:
+                        traj, records[i] = outcome.value
+                        write_run(out_dir / "runs" / runs[i].run_id, traj, records[i])
+                        ran.add(i)
+                    bar.set_postfix_str(runs[i].run_id, refresh=False)
+                    bar.update()
     finally:
         the_plan.envs.close()
+    result.records = [records[i] for i in sorted(records)]
+    result.ran = [runs[i].run_id for i in sorted(ran)]
+    result.reused = [runs[i].run_id for i in sorted(records) if i not in ran]
+    result.failed = [failed[i] for i in sorted(failed)]
     _write_outputs(result, plots)
     return result
 
@@ -498,25 +549,26 @@ def default_benchmark_config() -> Path:
 
 def run_benchmark(out_dir: str | Path | None = None, config: str | Path | None = None, *,
                   quick: bool = False, force: bool = False, progress: bool = True,
-                  log: Log = default_log) -> ExperimentResult:
+                  log: Log = default_log, executor: Executor | None = None) -> ExperimentResult:
     """Run the paper-controller benchmark (``configs/benchmark.yaml``) and write its report.
 
     ``quick`` applies each sweep's ``quick`` overrides (shorter episodes). Runs that raise are
     recorded as failed rather than stopping the report; controllers not importable yet are skipped.
-    Default folder: ``results/benchmark`` (``results/benchmark-quick`` with ``quick``).
+    Default folder: ``results/benchmark`` (``results/benchmark-quick`` with ``quick``). ``executor``:
+    as for :func:`run_experiment`.
     """
     cfg = load_config(config or default_benchmark_config())
     if quick:
         cfg = cfg.quick()
     out = Path(out_dir) if out_dir is not None else Path("results") / (f"{cfg.name}-quick" if quick else cfg.name)
-    return run_experiment(cfg, out, force=force, keep_going=True, progress=progress, log=log)
+    return run_experiment(cfg, out, force=force, keep_going=True, progress=progress, log=log, executor=executor)
 
 
 def evaluate(envs: Any, policies: Any, out_dir: str | Path, *, subjects: Any = None, tasks: Any = None,
              seeds: Any = 0, model_subjects: Any = None, env_kwargs: Mapping[str, Any] | None = None,
              ss_window: Sequence[float] | None = None, name: str = "evaluate", force: bool = False,
              keep_going: bool = False, progress: bool = True, plots: bool = True, log: Log = default_log,
-             **experiment: Any) -> ExperimentResult:
+             executor: Executor | None = None, **experiment: Any) -> ExperimentResult:
     """Evaluate ``policies x envs x subjects x tasks x seeds x model_subjects`` (each a value or a list).
 
     The Python twin of ``fes-gym evaluate``; see :func:`~fes_gym.evaluation.config.single_sweep_config`
@@ -527,4 +579,5 @@ def evaluate(envs: Any, policies: Any, out_dir: str | Path, *, subjects: Any = N
     cfg = single_sweep_config(envs, policies, subjects=subjects, tasks=tasks, seeds=seeds,
                               model_subjects=model_subjects, env_kwargs=env_kwargs, ss_window=ss_window,
                               name=name, **experiment)
-    return run_experiment(cfg, out_dir, force=force, keep_going=keep_going, progress=progress, plots=plots, log=log)
+    return run_experiment(cfg, out_dir, force=force, keep_going=keep_going, progress=progress, plots=plots, log=log,
+                          executor=executor)
