@@ -19,6 +19,7 @@ import argparse
 import contextlib
 import logging
 import multiprocessing
+import socket
 import traceback
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterator, Sequence
@@ -114,6 +115,20 @@ class ProcessExecutor(Executor):
             self._pool = None
 
 
+def _check_reachable(address: str | None) -> None:
+    """Refuse a ``HOST:PORT`` address nothing listens at now: ``ray.init`` would retry for minutes."""
+    if address is None or address == "auto" or "://" in address:
+        return
+    host, _, port = address.rpartition(":")
+    if not host or not port.isdigit():
+        raise ConfigError(f"--address must be auto or HOST:PORT (e.g. 10.0.0.5:6379), got {address!r}")
+    try:
+        socket.create_connection((host, int(port)), timeout=5.0).close()
+    except OSError as exc:
+        raise ConfigError(f"--address: no Ray cluster at {address!r} ({exc}); start one with `ray start --head` "
+                          "or leave --address out for a local one") from exc
+
+
 class RayExecutor(Executor):
     """One Ray task (1 CPU) per item on the cluster at ``address``.
 
@@ -135,6 +150,7 @@ class RayExecutor(Executor):
         except ImportError as exc:
             raise ConfigError(f"--executor ray needs Ray: {RAY_EXTRA}") from exc
         if not ray.is_initialized():
+            _check_reachable(self.address)
             try:
                 ray.init(address=self.address, logging_level=logging.WARNING, include_dashboard=False)
             except ConnectionError as exc:
