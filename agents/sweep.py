@@ -14,8 +14,9 @@ The search is `Optuna <https://optuna.org>`_ ask-and-tell over a study kept in a
 keeps its studies in shared storage. Chosen over Ray Tune because the study is one file that
 survives the driver (reopening it resumes the search, no Ray needed to read it), the trials run as
 the same training tasks as the sweep on any executor, and the extra adds no Tune dependencies.
-Trials left running by a driver that died are marked failed (``interrupted``) and their parameters
-queued again, so the search ends with ``n_trials`` trials that ran to the end (finished or raised).
+Trials left running by a driver that died are recorded from their folder where it is finished, else
+marked failed (``interrupted``) and their parameters queued again, so the search ends with
+``n_trials`` trials that ran to the end (finished or raised).
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ import os
 import shlex
 import shutil
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -88,18 +89,17 @@ def run_train_job(job: TrainJob) -> dict[str, Any]:
 JobOutcome = tuple[int, dict[str, Any] | None, str]
 
 
-def _run_jobs(jobs: Sequence[TrainJob], executor: Executor | None) -> list[JobOutcome]:
-    """Run ``jobs``; ``(index, train info or None, error text)`` of each."""
+def _run_jobs(jobs: Sequence[TrainJob], executor: Executor | None) -> Iterator[JobOutcome]:
+    """Run ``jobs``; ``(index, train info or None, error text)`` as each finishes."""
     if executor is None:
-        out: list[JobOutcome] = []
         for i, job in enumerate(jobs):
             try:
-                out.append((i, run_train_job(job), ""))
+                yield i, run_train_job(job), ""
             except Exception as exc:  # recorded; the other runs go on, as on the executors
-                out.append((i, None, f"{type(exc).__name__}: {exc}"))
-        return out
-    return [(o.index, o.value, "" if o.error is None else f"{type(o.error).__name__}: {o.error}")
-            for o in executor.imap_unordered(run_train_job, list(jobs))]
+                yield i, None, f"{type(exc).__name__}: {exc}"
+        return
+    for o in executor.imap_unordered(run_train_job, list(jobs)):
+        yield o.index, o.value, "" if o.error is None else f"{type(o.error).__name__}: {o.error}"
 
 
 # --- configs x seeds ------------------------------------------------------------------------
@@ -212,6 +212,15 @@ def _study(out: Path, seed: int) -> Any:
                                sampler=optuna.samplers.TPESampler(seed=seed))
 
 
+def _tell(study: Any, number: int, info: Mapping[str, Any]) -> None:
+    """Record a finished trial: its objective, the held-out reward of the final evaluation."""
+    from optuna.trial import TrialState
+
+    value = float(info["final_evaluation"]["mean_reward"])
+    study.tell(number, value if math.isfinite(value) else None,
+               state=TrialState.COMPLETE if math.isfinite(value) else TrialState.FAIL)
+
+
 def search(config: str | Path, space: str | Path | Mapping[str, Any], n_trials: int, out_dir: str | Path, *,
            seed: int = 0, n_timesteps: int | None = None, executor: Executor | None = None,
            command: str = "") -> SearchResult:
@@ -229,13 +238,19 @@ def search(config: str | Path, space: str | Path | Mapping[str, Any], n_trials: 
     out = Path(out_dir)
     study = _study(out, seed)
     for stale in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):  # its driver died
+        info = finished_info(out / f"trial_{stale.number}")
+        if info is not None:  # it finished before the driver could record it
+            _tell(study, stale.number, info)
+            continue
         study.set_user_attr(f"interrupted_{stale.number}", True)
         study.tell(stale.number, state=TrialState.FAIL)
         study.enqueue_trial(stale.params)
         shutil.rmtree(out / f"trial_{stale.number}{PARTIAL}", ignore_errors=True)
 
     def ran_to_end() -> int:
-        return sum(t.state == TrialState.COMPLETE or (t.state == TrialState.FAIL and "error" in t.user_attrs)
+        interrupted = study.user_attrs
+        return sum(t.state == TrialState.COMPLETE
+                   or (t.state == TrialState.FAIL and f"interrupted_{t.number}" not in interrupted)
                    for t in study.get_trials(deepcopy=False))
 
     slots = executor.slots if executor is not None else 1
@@ -253,9 +268,7 @@ def search(config: str | Path, space: str | Path | Mapping[str, Any], n_trials: 
                 trials[i].set_user_attr("error", error)
                 study.tell(trials[i], state=TrialState.FAIL)
             else:
-                value = float(info["final_evaluation"]["mean_reward"])
-                study.tell(trials[i], value if math.isfinite(value) else None,
-                           state=None if math.isfinite(value) else TrialState.FAIL)
+                _tell(study, trials[i].number, info)
             ran.append(trials[i].number)
     complete = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
     best = max(complete, key=lambda t: t.value) if complete else None

@@ -26,8 +26,6 @@ from fes_gym.errors import ConfigError
 from fes_gym.evaluation import run_experiment, single_sweep_config
 from fes_gym.evaluation.executors import ProcessExecutor, RayExecutor, make_executor
 
-ray = pytest.importorskip("ray", reason="the distributed extra: pip install 'fes-gym[distributed]'")
-
 ROOT = Path(__file__).resolve().parents[1]
 KNEE, HYBRID = "fes_gym/KneeFES-v0", "fes_gym/KneeHybrid-v0"
 # Timings differ between any two executions, serial ones too; everything else must be identical.
@@ -38,9 +36,23 @@ TIMING_TRACES = ("act_ms", "solve_ms")
 @pytest.fixture(scope="module")
 def cluster():
     """A local Ray cluster with 2 CPUs; yields its address (for drivers in subprocesses)."""
+    ray = pytest.importorskip("ray", reason="the distributed extra: pip install 'fes-gym[distributed]'")
     ray.init(num_cpus=2, include_dashboard=False, logging_level=logging.WARNING)
     yield ray.get_runtime_context().gcs_address
     ray.shutdown()
+
+
+@pytest.fixture(scope="module")
+def workers():
+    """Two local worker processes, shared by the tests (each compiles the env kernels once)."""
+    with ProcessExecutor(2) as executor:
+        yield executor
+
+
+@pytest.fixture(scope="module")
+def on_ray(cluster):
+    with RayExecutor() as executor:
+        yield executor
 
 
 def sweep(n_seeds: int = 32, duration_s: float = 1.0, policies=("pd", "pid")):
@@ -86,25 +98,23 @@ def serial(tmp_path_factory):
     return out
 
 
-def test_workers_2_give_the_serial_results(serial, tmp_path):
-    with ProcessExecutor(2) as executor:
-        res = run_experiment(sweep(), tmp_path, progress=False, plots=False, executor=executor)
+def test_workers_2_give_the_serial_results(serial, tmp_path, workers):
+    res = run_experiment(sweep(), tmp_path, progress=False, plots=False, executor=workers)
     assert len(res.ran) == 64 and not res.reused and not res.failed
     assert_same_runs(serial, tmp_path)
 
 
-def test_ray_gives_the_serial_results_and_resumes(serial, tmp_path, cluster):
-    with RayExecutor() as executor:
-        res = run_experiment(sweep(), tmp_path, progress=False, plots=False, executor=executor)
-        assert len(res.ran) == 64 and not res.failed
-        assert_same_runs(serial, tmp_path)
-        # A run missing and one half-written (only its trajectory, and a stray temp file) run again.
-        runs = sorted((tmp_path / "runs").iterdir())
-        for f in runs[3].iterdir():
-            f.unlink()
-        runs[3].rmdir()
-        (runs[40] / "metrics.json").rename(runs[40] / ".metrics.json.x.tmp")
-        res = run_experiment(sweep(), tmp_path, progress=False, plots=False, executor=executor)
+def test_ray_gives_the_serial_results_and_resumes(serial, tmp_path, on_ray):
+    res = run_experiment(sweep(), tmp_path, progress=False, plots=False, executor=on_ray)
+    assert len(res.ran) == 64 and not res.failed
+    assert_same_runs(serial, tmp_path)
+    # A run missing and one half-written (only its trajectory, and a stray temp file) run again.
+    runs = sorted((tmp_path / "runs").iterdir())
+    for f in runs[3].iterdir():
+        f.unlink()
+    runs[3].rmdir()
+    (runs[40] / "metrics.json").rename(runs[40] / ".metrics.json.x.tmp")
+    res = run_experiment(sweep(), tmp_path, progress=False, plots=False, executor=on_ray)
     assert res.ran == [runs[3].name, runs[40].name] and len(res.reused) == 62
     (runs[40] / ".metrics.json.x.tmp").unlink()
     assert_same_runs(serial, tmp_path)
@@ -119,14 +129,12 @@ def test_a_run_that_raises_is_recorded_or_raised_as_on_the_serial_path(kind, tmp
     ref = run_experiment(cfg, tmp_path / "serial", progress=False, plots=False, keep_going=True)
     with pytest.raises(Exception, match="kp must be a number") as serial_error:
         run_experiment(cfg, tmp_path / "serial-stop", progress=False, plots=False)
-    if kind == "ray":
-        request.getfixturevalue("cluster")
-    with (ProcessExecutor(2) if kind == "workers" else RayExecutor()) as executor:
-        res = run_experiment(cfg, tmp_path / kind, progress=False, plots=False, keep_going=True, executor=executor)
-        assert len(ref.failed) == 2 and res.ran == ref.ran
-        assert [(f["run_id"], f["error"]) for f in res.failed] == [(f["run_id"], f["error"]) for f in ref.failed]
-        with pytest.raises(type(serial_error.value), match="kp must be a number"):
-            run_experiment(cfg, tmp_path / f"{kind}-stop", progress=False, plots=False, executor=executor)
+    executor = request.getfixturevalue("workers" if kind == "workers" else "on_ray")
+    res = run_experiment(cfg, tmp_path / kind, progress=False, plots=False, keep_going=True, executor=executor)
+    assert len(ref.failed) == 2 and res.ran == ref.ran
+    assert [(f["run_id"], f["error"]) for f in res.failed] == [(f["run_id"], f["error"]) for f in ref.failed]
+    with pytest.raises(type(serial_error.value), match="kp must be a number"):
+        run_experiment(cfg, tmp_path / f"{kind}-stop", progress=False, plots=False, executor=executor)
 
 
 def test_executor_options_are_checked(tmp_path, capsys):
@@ -317,18 +325,21 @@ def test_a_search_resumes_after_its_driver_is_killed(tmp_path, cluster):
     _kill(proc)
     storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(out / "study.journal")))
     before = optuna.load_study(study_name="search", storage=storage).get_trials()
-    states = [t.state.name for t in before]
-    assert 1 <= states.count("COMPLETE") < 4
+    folders = {p.name for p in out.glob("trial_*") if not p.name.endswith(".partial")}
+    assert 1 <= len(folders) < 4 and {t.state.name for t in before} <= {"COMPLETE", "RUNNING"}
     rerun = subprocess.run(argv, env=_env(), cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert rerun.returncode == 0, rerun.stderr
     after = optuna.load_study(study_name="search", storage=storage).get_trials()
     complete = [t for t in after if t.state.name == "COMPLETE"]
     assert len(complete) == 4
-    # The trials the killed driver left running failed as interrupted and ran again with their parameters.
-    stale = [t for t in before if t.state.name == "RUNNING"]
-    for t in stale:
-        assert after[t.number].state.name == "FAIL"
-        assert any(c.params == t.params for c in complete if c.number > t.number)
+    for t in before:
+        if f"trial_{t.number}" in folders:  # finished before the kill, recorded or not: kept, not rerun
+            info = json.loads((out / f"trial_{t.number}" / "train_info.json").read_text())
+            assert after[t.number].state.name == "COMPLETE"
+            assert after[t.number].value == info["final_evaluation"]["mean_reward"]
+        else:  # left running: failed as interrupted, and its parameters ran again in a later trial
+            assert t.state.name == "RUNNING" and after[t.number].state.name == "FAIL"
+            assert any(c.params == t.params for c in complete if c.number > t.number)
     assert sorted(p.name for p in out.glob("trial_*")) == sorted(f"trial_{t.number}" for t in complete)
     summary = json.loads((out / "search.json").read_text())
     assert summary["best"]["value"] == max(t.value for t in complete)

@@ -145,12 +145,12 @@ class RayExecutor(Executor):
         self._remote: dict[Callable[[Any], Any], Any] = {}
 
     def _ray(self) -> Any:
+        _check_reachable(self.address)
         try:
             import ray
         except ImportError as exc:
             raise ConfigError(f"--executor ray needs Ray: {RAY_EXTRA}") from exc
         if not ray.is_initialized():
-            _check_reachable(self.address)
             try:
                 ray.init(address=self.address, logging_level=logging.WARNING, include_dashboard=False)
             except ConnectionError as exc:
