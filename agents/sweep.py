@@ -41,7 +41,7 @@ from fes_gym.evaluation.executors import Executor, add_executor_options, executo
 from fes_gym.validation import check_int, check_keys
 
 from .config import TrainConfig, load_config
-from .train import INFO_FILE
+from .train import CONFIG_FILE, INFO_FILE
 
 PARTIAL = ".partial"
 STUDY_FILE, SEARCH_FILE = "study.journal", "search.json"
@@ -140,6 +140,9 @@ def train_sweep(configs: Sequence[str | Path], seeds: Sequence[int], out_dir: st
         info = finished_info(job.out_dir)
         if info is None:
             todo.append(name)
+        elif load_config(Path(job.out_dir) / CONFIG_FILE).to_dict() != job.config:
+            raise ConfigError(f"{job.out_dir} holds a finished run of another config; give another --out "
+                              "or remove that folder")
         else:
             result.reused.append(name)
             result.infos[name] = info

@@ -343,3 +343,29 @@ def test_a_search_resumes_after_its_driver_is_killed(tmp_path, cluster):
     assert sorted(p.name for p in out.glob("trial_*")) == sorted(f"trial_{t.number}" for t in complete)
     summary = json.loads((out / "search.json").read_text())
     assert summary["best"]["value"] == max(t.value for t in complete)
+
+
+def test_sweep_and_search_inputs_are_checked(tmp_path):
+    from agents.sweep import load_space, train_sweep
+
+    assert load_space({"n_epochs": {"low": 1, "high": 3}, "gamma": {"choices": [0.9, 0.99]}}) == {
+        "n_epochs": {"low": 1, "high": 3}, "gamma": {"choices": [0.9, 0.99]}}
+    with pytest.raises(ConfigError, match=r"search space 'gamma': needs low < high"):
+        load_space({"gamma": {"low": 0.99, "high": 0.9}})
+    with pytest.raises(ConfigError, match=r"search space 'gamma': unknown key\(s\) \['min'\]; allowed: \['low', 'high', 'log', 'choices'\]"):
+        load_space({"gamma": {"min": 0.9}})
+    with pytest.raises(ConfigError, match="choices must be a non-empty list"):
+        load_space({"n_steps": {"choices": []}})
+    cfg = _tiny_config(tmp_path)
+    (tmp_path / "other").mkdir()
+    twin = tmp_path / "other" / "tiny.yaml"
+    twin.write_text(cfg.read_text())
+    with pytest.raises(ConfigError, match="file names must differ"):
+        train_sweep([cfg, twin], [0], tmp_path / "out")
+    # A finished folder of another config (here: another budget) is refused, not taken as done.
+    done = tmp_path / "out" / "tiny-seed0"
+    done.mkdir(parents=True)
+    (done / "config.yaml").write_text(yaml.safe_dump({**TINY, "n_timesteps": 64, "seed": 0}))
+    (done / "train_info.json").write_text("{}")
+    with pytest.raises(ConfigError, match="holds a finished run of another config"):
+        train_sweep([cfg], [0], tmp_path / "out")
