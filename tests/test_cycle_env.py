@@ -27,6 +27,7 @@ from fes_gym.evaluation.policies import make_model
 from fes_gym.plants.cycle import CyclePlant
 from fes_gym.registry import plant_of_env
 from fes_gym.tasks import CYCLE_TASKS
+from fes_gym.tasks.cycle import SPIN_UP_GAINS
 
 CYCLE, SPLIT = "fes_gym/Cycle-v0", "fes_gym/SplitCrankCycle-v0"
 IDS = (CYCLE, SPLIT)
@@ -34,7 +35,8 @@ RPM = 2 * math.pi / 60
 COMMON_INFO = {
     "time", "crank_angle", "cadence", "cadence_rpm", "cadence_reference", "cadence_reference_dot",
     "cadence_error_rpm", "crank_angle_reference", "pulse_width", "pulse_width_commanded", "pulse_width_muscle",
-    "stimulation_region", "fes_enabled", "activation", "fatigue", "rider_power_W", "motor_power_W",
+    "pulse_width_commanded_us", "pulse_width_delivered_us", "stimulation_region", "fes_enabled", "spin_up",
+    "activation", "fatigue", "rider_power_W", "motor_power_W",
     "fes_power_W", "disturbance_torque", "subject",
 }
 COUPLED_INFO = COMMON_INFO | {"rider_torque", "motor_current", "motor_torque"}
@@ -72,7 +74,7 @@ def window(infos: list[dict], key: str, t0: float) -> np.ndarray:
 # --- spaces and info -------------------------------------------------------------------------------
 @pytest.mark.parametrize("env_id, task, n_obs", [
     (CYCLE, "cycle_cadence", 12), (CYCLE, "cycle_power", 13), (CYCLE, "cycle_admittance", 13),
-    (SPLIT, "split_admittance", 18), (SPLIT, "cycle_cadence", 17),
+    (SPLIT, "split_admittance", 19), (SPLIT, "cycle_cadence", 17),
 ])
 @pytest.mark.parametrize("observe", ["measured", "full"])
 def test_spaces_and_observation_names(env_id, task, n_obs, observe):
@@ -90,11 +92,13 @@ def test_spaces_and_observation_names(env_id, task, n_obs, observe):
     assert (names[-1] == "fatigue_LG") == (observe == "full")
     assert ("rider_power_reference" in names) == (task == "cycle_power")
     assert ("interaction_torque_reference" in names) == task.endswith("admittance")
+    assert ("spin_up" in names) == (task == "split_admittance")
     obs, info = env.reset(seed=0)
     assert obs in env.observation_space
     expected = SPLIT_INFO if env_id == SPLIT else COUPLED_INFO
     expected = expected | ({"rider_power_reference_W"} if task == "cycle_power" else set())
     expected = expected | ({"interaction_torque_reference"} if task.endswith("admittance") else set())
+    expected = expected | ({"spin_up_current_R", "spin_up_current_L"} if task == "split_admittance" else set())
     assert set(info) == expected
     assert env.description.env_id == env_id and env.description.K_m == 0.93
 
@@ -174,6 +178,8 @@ def test_stimulation_is_gated_by_the_regions_and_zero_before_fes_start(stimulate
     # the action taken after info k is gated by info k's regions and fes flag
     expected = np.where(region[:-1] & fes[:-1, None], cmd[1:], 0.0)
     assert np.array_equal(pw[1:], expected)
+    assert all(np.array_equal(i["pulse_width_delivered_us"], i["pulse_width"])
+               and np.array_equal(i["pulse_width_commanded_us"], i["pulse_width_commanded"]) for i in infos)
     assert np.all(cmd[1:] == 500.0) and not fes[:999].any() and fes[1000:].all()  # fes_start = 2 s
     after = region[1000:]
     assert np.all(after.any(axis=0)) and np.all((~after).any(axis=0))  # each muscle is switched on and off
@@ -337,15 +343,20 @@ def test_split_crank_has_a_motor_and_a_power_meter_per_side():
 
 def test_split_cranks_drift_out_of_phase_without_control():
     """spec sec. 11: each leg's gravity (up to 13 N m) is no longer balanced by the other leg, so
-    equal open-loop motor currents from an in-phase start do not keep the pedals half a turn apart."""
-    env = gym.make(SPLIT, safe_cadence_rpm=(-200.0, 200.0))
+    equal open-loop motor currents from an in-phase start do not keep the pedals half a turn apart;
+    the spin-up controller, which tracks each crank's own angle, does."""
     x0 = np.r_[0.0, 50 * RPM, math.pi, 50 * RPM, np.zeros(6), np.ones(6)]
-    _, info = env.reset(seed=0, options={"state": x0})
-    assert info["phase_difference"] == math.pi and info["crank_angle"] == 0.0
-    for _ in range(1500):
-        _, _, term, _, info = env.step(np.r_[-np.ones(6), 0.2, 0.2])
-        assert not term
-    assert abs(math.degrees(info["phase_difference"] - math.pi)) > 90.0
+    drift = {}
+    for spin_up in (False, True):
+        env = gym.make(SPLIT, task=replace(CYCLE_TASKS["split_admittance"], spin_up=spin_up),
+                       safe_cadence_rpm=(-200.0, 200.0))
+        _, info = env.reset(seed=0, options={"state": x0})
+        assert info["phase_difference"] == math.pi and info["crank_angle"] == 0.0
+        for _ in range(1500):
+            _, _, term, _, info = env.step(np.r_[-np.ones(6), 0.2, 0.2])
+            assert not term
+        drift[spin_up] = abs(math.degrees(info["phase_difference"] - math.pi))
+    assert drift[False] > 90.0 and drift[True] < 20.0
     coupled = gym.make(CYCLE)
     coupled.reset(seed=0)  # the coupled crank has no such freedom: one angle for both legs
     assert "phase_difference" not in coupled.step(np.r_[-np.ones(6), 0.2])[-1]
@@ -375,3 +386,128 @@ def test_model_factory_builds_the_controllers_cycle_plant():
 
 def test_split_crank_class_is_the_split_variant():
     assert SplitCrankCycleEnv().split and SplitCrankCycleEnv().env_id == SPLIT
+
+
+# --- delivered and commanded stimulation --------------------------------------------------------------
+def plant_gate(plant: CyclePlant, info: dict) -> np.ndarray:
+    """``sigma_m(q + t_lead q_dot)`` of the plant (seed 001 eq. 2-7, line 760) at ``info``'s state."""
+    if plant.split:
+        mask = plant.stimulation_mask(info["crank_angle_R"], info["cadence_R"], info["crank_angle_L"], info["cadence_L"])
+    else:
+        mask = plant.stimulation_mask(info["crank_angle"], info["cadence"])
+    return mask > 0.5
+
+
+def test_sci_rider_stalled_in_the_dead_zone_receives_none_of_a_full_command():
+    """Issue 9: ``cousin2019/SCI``, every muscle commanded 500 us, motor off. The crank comes to rest
+    near the far dead centre (83.8 deg, spec sec. 2), in the kinematic dead zone between the gluteal
+    and hamstring regions (spec sec. 8), so the stimulator emits nothing; the info says so."""
+    env = gym.make(CYCLE, subject="cousin2019/SCI", duration=12.0)  # cycle_cadence: FES from 10 s
+    _, info = env.reset(seed=0)
+    plant, infos = env.unwrapped.plant, [info]
+    for _ in range(6000):
+        _, _, term, _, info = env.step(np.r_[np.ones(6), 0.0])
+        assert not term
+        infos.append(info)
+    stim = infos[5001:]  # actions taken from fes_start
+    assert all(i["fes_enabled"] for i in infos[5000:])
+    assert all(np.all(i["pulse_width_commanded_us"] == 500.0) for i in stim)
+    assert all(np.all(i["pulse_width_delivered_us"] == 0.0) for i in stim)
+    assert not any(plant_gate(plant, i).any() or i["stimulation_region"].any() for i in infos[5000:])
+    assert 76.0 < math.degrees(info["crank_angle"]) % 360.0 < 90.0 and abs(info["cadence_rpm"]) < 2.0
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_delivered_pulse_width_is_the_command_through_the_region_gate(env_id):
+    """eqs. 2-4, 2-7: inside its region a muscle gets the whole command, outside nothing; the gate is
+    the plant's ``sigma_m(q + t_lead q_dot)`` at the state where the action is taken, and fes_start."""
+    env = gym.make(env_id, subject="cousin2019/SCI", task={**SHORT, "fes_start": 0.5}, initial_angle_noise=math.pi,
+                   safe_cadence_rpm=(-250.0, 250.0))
+    _, info = env.reset(seed=3)
+    plant, rng = env.unwrapped.plant, np.random.default_rng(0)
+    inside = outside = 0
+    for _ in range(1000):
+        a = rng.uniform(-1.0, 1.0, env.action_space.shape)
+        _, _, term, _, new = env.step(a)
+        assert not term
+        cmd = (a[:6] + 1.0) * 250.0
+        gate = plant_gate(plant, info) & info["fes_enabled"]
+        assert np.array_equal(new["pulse_width_commanded_us"], cmd)
+        assert np.array_equal(new["pulse_width_delivered_us"], np.where(gate, cmd, 0.0))
+        inside, outside, info = inside + gate.sum(), outside + (~gate).sum(), new
+    assert inside > 500 and outside > 500
+
+
+# --- motor-assisted spin-up ------------------------------------------------------------------------
+def run_actions(env: gym.Env, mode: str, steps: int, seed: int = 0) -> list[dict]:
+    """Zero or seeded uniform random actions for ``steps`` steps (fewer if the episode ends)."""
+    rng = np.random.default_rng(seed)
+    _, info = env.reset(seed=seed)
+    infos = [info]
+    for _ in range(steps):
+        a = np.zeros(env.action_space.shape) if mode == "zero" else rng.uniform(-1.0, 1.0, env.action_space.shape)
+        _, _, term, trunc, info = env.step(a)
+        infos.append(info)
+        if term or trunc:
+            break
+    return infos
+
+
+@pytest.mark.parametrize("mode", ["zero", "random"])
+def test_split_crank_spin_up_carries_an_untrained_policy_to_fes_start(mode):
+    """Default split crank, default rider: without the spin-up an episode ended after ~40 steps; with
+    it, zero or random actions ride the motor-only ramp to 50 RPM with the pedals half a turn apart.
+    From fes_start the motors carry only the policy's current: a zero policy loses the cranks."""
+    env = gym.make(SPLIT)
+    task, dt = env.unwrapped.config.task_obj, env.unwrapped.config.dt
+    n = round(task.fes_start / dt)
+    infos = run_actions(env, mode, n + 500)
+    assert all(i["spin_up"] for i in infos[:n]) and not any(i["spin_up"] for i in infos[n:])
+    assert "termination_reason" not in infos[n - 1] and len(infos) > n  # survived the spin-up
+    at = infos[n]
+    assert abs(at["cadence_R"] / RPM - 50.0) < 12.0 and abs(at["cadence_L"] / RPM - 50.0) < 12.0
+    assert abs(math.degrees(at["phase_difference"] - math.pi)) < 30.0
+    if mode == "zero":  # each leg's gravity swings a crank left without current (spec sec. 11)
+        assert "termination_reason" in infos[-1] and len(infos) < n + 500
+
+
+@pytest.mark.parametrize("mode", ["zero", "random"])
+def test_coupled_crank_survives_a_whole_episode(mode):
+    """Coupled crank, default rider: zero actions survive the default task (the legs balance each
+    other); random actions survive it with the spin-up (without, a random motor can swing the crank
+    from its start beyond -20 RPM within ~2 s for some seeds)."""
+    task = CYCLE_TASKS["cycle_cadence"] if mode == "zero" else replace(CYCLE_TASKS["cycle_cadence"], spin_up=True)
+    env = gym.make(CYCLE, task=task)
+    n = round(task.duration / env.unwrapped.config.dt)
+    for seed in (0, 2):
+        infos = run_actions(env, mode, n, seed)
+        assert len(infos) == n + 1 and "termination_reason" not in infos[-1]
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_spin_up_current_is_the_documented_law_and_ends_at_fes_start(env_id):
+    """``i = clip(i_policy + K_q (q_d + q_s(0) - q_s) + K_v (q_d' - q_dot_s), +-i_max)`` per crank
+    before fes_start, from the state where the action is taken; afterwards the policy's alone."""
+    task = {**SHORT, "duration": 1.0, "fes_start": 0.5, "spin_up": True, "split": env_id == SPLIT}
+    env = gym.make(env_id, task=task, initial_angle_noise=1.0, safe_cadence_rpm=(-250.0, 250.0))
+    sides = ("_R", "_L") if env_id == SPLIT else ("",)
+    i_max, (kq, kv) = env.unwrapped.config.i_max, SPIN_UP_GAINS
+    obs, info = env.reset(seed=1)
+    spin_obs = env.unwrapped.observation_names.index("spin_up")
+    q0 = [info[f"crank_angle{s}"] if s else info["crank_angle"] for s in sides]
+    rng = np.random.default_rng(0)
+    clipped = 0
+    for k in range(500):
+        assert obs[spin_obs] == float(info["spin_up"]) and info["spin_up"] == (k < 250)
+        a = rng.uniform(-1.0, 1.0, env.action_space.shape)
+        obs, _, term, _, new = env.step(a)
+        assert not term
+        for s, (side, q_s0) in enumerate(zip(sides, q0)):
+            q, qd = (info[f"crank_angle{side}"], info[f"cadence{side}"]) if side else (info["crank_angle"], info["cadence"])
+            assist = kq * (info["crank_angle_reference"] + q_s0 - q) + kv * (info["cadence_reference"] - qd) if k < 250 else 0.0
+            assert new[f"spin_up_current{side}"] == pytest.approx(assist, rel=1e-12, abs=1e-12)
+            total = a[6 + s] * i_max + assist
+            clipped += abs(total) > i_max
+            assert new[f"motor_current{side}"] == pytest.approx(min(max(total, -i_max), i_max), rel=1e-12)
+        info = new
+    assert clipped > 0

@@ -4,7 +4,7 @@ Sub-environment ``k`` reset with seed ``s`` must follow the single env reset wit
 for bit on numba and to rounding on numpy, also across the ``NEXT_STEP`` autoresets after the
 cadence leaves its safe band, with per-episode riders, random starts and disturbance noise; the
 comparison is :func:`test_envs_generic.run_side_by_side`, which checks every registered id across
-truncations in ``tests/test_envs_generic.py``.
+truncations in ``tests/test_envs_generic.py``; with and without the motor-assisted spin-up.
 """
 
 from __future__ import annotations
@@ -44,10 +44,15 @@ def actions(n: int, n_act: int, seed: int = 0):
 
 @pytest.mark.parametrize("env_id", [CYCLE, SPLIT])
 @pytest.mark.parametrize("backend, atol", [("numba", 0.0), ("numpy", 1e-8)])
-def test_sub_envs_match_single_envs_across_terminations_and_truncations(env_id, backend, atol):
+@pytest.mark.parametrize("spin_up", [False, True])
+def test_sub_envs_match_single_envs_across_terminations_and_truncations(env_id, backend, atol, spin_up):
     n = 4
     # each split crank swings with its leg's unbalanced gravity: wider safe cadences there
-    kwargs = {**KWARGS, "safe_cadence_rpm": (-40.0, 40.0)} if env_id == SPLIT else KWARGS
+    kwargs = {**KWARGS, "safe_cadence_rpm": (-40.0, 40.0)} if env_id == SPLIT else dict(KWARGS)
+    if spin_up:  # the spin-up assists the motors until fes_start, through autoresets; a slower ramp
+        kwargs["task"] = {**KWARGS["task"], "ramp_time": 0.3, "fes_start": 0.15, "spin_up": True,
+                          "split": env_id == SPLIT}
+        kwargs["safe_cadence_rpm"] = (-40.0, 40.0) if env_id == SPLIT else (-10.0, 20.0)
     n_term, n_trunc, reasons = run_side_by_side(env_id, n, 400, 11, kwargs, actions(n, N_ACT[env_id]),
                                                 backend=backend, atol=atol)
     assert n_term >= 2 and n_trunc >= 1  # both kinds of episode end happened, with resets after them

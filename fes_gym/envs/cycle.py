@@ -51,8 +51,11 @@ class CycleEnv(PlantEnv):
     at the state in which the action is taken (the ``stimulation_region`` of the preceding info),
     and nothing before the task's ``fes_start`` (motor-only ramp). The emitted pulse width then
     reaches the muscle after the electromechanical delay ``t_emd`` of the subject (rounded to whole
-    control periods; spec sec. 7). Actions that are NaN, infinite, of the wrong shape or outside
-    [-1, 1] raise ``ValueError``; nothing is clipped.
+    control periods; spec sec. 7). The info reports both: ``pulse_width_commanded_us`` and
+    ``pulse_width_delivered_us`` (0 where the gate is shut). During a task's spin-up (see Starting
+    State) the spin-up controller's current is added to the motor command and the sum is limited to
+    ``[-i_max, i_max]``; that is the only clipping. Actions that are NaN, infinite, of the wrong
+    shape or outside [-1, 1] raise ``ValueError``.
 
     ## Observation Space
     ``Box`` of float32, ``"measured"`` mode (what the trike senses or the controller knows):
@@ -61,8 +64,9 @@ class CycleEnv(PlantEnv):
     |---|---|---|---|
     | crank | cos q, sin q, q_dot, cadence reference, power-meter torque | per side R then L: cos q_s, sin q_s, q_dot_s, power-meter torque_s; then the cadence reference | 1, rad/s, N m |
     | stimulation | 6 pulse widths emitted over the last step / pw_max_m | same | 1 |
-    | motor | last motor command (normalized) | motor_R, motor_L | 1 |
+    | motor | motor current of the last step / i_max (the command, plus the assist during a spin-up) | motor_R, motor_L | 1 |
     | target | ``cycle_power``: rider power target (W); admittance tasks: desired interaction torque (N m) | same | |
+    | spin-up | tasks with ``spin_up`` only (``split_admittance``): 1 while the spin-up assists the next step, else 0 | same | 1 |
 
     ``observe="full"`` appends the hidden muscle states: 6 activations, then 6 fatigue states.
     ``env.unwrapped.observation_names`` names every entry. Cadences are bounded by 30 rad/s and
@@ -85,6 +89,18 @@ class CycleEnv(PlantEnv):
     (split: the left crank half a turn ahead), ``mu = initial_fatigue``. ``reset(options=...)``
     accepts ``subject`` (id, path, mapping, Subject), ``fatigue`` (initial mu, one value or six)
     and ``state`` (a full plant state, ``CyclePlant.state_names``).
+
+    Spin-up: on tasks with ``spin_up`` (default on ``split_admittance``, hence on
+    ``SplitCrankCycle-v0``; off on the coupled tasks) the trike's motor controller assists the
+    motor-only phase before ``fes_start``: each motor receives the policy's current plus
+    ``K_q (q_d + q_s(0) - q_s) + K_v (q_d' - q_dot_s)`` (:mod:`fes_gym.tasks.cycle`,
+    ``SPIN_UP_GAINS``), limited to ``i_max``, so the cranks follow the cadence ramp half a turn apart
+    whatever the policy does, and an untrained policy starts its own control at the nominal cadence.
+    The assist is a motor current like the policy's: it shows in ``motor_current*``, costs motor
+    power in the reward, and is reported as ``spin_up_current*``; ``spin_up`` (info and observation)
+    says when it acts. From ``fes_start`` on the motors carry only the policy's current: on the split
+    crank each motor holds one unbalanced leg, whose gravity (up to 12.9 N m, spec sec. 5) stops a
+    crank left without current even from 50 RPM and turns it backwards.
 
     ## Episode End
     | condition | signal |
@@ -120,13 +136,18 @@ class CycleEnv(PlantEnv):
     Every ``reset``/``step`` returns, in SI units (angles in rad, unwrapped): ``time``,
     ``crank_angle``, ``cadence``, ``cadence_rpm``, ``cadence_reference``, ``cadence_reference_dot``,
     ``cadence_error_rpm`` (reference - cadence), ``crank_angle_reference`` (integral of the cadence
-    reference), ``pulse_width`` (6, us, emitted over the last step after regions and fes_start,
-    before the delay), ``pulse_width_commanded`` (6), ``pulse_width_muscle`` (6, what reached the
-    muscles over the last step, after the delay), ``stimulation_region`` (6 bool, ``sigma_m(q_stim)``
-    at the current state: the gate of the next action), ``fes_enabled`` (stimulation allowed for the
-    next action), ``activation`` (6), ``fatigue`` (6), ``rider_power_W`` (power-meter torque times
+    reference), ``pulse_width_commanded_us`` (6, us, the policy's command of the last step),
+    ``pulse_width_delivered_us`` (6, us, what the stimulator emitted over the last step:
+    ``sigma_m(q_stim) pw_m`` after the regions and ``fes_start``, before the delay; 0 where the gate
+    was shut), ``pulse_width`` and ``pulse_width_commanded`` (the same two under their first
+    names), ``pulse_width_muscle`` (6, us, what reached the muscles over the last step, after the
+    delay), ``stimulation_region`` (6 bool, ``sigma_m(q_stim)`` at the current state: the gate of
+    the next action), ``fes_enabled`` (stimulation allowed for the next action), ``spin_up`` (the
+    spin-up assists the next action), ``activation`` (6), ``fatigue`` (6), ``rider_power_W`` (power-meter torque times
     cadence), ``rider_power_reference_W`` (W, only for tasks with a power target: ``cycle_power``),
-    ``interaction_torque_reference`` (N m, only for the admittance tasks), ``motor_power_W`` (electrical, all motors), ``fes_power_W``
+    ``interaction_torque_reference`` (N m, only for the admittance tasks), ``spin_up_current``
+    (split ``spin_up_current_R/_L``; A, the assist inside ``motor_current*`` over the last step,
+    only for tasks with ``spin_up``), ``motor_power_W`` (electrical, all motors), ``fes_power_W``
     (``sum_m (f_s pw_m I_m)^2 R_s`` with 60 Hz, 90/80/70 mA, 1 kohm assumed),
     ``disturbance_torque``, ``subject``. Coupled: ``rider_torque`` (power-meter torque, N m),
     ``motor_current`` (A), ``motor_torque`` (N m). Split: ``rider_torque_R/_L``,
@@ -137,7 +158,10 @@ class CycleEnv(PlantEnv):
     inputs of the step. On termination ``termination_reason`` says why.
 
     ## Version History
-    * v0: initial release.
+    * v0: initial release. Revised within v0: ``split_admittance`` (the default task of
+      ``SplitCrankCycle-v0``) gained the motor-assisted spin-up (before it, zero or random actions
+      ended an episode after about 40 steps); info gained ``pulse_width_commanded_us``,
+      ``pulse_width_delivered_us`` and ``spin_up``.
     """
 
     plant_name = "cycle"

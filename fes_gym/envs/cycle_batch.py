@@ -17,6 +17,7 @@ from gymnasium import spaces
 
 from ..errors import ConfigError
 from ..plants.cycle import B_E, MUSCLES, N_PARAMS, DelayLine
+from ..tasks.cycle import SPIN_UP_GAINS
 from ..units import RPM_PER_RAD_S
 from .base import check_action
 from .cycle_config import (
@@ -57,13 +58,15 @@ class CycleBatch:
         self.q_ref, self.qd_ref, self.qdd_ref = (np.asarray(v, dtype=float) for v in task.reference(times))
         self.fes_on = task.fes_enabled(times)
         self._fes_on_list: list[bool] = self.fes_on.tolist()
+        self.spin_on = task.spin_up_active(times)
+        self._spin_on_list: list[bool] = self.spin_on.tolist()
         self.power_ref = task.rider_power_reference(times)
         self.torque_ref = task.interaction_torque_reference(times)
         self.tau_grid = cfg.disturbance_grid(times).reshape(len(times), -1)  # (steps + 1, n_s)
         self.half_pw = 0.5 * cfg.pw_max_us[:, None]
         self.observation_names = observation_names
         self._row_names = info_row_names(self.split, task.rider_power_W is not None,
-                                         task.interaction_torque is not None)
+                                         task.interaction_torque is not None, task.spin_up)
         self.rows = state_rows(self.split)
         # One float array holds the state blocks (views below) and the fused kernel's read-outs.
         self.F = np.zeros((self.rows["S"].start + len(self._row_names), n))
@@ -77,15 +80,19 @@ class CycleBatch:
         self.I = self.F[self.rows["I"]]              # motor currents (A)
         self.tau = self.F[self.rows["tau"]]
         self.M = self.F[self.rows["M"]]
+        self.q0 = self.F[self.rows["q0"]]            # crank angles at reset (spin-up offsets, rad)
+        self.assist = self.F[self.rows["assist"]]    # spin-up currents of the last step (A)
         rows, a = self.rows, self.rows["X"].start + self.a0
         self._s_rows, self._region_rows = rows["S"], slice(rows["M"].stop - 6, rows["M"].stop)
         self._column_one = self.F[:, 0]
-        # rows of the per-muscle info entries in their key order, the region masks, then (split) tau
-        self._gather = np.r_[rows["applied"], rows["cmd"], rows["muscle"], a:a + 12, self._region_rows,
-                             rows["tau"] if self.split else slice(0, 0)]
+        # rows of the per-muscle info entries in their key order (the _us keys repeat applied, cmd),
+        # the region masks, then (split) tau
+        self._gather = np.r_[rows["applied"], rows["cmd"], rows["muscle"], a:a + 12, rows["applied"], rows["cmd"],
+                             self._region_rows, rows["tau"] if self.split else slice(0, 0)]
         self.delay: DelayLine | None = None
         self._inv_pw = 1.0 / cfg.pw_max_us[:, None]
         assert cfg.i_max is not None  # resolved by CycleConfig.__post_init__
+        self._i_max: float = cfg.i_max
         self._inv_i_max = 1.0 / cfg.i_max
         self._fes_gain = _FES_POWER_GAIN[:, None]
         self._obs = np.zeros((len(observation_names), n))
@@ -103,12 +110,13 @@ class CycleBatch:
             [cfg.i_max, cfg.motor_resistance, *cfg.safe_cadence, w["cadence"], w["stimulation"], w["motor_power"],
              w["fatigue"], w["rider_power"], w["interaction_torque"], task.interaction_torque if torque else 0.0,
              float(cfg.stimulation_regions), float(power), float(torque), float(cfg.observe == "full"),
-             cfg.dt / cfg.substeps, float(cfg.substeps)],
+             cfg.dt / cfg.substeps, float(cfg.substeps), float(task.spin_up), *SPIN_UP_GAINS],
             self.half_pw[:, 0], self._inv_pw[:, 0], self._fes_gain[:, 0],
             self._obs_low.astype(np.float64), self._obs_high.astype(np.float64)])
         self._T = np.ascontiguousarray(np.stack([
             self.qd_ref, self.qdd_ref, self.q_ref, self.power_ref if power else np.zeros(len(times)),
-            self.torque_ref if torque else np.zeros(len(times)), self.fes_on.astype(float), times]))
+            self.torque_ref if torque else np.zeros(len(times)), self.fes_on.astype(float), times,
+            self.spin_on.astype(float)]))
         self._obs_out = np.zeros((n, len(self.observation_names)), dtype=np.float32)
         self._obs_one = self._obs_out.reshape(-1)  # the observation of a batch of one, as a flat view
         self._reward_row, self._bad_row = self.F[self.rows["reward"].start], self.F[self.rows["bad"].start]
@@ -129,8 +137,9 @@ class CycleBatch:
         self.P_rows[j] = p
         self.X[:, j] = x0
         self.k[j] = 0
-        for arr in (self.cmd, self.applied, self.muscle, self.I, self.tau):
+        for arr in (self.cmd, self.applied, self.muscle, self.I, self.tau, self.assist):
             arr[:, j] = 0.0
+        self.q0[:, j] = x0[0:2 * self.n_s:2]
         U = np.zeros((6 + self.n_s, 1))
         tau = np.zeros((2, 1)) if self.split else np.zeros(1)
         P = self.P_rows[j:j + 1] if self.backend == "numba" else self.P[:, j:j + 1]
@@ -189,6 +198,14 @@ class CycleBatch:
         assert self.delay is not None  # set_column made it
         muscle = self.delay.push(applied)
         current = A[:, 6:].T * cfg.i_max
+        spin = self.spin_on[k] if active is None else self.spin_on[k] & active
+        if spin.any():  # the spin-up controller's current joins the policy's (fes_gym.tasks.cycle)
+            kq, kv = SPIN_UP_GAINS
+            q, qd = self.X[0:2 * self.n_s:2], self.X[1:2 * self.n_s:2]
+            assist = np.where(spin, kq * (self.q_ref[k] + self.q0 - q) + kv * (self.qd_ref[k] - qd), 0.0)
+            current = np.where(spin, np.minimum(np.maximum(current + assist, -self._i_max), self._i_max), current)
+        else:
+            assist = np.zeros_like(current)
         U = np.concatenate((muscle, current), axis=0)
         TAU = np.ascontiguousarray(tau if self.split else tau[0])
         P = self.P_rows if self.backend == "numba" else self.P
@@ -196,6 +213,7 @@ class CycleBatch:
         if active is None:
             self.X, self.M, self.k = X, M, k + 1
             self.cmd, self.applied, self.muscle, self.I, self.tau = cmd, applied, muscle, current, tau
+            self.assist = assist
         else:
             self.X = np.where(active, X, self.X)
             self.M = np.where(active, M, self.M)
@@ -204,6 +222,7 @@ class CycleBatch:
             self.applied, self.muscle = applied, np.where(active, muscle, self.muscle)
             self.I = np.where(active, current, self.I)
             self.tau = np.where(active, tau, self.tau)
+            self.assist = np.where(active, assist, self.assist)
 
     # --- read-outs -----------------------------------------------------------------------------
     def sides(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -285,6 +304,9 @@ class CycleBatch:
         if self.config.task_obj.interaction_torque is not None:
             obs[i] = self.torque_ref[k]
             i += 1
+        if self.config.task_obj.spin_up:
+            obs[i] = self.spin_on[k]
+            i += 1
         if i < len(obs):  # observe == "full"
             obs[i:] = X[self.a0:]
         out = obs.T.astype(np.float32)
@@ -334,6 +356,9 @@ class CycleBatch:
             rows["rider_power_reference_W"] = self.power_ref[k]
         if self.config.task_obj.interaction_torque is not None:
             rows["interaction_torque_reference"] = self.torque_ref[k]
+        if self.config.task_obj.spin_up:
+            for side, current in zip(("_R", "_L") if self.split else ("",), self.assist):
+                rows[f"spin_up_current{side}"] = current
         rows["fes_power_W"] = _sum6(self._fes_gain * self.applied * self.applied)
         return self._info_arrays(), list(rows), np.array(list(rows.values()), dtype=np.float64)
 
@@ -350,17 +375,20 @@ class CycleBatch:
         block = col[self._gather]  # one gather copies the array entries; they are views of it
         out["pulse_width"], out["pulse_width_commanded"] = block[0:6], block[6:12]
         out["pulse_width_muscle"], out["activation"], out["fatigue"] = block[12:18], block[18:24], block[24:30]
+        out["pulse_width_delivered_us"], out["pulse_width_commanded_us"] = block[30:36], block[36:42]
         if self.split:
-            out["disturbance_torque"] = block[36:]
-        out["stimulation_region"] = block[30:36].astype(bool)  # the kernel writes 0.0 or 1.0
-        out["fes_enabled"] = self._fes_on_list[self.k.item(j)]
+            out["disturbance_torque"] = block[48:]
+        out["stimulation_region"] = block[42:48].astype(bool)  # the kernel writes 0.0 or 1.0
+        k = self.k.item(j)
+        out["fes_enabled"], out["spin_up"] = self._fes_on_list[k], self._spin_on_list[k]
         return out
 
     def _info_arrays(self) -> dict[str, np.ndarray]:
         X, a0 = self.X, self.a0
         arrays = {
             "pulse_width": self.applied, "pulse_width_commanded": self.cmd, "pulse_width_muscle": self.muscle,
-            "stimulation_region": self.M[-6:] > 0.5, "fes_enabled": self.fes_on[self.k],
+            "pulse_width_delivered_us": self.applied, "pulse_width_commanded_us": self.cmd,
+            "stimulation_region": self.M[-6:] > 0.5, "fes_enabled": self.fes_on[self.k], "spin_up": self.spin_on[self.k],
             "activation": X[a0:a0 + 6], "fatigue": X[a0 + 6:],
         }
         if self.split:
@@ -380,6 +408,8 @@ def observation_names(config: CycleConfig) -> tuple[str, ...]:
         names += ("rider_power_reference",)
     if config.task_obj.interaction_torque is not None:
         names += ("interaction_torque_reference",)
+    if config.task_obj.spin_up:
+        names += ("spin_up",)
     if config.observe == "full":
         names += tuple(f"activation_{m}" for m in MUSCLES) + tuple(f"fatigue_{m}" for m in MUSCLES)
     return names
@@ -389,7 +419,7 @@ def cycle_observation_space(names: tuple[str, ...]) -> spaces.Box:
     def bound(name: str) -> tuple[float, float]:
         if name.startswith(("cos_", "sin_", "motor")):
             return -1.0, 1.0
-        if name.startswith(("pulse_width_", "activation_", "fatigue_")):
+        if name.startswith(("pulse_width_", "activation_", "fatigue_")) or name == "spin_up":
             return 0.0, 1.0
         if name.startswith("cadence"):
             return -MAX_CADENCE, MAX_CADENCE

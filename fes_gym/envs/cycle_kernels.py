@@ -114,7 +114,7 @@ def cycle_env_kernels(split: bool, backend: str) -> tuple[Callable, Callable]:
 _COLUMN_KERNELS: dict[bool, tuple[Callable, Callable]] = {}
 
 
-def info_row_names(split: bool, power_target: bool, torque_target: bool) -> list[str]:
+def info_row_names(split: bool, power_target: bool, torque_target: bool, spin_up: bool = False) -> list[str]:
     """Names of the float info entries, in the row order of the fused kernel's ``S`` output."""
     names = ["time", "crank_angle", "cadence", "cadence_rpm", "cadence_reference", "cadence_reference_dot",
              "cadence_error_rpm", "crank_angle_reference"]
@@ -129,21 +129,25 @@ def info_row_names(split: bool, power_target: bool, torque_target: bool) -> list
         names.append("rider_power_reference_W")
     if torque_target:
         names.append("interaction_torque_reference")
+    if spin_up:
+        names += ["spin_up_current_R", "spin_up_current_L"] if split else ["spin_up_current"]
     return names + ["fes_power_W"]
 
 
 # Layout of the fused kernel's constants ``c`` and time series ``T``.
 (C_I_MAX, C_R, C_LO, C_HI, C_WC, C_WS, C_WM, C_WF, C_WP, C_WT, C_TAU_INT, C_REGIONS, C_POWER, C_TORQUE, C_FULL,
- C_H, C_SUBSTEPS) = range(17)
-N_CONSTANTS = 17
-T_QD_REF, T_QDD_REF, T_Q_REF, T_POWER, T_TORQUE, T_FES_ON, T_TIME = range(7)
+ C_H, C_SUBSTEPS, C_SPIN, C_SPIN_KQ, C_SPIN_KV) = range(20)
+N_CONSTANTS = 20
+T_QD_REF, T_QDD_REF, T_Q_REF, T_POWER, T_TORQUE, T_FES_ON, T_TIME, T_SPIN = range(8)
 
 
 def state_rows(split: bool) -> dict[str, slice]:
     """Row blocks of the batch core's float state array ``F`` (one array, so that the fused kernel
     takes few arguments and a single env copies its column once for the info)."""
+    n_s = 2 if split else 1
+    # q0: crank angles at reset (the spin-up's angle offsets); assist: the spin-up's currents (A)
     sizes = {"X": 16 if split else 14, "M": 12 if split else 9, "cmd": 6, "applied": 6, "muscle": 6,
-             "I": 2 if split else 1, "tau": 2 if split else 1, "reward": 1, "bad": 1}
+             "I": n_s, "tau": n_s, "reward": 1, "bad": 1, "q0": n_s, "assist": n_s}
     rows, i = {}, 0
     for name, size in sizes.items():
         rows[name] = slice(i, i + size)
@@ -166,7 +170,8 @@ def fused_step_kernel(split: bool) -> Callable:  # noqa: C901  (one compiled cal
     state (its delay line receives zeros). ``C`` holds the constants (layout ``C_*``: few arrays, as
     each argument costs the call time), then half the pulse-width limits, their inverses and the FES
     power gains (6 each), then the observation bounds (low, high); ``T`` the time series (layout
-    ``T_*``).
+    ``T_*``). While ``T_SPIN`` is set (spin-up tasks before ``fes_start``), each motor current is
+    the policy's plus the spin-up controller's (:mod:`fes_gym.tasks.cycle`), limited to ``+-i_max``.
     """
     from ..plants._jit import njit
 
@@ -183,6 +188,7 @@ def fused_step_kernel(split: bool) -> Callable:  # noqa: C901  (one compiled cal
     rows = state_rows(split)
     oX, oM, oC, oA, oU = rows["X"].start, rows["M"].start, rows["cmd"].start, rows["applied"].start, rows["muscle"].start
     oI, oT, oR, oB, oS = rows["I"].start, rows["tau"].start, rows["reward"].start, rows["bad"].start, rows["S"].start
+    oQ0, oAS = rows["q0"].start, rows["assist"].start
     n_x, n_m = rows["X"].stop - oX, rows["M"].stop - oM
     n_c = N_CONSTANTS
 
@@ -221,12 +227,20 @@ def fused_step_kernel(split: bool) -> Callable:  # noqa: C901  (one compiled cal
                     cmd[m, j] = cm
                     muscle[m, j] = mus
                 u[m] = mus
+            spin = T[T_SPIN, kj] > 0.5 and act
             for s in range(n_s):
                 cur = A[j, 6 + s] * c[C_I_MAX]
+                if spin:
+                    ast = (c[C_SPIN_KQ] * (T[T_Q_REF, kj] + F[oQ0 + s, j] - X[2 * s, j])
+                           + c[C_SPIN_KV] * (T[T_QD_REF, kj] - X[2 * s + 1, j]))
+                    cur = min(max(cur + ast, -c[C_I_MAX]), c[C_I_MAX])
+                else:
+                    ast = 0.0
                 u[6 + s] = cur
                 if act:
                     I[s, j] = cur
                     tau[s, j] = TAU[s, j]
+                    F[oAS + s, j] = ast
             if act:
                 tj = tau_of(TAU, j)
                 X[:, j] = step(X[:, j], u, tj, P[j], h, n)
@@ -307,6 +321,9 @@ def fused_step_kernel(split: bool) -> Callable:  # noqa: C901  (one compiled cal
             if c[C_TORQUE] > 0.5:
                 obs[j, i] = T[T_TORQUE, kj]
                 i += 1
+            if c[C_SPIN] > 0.5:
+                obs[j, i] = T[T_SPIN, kj]
+                i += 1
             if c[C_FULL] > 0.5:
                 for m in range(12):
                     obs[j, i] = X[a0 + m, j]
@@ -349,6 +366,10 @@ def fused_step_kernel(split: bool) -> Callable:  # noqa: C901  (one compiled cal
             if c[C_TORQUE] > 0.5:
                 S[row, j] = T[T_TORQUE, kj]
                 row += 1
+            if c[C_SPIN] > 0.5:
+                for s in range(n_s):
+                    S[row, j] = F[oAS + s, j]
+                    row += 1
             S[row, j] = ((((fp[0] + fp[1]) + fp[2]) + fp[3]) + fp[4]) + fp[5]
         return True
 

@@ -13,6 +13,16 @@ the desired interaction torque ``tau_d`` and the filter parameters ``M_d, B_d, K
 reference ``q_d'`` and, as the task's torque objective, the interaction-torque error
 ``tau_int - tau_d``; it does not integrate an admitted trajectory itself.
 
+Motor-assisted spin-up (``spin_up``, ``split_admittance``): before ``fes_start`` the trike's own
+motor controller adds ``i_s = K_q (q_d + q_s(0) - q_s) + K_v (q_d' - q_dot_s)`` amperes to each
+crank's commanded motor current (:data:`SPIN_UP_GAINS`; ``q_s(0)`` the crank's angle at reset, so
+the pedals keep their half turn), the sum limited to ``+-i_max``. It stands for the motor-only ramp
+that every protocol of ch. 3-6 starts with (ch. 5 line 1403: "a smooth motor-only ramp to the
+desired cadence"), run by the trike rather than left to the policy: on the split crank (ch. 5,
+spec sec. 11) each motor carries one unbalanced leg, whose gravity (up to 12.9 N m, spec sec. 5)
+turns a crank left without current backwards, from rest or from 50 RPM; the coupled crank's legs
+balance each other (|G| <= 4.2 N m) and rest in place.
+
 Values the text leaves open are marked *assumed* in each task's ``notes``.
 """
 
@@ -26,6 +36,13 @@ from typing import Any
 import numpy as np
 
 from ..units import RAD_S_PER_RPM
+from ..validation import check_bool
+
+# Spin-up controller gains (K_q in A/rad, K_v in A s/rad), assumed: with b_e = 0.93 N m/A and one
+# leg on a 0.2 kg m^2 crank (spec sec. 11, 13) the loop is overdamped (natural frequency ~17 rad/s,
+# damping ~1.8), 500 Hz sampling keeps K_v b_e dt / M below 0.2, and peak leg gravity bends the
+# crank only ~8 deg off its reference.
+SPIN_UP_GAINS = (100.0, 20.0)
 
 
 @dataclass(frozen=True)
@@ -69,6 +86,8 @@ class CycleTask:
             for tasks without an admittance objective (ch. 4-6).
         admittance: filter parameters of the admittance tasks.
         split: the task needs the split-crank cycle (ch. 5).
+        spin_up: before ``fes_start`` the trike's spin-up controller adds its current to the
+            policy's motor commands (see the module docstring).
         ss_window: ``(start, end)`` seconds over which steady-state errors are computed.
         chapter: where the task comes from.
         notes: choices the text leaves open.
@@ -83,6 +102,7 @@ class CycleTask:
     interaction_torque: float | None = None
     admittance: Admittance | None = None
     split: bool = False
+    spin_up: bool = False
     ss_window: tuple[float, float] = (0.0, math.inf)
     chapter: str = "user"
     notes: str = ""
@@ -106,6 +126,7 @@ class CycleTask:
                 raise ValueError(f"task {self.name!r}: an 'interaction_torque' target needs 'admittance' parameters")
         if self.rider_power_W is not None and self.interaction_torque is not None:
             raise ValueError(f"task {self.name!r}: give a rider power or an interaction torque target, not both")
+        check_bool(self.spin_up, f"task {self.name!r}: 'spin_up'")
 
     @property
     def cadence(self) -> float:
@@ -131,6 +152,11 @@ class CycleTask:
     def fes_enabled(self, t: Any) -> np.ndarray:
         """Whether stimulation may reach the rider at ``t`` (``t >= fes_start``, to 1e-9 s)."""
         return np.asarray(t, dtype=float) >= self.fes_start - 1e-9
+
+    def spin_up_active(self, t: Any) -> np.ndarray:
+        """Whether the spin-up controller assists the motors at ``t`` (``spin_up`` and before
+        ``fes_start``: the motor-only phase)."""
+        return ~self.fes_enabled(t) if self.spin_up else np.zeros(np.shape(t), dtype=bool)
 
     def rider_power_reference(self, t: Any) -> np.ndarray:
         """Rider power target (W): ``rider_power_W`` from ``fes_start``, 0 before; NaN without one."""
@@ -168,19 +194,20 @@ CYCLE_TASKS: dict[str, CycleTask] = {
                         "B_d = 2.5 N m s/rad (Protocol B), tau_d = 0.5 N m (able-bodied P1-P3, Protocols "
                         "A-C); K_d = 0 (eq. 4-2 has no stiffness). Steady state after the ramp."),
         CycleTask("split_admittance", 180.0, ramp_time=20.0, fes_start=20.0, interaction_torque=0.5,
-                  admittance=Admittance(M_d=2.0, B_d=1.0, K_d=0.0), split=True, ss_window=(20.0, 180.0),
-                  chapter="5",
+                  admittance=Admittance(M_d=2.0, B_d=1.0, K_d=0.0), split=True, spin_up=True,
+                  ss_window=(20.0, 180.0), chapter="5",
                   notes=_AB_RAMP + "Split crank, 180 s with a 20 s motor-only ramp (ch. 5 line 1403). "
                         "B_d = 1 N m s/rad, M_d = 2 N m s^2/rad, tau_d = 0.5 N m (able-bodied P1) per side; "
                         "the admitted trajectory is the mean of the two sides' filters, "
                         "Xi = (q_a,L + q_a,R) / 2 (line 1405), which the controller computes; the pedals "
-                        "should stay 180 deg apart. Steady state after the ramp."),
+                        "should stay 180 deg apart. Steady state after the ramp. The ramp is assisted by the "
+                        "trike's spin-up controller (spin_up; gains assumed, SPIN_UP_GAINS)."),
     )
 }
 
 CycleTaskLike = str | CycleTask | Mapping[str, Any]
 _TASK_FIELDS = {"name", "duration", "cadence_rpm", "ramp_time", "fes_start", "rider_power_W",
-                "interaction_torque", "admittance", "split", "ss_window", "notes"}
+                "interaction_torque", "admittance", "split", "spin_up", "ss_window", "notes"}
 
 
 def list_cycle_tasks() -> list[str]:
