@@ -146,8 +146,8 @@ class CycleEnv(PlantEnv):
     spin-up assists the next action), ``activation`` (6), ``fatigue`` (6), ``rider_power_W`` (power-meter torque times
     cadence), ``rider_power_reference_W`` (W, only for tasks with a power target: ``cycle_power``),
     ``interaction_torque_reference`` (N m, only for the admittance tasks), ``spin_up_current``
-    (split ``spin_up_current_R/_L``; A, the assist inside ``motor_current*`` over the last step,
-    only for tasks with ``spin_up``), ``motor_power_W`` (electrical, all motors), ``fes_power_W``
+    (split ``spin_up_current_R/_L``; A, the assist added to the command over the last step, before
+    the ``i_max`` limit; 0 from ``fes_start``; only for tasks with ``spin_up``), ``motor_power_W`` (electrical, all motors), ``fes_power_W``
     (``sum_m (f_s pw_m I_m)^2 R_s`` with 60 Hz, 90/80/70 mA, 1 kohm assumed),
     ``disturbance_torque``, ``subject``. Coupled: ``rider_torque`` (power-meter torque, N m),
     ``motor_current`` (A), ``motor_torque`` (N m). Split: ``rider_torque_R/_L``,
