@@ -40,9 +40,6 @@ from fes_gym.evaluation import results as rs
 from fes_gym.evaluation.executors import Executor, add_executor_options, executor_from_args
 from fes_gym.validation import check_int, check_keys
 
-from .config import TrainConfig, load_config
-from .train import CONFIG_FILE, INFO_FILE
-
 PARTIAL = ".partial"
 STUDY_FILE, SEARCH_FILE = "study.journal", "search.json"
 SPACE_KEYS = ("low", "high", "log", "choices")
@@ -59,6 +56,8 @@ class TrainJob:
 
 def finished_info(out_dir: str | Path) -> dict[str, Any] | None:
     """``train_info.json`` of a finished run folder, else ``None``."""
+    from .train import INFO_FILE  # .train and .config import SB3 and torch: loaded on use, so the CLI starts light
+
     try:
         return json.loads((Path(out_dir) / INFO_FILE).read_text())
     except (OSError, json.JSONDecodeError):
@@ -70,7 +69,7 @@ def run_train_job(job: TrainJob) -> dict[str, Any]:
 
     A folder that is finished already (a retried task whose first attempt got that far) is kept.
     """
-    from .train import train
+    from .train import INFO_FILE, train
 
     final = Path(job.out_dir)
     info = finished_info(final)
@@ -119,6 +118,9 @@ def train_sweep(configs: Sequence[str | Path], seeds: Sequence[int], out_dir: st
                 command: str = "") -> SweepResult:
     """Train every config at every seed into ``out_dir/<config stem>-seed<seed>``, skipping
     finished runs (see the module docstring); ``n_timesteps`` overrides the configs'."""
+    from .config import TrainConfig, load_config
+    from .train import CONFIG_FILE
+
     out = Path(out_dir)
     stems = [Path(c).stem for c in configs]
     if len(set(stems)) != len(stems):
@@ -232,6 +234,8 @@ def search(config: str | Path, space: str | Path | Mapping[str, Any], n_trials: 
     study in ``out_dir`` (see the module docstring). Trial ``k`` trains into ``out_dir/trial_k``;
     ``executor.slots`` trials run at once. ``search.json``: every trial and the best."""
     from optuna.trial import TrialState
+
+    from .config import TrainConfig, load_config
 
     n_trials = check_int(n_trials, "--trials", 1)
     space = load_space(space)
