@@ -140,6 +140,31 @@ def test_bad_config_raises_naming_the_field(kwargs, field):
         CycleEnv(**kwargs)
 
 
+@pytest.mark.parametrize("fields, message", [
+    ({"cadence_rpm": "a"}, r"'cadence_rpm' must be a number in \[0, 120\] RPM, got 'a' \(str\)"),
+    ({"cadence_rpm": 130.0}, r"'cadence_rpm' must be a number in \[0, 120\] RPM, got 130"),
+    ({"duration": "x"}, r"'duration' must be a number in \(0, inf\) s"),
+    ({"ramp_time": True}, r"'ramp_time' must be a number in \[0, inf\) s, got True \(bool\)"),
+    ({"fes_start": float("nan")}, r"'fes_start' must be a number"),
+    ({"rider_power_W": 600.0}, r"'rider_power_W' must be a number in \[-500, 500\] W"),
+    ({"ss_window": "a"}, r"'ss_window' must be \[start, end\]"),
+    ({"ss_window": [5.0, "b"]}, r"'ss_window' must be \(start, end\) s with 0 <= start <= end"),
+    ({"ss_window": [5.0, 2.0]}, r"'ss_window' must be \(start, end\) s with 0 <= start <= end"),
+    ({"spin_up": "yes"}, r"'spin_up' must be True or False, got 'yes'"),
+    ({"admittance": {"M_d": -1.0, "B_d": 1.0}, "interaction_torque": 1.0}, r"'M_d' must be a number in \(0, inf\)"),
+    ({"admittance": 3, "interaction_torque": 1.0}, r"'admittance' must be an Admittance or a mapping"),
+])
+def test_bad_task_fields_raise_naming_the_field_and_range(fields, message):
+    with pytest.raises(ConfigError, match=message):
+        CycleEnv(task={"duration": 10.0, **fields})
+
+
+def test_task_mapping_accepts_numpy_scalars_and_a_list_window():
+    env = CycleEnv(task={"duration": np.float32(10.0), "cadence_rpm": np.int64(40), "ss_window": [2.0, 8.0]})
+    task = env.config.task_obj
+    assert task.cadence_rpm == 40 and task.ss_window == (2.0, 8.0)
+
+
 @pytest.mark.parametrize("options, field", [
     ({"fatigue": [0.5] * 3}, "fatigue"), ({"state": [0.0, 50.0] + [0.0] * 6 + [1.0] * 6}, "state"),
 ])

@@ -31,12 +31,14 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from numbers import Real
 from typing import Any
 
 import numpy as np
 
+from ..errors import ConfigError
 from ..units import RAD_S_PER_RPM
-from ..validation import check_bool
+from ..validation import check_bool, check_number
 
 # Spin-up controller gains (K_q in A/rad, K_v in A s/rad), assumed: with b_e = 0.93 N m/A and one
 # leg on a 0.2 kg m^2 crank (spec sec. 11, 13) the loop is overdamped (natural frequency ~17 rad/s,
@@ -60,10 +62,9 @@ class Admittance:
     K_d: float = 0.0
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.M_d) and self.M_d > 0 and math.isfinite(self.B_d) and self.B_d > 0):
-            raise ValueError(f"admittance: 'M_d' and 'B_d' must be > 0, got {self.M_d!r}, {self.B_d!r}")
-        if not (math.isfinite(self.K_d) and self.K_d >= 0):
-            raise ValueError(f"admittance: 'K_d' must be >= 0, got {self.K_d!r}")
+        check_number(self.M_d, "admittance: 'M_d'", 0, low_open=True, unit="N m s^2/rad")
+        check_number(self.B_d, "admittance: 'B_d'", 0, low_open=True, unit="N m s/rad")
+        check_number(self.K_d, "admittance: 'K_d'", 0, unit="N m/rad")
 
 
 @dataclass(frozen=True)
@@ -108,24 +109,29 @@ class CycleTask:
     notes: str = ""
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.duration) and self.duration > 0):
-            raise ValueError(f"task {self.name!r}: 'duration' must be a positive number of seconds, got {self.duration!r}")
-        if not (math.isfinite(self.cadence_rpm) and 0.0 <= self.cadence_rpm <= 120.0):
-            raise ValueError(f"task {self.name!r}: 'cadence_rpm' must be in [0, 120] RPM, got {self.cadence_rpm!r}")
-        if not (math.isfinite(self.ramp_time) and self.ramp_time >= 0):
-            raise ValueError(f"task {self.name!r}: 'ramp_time' must be >= 0 s, got {self.ramp_time!r}")
-        if not (math.isfinite(self.fes_start) and self.fes_start >= 0):
-            raise ValueError(f"task {self.name!r}: 'fes_start' must be >= 0 s, got {self.fes_start!r}")
-        if self.rider_power_W is not None and not (math.isfinite(self.rider_power_W) and abs(self.rider_power_W) <= 500):
-            raise ValueError(f"task {self.name!r}: 'rider_power_W' must be in [-500, 500] W, got {self.rider_power_W!r}")
+        where = f"task {self.name!r}:"
+        check_number(self.duration, f"{where} 'duration'", 0, low_open=True, unit="s")
+        check_number(self.cadence_rpm, f"{where} 'cadence_rpm'", 0, 120, unit="RPM")
+        check_number(self.ramp_time, f"{where} 'ramp_time'", 0, unit="s")
+        check_number(self.fes_start, f"{where} 'fes_start'", 0, unit="s")
+        if self.rider_power_W is not None:
+            check_number(self.rider_power_W, f"{where} 'rider_power_W'", -500, 500, unit="W")
         if self.interaction_torque is not None:
-            if not (math.isfinite(self.interaction_torque) and abs(self.interaction_torque) <= 50):
-                raise ValueError(f"task {self.name!r}: 'interaction_torque' must be in [-50, 50] N m, "
-                                 f"got {self.interaction_torque!r}")
+            check_number(self.interaction_torque, f"{where} 'interaction_torque'", -50, 50, unit="N m")
             if self.admittance is None:
-                raise ValueError(f"task {self.name!r}: an 'interaction_torque' target needs 'admittance' parameters")
+                raise ConfigError(f"{where} an 'interaction_torque' target needs 'admittance' parameters")
         if self.rider_power_W is not None and self.interaction_torque is not None:
-            raise ValueError(f"task {self.name!r}: give a rider power or an interaction torque target, not both")
+            raise ConfigError(f"{where} give a rider power or an interaction torque target, not both")
+        if self.admittance is not None and not isinstance(self.admittance, Admittance):
+            raise ConfigError(f"{where} 'admittance' must be an Admittance or a mapping {{M_d, B_d, K_d}}, "
+                              f"got {self.admittance!r}")
+        window = self.ss_window
+        if not (isinstance(window, (tuple, list)) and len(window) == 2
+                and all(isinstance(v, Real) and not isinstance(v, (bool, np.bool_)) for v in window)
+                and 0 <= window[0] <= window[1]):
+            raise ConfigError(f"{where} 'ss_window' must be (start, end) s with 0 <= start <= end "
+                              f"(end may be inf), got {window!r}")
+        object.__setattr__(self, "ss_window", tuple(window))  # frozen; a list from YAML becomes the tuple
         check_bool(self.spin_up, f"task {self.name!r}: 'spin_up'")
 
     @property
@@ -242,13 +248,20 @@ def make_cycle_task(task: CycleTaskLike, duration: float | None = None) -> Cycle
         if isinstance(adm, Mapping):
             try:
                 fields["admittance"] = Admittance(**adm)
+            except ConfigError:
+                raise
             except TypeError as exc:
                 raise ValueError(f"task: 'admittance' must be {{M_d, B_d, K_d}}: {exc}") from exc
         if "ss_window" in fields:
-            fields["ss_window"] = tuple(float(v) for v in fields["ss_window"])
+            window = fields["ss_window"]
+            if not isinstance(window, (list, tuple)) or len(window) != 2:
+                raise ConfigError(f"task: 'ss_window' must be [start, end] in s, got {window!r}")
+            fields["ss_window"] = tuple(window)
         try:
             base = CycleTask(**fields)
-        except TypeError as exc:
+        except ConfigError:
+            raise
+        except TypeError as exc:  # an unexpected keyword from Python itself
             raise ValueError(f"task: {exc}") from exc
     else:
         raise ValueError(f"cycling task must be a name, a CycleTask or a mapping, got {type(task).__name__}")
