@@ -37,6 +37,7 @@ import yaml
 from baselines.base import Policy
 from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
+from fes_gym.evaluation.config_paths import find_shipped
 
 from .allocation_base import make_allocator
 from .config import TrainConfig, algo_class, algorithms
@@ -48,7 +49,8 @@ class TrainedPolicy(Policy):
 
     Args:
         path: the output folder (its ``model.zip``) or a model file in it (``best_model.zip``, or a
-            checkpoint in ``checkpoints/``); the normalization file is the model's companion
+            checkpoint in ``checkpoints/``); a relative path missing in the working directory is
+            looked up among the shipped files (``models/...``, :func:`~fes_gym.evaluation.config_paths.find_shipped`); the normalization file is the model's companion
             (:func:`agents.train.companion_files`) and ``config.yaml`` is looked up next to the
             model, then one folder up.
         algo: expected algorithm (``"ppo"``, ``"sac"`` ...); checked against the config.
@@ -60,6 +62,8 @@ class TrainedPolicy(Policy):
 
     def __init__(self, path: str | Path, algo: str | None = None, device: str = "cpu") -> None:
         path = Path(path)
+        if not path.exists():  # a shipped model (models/...) given from another folder
+            path = find_shipped(path, directory=True) or find_shipped(path) or path
         model_path = path / MODEL_FILE if path.is_dir() else path
         if not model_path.is_file():
             raise ConfigError(f"trained policy: no model file {model_path} (give a training output folder "

@@ -218,3 +218,13 @@ def test_reproduce_rewrites_the_checkout_report_only_from_the_checkout_root(tmp_
     monkeypatch.chdir(checkout)
     result = reproduce.run_reproduction(progress=False, plots=False)
     assert (checkout / "REPRODUCTION.md").read_text() == (checkout / "results/reproduce/REPRODUCTION.md").read_text()
+
+
+def test_a_policy_spec_names_a_shipped_model_from_another_folder(tmp_path, monkeypatch):
+    from agents.policy import TrainedPolicy
+
+    monkeypatch.chdir(tmp_path)
+    policy = TrainedPolicy("models/ppo_knee_hybrid_allocation")
+    assert policy.path == REPO / "models" / "ppo_knee_hybrid_allocation" / "model.zip"
+    with pytest.raises(ConfigError, match="no model file models/nope"):
+        TrainedPolicy("models/nope")
