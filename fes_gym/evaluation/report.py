@@ -1,4 +1,5 @@
-"""``summary.md``: mean +/- std over seeds per policy x subject x task for the headline metrics."""
+"""``summary.md``: mean +/- std over seeds per policy x subject x task for the headline metrics, and,
+where a sweep runs a policy on several subjects, the median and range over those subjects."""
 
 from __future__ import annotations
 
@@ -26,6 +27,10 @@ def format_value(x: float) -> str:
     return f"{x:#.3g}" if ax < 1 else f"{x:.2f}"
 
 
+def _numbers(values: Sequence[Any]) -> list[float]:
+    return [float(v) for v in values if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)]
+
+
 def aggregate(values: Sequence[Any]) -> str:
     """``mean +/- std`` of the numeric values (sample std, ddof = 1); booleans as ``k/n`` true.
 
@@ -34,7 +39,7 @@ def aggregate(values: Sequence[Any]) -> str:
     n = len(values)
     if values and all(isinstance(v, bool) for v in values):
         return f"{sum(values)}/{n}"
-    nums = [float(v) for v in values if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)]
+    nums = _numbers(values)
     if not nums:
         return "-"
     text = format_value(float(np.mean(nums)))
@@ -79,6 +84,56 @@ def summary_table(records: Sequence[Mapping[str, Any]], metric_names: Sequence[s
     return lines
 
 
+def population_aggregate(per_subject: Sequence[Sequence[Any]]) -> str:
+    """``median [min, max]`` over subjects of each subject's mean over seeds; booleans as ``k/n`` true.
+
+    ``per_subject`` holds one list of seed values per subject. Which end of the range is the worst
+    depends on the metric (the largest error, the lowest fatigue state), so both are shown.
+    ``-`` if no subject has a value; ``(m/n)`` appended when only ``m`` of the ``n`` subjects have one.
+    """
+    flat = [v for values in per_subject for v in values]
+    if flat and all(isinstance(v, bool) for v in flat):
+        return f"{sum(flat)}/{len(flat)}"
+    means = [float(np.mean(nums)) for nums in map(_numbers, per_subject) if nums]
+    if not means:
+        return "-"
+    text = f"{format_value(float(np.median(means)))} [{format_value(min(means))}, {format_value(max(means))}]"
+    if len(means) < len(per_subject):
+        text += f" ({len(means)}/{len(per_subject)})"
+    return text
+
+
+def population_table(records: Sequence[Mapping[str, Any]], metric_names: Sequence[str]) -> list[str]:
+    """Markdown lines: per task, one row per sweep x env x model subject x policy run on >= 2 subjects.
+
+    Each cell is :func:`population_aggregate` over the row's subjects (each subject first averaged
+    over its seeds). A model subject ``same`` is each plant's own subject. Empty if no policy of a
+    sweep ran on more than one subject.
+    """
+    groups: dict[tuple, dict[str, list[Mapping[str, Any]]]] = defaultdict(lambda: defaultdict(list))
+    for rec in records:
+        spec = rec["spec"]
+        key = (rec["task"], spec["sweep"], spec["env"], rec.get("model_subject") or "", spec["policy"]["label"])
+        groups[key][rec["subject"]].append(rec)
+    groups = {k: v for k, v in groups.items() if len(v) > 1}
+    lines: list[str] = []
+    for task in dict.fromkeys(k[0] for k in groups):
+        keys = [k for k in groups if k[0] == task]
+        columns = [m for m in metric_names
+                   if any(m in r["metrics"] for k in keys for recs in groups[k].values() for r in recs)]
+        header = ["sweep", "env", "model subject", "policy", "subjects"] + columns
+        lines += [f"### {task}", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        for key in keys:
+            by_subject = groups[key]
+            _, sweep, env, model, label = key
+            cells = [sweep, env.split("/")[-1], model or "same", label, str(len(by_subject))]
+            cells += [population_aggregate([[r["metrics"].get(m) for r in recs] for recs in by_subject.values()])
+                      for m in columns]
+            lines.append("| " + " | ".join(cells) + " |")
+        lines.append("")
+    return lines
+
+
 def write_summary(out_dir: Path, config: Any, result: Any, figures: Sequence[Path],
                   conventions: Mapping[str, str]) -> Path:
     """Write ``summary.md`` for an experiment result; returns its path."""
@@ -96,6 +151,11 @@ def write_summary(out_dir: Path, config: Any, result: Any, figures: Sequence[Pat
         lines += ["## Results", "", "Mean ± std over seeds (`-`: does not apply, e.g. no solve times for a "
                   "non-optimizing controller; `(m/n)`: only m of n seeds have a value).", ""]
         lines += summary_table(result.records, config.summary_metrics)
+        population = population_table(result.records, config.summary_metrics)
+        if population:
+            lines += ["## Population", "", "Per policy run on several subjects in one sweep: median [min, max] over "
+                      "the subjects of each subject's mean over seeds (`(m/n)`: only m of n subjects have a "
+                      "value).", ""] + population
     terminated = [r for r in result.records if r["metrics"].get("terminated")]
     if terminated:
         lines += ["## Terminated runs", ""]

@@ -1,0 +1,50 @@
+"""summary.md's population table: median and range over the subjects a sweep ran a policy on."""
+
+from __future__ import annotations
+
+import pytest
+
+from fes_gym.evaluation import evaluate
+from fes_gym.evaluation.report import population_aggregate, population_table
+
+
+def record(subject, value, *, seed=0, model="", sweep="s", label="pd", task="ch4_step", done=False):
+    return {"spec": {"sweep": sweep, "env": "fes_gym/KneeFES-v0", "policy": {"label": label}, "seed": seed},
+            "task": task, "subject": subject, "model_subject": model,
+            "metrics": {"ss_rmse_deg": value, "terminated": done}}
+
+
+def test_aggregate_is_the_median_and_range_of_the_subject_means():
+    # subject means 2, 4, 9: median 4, min 2, max 9 (seed means first, then the population)
+    assert population_aggregate([[1.0, 3.0], [4.0], [9.0]]) == "4.00 [2.00, 9.00]"
+    assert population_aggregate([[1.0], [2.0], [3.0], [10.0]]) == "2.50 [1.00, 10.00]"  # even count
+    assert population_aggregate([[1.0], [None], [3.0]]) == "2.00 [1.00, 3.00] (2/3)"
+    assert population_aggregate([[None], [float("nan")]]) == "-"
+    assert population_aggregate([[True], [False, True]]) == "2/3"
+
+
+def test_table_has_one_row_per_policy_and_model_over_the_subjects():
+    recs = [record(f"heldout/P-0{i}", float(i), model="kirsch2016/P1") for i in range(1, 6)]
+    recs += [record(f"heldout/P-0{i}", 0.1 * i) for i in range(1, 6)]
+    recs += [record("kirsch2016/P2", 7.0, sweep="single")]  # one subject: no population row
+    lines = population_table(recs, ["ss_rmse_deg", "terminated"])
+    assert lines[0] == "### ch4_step"
+    assert "| sweep | env | model subject | policy | subjects | ss_rmse_deg | terminated |" in lines
+    assert "| s | KneeFES-v0 | kirsch2016/P1 | pd | 5 | 3.00 [1.00, 5.00] | 0/5 |" in lines
+    assert "| s | KneeFES-v0 | same | pd | 5 | 0.300 [0.100, 0.500] | 0/5 |" in lines
+    assert not any("| single |" in line for line in lines)
+
+
+def test_no_table_without_a_population():
+    assert population_table([record("kirsch2016/P1", 1.0), record("kirsch2016/P1", 2.0, seed=1)],
+                            ["ss_rmse_deg"]) == []
+
+
+@pytest.mark.parametrize("subjects, present", [(["kirsch2016/P1", "kirsch2016/P2"], True), (["kirsch2016/P1"], False)])
+def test_summary_has_a_population_section_when_a_sweep_has_several_subjects(tmp_path, subjects, present):
+    evaluate("fes_gym/KneeFES-v0", ["zero"], tmp_path, subjects=subjects, tasks="ch4_step",
+             env_kwargs={"duration": 0.5}, ss_window=[0.2, 0.5], progress=False, log=lambda msg: None)
+    summary = (tmp_path / "summary.md").read_text()
+    assert ("## Population" in summary) is present
+    if present:
+        assert "| zero | 2 |" in summary
