@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from fes_gym.evaluation import evaluate
@@ -48,3 +50,27 @@ def test_summary_has_a_population_section_when_a_sweep_has_several_subjects(tmp_
     assert ("## Population" in summary) is present
     if present:
         assert "| zero | 2 |" in summary
+
+
+def test_population_config_plans_every_controller_on_its_population():
+    import gymnasium as gym
+
+    from fes_gym.evaluation import load_config, plan
+
+    cfg = load_config(Path(__file__).resolve().parents[1] / "configs" / "population.yaml")
+    p = plan(cfg, log=lambda msg: None)
+    assert not p.skipped
+    runs = {(r.sweep, r.policy.name, r.subject_id, r.model_subject_id) for r in p.runs}
+    p_like = [f"heldout/P-{i:02d}" for i in range(1, 9)]
+    sci_like = [f"heldout/SCI-{i:02d}" for i in range(1, 9)]
+    for subject in p_like:
+        assert ("nmpc_p_population", "nmpc", subject, "kirsch2016/P1") in runs
+    for subject in sci_like:
+        assert ("dca_sci_population", "dca", subject, "kirsch2016/SCI") in runs
+        assert ("dca_sci_population", "dca", subject, None) in runs  # the exact model (same) beside it
+    assert ("switching_p1_model_on_p2", "switching_stsmc", "kirsch2016/P2", "kirsch2016/P1") in runs
+    assert ("nmpc_p3_model_on_p1", "nmpc", "kirsch2016/P1", "kirsch2016/P3") in runs
+    assert len(p.runs) == 38
+    for r in p.runs:  # every planned plant integrates (the env refuses an RK4 step beyond its stability limit)
+        if r.sweep == "nmpc_p_population":
+            gym.make(r.env_id, subject=r.subject, task=r.task, **r.env_kwargs).close()
