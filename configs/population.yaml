@@ -4,7 +4,8 @@
 #      (or fes-gym benchmark --config configs/population.yaml); summary.md's "Population" table gives
 #      the median and range over each sweep's subjects.
 # * NMPC, nominal kirsch2016/P1 model, ch. 4 step, over heldout/P-01..08 (P-like legs drawn around
-#   P1-P3, scripts/make_heldout_subjects.py); the exact model (same) as the reference row;
+#   P1-P3, scripts/make_heldout_subjects.py), with the env's defaults (the plant fatigues, ch. 4's
+#   model does not) and without plant fatigue; the exact model (same) as the reference row;
 # * DCA, nominal kirsch2016/SCI model, ch. 6 step, over heldout/SCI-01..08, and the exact model
 #   (same) for the "within 1 deg of exact, no worse final fatigue" comparison;
 # * switching STSMC with a P1 model on the P2 plant, ch. 5 sinusoid; NMPC with a P3 model on the P1
@@ -32,6 +33,15 @@ sweeps:
     # heldout/P-04's flexion wall (fastest mode 1.57e3 1/s at 115 deg) needs an RK4 step <= 1.8 ms:
     # the env refuses the default 2 substeps of 10 ms for it; 6 for every subject of the sweep.
     env_kwargs: {substeps: 6}
+
+  - name: nmpc_p_population_no_fatigue  # as REPRODUCTION.md's ch. 4 `exact` sweep: the plant does not fatigue
+    envs: fes_gym/KneeFES-v0
+    subjects: [heldout/P-01, heldout/P-02, heldout/P-03, heldout/P-04,
+               heldout/P-05, heldout/P-06, heldout/P-07, heldout/P-08]
+    tasks: ch4_step
+    model_subjects: [kirsch2016/P1, same]
+    policies: [{name: nmpc, label: NMPC}]
+    env_kwargs: {substeps: 6, fatigue: false}
 
   - name: dca_sci_population
     envs: fes_gym/KneeHybrid-v0

@@ -1,4 +1,5 @@
-"""summary.md's population table: median and range over the subjects a sweep ran a policy on."""
+"""summary.md's population table and figure (median and range over the subjects a sweep ran a policy on);
+the population benchmark config."""
 
 from __future__ import annotations
 
@@ -48,8 +49,11 @@ def test_summary_has_a_population_section_when_a_sweep_has_several_subjects(tmp_
              env_kwargs={"duration": 0.5}, ss_window=[0.2, 0.5], progress=False, log=lambda msg: None)
     summary = (tmp_path / "summary.md").read_text()
     assert ("## Population" in summary) is present
+    figure = tmp_path / "plots" / "population__ch4_step.png"
+    assert figure.is_file() is present
     if present:
         assert "| zero | 2 |" in summary
+        assert "plots/population__ch4_step.png" in summary and figure.stat().st_size > 5_000
 
 
 def test_population_config_plans_every_controller_on_its_population():
@@ -70,7 +74,7 @@ def test_population_config_plans_every_controller_on_its_population():
         assert ("dca_sci_population", "dca", subject, None) in runs  # the exact model (same) beside it
     assert ("switching_p1_model_on_p2", "switching_stsmc", "kirsch2016/P2", "kirsch2016/P1") in runs
     assert ("nmpc_p3_model_on_p1", "nmpc", "kirsch2016/P1", "kirsch2016/P3") in runs
-    assert len(p.runs) == 38
+    assert len(p.runs) == 54
     for r in p.runs:  # every planned plant integrates (the env refuses an RK4 step beyond its stability limit)
-        if r.sweep == "nmpc_p_population":
+        if r.sweep.startswith("nmpc_p_population"):
             gym.make(r.env_id, subject=r.subject, task=r.task, **r.env_kwargs).close()

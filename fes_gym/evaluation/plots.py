@@ -1,4 +1,5 @@
-"""PNG figures comparing the policies: one figure per plant x subject x task.
+"""PNG figures comparing the policies: one figure per plant x subject x task, and one per task of the
+distribution over subjects where a sweep ran a policy on several (:func:`plot_populations`).
 
 Each plant record's ``plots`` entry draws its figures (:mod:`.knee_plots`, :mod:`.cycle_plots`):
 ``plot(path, task, subject, records, trajectories) -> path``. Each line is the lowest seed of one
@@ -12,6 +13,8 @@ from collections import defaultdict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from ..registry import load_entry, plant_of_env
 from . import results as rs
@@ -86,4 +89,38 @@ def plot_experiment(out_dir: Path, records: Sequence[Mapping[str, Any]]) -> list
         trajs = [rs.load_trajectory(out_dir / "runs" / r["run_id"]) for r in recs]
         name = f"{rs.slug(task)}__{rs.slug(subject)}.png"
         paths.append(load_entry(entry)(out_dir / "plots" / name, task, subject, recs, trajs))
+    return paths
+
+
+def plot_populations(out_dir: Path, records: Sequence[Mapping[str, Any]], metric: str) -> list[Path]:
+    """Per task with a population (:func:`.report.population_groups`): ``metric`` of each subject (its
+    seed mean, one dot) and the median (a bar) per sweep x model subject x policy, to
+    ``out_dir/plots/population__<task>.png``; the paths."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from .report import population_groups, subject_means
+
+    groups = population_groups(records)
+    paths = []
+    for task in dict.fromkeys(k[0] for k in groups):
+        rows = [(f"{label}, model {model or 'same'} ({sweep})", subject_means(by_subject, metric))
+                for (t, sweep, _env, model, label), by_subject in groups.items() if t == task]
+        rows = [(name, means) for name, means in rows if means]
+        if not rows:
+            continue
+        fig = Figure(figsize=(8, 0.5 * len(rows) + 1.4), layout="constrained")
+        FigureCanvasAgg(fig)
+        ax = fig.subplots()
+        for y, (_name, means) in enumerate(rows):
+            values = sorted(means.values())
+            ax.plot(values, [y] * len(values), "o", color="C0", alpha=0.7)
+            median = float(np.median(values))
+            ax.plot([median, median], [y - 0.3, y + 0.3], color="C3", lw=2)
+        ax.set_yticks(range(len(rows)), [name for name, _ in rows], fontsize=8)
+        ax.invert_yaxis()
+        ax.set_xlabel(f"{metric} (one dot per subject, bar: median)")
+        ax.grid(True, axis="x", alpha=0.3)
+        fig.suptitle(f"{task}: distribution over subjects")
+        paths.append(save_figure(fig, Path(out_dir) / "plots" / f"population__{rs.slug(task)}.png"))
     return paths

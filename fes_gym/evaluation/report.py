@@ -103,6 +103,31 @@ def population_aggregate(per_subject: Sequence[Sequence[Any]]) -> str:
     return text
 
 
+PopulationKey = tuple[str, str, str, str, str]
+"""``(task, sweep, env, model subject or "", policy label)``."""
+
+
+def population_groups(records: Sequence[Mapping[str, Any]]
+                      ) -> dict[PopulationKey, dict[str, list[Mapping[str, Any]]]]:
+    """Key -> subject -> its records (seeds), for the keys whose runs cover at least two subjects."""
+    groups: dict[PopulationKey, dict[str, list[Mapping[str, Any]]]] = defaultdict(lambda: defaultdict(list))
+    for rec in records:
+        spec = rec["spec"]
+        key = (rec["task"], spec["sweep"], spec["env"], rec.get("model_subject") or "", spec["policy"]["label"])
+        groups[key][rec["subject"]].append(rec)
+    return {k: dict(v) for k, v in groups.items() if len(v) > 1}
+
+
+def subject_means(by_subject: Mapping[str, Sequence[Mapping[str, Any]]], metric: str) -> dict[str, float]:
+    """Subject -> the mean over its seeds of ``metric`` (subjects without a finite value left out)."""
+    means = {}
+    for subject, recs in by_subject.items():
+        nums = _numbers([r["metrics"].get(metric) for r in recs])
+        if nums:
+            means[subject] = float(np.mean(nums))
+    return means
+
+
 def population_table(records: Sequence[Mapping[str, Any]], metric_names: Sequence[str]) -> list[str]:
     """Markdown lines: per task, one row per sweep x env x model subject x policy run on >= 2 subjects.
 
@@ -110,12 +135,7 @@ def population_table(records: Sequence[Mapping[str, Any]], metric_names: Sequenc
     over its seeds). A model subject ``same`` is each plant's own subject. Empty if no policy of a
     sweep ran on more than one subject.
     """
-    groups: dict[tuple, dict[str, list[Mapping[str, Any]]]] = defaultdict(lambda: defaultdict(list))
-    for rec in records:
-        spec = rec["spec"]
-        key = (rec["task"], spec["sweep"], spec["env"], rec.get("model_subject") or "", spec["policy"]["label"])
-        groups[key][rec["subject"]].append(rec)
-    groups = {k: v for k, v in groups.items() if len(v) > 1}
+    groups = population_groups(records)
     lines: list[str] = []
     for task in dict.fromkeys(k[0] for k in groups):
         keys = [k for k in groups if k[0] == task]

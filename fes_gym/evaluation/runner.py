@@ -531,9 +531,11 @@ def _write_outputs(result: ExperimentResult, plots: bool) -> None:
     result.files = {"results_json": out / "results.json", "results_csv": out / "results.csv"}
     figures: list[Path] = []
     if plots and result.records:
-        from .plots import plot_experiment
+        from .plots import plot_experiment, plot_populations
 
         figures = plot_experiment(out, result.records)
+        if config.summary_metrics:
+            figures += plot_populations(out, result.records, config.summary_metrics[0])
     result.files["plots"] = figures
     result.files["summary"] = write_summary(out, config, result, figures, conventions(config))
 
