@@ -33,16 +33,21 @@ def check_timing_and_reward(duration: Any, dt: Any, dt_max: float, substeps: Any
     return duration, dt, substeps, weights
 
 
-def resolve_subject(subject: Any) -> tuple[Callable[[Any], Any] | None, Subject | None]:
+def resolve_subject(subject: Any, plant: str, examples: str = "") -> tuple[Callable[[Any], Any] | None, Subject | None]:
     """``(sampler, fixed_subject)`` of an env's ``subject`` kwarg: a callable ``rng -> subject``
     (drawn per episode, e.g. a :class:`~fes_gym.subjects.SubjectSampler`) or anything
-    :func:`~fes_gym.subjects.load_subject` reads (an id, a path, a mapping, a Subject)."""
+    :func:`~fes_gym.subjects.load_subject` reads (an id, a path, a mapping, a Subject), which must
+    be a subject of ``plant`` (``examples`` names some in the message)."""
     if callable(subject) and not isinstance(subject, (str, Subject)):
         return subject, None
     try:
-        return None, load_subject(subject)
+        fixed = load_subject(subject)
     except ValueError as exc:
         raise ConfigError(f"subject: {exc}") from exc
+    if fixed.plant != plant:
+        raise ConfigError(f"subject: {fixed.id!r} is a {fixed.plant!r} subject; the {plant} needs plant "
+                          f"{plant!r}{f' (e.g. {examples})' if examples else ''}")
+    return None, fixed
 
 
 def subjects_to_check(fixed_subject: Subject | None, sampler: Any, plant: str) -> list[Subject]:

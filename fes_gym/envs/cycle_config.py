@@ -74,10 +74,7 @@ class CycleConfig:
     def __post_init__(self) -> None:
         if self.task is None:
             self.task = "split_admittance" if self.split else "cycle_cadence"
-        self.sampler, self.fixed_subject = resolve_subject(self.subject)
-        if self.fixed_subject is not None and self.fixed_subject.plant != "cycle":
-            raise ConfigError(f"subject: {self.fixed_subject.id!r} is a {self.fixed_subject.plant!r} subject; "
-                              "the cycle needs plant 'cycle' (e.g. 'cousin2019/AB', 'cousin2019/SCI')")
+        self.sampler, self.fixed_subject = resolve_subject(self.subject, "cycle", "'cousin2019/AB', 'cousin2019/SCI'")
         self.duration, self.dt, self.substeps, self.weights = check_timing_and_reward(
             self.duration, self.dt, 0.05, self.substeps, self.observe, self.reward_weights, REWARD_TERMS,
             DEFAULT_REWARD_WEIGHTS)

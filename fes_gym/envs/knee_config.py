@@ -68,7 +68,7 @@ class KneeConfig:
             self.subject = "kirsch2016/SCI" if self.hybrid else "kirsch2016/P1"
         if self.task is None:
             self.task = "ch6_step" if self.hybrid else "ch4_step"
-        self.sampler, self.fixed_subject = resolve_subject(self.subject)
+        self.sampler, self.fixed_subject = resolve_subject(self.subject, "knee", "'kirsch2016/P1', 'kirsch2016/SCI'")
         self.duration, self.dt, self.substeps, self.weights = check_timing_and_reward(
             self.duration, self.dt, 0.1, self.substeps, self.observe, self.reward_weights, REWARD_TERMS,
             DEFAULT_REWARD_WEIGHTS)
@@ -94,10 +94,6 @@ class KneeConfig:
         self.i_max = check_number(self.i_max, "i_max", 0.0, low_open=True, unit="A")
         self.K_m = check_number(self.K_m, "K_m", 0.0, low_open=True, unit="N m/A")
         self.motor_resistance = check_number(self.motor_resistance, "motor_resistance", 0.0, unit="ohm")
-        if self.fixed_subject is not None:
-            if self.fixed_subject.plant != "knee":
-                raise ConfigError(f"subject: {self.fixed_subject.id!r} is a {self.fixed_subject.plant!r} subject; "
-                                  "the knee needs plant 'knee' (e.g. 'kirsch2016/P1', 'kirsch2016/SCI')")
         for subject in subjects_to_check(self.fixed_subject, self.sampler, "knee"):
             self.check_integration(self.plant_for(subject))
 

@@ -58,7 +58,7 @@ class ElbowConfig:
     fixed_subject: Subject | None = field(init=False, default=None)
 
     def __post_init__(self) -> None:
-        self.sampler, self.fixed_subject = resolve_subject(self.subject)
+        self.sampler, self.fixed_subject = resolve_subject(self.subject, "elbow")
         self.duration, self.dt, self.substeps, self.weights = check_timing_and_reward(
             self.duration, self.dt, 0.05, self.substeps, self.observe, self.reward_weights, REWARD_TERMS,
             DEFAULT_REWARD_WEIGHTS)
