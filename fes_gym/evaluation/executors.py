@@ -125,8 +125,12 @@ def _check_reachable(address: str | None) -> None:
     try:
         socket.create_connection((host, int(port)), timeout=5.0).close()
     except OSError as exc:
-        raise ConfigError(f"--address: no Ray cluster at {address!r} ({exc}); start one with `ray start --head` "
-                          "or leave --address out for a local one") from exc
+        raise _no_cluster(address, exc) from exc
+
+
+def _no_cluster(address: str | None, exc: BaseException) -> ConfigError:
+    return ConfigError(f"--address: no Ray cluster at {address!r} ({exc}); start one with `ray start --head` "
+                       "or leave --address out for a local one")
 
 
 class RayExecutor(Executor):
@@ -154,8 +158,7 @@ class RayExecutor(Executor):
             try:
                 ray.init(address=self.address, logging_level=logging.WARNING, include_dashboard=False)
             except ConnectionError as exc:
-                raise ConfigError(f"--address: no Ray cluster at {self.address!r} ({exc}); start one with "
-                                  "`ray start --head` or leave --address out for a local one") from exc
+                raise _no_cluster(self.address, exc) from exc
             self._started = True
         return ray
 
