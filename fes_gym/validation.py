@@ -79,6 +79,19 @@ def check_numbers(value: Any, name: str, ndims: tuple[int, ...] = (0, 1)) -> np.
     return a
 
 
+def check_window(value: Any, name: str, unit: str = "s") -> tuple[float, float]:
+    """``value`` as ``(start, end)`` floats with ``0 <= start <= end``, ``start`` finite and ``end``
+    possibly ``inf`` (a window to the end of the episode); else ``ConfigError`` naming ``name``."""
+    where = f"{name} must be (start, end) {unit} with 0 <= start <= end (end may be inf)"
+    if (not isinstance(value, (tuple, list, np.ndarray)) or len(value) != 2
+            or any(_is_bool(v) or not isinstance(v, Real) for v in value)):
+        raise ConfigError(f"{where}, got {value!r}")
+    start, end = float(value[0]), float(value[1])
+    if not (math.isfinite(start) and 0.0 <= start <= end):  # also refuses a NaN end
+        raise ConfigError(f"{where}, got {value!r}")
+    return start, end
+
+
 def check_bool(value: Any, name: str) -> bool:
     """``value`` as a bool (Python or numpy bool only: ``"false"`` and ``0`` are refused)."""
     if not _is_bool(value):

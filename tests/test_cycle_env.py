@@ -147,7 +147,7 @@ def test_bad_config_raises_naming_the_field(kwargs, field):
     ({"ramp_time": True}, r"'ramp_time' must be a number in \[0, inf\) s, got True \(bool\)"),
     ({"fes_start": float("nan")}, r"'fes_start' must be a number"),
     ({"rider_power_W": 600.0}, r"'rider_power_W' must be a number in \[-500, 500\] W"),
-    ({"ss_window": "a"}, r"'ss_window' must be \[start, end\]"),
+    ({"ss_window": "a"}, r"'ss_window' must be \(start, end\) s with 0 <= start <= end"),
     ({"ss_window": [5.0, "b"]}, r"'ss_window' must be \(start, end\) s with 0 <= start <= end"),
     ({"ss_window": [5.0, 2.0]}, r"'ss_window' must be \(start, end\) s with 0 <= start <= end"),
     ({"spin_up": "yes"}, r"'spin_up' must be True or False, got 'yes'"),

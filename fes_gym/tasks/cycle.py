@@ -31,14 +31,13 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from numbers import Real
 from typing import Any
 
 import numpy as np
 
 from ..errors import ConfigError
 from ..units import RAD_S_PER_RPM
-from ..validation import check_bool, check_number
+from ..validation import check_bool, check_number, check_window
 
 # Spin-up controller gains (K_q in A/rad, K_v in A s/rad), assumed: with b_e = 0.93 N m/A and one
 # leg on a 0.2 kg m^2 crank (spec sec. 11, 13) the loop is overdamped (natural frequency ~17 rad/s,
@@ -125,13 +124,8 @@ class CycleTask:
         if self.admittance is not None and not isinstance(self.admittance, Admittance):
             raise ConfigError(f"{where} 'admittance' must be an Admittance or a mapping {{M_d, B_d, K_d}}, "
                               f"got {self.admittance!r}")
-        window = self.ss_window
-        if not (isinstance(window, (tuple, list)) and len(window) == 2
-                and all(isinstance(v, Real) and not isinstance(v, (bool, np.bool_)) for v in window)
-                and 0 <= window[0] <= window[1]):
-            raise ConfigError(f"{where} 'ss_window' must be (start, end) s with 0 <= start <= end "
-                              f"(end may be inf), got {window!r}")
-        object.__setattr__(self, "ss_window", tuple(window))  # frozen; a list from YAML becomes the tuple
+        # frozen: set the checked floats (a list from YAML becomes the tuple)
+        object.__setattr__(self, "ss_window", check_window(self.ss_window, f"{where} 'ss_window'"))
         check_bool(self.spin_up, f"task {self.name!r}: 'spin_up'")
 
     @property
@@ -252,11 +246,6 @@ def make_cycle_task(task: CycleTaskLike, duration: float | None = None) -> Cycle
                 raise
             except TypeError as exc:
                 raise ValueError(f"task: 'admittance' must be {{M_d, B_d, K_d}}: {exc}") from exc
-        if "ss_window" in fields:
-            window = fields["ss_window"]
-            if not isinstance(window, (list, tuple)) or len(window) != 2:
-                raise ConfigError(f"task: 'ss_window' must be [start, end] in s, got {window!r}")
-            fields["ss_window"] = tuple(window)
         try:
             base = CycleTask(**fields)
         except ConfigError:

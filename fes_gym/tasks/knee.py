@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from ..units import RAD_PER_DEG
-from ..validation import check_number
+from ..validation import check_number, check_window
 from .references import FunctionReference, Number, Reference, Setpoints, Sinusoid, reference_from_mapping
 
 
@@ -176,16 +176,9 @@ def _task_from_mapping(task: Mapping[str, Any], duration: float | None) -> Task:
             load = AddedLoad(**load)
         except TypeError as exc:
             raise ValueError(f"task 'added_load' must be {{mass (kg), distance (m)}}: {exc}") from exc
-    window = task.get("ss_window", (0.0, math.inf))
-    try:
-        lo, hi = window
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"task 'ss_window' must be (start, end) in s, got {window!r}") from exc
-    lo = check_number(lo, "task 'ss_window' start", 0.0, unit="s")
-    if not (isinstance(hi, float) and hi == math.inf):
-        hi = check_number(hi, "task 'ss_window' end", lo, unit="s")
+    window = check_window(task.get("ss_window", (0.0, math.inf)), "task 'ss_window'")
     return Task(name=str(task.get("name", "custom")), reference=ref, duration=dur, impulses=impulses,
-                added_load=load or None, ss_window=(lo, hi), notes=str(task.get("notes", "")))
+                added_load=load or None, ss_window=window, notes=str(task.get("notes", "")))
 
 
 def _check_reference(task: Task) -> None:
