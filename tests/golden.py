@@ -1,6 +1,7 @@
 """Golden trajectories: fingerprints of every registered env's behaviour, recorded before refactors.
 
-``python tests/golden.py`` (re)writes ``tests/data/golden.json``; ``tests/test_golden.py``
+``python tests/golden.py`` (re)writes ``tests/data/golden.json`` (``--new``: records only the cases
+the file lacks, e.g. a new env's, and keeps every recorded one as it is); ``tests/test_golden.py``
 replays every case and asserts the same fingerprint bit for bit. A case is a short run of one env
 id with one subject and one seed: random actions through the single env, random actions through
 the native vector env (three sub-envs, crossing NEXT_STEP autoresets), one paper controller
@@ -163,8 +164,13 @@ def cases() -> Iterator[tuple[str, Callable[[], dict[str, str]]]]:
 def main() -> None:
     import fes_gym  # noqa: F401  (registers the envs)
 
-    table = {}
+    only_new = sys.argv[1:] == ["--new"]
+    if sys.argv[1:] and not only_new:
+        raise SystemExit(f"usage: {sys.argv[0]} [--new]")
+    table = json.loads(GOLDEN_FILE.read_text()) if only_new else {}
     for name, run in cases():
+        if name in table:
+            continue
         table[name] = run()
         print(name, file=sys.stderr)
     GOLDEN_FILE.parent.mkdir(parents=True, exist_ok=True)
