@@ -2,13 +2,15 @@
 
 Measures, in one process and each after a warm-up (numba compiles on first use):
 
-* Gymnasium ``Pendulum-v1`` through ``gym.make`` (the single-env yardstick),
+* the Gymnasium yardsticks the plants name (``Pendulum-v1`` for the ODE plants, ``Hopper-v5``
+  for the MuJoCo plants) through ``gym.make``,
 * every id of ``fes_gym.registry.env_ids()`` through ``gym.make``,
 * Gymnasium's ``SyncVectorEnv`` of 8 of its envs (``vectorization_mode="sync"``),
-* its native vector env at 1024 sub-envs (numba backend; ``--numpy`` adds the numpy backend),
+* its native vector env at the plant's sub-env count (numba backend; ``--numpy`` adds numpy),
 
-and reports per id the ratios single / Pendulum (target >= 1) and native-1024 / sync-8 (target
->= 50), in env steps per second (step calls times sub-envs). Episodes are made long enough that
+and reports per id the ratios single / yardstick and native / sync-8 against the goals of its
+plant's record (``PlantRecord.speed_goals``: 1x Pendulum and 50x at 1024 sub-envs for the knee
+and cycle), in env steps per second (step calls times sub-envs). Episodes are made long enough that
 no truncation falls inside a measurement; terminations (random actions) reset as they come, so
 resets are part of the figure. Vector configurations run fewer step calls (``--steps`` / 4 for
 sync, / 20 for native) since each call does more work.
@@ -26,9 +28,13 @@ import gymnasium as gym
 import numpy as np
 
 import fes_gym
+from fes_gym.registry import SpeedGoals, plant_of_env
 
 WARMUP_STEPS = 200
-GOALS = {"single": 1.0, "vector": 50.0}  # single / Pendulum, native 1024 / sync 8
+
+
+def goals(env_id: str) -> SpeedGoals:
+    return plant_of_env(env_id).speed_goals
 
 
 class Case:
@@ -64,16 +70,18 @@ def run(steps: int, repeats: int, ids: list[str], numpy: bool) -> dict[str, floa
     Repeats go round-robin over the configurations, so that load from other processes hits all of
     them alike and the ratios stay meaningful on a shared machine.
     """
-    cases = [Case("Pendulum-v1 single", gym.make("Pendulum-v1"), steps)]
+    baselines = sorted({goals(env_id).baseline for env_id in ids})
+    cases = [Case(f"{name} single", gym.make(name), steps) for name in baselines]
     for env_id in ids:
+        n = goals(env_id).native_envs
         dt = gym.make(env_id).unwrapped.config.dt
         kw = dict(duration=(steps + WARMUP_STEPS + 1) * dt)  # no truncation inside a measurement
         cases.append(Case(f"{env_id} single", gym.make(env_id, **kw), steps))
         cases.append(Case(f"{env_id} sync 8", gym.make_vec(env_id, num_envs=8, vectorization_mode="sync", **kw),
                           max(steps // 4, 10)))
         for backend in ("numba", "numpy") if numpy else ("numba",):
-            venv = gym.make_vec(env_id, num_envs=1024, vectorization_mode="vector_entry_point", backend=backend, **kw)
-            cases.append(Case(f"{env_id} native 1024 ({backend})", venv, max(steps // 20, 10)))
+            venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", backend=backend, **kw)
+            cases.append(Case(f"{env_id} native {n} ({backend})", venv, max(steps // 20, 10)))
     best = {c.label: 0.0 for c in cases}
     for r in range(repeats):
         for c in cases:
@@ -89,15 +97,16 @@ def report(results: dict[str, float], ids: list[str]) -> bool:
     print("\n| configuration | env steps/s |\n|---|---:|")
     for label, sps in results.items():
         print(f"| {label} | {sps:,.0f} |")
-    print("\n| env | single / Pendulum-v1 (goal >= 1) | native 1024 / SyncVectorEnv 8 (goal >= 50) |\n|---|---:|---:|")
+    print("\n| env | single / yardstick | goal | native / SyncVectorEnv 8 | goal |\n|---|---:|---|---:|---|")
     ok = True
-    pendulum = results["Pendulum-v1 single"]
     for env_id in ids:
-        single = results[f"{env_id} single"] / pendulum
-        vector = results[f"{env_id} native 1024 (numba)"] / results[f"{env_id} sync 8"]
-        ok &= single >= GOALS["single"] and vector >= GOALS["vector"]
-        print(f"| {env_id} | {single:.2f} {'PASS' if single >= GOALS['single'] else 'MISS'} | "
-              f"{vector:.1f} {'PASS' if vector >= GOALS['vector'] else 'MISS'} |")
+        g = goals(env_id)
+        single = results[f"{env_id} single"] / results[f"{g.baseline} single"]
+        vector = results[f"{env_id} native {g.native_envs} (numba)"] / results[f"{env_id} sync 8"]
+        ok &= single >= g.single and vector >= g.vector
+        print(f"| {env_id} | {single:.2f} {'PASS' if single >= g.single else 'MISS'} | "
+              f">= {g.single:g} x {g.baseline} | {vector:.1f} {'PASS' if vector >= g.vector else 'MISS'} | "
+              f">= {g.vector:g} at {g.native_envs} |")
     return ok
 
 

@@ -45,6 +45,21 @@ class EnvVariant:
 
 
 @dataclass(frozen=True)
+class SpeedGoals:
+    """What ``benchmarks/env_speed.py`` holds a plant's envs to, in one process.
+
+    ``single``: single-env steps/s over the ``baseline`` Gymnasium env's (``Pendulum-v1`` for the
+    ODE plants, ``Hopper-v5`` for the MuJoCo plants); ``vector``: the native vector env at
+    ``native_envs`` sub-envs over Gymnasium's ``SyncVectorEnv`` of 8, in env steps per second.
+    """
+
+    baseline: str = "Pendulum-v1"
+    single: float = 1.0
+    native_envs: int = 1024
+    vector: float = 50.0
+
+
+@dataclass(frozen=True)
 class PlantRecord:
     """What a plant offers to the envs, the harness, the controllers and the agents.
 
@@ -74,6 +89,7 @@ class PlantRecord:
             :class:`~fes_gym.subjects.sampler.SubjectSpread` (how its subjects vary, for
             :class:`~fes_gym.subjects.SubjectSampler`); ``None`` if its subjects cannot be sampled.
         conventions: quantity -> unit/convention text, reported with results.
+        speed_goals: the env speed targets of ``benchmarks/env_speed.py``.
     """
 
     name: str
@@ -92,6 +108,7 @@ class PlantRecord:
     subject_spread: str | None = None
     subject_data: str | None = None
     conventions: Mapping[str, str] = field(default_factory=dict)
+    speed_goals: SpeedGoals = field(default_factory=SpeedGoals)
 
     def variant(self, env_id: str) -> EnvVariant:
         for v in self.variants:
