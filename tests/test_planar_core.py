@@ -171,3 +171,29 @@ def test_instabilities_count_mujocos_resets(tmp_path, monkeypatch):
     assert sim.instabilities == 0
     sim.step(np.array([1e300, 0.0, 0.0]))
     assert sim.instabilities == 1
+
+
+@pytest.mark.parametrize("make", [swing_leg, three_link, lambda: three_link("floating")])
+def test_compiled_kernels_match_the_casadi_twin(make):
+    from fes_gym.plants.planar import kernels
+
+    tree = make()
+    sym = SymbolicTree(tree)
+    table, sites, ws = kernels.tree_table(tree), kernels.site_table(tree), kernels.workspace(tree)
+    floating = tree.base == "floating"
+    rng = np.random.default_rng(3)
+    pos, vel, qdd = np.empty((len(tree.sites), 2)), np.empty((len(tree.sites), 2)), np.empty(tree.nq)
+    for _ in range(20):
+        q, qd = rng.uniform(-3, 3, tree.nq), rng.uniform(-5, 5, tree.nq)
+        tau = rng.uniform(-50, 50, tree.nq)
+        kernels.forward_dynamics(table, floating, tree.gravity_mps2, q, qd, tau, ws, qdd)
+        np.testing.assert_allclose(ws[2], np.array(sym.mass_matrix(q)), rtol=1e-10, atol=1e-10)
+        np.testing.assert_allclose(ws[3], np.array(sym.bias(q, qd)).ravel(), rtol=1e-10, atol=1e-9)
+        np.testing.assert_allclose(qdd, np.array(sym.forward_dynamics(q, qd, tau)).ravel(),
+                                   rtol=1e-9, atol=1e-8)
+        kernels.sites(table, sites, floating, q, qd, ws, pos, vel)
+        for k, site in enumerate(tree.sites):
+            np.testing.assert_allclose(pos[k], np.array(sym.site_position(site.name)(q)).ravel(),
+                                       atol=1e-12)
+            np.testing.assert_allclose(
+                vel[k], np.array(sym.site_velocity(site.name)(q, qd)).ravel(), atol=1e-11)
