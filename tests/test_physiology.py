@@ -132,8 +132,11 @@ def test_fatigue_rate_on_the_boundary_points_inwards():
 
 # --- torque families across backends -------------------------------------------------------------
 def _coefficients(form):
-    subject = load_subject("kirsch2016/P1" if form == "quadratic" else "kirsch2016/SCI-ch5")
-    return [subject.values.get(f"c{j}", 0.0) for j in range(6)]
+    subject = load_subject("kirsch2016/SCI-ch5" if form == "gaussian" else "kirsch2016/P1")
+    c = [subject.values.get(f"c{j}", 0.0) for j in range(6)]
+    if form == "quadratic_capped":
+        c[4] = 1.5  # the eccentric cap the sit-to-stand subjects assume
+    return c
 
 
 def _grid():
@@ -177,6 +180,15 @@ def test_quadratic_family_values_and_floors():
     assert t.velocity(-1.0 / c[3] - 0.1, c) == 0.0  # fast flexion: lower branch of (2.5)
     assert t.length(2.5, c) < 0.0 and t.gain(2.5, 0.0, c) == 0.0  # a muscle only pulls
     assert t.gain(phi, 0.2, c) == pytest.approx(t.length(phi, c) * t.velocity(0.2, c))
+
+
+def test_capped_quadratic_caps_the_eccentric_factor_only():
+    c = _coefficients("quadratic_capped")
+    capped, plain = make_torque_functions("quadratic_capped"), make_torque_functions("quadratic")
+    assert capped.velocity(0.2, c) == plain.velocity(0.2, c) < c[4]
+    assert capped.velocity(2.0, c) == c[4] < plain.velocity(2.0, c)  # fast flexion: upper branch of (2.5)
+    assert capped.velocity(-1.0 / c[3] - 0.1, c) == 0.0
+    assert capped.length(0.4, c) == plain.length(0.4, c)
 
 
 def test_gaussian_family_values():

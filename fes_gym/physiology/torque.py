@@ -7,12 +7,16 @@ Angles are the anatomical knee angle ``phi`` (0 = full extension, flexion positi
   of 2.5). The upper branch ``c4`` of (2.5) is not identified in Table 2.1 or 6.1 and, as in
   ch. 4/6, is not used. The parabola turns negative far from the fitted range; a muscle only pulls,
   so the product ``psi_l psi_v`` is floored at 0.
+* ``quadratic_capped`` (``shared/spec/sit_to_stand.md`` sec. 6.2, after K16 eq. 2.5): the quadratic
+  family with the upper (eccentric) branch of (2.5) restored, ``psi_v = clip(1 + c3 phi_dot, 0, c4)``
+  (``c4`` is not identified in the tables; the sit-to-stand subjects assume 1.5), for movements
+  whose fast flexion would otherwise let the factor grow without bound.
 * ``gaussian`` (ch. 5, after eq. 5.6): ``psi_l = c1 exp(-(phi - c2)^2 / (2 c3))`` and
   ``psi_v = c4 (1 + tanh(c5 phi_dot + 1 / c4))``, strictly positive and smooth, which feedback
   linearization needs.
 
 Coefficients arrive as a sequence ``c`` indexed as in the text: for ``quadratic`` ``c[0..3] =
-(c0, c1, c2, c3)``; for ``gaussian`` ``c[1..5] = (c1, ..., c5)`` with ``c[0]`` unused.
+(c0, c1, c2, c3)``, for ``quadratic_capped`` also ``c[4] = c4``; for ``gaussian`` ``c[1..5] = (c1, ..., c5)`` with ``c[0]`` unused.
 
 The functions are built per backend by :func:`make_torque_functions` so that they close over the
 backend's elementary functions (which lets numba compile them as well).
@@ -25,7 +29,7 @@ from typing import Any, NamedTuple
 
 from .backend import MATH, Ops
 
-MUSCLE_FORMS = ("quadratic", "gaussian")
+MUSCLE_FORMS = ("quadratic", "quadratic_capped", "gaussian")
 
 
 def _identity(f: Callable) -> Callable:
@@ -47,12 +51,17 @@ def make_torque_functions(form: str, ops: Ops = MATH, compile: Callable = _ident
     ``compile`` is applied to each function (identity, or ``numba.njit``).
     """
     exp, tanh, fmax = ops.exp, ops.tanh, ops.fmax
-    if form == "quadratic":
+    fmin = ops.fmin
+    if form in ("quadratic", "quadratic_capped"):
         def length(phi, c):
             return (c[2] * phi + c[1]) * phi + c[0]
 
-        def velocity(phid, c):
-            return fmax(1.0 + c[3] * phid, 0.0)
+        if form == "quadratic":
+            def velocity(phid, c):
+                return fmax(1.0 + c[3] * phid, 0.0)
+        else:
+            def velocity(phid, c):
+                return fmin(fmax(1.0 + c[3] * phid, 0.0), c[4])
 
         length, velocity = compile(length), compile(velocity)
 

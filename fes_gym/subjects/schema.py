@@ -18,7 +18,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from ..physiology.torque import MUSCLE_FORMS
 from ..registry import PLANTS, load_entry
 
 # Parameters of the knee plant (seed 000, ch. 2/4/6; ch. 5 for the gaussian muscle form).
@@ -121,7 +120,7 @@ def _numbers(values: Mapping[str, Any], required: tuple[str, ...], where: str, w
 def required_knee_parameters(muscle_form: str) -> tuple[str, ...]:
     """Names a knee subject of the given muscle form must define, in canonical order."""
     if muscle_form not in KNEE_MUSCLE:
-        raise ValueError(f"muscle_form must be one of {MUSCLE_FORMS}, got {muscle_form!r}")
+        raise ValueError(f"muscle_form must be one of {tuple(KNEE_MUSCLE)} for the knee, got {muscle_form!r}")
     return KNEE_COMMON[:10] + KNEE_MUSCLE[muscle_form] + KNEE_COMMON[10:]
 
 
