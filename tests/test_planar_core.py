@@ -94,6 +94,10 @@ def test_batch_matches_single():
         np.testing.assert_allclose(batch.site_velocity_xz("swing_foot")[i],
                                    np.array(SymbolicTree(tree).site_velocity("swing_foot")(
                                        one.data.qpos, one.data.qvel)).ravel(), atol=1e-12)
+        np.testing.assert_array_equal(batch.site_jacobian_xz("swing_foot")[i], one.site_jacobian_xz("swing_foot"))
+        np.testing.assert_allclose(one.site_jacobian_xz("swing_foot"),
+                                   np.array(SymbolicTree(tree).site_jacobian("swing_foot")(one.data.qpos)),
+                                   atol=1e-12)
 
 
 @pytest.mark.parametrize("bad, field", [
