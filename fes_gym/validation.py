@@ -51,13 +51,17 @@ def check_number(value: Any, name: str, low: float | None = None, high: float | 
 
 def check_int(value: Any, name: str, low: int | None = None, high: int | None = None) -> int:
     """``value`` as an int inside ``[low, high]`` (Python or numpy integers; no bool, no float)."""
-    where = f"{name} must be an integer in {_range_text(low, high, False, False)}"
     if _is_bool(value) or not isinstance(value, Integral):
-        raise ConfigError(f"{where}, got {value!r} ({type(value).__name__})")
+        raise ConfigError(f"{_int_form(name, low, high)}, got {value!r} ({type(value).__name__})")
     v = int(value)
     if (low is not None and v < low) or (high is not None and v > high):
-        raise ConfigError(f"{where}, got {value!r}")
+        raise ConfigError(f"{_int_form(name, low, high)}, got {value!r}")
     return v
+
+
+def _int_form(name: str, low: int | None, high: int | None) -> str:
+    # written only on failure: check_int guards hot paths (the planar core's step)
+    return f"{name} must be an integer in {_range_text(low, high, False, False)}"
 
 
 def check_numbers(value: Any, name: str, ndims: tuple[int, ...] = (0, 1)) -> np.ndarray:
