@@ -18,6 +18,7 @@ EXPECTED = {
     "cadence_power_c": ("fes_gym/Cycle-v0",), "admittance": ("fes_gym/Cycle-v0",),
     "adaptive_admittance": ("fes_gym/SplitCrankCycle-v0",),
     "neuroadaptive_admittance": ("fes_gym/Cycle-v0",),
+    "rnnilsc": ("fes_gym/SitToStand-v0", "fes_gym/SitToStandFES-v0", "fes_gym/SitToStandMotor-v0"),
 }
 
 

@@ -148,21 +148,22 @@ def test_handle_pushes_only_inside_the_arm_length_and_within_its_bound():
     laws = make_laws(MATH)
     p = parameter_vector(S1.values)
     X, U, D = (0.0, 0.0, 1.0, 1.0), (0.0,) * 6, (0.0,) * 3
-    standing = hinge_from_anatomical((0.0, 0.09, 0.05))
-    _, sh, _, _, _ = laws.kinematics(standing, (0.0, 0.0, 0.0), p)
+    leaning = hinge_from_anatomical((0.0, 1.5, 2.0))  # seated, trunk leaning over the handles
+    _, sh, _, _, _ = laws.kinematics(leaning, (0.0, 0.0, 0.0), p)
     dist = math.hypot(sh[0] - S1["handle_x"], sh[1] - S1["handle_z"])
-    assert dist < S1["arm_length"]  # standing: the arms are loaded
+    assert dist < S1["arm_length"]  # the arms are loaded
     for cap in (0.0, 50.0, 1e4):
-        r = laws.forces(standing, (0.0, 0.0, 0.0), X, U, D, p, cap)
+        r = laws.forces(leaning, (0.0, 0.0, 0.0), X, U, D, p, cap)
         F = np.array([r[ROW["handle_Fx"]], r[ROW["handle_Fz"]]])
         expect = min(S1["k_arm"] * (S1["arm_length"] - dist), cap)
         assert np.hypot(*F) == pytest.approx(expect, rel=1e-12, abs=1e-12)
-        if expect > 0:  # along handle -> shoulder: a push
+        if expect > 0:  # along handle -> shoulder: a push, and an upward one with the hands below the shoulders
             direction = np.array([sh[0] - S1["handle_x"], sh[1] - S1["handle_z"]]) / dist
             np.testing.assert_allclose(F / np.hypot(*F), direction, atol=1e-12)
-    sitting = hinge_from_anatomical((0.0, math.pi / 2, math.pi / 2))
-    r = laws.forces(sitting, (0.0, 0.0, 0.0), X, U, D, p, 1e4)
-    assert r[ROW["handle_Fx"]] == r[ROW["handle_Fz"]] == 0.0  # seated: out of reach, never a pull
+            assert F[1] > 0.0
+    standing = hinge_from_anatomical((0.0, 0.09, 0.05))
+    r = laws.forces(standing, (0.0, 0.0, 0.0), X, U, D, p, 1e4)
+    assert r[ROW["handle_Fx"]] == r[ROW["handle_Fz"]] == 0.0  # standing: out of reach, never a pull
 
 
 def test_motors_quadriceps_and_passive_moments_enter_the_right_joints():
@@ -257,8 +258,8 @@ def test_handle_force_respects_its_bound_and_the_bound_is_checked():
     env = gym.make("fes_gym/SitToStandMotor-v0", handle_force_max_N=40.0, duration=3.0)
     env.reset(seed=0)
     peak = 0.0
-    for _ in range(300):  # knee motors extend hard: the shoulder moves towards the handles
-        _, _, term, trunc, info = env.step(np.array([-1.0, -1.0, 0.3, 0.3]))
+    for _ in range(300):  # the hip motors lean the trunk over the handles
+        _, _, term, trunc, info = env.step(np.array([0.0, 0.0, 0.4, 0.4]))
         peak = max(peak, info["handle_force_N"])
         if term or trunc:
             break
@@ -302,3 +303,13 @@ def test_sim_reports_the_ankle_reaction_from_the_momentum_change():
     np.testing.assert_allclose(sim.ankle[:, 0], m * (dv / 0.01 + [0.0, 9.81]) - sim.mean_ext[:, 0], rtol=1e-12)
     assert sim.ankle[1, 0] > 0.0 and abs(sim.out[ROW["seat_Fz"], 0]) == 0.0  # standing: off the seat
     assert I["h_seat"] == NAMES.index("h_seat")
+
+
+def test_a_substep_beyond_the_seats_damping_limit_is_refused():
+    with pytest.raises(ConfigError, match=r"substep of 0.01 s, beyond the seat's explicit damping limit.*substeps >= 2"):
+        gym.make("fes_gym/SitToStand-v0", substeps=1)
+    gym.make("fes_gym/SitToStand-v0", substeps=2)  # 5 ms: inside 2 v_seat / g = 6.1 ms
+    sticky = S1.to_mapping()
+    sticky["id"], sticky["parameters"]["v_slip"] = "sticky", {"value": 0.01}  # the spec's friction regularization
+    with pytest.raises(ConfigError, match=r"'sticky': use substeps >= 5"):
+        gym.make("fes_gym/SitToStand-v0", subject=sticky)

@@ -8,6 +8,7 @@ info once, for the single env (``N = 1``) and the native vector env alike.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
@@ -20,6 +21,7 @@ from ..physiology import fatigue_after
 from ..plants.kernel_cache import HoldsKernels
 from ..plants.sit_to_stand import (
     ANATOMICAL_RANGE_RAD,
+    GRAVITY_MPS2,
     JOINTS,
     ROW,
     SitToStandPlant,
@@ -31,7 +33,7 @@ from ..plants.sit_to_stand_forces import I
 from ..subjects import Subject
 from ..tasks.sit_to_stand import DEFAULT_TASK, SitToStandTask, make_task
 from ..validation import check_bool, check_choice, check_number
-from ._checks import check_interval, check_timing_and_reward, resolve_subject
+from ._checks import check_interval, check_timing_and_reward, resolve_subject, subjects_to_check
 from .actuators import Actuator, EnvDescription
 from .base import PlantEnv, PlantVectorEnv
 from .sit_to_stand_report import BOOL_INFO, INFO_ROWS, MAX_SPEED, N_INFO, N_OBS, REASONS, constants, report_kernel
@@ -61,7 +63,7 @@ class SitToStandConfig:
     task: Any = DEFAULT_TASK
     duration: float | None = None
     dt: float = 0.01
-    substeps: int = 4
+    substeps: int = 3
     observe: str = "measured"
     reward_weights: Mapping[str, float] = field(default_factory=dict)
     disturbance: Callable[[float], Any] | None = None  # t -> joint moments (N m): one for all or (ankle, knee, hip)
@@ -100,6 +102,27 @@ class SitToStandConfig:
         for joint in JOINTS:
             name = f"safe_{joint}_angle"
             setattr(self, name, check_interval(getattr(self, name), name, "rad"))
+        for subject in subjects_to_check(self.fixed_subject, self.sampler, "sit_to_stand"):
+            self.check_seat_step(subject)
+
+    def check_seat_step(self, subject: Subject) -> None:
+        """Refuse a substep ``h = dt / substeps`` beyond the explicit limit of the seat's damping.
+
+        The seat forces are held over each substep, so their damping acts as an explicit (Euler)
+        term on the seated body, stable for ``c h / m < 2``. At the static depth ``m g / k`` the
+        normal damping ``c = k depth / v_seat`` gives ``h < 2 v_seat / g``, and the regularized
+        friction ``c = mu F_n / v_slip`` gives ``h < 2 v_slip / (mu g)``; the hip's horizontal
+        effective mass is below the seated mass, so the friction bound is taken at half (the
+        shipped subjects: 6.1 ms both; ``v_slip`` = 0.01 m/s would need 2 ms).
+        """
+        h_max = min(2.0 * subject["v_seat"] / GRAVITY_MPS2,
+                    subject["v_slip"] / (max(subject["mu_seat"], 1e-9) * GRAVITY_MPS2))
+        h = self.dt / self.substeps
+        if h > h_max:
+            raise ConfigError(
+                f"dt = {self.dt:g} s with substeps = {self.substeps} gives a substep of {h:.3g} s, beyond the seat's "
+                f"explicit damping limit {h_max:.3g} s (min(2 v_seat / g, v_slip / (mu_seat g))) of subject "
+                f"{subject.id!r}: use substeps >= {math.ceil(self.dt / h_max)} or dt <= {h_max * self.substeps:.3g} s")
 
     @classmethod
     def from_kwargs(cls, kwargs: Mapping[str, Any]) -> SitToStandConfig:
@@ -260,10 +283,12 @@ class SitToStandBatch(HoldsKernels):
 
     # --- what the env reports ------------------------------------------------------------------------
     def trial(self) -> np.ndarray:
-        return self.k // self.trial_steps
+        """The iteration of the protocol (the episode's last sample ends its trial, starts none)."""
+        trial = self.k // self.trial_steps
+        return np.where((self.k == self._last) & (self.k % self.trial_steps == 0) & (self.k > 0), trial - 1, trial)
 
     def trial_time(self) -> np.ndarray:
-        return (self.k % self.trial_steps) * self.cfg.dt
+        return (self.k - self.trial() * self.trial_steps) * self.cfg.dt
 
     def observation(self) -> np.ndarray:
         return self.obs[:, :self.n_obs].astype(np.float32)
@@ -314,7 +339,7 @@ class SitToStandEnv(PlantEnv):
 
     ## Arguments
     ``subject`` (``"molazadeh2020/S1"``; S2, S3, P4), ``task`` (``"sts_c"``; see
-    :data:`~fes_gym.tasks.sit_to_stand.STS_TASKS`), ``duration``, ``dt`` (0.01 s), ``substeps`` (4),
+    :data:`~fes_gym.tasks.sit_to_stand.STS_TASKS`), ``duration``, ``dt`` (0.01 s), ``substeps`` (3; the seat's damping limits ``dt / substeps`` to ``2 v_seat / g``),
     ``observe``, ``reward_weights``, ``disturbance`` (``t -> N m`` on every joint or ``(ankle, knee,
     hip)``), ``fatigue``, ``initial_fatigue``, ``initial_angle_noise`` (uniform trunk lean of the
     seated start, rad), ``actuation``, ``handle_force_max_N`` (the handle-force bound, >= 0; default

@@ -9,12 +9,19 @@ does without stimulation, ``mu <- 1 - (1 - mu) exp(-rest_s / T_r)``. So a single
 protocol task yields every iteration (``info["trial"]``), and the per-iteration metrics (RMSE per
 joint per trial, improvement from the first to the last) come out of one command.
 
-Reference profiles (knee and hip flexion, rad):
+Reference profiles (knee and hip flexion, rad), over the rise phase ``w = (t - start_s) / rise_s``
+clipped to [0, 1]:
 
+* ``bezier`` (M20 eqs. 4.5-4.6 with ``M = 5``): ``h_d(w) = sum_k rho_k C(5, k) w^k (1 - w)^(5 - k)``
+  per joint, control points ``bezier_knee`` and ``bezier_hip``. The default points lean the trunk
+  forward by about 33 deg before the knees extend (seat-off with the centre of mass brought
+  forward), which the spec's actuators need: an upright rise asks about 240 N m of the knees at
+  seat-off. They are set by hand [ASSUMED]; the minimum-effort design of spec sec. 9 is not done
+  here. The phase is time, not a monotone state function ``theta(q)`` as in M20 eq. 4.7.
 * ``cubic`` (NA17's time-based blend, spec sec. 9): ``phi(t) = phi_sit + (phi_stand - phi_sit)
-  (3 s^2 - 2 s^3)``, ``s = (t - start_s) / rise_s`` clipped to [0, 1], in joint space (NA17 blends
-  knee angle and COM position; the joint-space form keeps the task independent of the subject's
-  segments).
+  (3 w^2 - 2 w^3)`` in joint space (NA17 blends knee angle and COM position; the joint-space form
+  keeps the task independent of the subject's segments). Without a trunk lean it is a hard task:
+  the knees must lift the upright body.
 
 ==================  ======  =====  ==========  =====================================================
 task                trials  rise   trial (s)   source
@@ -24,6 +31,7 @@ task                trials  rise   trial (s)   source
 ``sts_b``           4       5.5 s  20          STS-B, M20 ch. 5: rise in 5-6 s, hold to 15 s after it
 ``sts_b_sim``       10      5.5 s  20          STS-B as M20's simulation (10 iterations)
 ``sts_c``           4       7.5 s  20          STS-C, this project: rise in 5-10 s, hold to 20 s
+``sts_c_cubic``     4       7.5 s  20          STS-C with the time-based cubic (the second profile)
 ==================  ======  =====  ==========  =====================================================
 """
 
@@ -36,11 +44,15 @@ from typing import Any
 
 import numpy as np
 
-from fes_gym.validation import check_choice, check_int, check_number, check_window
+from fes_gym.errors import ConfigError
+from fes_gym.validation import check_choice, check_int, check_number, check_numbers, check_window
 
-PROFILES = ("cubic",)
+PROFILES = ("bezier", "cubic")
 SITTING_RAD = (math.pi / 2, math.pi / 2)
 """Knee and hip flexion of the nominal seated pose (spec sec. 9)."""
+BEZIER_KNEE = (math.pi / 2, math.pi / 2, math.pi / 2, 0.8, 0.09, 0.09)
+BEZIER_HIP = (math.pi / 2, 2.3, 2.4, 1.2, 0.05, 0.05)
+"""Default Bezier control points (rad): sitting to the standing target of spec sec. 9 with a lean."""
 
 
 @dataclass(frozen=True)
@@ -57,6 +69,7 @@ class SitToStandTask:
         rise_s: rise time of the reference (s).
         stand_knee_rad, stand_hip_rad: the standing target (knee, hip flexion; spec sec. 9).
         profile: reference profile, one of :data:`PROFILES`.
+        bezier_knee, bezier_hip: the six Bezier control points per joint (rad; ``bezier``).
         ss_window: the standing window within a trial (s) for the hold metrics.
     """
 
@@ -69,25 +82,35 @@ class SitToStandTask:
     rise_s: float = 7.5
     stand_knee_rad: float = 0.09
     stand_hip_rad: float = 0.05
-    profile: str = "cubic"
+    profile: str = "bezier"
+    bezier_knee: tuple[float, ...] = BEZIER_KNEE
+    bezier_hip: tuple[float, ...] = BEZIER_HIP
     ss_window: tuple[float, float] = (10.0, 20.0)
 
-    def rise_fraction(self, t_trial: np.ndarray) -> np.ndarray:
-        """The blend ``3 s^2 - 2 s^3`` at trial times ``t_trial`` (s)."""
-        s = np.clip((np.asarray(t_trial, dtype=float) - self.start_s) / self.rise_s, 0.0, 1.0)
-        return s * s * (3.0 - 2.0 * s)
+    def phase(self, t_trial: np.ndarray) -> np.ndarray:
+        """The rise phase ``w`` in [0, 1] at trial times ``t_trial`` (s)."""
+        return np.clip((np.asarray(t_trial, dtype=float) - self.start_s) / self.rise_s, 0.0, 1.0)
 
     def reference(self, times: np.ndarray) -> np.ndarray:
         """Knee and hip flexion references ``(2, len(times))`` (rad) at episode times ``times``."""
-        b = self.rise_fraction(np.mod(times, self.trial_s))
+        w = self.phase(np.mod(times, self.trial_s))
+        if self.profile == "bezier":
+            return np.stack([bezier(self.bezier_knee, w), bezier(self.bezier_hip, w)])
+        b = w * w * (3.0 - 2.0 * w)
         knee = SITTING_RAD[0] + (self.stand_knee_rad - SITTING_RAD[0]) * b
         hip = SITTING_RAD[1] + (self.stand_hip_rad - SITTING_RAD[1]) * b
         return np.stack([knee, hip])
 
 
-def _task(name: str, iterations: int, rise_s: float, start_s: float = 0.5) -> SitToStandTask:
+def bezier(points: tuple[float, ...], w: np.ndarray) -> np.ndarray:
+    """The Bezier polynomial of M20 eq. 4.6 with control points ``points`` at phases ``w``."""
+    m = len(points) - 1
+    return sum(c * math.comb(m, k) * w ** k * (1.0 - w) ** (m - k) for k, c in enumerate(points))
+
+
+def _task(name: str, iterations: int, rise_s: float, start_s: float = 0.5, profile: str = "bezier") -> SitToStandTask:
     trial = 20.0
-    return SitToStandTask(name, iterations * trial, trial, iterations, 60.0, start_s, rise_s,
+    return SitToStandTask(name, iterations * trial, trial, iterations, 60.0, start_s, rise_s, profile=profile,
                           ss_window=(start_s + rise_s + 1.0, trial))
 
 
@@ -97,6 +120,7 @@ STS_TASKS: dict[str, SitToStandTask] = {t.name: t for t in (
     _task("sts_b", 4, 5.5),
     _task("sts_b_sim", 10, 5.5),
     _task("sts_c", 4, 7.5),
+    _task("sts_c_cubic", 4, 7.5, profile="cubic"),
 )}
 DEFAULT_TASK = "sts_c"
 
@@ -142,4 +166,13 @@ def _checked(t: SitToStandTask) -> SitToStandTask:
         stand_knee_rad=check_number(t.stand_knee_rad, f"{where}: stand_knee_rad", -0.1, 1.0, unit="rad"),
         stand_hip_rad=check_number(t.stand_hip_rad, f"{where}: stand_hip_rad", -0.4, 1.0, unit="rad"),
         profile=check_choice(t.profile, f"{where}: profile", PROFILES),
+        bezier_knee=_points(t.bezier_knee, f"{where}: bezier_knee"),
+        bezier_hip=_points(t.bezier_hip, f"{where}: bezier_hip"),
         ss_window=check_window(t.ss_window, f"{where}: ss_window"))
+
+
+def _points(value: object, name: str) -> tuple[float, ...]:
+    points = check_numbers(value, name, (1,))
+    if not (2 <= len(points) <= 12 and np.all((points >= -0.4) & (points <= 2.4))):
+        raise ConfigError(f"{name} must be 2 to 12 control points in [-0.4, 2.4] rad, got {value!r}")
+    return tuple(float(x) for x in points)

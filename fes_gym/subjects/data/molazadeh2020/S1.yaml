@@ -68,13 +68,13 @@ parameters:
     unit: m
     source: 'assumed: spec sec. 5.1, [JB] base of support scaled to 1.75 m'
   k_afo:
-    value: 2000.0
+    value: 10000.0
     unit: N m/rad
-    source: 'assumed: ankle-foot orthosis holding the unactuated ankle (M20''s exoskeleton drives knees and hips only), about 3x the toppling stiffness m g h_com'
+    source: 'assumed: a stiff ankle-foot orthosis holding the unactuated ankle (M20''s exoskeleton drives knees and hips only): 15x the toppling stiffness m g h_com, so the shanks stay within a few degrees of their seated angle'
   b_afo:
-    value: 150.0
+    value: 300.0
     unit: N m s/rad
-    source: 'assumed: ankle-foot orthosis damping (damping ratio about 0.25 standing)'
+    source: 'assumed: orthosis damping (damping ratio about 0.2 standing)'
   h_seat:
     value: 0.5085
     unit: m
@@ -92,21 +92,21 @@ parameters:
     unit: '1'
     source: spec sec. 5.2 [JB]
   v_slip:
-    value: 0.01
+    value: 0.03
     unit: m/s
-    source: 'assumed: spec sec. 5.2 friction regularization'
+    source: 'assumed: friction regularization; spec sec. 5.2 writes 0.01 m/s, which makes the seated friction a 27 kN s/m damper that a 3.3 ms substep cannot integrate explicitly (the env refuses such substeps)'
   handle_x:
-    value: 0.3
+    value: -0.15
     unit: m
-    source: 'assumed: spec sec. 5.3 model b, relative to the ankle'
+    source: 'assumed: hands on the walker handles beside the thighs, relative to the ankle; spec sec. 5.3 model b puts them at 0.30 m ahead, where a shoulder-to-hand strut pushes the body backwards, not up'
   handle_z:
-    value: 0.95
+    value: 0.65
     unit: m
-    source: 'assumed: spec sec. 5.3 model b, relative to the ankle'
+    source: 'assumed: hands 0.72 m above the floor (relative to the ankle), below the seated shoulders so the arms push up; spec sec. 5.3 model b says 0.95 m'
   arm_length:
-    value: 0.55
+    value: 0.38
     unit: m
-    source: 'assumed: rest length of the virtual arm (the arms push once the shoulder comes within 0.55 m of the handles)'
+    source: 'assumed: rest length of the virtual arm: just out of load when seated upright (shoulder 0.40 m from the hands), pushing as the trunk leans over the handles'
   k_arm:
     value: 5000.0
     unit: N/m
@@ -268,9 +268,9 @@ parameters:
     unit: rad/s
     source: 'spec sec. 6.1: 30 rpm [M20 sec. 5.5]'
   knee_tau_max:
-    value: 60.0
+    value: 100.0
     unit: N m
-    source: 'assumed: spec sec. 6.1, Maxon 90 W EC-flat gearing not reported'
+    source: 'assumed: spec sec. 6.1 leaves the Maxon 90 W EC-flat gearing unreported (60 N m there); seed 002 Table 7 reports mean knee |u_M| up to 94.7 per knee, and a 60 N m pair cannot lift the seated body with the spec''s hip limit'
   motor_efficiency:
     value: 0.8
     unit: '1'

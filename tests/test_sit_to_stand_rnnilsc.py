@@ -1,0 +1,65 @@
+"""RNNILSC (seed 002 ch. 4) on the sit-to-stand envs: allocation, learning between iterations.
+
+The acceptance run (4 iterations of ``sts_a``) takes about 15 s: ``pytest -m slow
+tests/test_sit_to_stand_rnnilsc.py``.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from baselines import make_policy
+from fes_gym.evaluation.metric_common import MetricParams
+from fes_gym.evaluation.runner import run_episode
+from fes_gym.evaluation.sit_to_stand_metrics import hip_rmse_per_trial_deg, knee_rmse_per_trial_deg
+
+SHORT = {"trial_s": 3.0, "iterations": 3, "start_s": 0.0, "rise_s": 2.0, "ss_window": (2.5, 3.0)}
+
+
+def _run(env_id: str, task, **policy):
+    env = gym.make(env_id, task=task)
+    traj, _ = run_episode(env, make_policy("rnnilsc", **policy), seed=0)
+    return traj
+
+
+def test_fixed_ratios_split_the_knee_between_fes_and_motor_and_follow_the_schedule():
+    traj = _run("fes_gym/SitToStand-v0", SHORT, iota=[0.3, 0.2, 0.1])
+    trial = np.asarray(traj["trial"]).astype(int)[:-1]  # the trial of each step's decision
+    iota = np.asarray(traj["stats__iota"])
+    np.testing.assert_array_equal(iota, np.array([0.3, 0.2, 0.1])[trial])
+    stim = 0.5 * (np.asarray(traj["action"])[:, :2] + 1.0)
+    assert np.all((stim >= 0.0) & (stim <= 1.0)) and stim.max() > 0.0  # |u_F| <= 1, and used
+    knee_motor = np.asarray(traj["knee_motor_torque_Nm"])[1:]
+    assert np.abs(knee_motor).max() > 1.0  # the motor takes varsigma = 1 - iota
+
+
+def test_without_fes_the_knee_is_all_motor_and_without_knee_motors_all_fes():
+    motor = _run("fes_gym/SitToStandMotor-v0", {**SHORT, "iterations": 1})
+    assert np.all(np.asarray(motor["stats__iota"]) == 0.0)
+    fes = _run("fes_gym/SitToStandFES-v0", {**SHORT, "iterations": 1})
+    assert np.all(np.asarray(fes["stats__iota"]) == 1.0)
+
+
+def test_learning_between_iterations_lowers_the_error_on_a_short_protocol():
+    traj = _run("fes_gym/SitToStand-v0", SHORT)
+    knee = knee_rmse_per_trial_deg(traj, MetricParams())
+    hip = hip_rmse_per_trial_deg(traj, MetricParams())
+    assert len(knee) == 3 and knee[-1] < knee[0] and hip[-1] < hip[0], (knee, hip)
+
+
+def test_bad_ratios_are_refused():
+    for bad in (-0.1, 1.5, [0.2, 2.0], "a"):
+        with pytest.raises(ValueError, match="iota"):
+            make_policy("rnnilsc", iota=bad)
+
+
+@pytest.mark.slow
+def test_four_iterations_at_0_1_improve_knee_and_hip_by_half():
+    """Issue 14 acceptance: iota / varsigma = 0.1 / 0.9, 4 iterations of ``sts_a``, >= 50 % per joint."""
+    traj = _run("fes_gym/SitToStand-v0", "sts_a", iota=0.1)
+    assert not traj["terminated"]
+    for per_trial in (knee_rmse_per_trial_deg(traj, MetricParams()), hip_rmse_per_trial_deg(traj, MetricParams())):
+        assert len(per_trial) == 4
+        assert per_trial[-1] <= 0.5 * per_trial[0], per_trial
