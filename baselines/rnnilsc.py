@@ -122,6 +122,9 @@ class RNNILSC(Policy):
         self._index = {n: i for i, n in enumerate(names)}
         self.has_fes = "stimulation_L" in self._index
         self.has_knee_motor = "knee_motor_L" in self._index
+        if description.K_m is None:
+            raise ValueError("rnnilsc: the env description gives no hip motor constant K_m")
+        self._K_m = float(description.K_m)
         subject = description.subject
         self._twin = SymbolicTree(body_tree(subject.values))
         task = description.task
@@ -206,7 +209,7 @@ class RNNILSC(Policy):
             if self.has_knee_motor:
                 tau_max = self.action_map.high[self._index[f"knee_motor_{side}"]]
                 action[self._index[f"knee_motor_{side}"]] = np.clip((1.0 - iota) * knee / tau_max, -1.0, 1.0)
-            i_hip = torque[leg, 1] / float(self.description.K_m)
+            i_hip = torque[leg, 1] / self._K_m
             i_max = self.action_map.high[self._index[f"hip_motor_{side}"]]
             action[self._index[f"hip_motor_{side}"]] = np.clip(i_hip / i_max, -1.0, 1.0)
         return action.astype(np.float32)

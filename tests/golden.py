@@ -31,6 +31,9 @@ SUBJECTS = {
     "fes_gym/KneeHybrid-v0": ("kirsch2016/P2", "kirsch2016/SCI"),
     "fes_gym/Cycle-v0": ("cousin2019/AB", "cousin2019/SCI"),
     "fes_gym/SplitCrankCycle-v0": ("cousin2019/AB", "cousin2019/SCI"),
+    "fes_gym/SitToStand-v0": ("molazadeh2020/S1", "molazadeh2020/S3"),
+    "fes_gym/SitToStandFES-v0": ("molazadeh2020/S2",),
+    "fes_gym/SitToStandMotor-v0": ("molazadeh2020/P4",),
 }
 # One paper controller per env: (policy, task, duration s).
 CONTROLLERS = {
@@ -38,9 +41,12 @@ CONTROLLERS = {
     "fes_gym/KneeHybrid-v0": ("dca", "ch6_step", 3.0),
     "fes_gym/Cycle-v0": ("cadence_power_c", "cycle_power", 1.0),
     "fes_gym/SplitCrankCycle-v0": ("adaptive_admittance", "split_admittance", 1.0),
+    "fes_gym/SitToStand-v0": ("rnnilsc", "sts_rise", 1.0),
+    "fes_gym/SitToStandFES-v0": ("rnnilsc", "sts_rise", 1.0),
+    "fes_gym/SitToStandMotor-v0": ("rnnilsc", "sts_rise", 1.0),
 }
 # Short episodes (s) so that random runs and vector runs cross truncations and autoresets.
-RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1}  # 50 steps each
+RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1, "sit_to_stand": 0.5}  # 50 steps each
 RANDOM_STEPS, VECTOR_STEPS = 200, 125
 SHIPPED_MODELS = {
     "models/ppo_knee_hybrid_allocation": ("fes_gym/KneeHybrid-v0", "ch6_step", 2.5),
@@ -52,7 +58,9 @@ TIMING_KEYS = ("act_ms", "solve_ms")  # wall-clock measurements, not behaviour
 
 
 def _kind(env_id: str) -> str:
-    return "cycle" if "Cycle" in env_id else "knee"
+    from fes_gym import plant_of_env
+
+    return plant_of_env(env_id).name
 
 
 def _update(h: Any, value: Any) -> None:

@@ -24,7 +24,7 @@ def _trials(traj: Trajectory) -> np.ndarray:
 
 def _per_trial(traj: Trajectory, joint: str) -> list[float]:
     e, trial = step_samples(traj, "error")[:, JOINT_COLUMNS[joint]], _trials(traj)
-    return [float(rms(e[trial == k]) * DEG_PER_RAD) for k in np.unique(trial)]
+    return [float(np.sqrt(np.mean(np.square(e[trial == k])))) * DEG_PER_RAD for k in np.unique(trial)]
 
 
 def _improvement(values: list[float]) -> float | None:

@@ -60,7 +60,10 @@ _COM_V = slice(ROW["com_vx"], ROW["com_vz"] + 1)
 
 def body_tree(values: Mapping[str, float]) -> BodyTree:
     """The core's segment table of a subject (spec sec. 3-4), with the hip and shoulder sites."""
-    rng = {j: tuple(sorted(s * x for x in ANATOMICAL_RANGE_RAD[j])) for j, s in zip(JOINTS, SIGN)}
+    rng: dict[str, tuple[float, float]] = {}
+    for joint, sign in zip(JOINTS, SIGN):
+        a, b = (sign * x for x in ANATOMICAL_RANGE_RAD[joint])
+        rng[joint] = (min(a, b), max(a, b))
     v = values
     return BodyTree((
         Segment("shanks", None, "ankle", v["L_shank"], v["m_shank"], v["com_shank"], v["I_shank"], axis="up",

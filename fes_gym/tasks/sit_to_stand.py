@@ -105,7 +105,11 @@ class SitToStandTask:
 def bezier(points: tuple[float, ...], w: np.ndarray) -> np.ndarray:
     """The Bezier polynomial of M20 eq. 4.6 with control points ``points`` at phases ``w``."""
     m = len(points) - 1
-    return sum(c * math.comb(m, k) * w ** k * (1.0 - w) ** (m - k) for k, c in enumerate(points))
+    w = np.asarray(w, dtype=float)
+    out = np.zeros_like(w)
+    for k, c in enumerate(points):
+        out = out + c * math.comb(m, k) * w ** k * (1.0 - w) ** (m - k)
+    return out
 
 
 def _task(name: str, iterations: int, rise_s: float, start_s: float = 0.5, profile: str = "bezier") -> SitToStandTask:
