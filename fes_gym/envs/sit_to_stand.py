@@ -190,6 +190,7 @@ class SitToStandBatch(HoldsKernels):
         self.ids = np.full(n, "", dtype=object)
         self.seated = np.ones(n, dtype=bool)
         self.seat_off_time = np.full(n, -1.0)  # trial time of seat-off; -1 while seated
+        self._trial, self._trial_time = np.zeros(n, dtype=np.int64), np.zeros(n)
         self.report = report_kernel(backend)
         self._reasons = np.array(REASONS, dtype=object)
         self._last = len(self.times) - 1
@@ -227,6 +228,7 @@ class SitToStandBatch(HoldsKernels):
         self.U[:, j] = 0.0
         self.seated[j] = True
         self.seat_off_time[j] = -1.0
+        self._clock()
         self._report()
 
     # --- stepping ----------------------------------------------------------------------------------
@@ -245,6 +247,7 @@ class SitToStandBatch(HoldsKernels):
         self._commands(A, active)
         self.sim.step(self.U, self.D[:, self.k], active)
         self.k = self.k + 1 if every else np.where(active, self.k + 1, self.k)
+        self._clock()
         fz = self.sim.out[ROW["seat_Fz"]]
         off = self.seated & (fz <= 0.0)
         if off.any():
@@ -282,13 +285,19 @@ class SitToStandBatch(HoldsKernels):
         return bool(starting)
 
     # --- what the env reports ------------------------------------------------------------------------
-    def trial(self) -> np.ndarray:
-        """The iteration of the protocol (the episode's last sample ends its trial, starts none)."""
+    def _clock(self) -> None:
+        """The iteration of the protocol and the time within it, after ``k`` changed (the
+        episode's last sample ends its trial and starts none)."""
         trial = self.k // self.trial_steps
-        return np.where((self.k == self._last) & (self.k % self.trial_steps == 0) & (self.k > 0), trial - 1, trial)
+        last = (self.k == self._last) & (self.k % self.trial_steps == 0) & (self.k > 0)
+        self._trial = np.where(last, trial - 1, trial) if last.any() else trial
+        self._trial_time = (self.k - self._trial * self.trial_steps) * self.cfg.dt
+
+    def trial(self) -> np.ndarray:
+        return self._trial
 
     def trial_time(self) -> np.ndarray:
-        return (self.k - self.trial() * self.trial_steps) * self.cfg.dt
+        return self._trial_time
 
     def observation(self) -> np.ndarray:
         return self.obs[:, :self.n_obs].astype(np.float32)
@@ -301,6 +310,20 @@ class SitToStandBatch(HoldsKernels):
             out[name] = value.astype(bool) if name in BOOL_INFO else value.copy()
         out.update(seated=self.seated.copy(), seat_off_time=self.seat_off_time.copy(),
                    ankle_reaction_N=self.sim.ankle.T.copy(), subject=self.ids.copy())
+        return out
+
+    def info_one(self, j: int) -> dict[str, Any]:
+        """Sub-env ``j``'s entries of :meth:`info` (scalars as Python numbers), from one copy."""
+        row = self.S[:, j].copy()
+        out: dict[str, Any] = {"time": float(self.times[self.k[j]]), "trial": int(self._trial[j]),
+                               "trial_time": float(self._trial_time[j])}
+        for name, rows in INFO_ROWS.items():
+            if rows.stop - rows.start > 1:
+                out[name] = row[rows].astype(bool) if name in BOOL_INFO else row[rows]
+            else:
+                out[name] = bool(row[rows.start]) if name in BOOL_INFO else float(row[rows.start])
+        out.update(seated=bool(self.seated[j]), seat_off_time=float(self.seat_off_time[j]),
+                   ankle_reaction_N=self.sim.ankle[:, j].copy(), subject=self.ids[j])
         return out
 
 
@@ -405,8 +428,7 @@ class SitToStandEnv(PlantEnv):
         return self._core.observation()[0]
 
     def _info(self) -> dict[str, Any]:
-        return {key: value[0].item() if isinstance(value[0], np.generic) else value[0]
-                for key, value in self._core.info().items()}
+        return self._core.info_one(0)
 
     def render(self) -> np.ndarray | None:
         if not self._check_render():

@@ -189,6 +189,7 @@ class SitToStandSim(HoldsKernels):
         self.mean_ext = np.zeros((2, n))
         self.ankle = np.zeros((2, n))
         self._zero_u, self._zero_d = np.zeros((6, n)), np.zeros((3, n))
+        self._gravity = np.array([[0.0], [GRAVITY_MPS2]])
 
     # --- loading ----------------------------------------------------------------------------------
     def load(self, j: int, values: Mapping[str, float], cap_N: float, q: np.ndarray, qd: np.ndarray,
@@ -233,7 +234,8 @@ class SitToStandSim(HoldsKernels):
         stimulation in [0, 1], knee motor N m, hip current A) and disturbances ``D (3, N)`` held."""
         ext = np.zeros((2, self.n))
         v0 = self.out[_COM_V].copy()
-        X0 = self.X.copy()
+        every = bool(active.all())
+        X0 = None if every else self.X.copy()
         pairs = [(j, self.sim(j)) for j in np.flatnonzero(active).tolist()]
         Q, QD, X, P, CAP, out, h = self.Q, self.QD, self.X, self.P, self.CAP, self.out, self.h
         qfrc = out[:3].T  # a view: row j is sub-env j's generalized force
@@ -243,13 +245,16 @@ class SitToStandSim(HoldsKernels):
                 sim.step(qfrc[j])
                 Q[:, j] = sim.data.qpos
                 QD[:, j] = sim.data.qvel
-        cols = pairs
-        if len(cols) < self.n:
+        if X0 is not None:
             self.X = np.where(active, self.X, X0)
         self.evaluate(U, D)
-        self.mean_ext = np.where(active, ext / self.substeps, self.mean_ext)
-        ankle = self.mass * ((self.out[_COM_V] - v0) / self.dt + np.array([[0.0], [GRAVITY_MPS2]])) - self.mean_ext
-        self.ankle = np.where(active, ankle, self.ankle)
+        ext /= self.substeps
+        ankle = self.mass * ((self.out[_COM_V] - v0) / self.dt + self._gravity) - ext
+        if every:
+            self.mean_ext, self.ankle = ext, ankle
+        else:
+            self.mean_ext = np.where(active, ext, self.mean_ext)
+            self.ankle = np.where(active, ankle, self.ankle)
 
     # --- equilibria ----------------------------------------------------------------------------------
     def accelerations(self, j: int, q: np.ndarray, qd: np.ndarray, U: np.ndarray) -> np.ndarray:
