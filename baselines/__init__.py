@@ -33,6 +33,7 @@ POLICIES: dict[str, str] = {
     "neuroadaptive_admittance": "baselines.neuroadaptive_admittance:NeuroadaptiveAdmittance",
     # sit-to-stand (seed 002, Molazadeh 2020)
     "rnnilsc": "baselines.rnnilsc:RNNILSC",
+    "nnilc_mpc": "baselines.nnilc_mpc:NNILCMPC",
 }
 
 

@@ -199,20 +199,25 @@ class RNNILSC(Policy):
         torque = 0.5 * U / b  # per leg: half the lumped joint's torque (N m, flexion positive)
         action = np.zeros(len(self._index))
         for leg, side in enumerate(LEGS):
-            knee = torque[leg, 0]
-            if self.has_fes:
-                omega = float(self.R[leg] @ X)
-                psi = omega + abs(omega) + self.beta
-                u_f = float(np.clip(iota * (-knee) / psi, 0.0, 1.0))  # the quadriceps extend the knee
-                self.R[leg] += self.omega_rate * self.dt * X * u_f * s[0]  # eq. 4.33
-                action[self._index[f"stimulation_{side}"]] = 2.0 * u_f - 1.0
-            if self.has_knee_motor:
-                tau_max = self.action_map.high[self._index[f"knee_motor_{side}"]]
-                action[self._index[f"knee_motor_{side}"]] = np.clip((1.0 - iota) * knee / tau_max, -1.0, 1.0)
+            self._knee(leg, side, float(torque[leg, 0]), iota, X, float(s[0]), phi, dphi, action)
             i_hip = torque[leg, 1] / self._K_m
             i_max = self.action_map.high[self._index[f"hip_motor_{side}"]]
             action[self._index[f"hip_motor_{side}"]] = np.clip(i_hip / i_max, -1.0, 1.0)
         return action.astype(np.float32)
+
+    def _knee(self, leg: int, side: str, knee: float, iota: float, X: np.ndarray, s: float, phi: np.ndarray,
+              dphi: np.ndarray, action: np.ndarray) -> None:
+        """Allocate one leg's knee torque ``knee`` (N m, flexion positive) between its quadriceps and
+        its knee motor with the fixed ratio ``iota`` (eqs. 4.19-4.23), writing ``action``."""
+        if self.has_fes:
+            omega = float(self.R[leg] @ X)
+            psi = omega + abs(omega) + self.beta
+            u_f = float(np.clip(iota * (-knee) / psi, 0.0, 1.0))  # the quadriceps extend the knee
+            self.R[leg] += self.omega_rate * self.dt * X * u_f * s  # eq. 4.33
+            action[self._index[f"stimulation_{side}"]] = 2.0 * u_f - 1.0
+        if self.has_knee_motor:
+            tau_max = self.action_map.high[self._index[f"knee_motor_{side}"]]
+            action[self._index[f"knee_motor_{side}"]] = np.clip((1.0 - iota) * knee / tau_max, -1.0, 1.0)
 
     @property
     def stats(self) -> dict[str, Any]:

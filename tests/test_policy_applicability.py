@@ -19,6 +19,7 @@ EXPECTED = {
     "adaptive_admittance": ("fes_gym/SplitCrankCycle-v0",),
     "neuroadaptive_admittance": ("fes_gym/Cycle-v0",),
     "rnnilsc": ("fes_gym/SitToStand-v0", "fes_gym/SitToStandFES-v0", "fes_gym/SitToStandMotor-v0"),
+    "nnilc_mpc": ("fes_gym/SitToStand-v0", "fes_gym/SitToStandFES-v0", "fes_gym/SitToStandMotor-v0"),
 }
 
 

@@ -190,7 +190,8 @@ class SitToStandBatch(HoldsKernels):
         self.ids = np.full(n, "", dtype=object)
         self.seated = np.ones(n, dtype=bool)
         self.seat_off_time = np.full(n, -1.0)  # trial time of seat-off; -1 while seated
-        self._trial, self._trial_time = np.zeros(n, dtype=np.int64), np.zeros(n)
+        self._trial: np.ndarray = np.zeros(n, dtype=np.int64)
+        self._trial_time: np.ndarray = np.zeros(n)
         self.report = report_kernel(backend)
         self._reasons = np.array(REASONS, dtype=object)
         self._last = len(self.times) - 1
