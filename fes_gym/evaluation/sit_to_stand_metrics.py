@@ -15,7 +15,7 @@ import numpy as np
 from ..units import DEG_PER_RAD
 from .metric_common import GENERIC_METRICS, MetricParams, Trajectory, rms, step_samples, time_step
 
-JOINT_COLUMNS = {"knee": 0, "hip": 1}
+JOINT_COLUMNS = dict(zip(("knee", "hip"), (0, 1)))  # columns of info["error"] and ["reference"]
 
 
 def _trials(traj: Trajectory) -> np.ndarray:

@@ -44,8 +44,8 @@ from .sit_to_stand_forces import DIAGNOSTICS, SIGN, Laws, make_laws
 from .sit_to_stand_params import NAMES
 
 JOINTS = ("ankle", "knee", "hip")
-ANATOMICAL_RANGE_RAD = {"ankle": (-0.5, 0.6), "knee": (-0.1, 2.2), "hip": (-0.4, 2.3)}
-"""Joint ranges (anatomical, rad): hyperextension to deep flexion of a person in the exoskeleton."""
+ANATOMICAL_RANGE_RAD = dict(zip(JOINTS, ((-0.5, 0.6), (-0.1, 2.2), (-0.4, 2.3))))
+"""Joint ranges (anatomical, rad) by joint: hyperextension to deep flexion of a person in the exoskeleton."""
 SITTING_RAD = (0.0, math.pi / 2, math.pi / 2)
 """The nominal seated pose (spec sec. 9): shank vertical, thighs level, trunk upright."""
 STANDING_RAD = (0.0, 0.09, 0.05)
