@@ -288,17 +288,19 @@ class KneePlant(HoldsKernels):
 
     # --- equilibria -------------------------------------------------------------------------
     def equilibrium_input(self, theta: float, fes_share: float = 1.0, mu: float | str = 1.0,
-                          u_max: float = 1.0, i_max: float = math.inf) -> tuple[float, float]:
+                          u_max: float = 1.0, i_max: float = math.inf,
+                          tau_d: float = 0.0) -> tuple[float, float]:
         """Stimulation and motor current that hold ``theta`` at rest.
 
-        The holding torque is split ``fes_share`` to FES and the rest to the motor. ``mu`` is the
-        fatigue level to hold it with: a number, or ``"steady"`` for the fatigue fixed point under
-        the resulting activation (the long-run hold). Raises :class:`InfeasibleTargetError` naming
-        the limit that binds.
+        The holding torque, less a torque ``tau_d`` (N m, extension positive) already acting on the
+        shank (e.g. an offset-free controller's disturbance estimate), is split ``fes_share`` to
+        FES and the rest to the motor. ``mu`` is the fatigue level to hold it with: a number, or
+        ``"steady"`` for the fatigue fixed point under the resulting activation (the long-run
+        hold). Raises :class:`InfeasibleTargetError` naming the limit that binds.
         """
         if not 0.0 <= fes_share <= 1.0:
             raise ValueError(f"fes_share must be in [0, 1], got {fes_share!r}")
-        tau = self.holding_torque(theta)
+        tau = self.holding_torque(theta) - tau_d
         tau_fes = fes_share * tau
         i = (tau - tau_fes) / self.K_m
         if abs(i) > i_max:
