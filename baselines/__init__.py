@@ -10,6 +10,8 @@ from __future__ import annotations
 from importlib import import_module
 from typing import Any
 
+from fes_gym.errors import ConfigError
+
 from .base import Policy
 
 # name -> "module:Class" (imported on first use so that the CLI starts fast).
@@ -43,10 +45,13 @@ def policy_class(name: str) -> type[Policy]:
 
 
 def make_policy(name: str, **config: Any) -> Policy:
-    """Create the policy ``name`` from its config; unknown config keys raise ``ValueError``."""
+    """Create the policy ``name`` from its config; unknown config keys raise ``ValueError``, bad
+    values the policy's :class:`~fes_gym.errors.ConfigError`."""
     cls = policy_class(name)
     try:
         return cls(**config)
+    except ConfigError:  # a TypeError too, but already names the field
+        raise
     except TypeError as exc:
         raise ValueError(f"policy {name!r}: bad config {sorted(config)}: {exc}") from exc
 
