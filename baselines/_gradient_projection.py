@@ -353,6 +353,14 @@ class GradientProjectionSolver:
         self._fixed = np.concatenate([p, lb, ub, scale])
         self.reset()
 
+    def set_params(self, params: Any) -> None:
+        """Use the model parameters ``params`` from the next solve on (e.g. an updated disturbance)."""
+        p = np.asarray(params, dtype=np.float64).reshape(-1)
+        if p.shape != self.params.shape:
+            raise ValueError(f"params must have {self.params.size} entries, got {p.shape}")
+        self.params = p.copy()
+        self._fixed[:p.size] = p
+
     def reset(self) -> None:
         """Forget the line-search interval (start of an episode)."""
         self.step = self.step_init
@@ -413,6 +421,13 @@ class ShootingNLPSolver:
         self._nlp = problem.cache[key]
         self._lbx = np.tile(self.u_lb, problem.N)
         self._ubx = np.tile(self.u_ub, problem.N)
+
+    def set_params(self, params: Any) -> None:
+        """Use the model parameters ``params`` from the next solve on (e.g. an updated disturbance)."""
+        p = np.asarray(params, dtype=np.float64).reshape(-1)
+        if p.shape != self.params.shape:
+            raise ValueError(f"params must have {self.params.size} entries, got {p.shape}")
+        self.params = p.copy()
 
     def _build(self, solver: str, tolerance: float, max_iterations: int) -> ca.Function:
         pb = self.problem

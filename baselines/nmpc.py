@@ -49,6 +49,7 @@ or ``info["fatigue"]``.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Mapping
 from typing import Any, ClassVar
@@ -57,7 +58,7 @@ import casadi as ca
 import numpy as np
 
 from fes_gym.envs import EnvDescription
-from fes_gym.estimation import MuscleObserver
+from fes_gym.estimation import DisturbanceEKF, MuscleObserver
 from fes_gym.plants import InfeasibleTargetError, KneePlant
 from fes_gym.plants.knee import DEFAULT_K_M, FATIGUE_ON, K_M, MU_MIN, N_PARAMS, T_A, T_F, T_R
 from fes_gym.validation import check_bool, check_int, check_number
@@ -75,6 +76,13 @@ from .base import Policy
 PREDICTION_FORMS = ("fes", "fes_fatigue", "hybrid")
 OBSERVER_SUBSTEPS = 2  # RK4 substeps per control period for the activation/fatigue observers
 
+# Offset-free estimator (module docstring). The rig measures the angle and (by differencing) the
+# angular velocity; 0.1 deg and 1 deg/s are an encoder's resolution and its differenced noise.
+DISTURBANCE_STD = 20.0  # N m per sqrt(s): the torque estimate settles within ~0.2 s
+MEASUREMENT_STD = (math.radians(0.1), math.radians(1.0))  # rad, rad/s
+ACCELERATION_STD = 0.1  # rad/s per sqrt(s): unmodelled angular acceleration besides the torque
+INITIAL_TORQUE_STD = 10.0  # N m
+
 # Default weights: (4.18) for ch. 4, and (6.11) ff. for ch. 6 (the FES-only NMPC of ch. 6.3 uses
 # the same Q and R = 20, the stimulation weight of the DCA).
 CH4_Q, CH4_R = (10.0, 5.0, 1.0), 1.0
@@ -83,37 +91,56 @@ CH6_Q, CH6_R_DCA, CH6_R_FES = (200.0, 20.0, 20.0, 50.0), (1.0, 20.0), 20.0
 _PROBLEMS: dict[tuple, HorizonProblem] = {}
 
 
-def prediction_dynamics(model: KneePlant, form: str) -> ca.Function:
+def prediction_dynamics(model: KneePlant, form: str, disturbance: bool = False) -> ca.Function:
     """``f(x, u, p)`` of the prediction model ``form`` from the model's casadi dynamics.
 
-    ``p`` is the knee parameter vector (``N_PARAMS``); see the module docstring for the forms.
+    ``p`` is the knee parameter vector (``N_PARAMS``), followed with ``disturbance`` by the
+    unmodelled torque ``tau_d`` (N m) of the offset-free variants; see the module docstring for
+    the forms.
     """
-    p = ca.SX.sym("p", N_PARAMS)
+    p = ca.SX.sym("p", N_PARAMS + int(disturbance))
+    tau_d = p[N_PARAMS] if disturbance else 0.0
     if form == "fes":
         x, u = ca.SX.sym("x", 3), ca.SX.sym("u", 1)
-        xdot = model.casadi_rhs(ca.vertcat(x, 1.0), ca.vertcat(u, 0.0), 0.0, p)[:3]
+        xdot = model.casadi_rhs(ca.vertcat(x, 1.0), ca.vertcat(u, 0.0), tau_d, p)[:3]
     elif form == "fes_fatigue":
         x, u = ca.SX.sym("x", 4), ca.SX.sym("u", 1)
-        xdot = model.casadi_rhs(x, ca.vertcat(u, 0.0), 0.0, p)
+        xdot = model.casadi_rhs(x, ca.vertcat(u, 0.0), tau_d, p)
     elif form == "hybrid":
         x, u = ca.SX.sym("x", 4), ca.SX.sym("u", 2)  # u = [tau_m, stimulation] as in (6.7)
-        xdot = model.casadi_rhs(x, ca.vertcat(u[1], u[0] / p[K_M]), 0.0, p)
+        xdot = model.casadi_rhs(x, ca.vertcat(u[1], u[0] / p[K_M]), tau_d, p)
     else:
         raise ValueError(f"prediction form must be one of {PREDICTION_FORMS}, got {form!r}")
     return ca.Function(f"knee_{form}", [x, u, p], [xdot], ["x", "u", "p"], ["x_dot"])
 
 
 def horizon_problem(model: KneePlant, form: str, Q: np.ndarray, R: np.ndarray, n_steps: int,
-                    h: float) -> HorizonProblem:
+                    h: float, disturbance: bool = False) -> HorizonProblem:
     """The discretized problem for ``form``, shared by every model of the same muscle form.
 
     Model parameters are inputs of the problem's expressions, so the graph (built once, ~0.5 s)
-    depends only on the muscle form, the prediction form, the weights and the grid.
+    depends only on the muscle form, the prediction form, the weights, the grid and whether the
+    parameters end with a disturbance torque.
     """
-    key = (model.form, form, Q.tobytes(), R.tobytes(), n_steps, h)
+    key = (model.form, form, Q.tobytes(), R.tobytes(), n_steps, h, disturbance)
     if key not in _PROBLEMS:
-        _PROBLEMS[key] = HorizonProblem(prediction_dynamics(model, form), Q, R, n_steps, h)
+        _PROBLEMS[key] = HorizonProblem(prediction_dynamics(model, form, disturbance), Q, R, n_steps, h)
     return _PROBLEMS[key]
+
+
+def knee_disturbance_ekf(f: ca.Function, form: str, dt: float, disturbance_std: float) -> DisturbanceEKF:
+    """The augmented-state EKF of the knee on the prediction model ``f`` (parameters end with ``tau_d``).
+
+    Angle and angular velocity are measured; activation and fatigue are integrated open loop from
+    the applied stimulation (zero process noise, as the observers of the text): fatigue is only
+    observable through the torque, and there indistinguishable from a slow torque offset, which
+    the estimated ``tau_d`` absorbs.
+    """
+    nx = f.size1_in(0)
+    return DisturbanceEKF(f, measured=(0, 1), dt=dt, process_std=(0.0, ACCELERATION_STD) + (0.0,) * (nx - 2),
+                          disturbance_std=disturbance_std, measurement_std=MEASUREMENT_STD,
+                          initial_std=MEASUREMENT_STD + (0.0,) * (nx - 2) + (INITIAL_TORQUE_STD,),
+                          substeps=OBSERVER_SUBSTEPS)
 
 
 class KneeMPC(Policy):
@@ -127,11 +154,15 @@ class KneeMPC(Policy):
             for ``[tau_m, u]`` (6.11).
         fatigue_model: predict fatigue (state ``[theta, theta_dot, a, mu]``), as the FES-only NMPC
             of ch. 6.3; ``False`` is the time-invariant model of ch. 4.
+        offset_free: estimate an unmodelled torque and feed it to the prediction and the target
+            (module docstring, "Offset-free variant"); ``False`` is the controller of the text.
+        disturbance_std: random-walk intensity of the estimated torque (N m per sqrt(s)), the
+            estimator's one tuning knob (used with ``offset_free``).
 
     Subclasses choose the solver (:meth:`_make_solver`). ``stats`` holds per-step ``solve_ms``
-    (wall time of :meth:`act`: observer, target, solve), ``iterations`` and ``cost``; the last
-    step's state estimate, target and solution are kept as ``last_state``, ``last_target`` and
-    ``last_solution``.
+    (wall time of :meth:`act`: observer or estimator, target, solve), ``iterations`` and ``cost``,
+    and with ``offset_free`` the estimate ``disturbance_Nm``; the last step's state estimate,
+    target and solution are kept as ``last_state``, ``last_target`` and ``last_solution``.
     """
 
     name = "knee_mpc"
@@ -143,9 +174,13 @@ class KneeMPC(Policy):
     fes_share: float = 0.5
     """Share of the holding torque assigned to FES in the hybrid target ``u_des`` (6.11)."""
 
-    def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False) -> None:
+    def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
+                 offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD) -> None:
         self.horizon = check_number(horizon, "horizon", 0.0, low_open=True, unit="s")
         check_bool(fatigue_model, "fatigue_model")
+        self.offset_free = check_bool(offset_free, "offset_free")
+        self.disturbance_std = check_number(disturbance_std, "disturbance_std", 0.0, low_open=True,
+                                            unit="N m/sqrt(s)")
         self.form = "hybrid" if self.hybrid else ("fes_fatigue" if fatigue_model else "fes")
         nx, nu = (3, 1) if self.form == "fes" else ((4, 2) if self.hybrid else (4, 1))
         default_Q, default_R = {"fes": (CH4_Q, CH4_R), "fes_fatigue": (CH6_Q, CH6_R_FES),
@@ -171,10 +206,13 @@ class KneeMPC(Policy):
         super().reset(description, model)
         dt = float(description.dt)
         n_steps = max(1, int(round(self.horizon / dt)))
-        self._problem = horizon_problem(model, self.form, self.Q, self.R, n_steps, dt)
+        self._problem = horizon_problem(model, self.form, self.Q, self.R, n_steps, dt, self.offset_free)
         self._params = model.p.copy()
         if self.form != "fes":
             self._params[FATIGUE_ON] = 1.0
+        if self.offset_free:
+            self._params = np.append(self._params, 0.0)  # the disturbance torque, updated every step
+            self._estimator = knee_disturbance_ekf(self._problem.f, self.form, dt, self.disturbance_std)
         # The observers integrate the same activation/fatigue dynamics as the prediction; the
         # fatigue forms always integrate fatigue, whatever the model instance's flag.
         p = model.p
@@ -195,13 +233,20 @@ class KneeMPC(Policy):
         self._a_hat, self._mu_hat = 0.0, 1.0
         self._last_time: float | None = None
         self._log: dict[str, list] = {"solve_ms": [], "iterations": [], "cost": []}
+        if self.offset_free:
+            self._log["disturbance_Nm"] = []
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         start = time.perf_counter()
         theta, theta_dot = float(info["angle"]), float(info["angular_velocity"])
-        self._observe(info)
-        x0 = np.array([theta, theta_dot, self._a_hat] + ([] if self.form == "fes" else [self._mu_hat]))
-        target = self.target(float(info["reference"]))
+        if self.offset_free:
+            x0, tau_d = self._estimate(info)
+            self._log["disturbance_Nm"].append(tau_d)
+            target = self.target(float(info["reference"]), tau_d)
+        else:
+            self._observe(info)
+            x0 = np.array([theta, theta_dot, self._a_hat] + ([] if self.form == "fes" else [self._mu_hat]))
+            target = self.target(float(info["reference"]))
         if self.last_solution is None:
             U0 = np.repeat(target.u_des[:, None], self._problem.N, axis=1)
         else:
@@ -226,40 +271,67 @@ class KneeMPC(Policy):
                                                                t - self._last_time, OBSERVER_SUBSTEPS)
         self._last_time = t
 
+    def _estimate(self, info: Mapping[str, Any]) -> tuple[np.ndarray, float]:
+        """Advance the disturbance EKF to this measurement; hand its torque to the solver.
+
+        Returns the state estimate and the torque estimate (N m).
+        """
+        t = float(info["time"])
+        theta, theta_dot = float(info["angle"]), float(info["angular_velocity"])
+        ekf = self._estimator
+        if self._last_time is None:  # rested, inactive muscle, as the open-loop observers
+            ekf.reset([theta, theta_dot, 0.0] + ([] if self.form == "fes" else [1.0]))
+        elif t > self._last_time:
+            stim = float(info["stimulation"])
+            u = [self.model.K_m * float(info["motor_current"]), stim] if self.hybrid else [stim]
+            ekf.update(u, (theta, theta_dot), self._params[:-1])
+        self._last_time = t
+        self._params[-1] = ekf.d
+        self._solver.set_params(self._params)
+        return ekf.x, ekf.d
+
     # --- targets -----------------------------------------------------------------------------
-    def target(self, theta_ref: float) -> Target:
-        """``(x_des, u_des, P)`` for the reference angle ``theta_ref`` (rad), cached."""
+    def target(self, theta_ref: float, tau_d: float = 0.0) -> Target:
+        """``(x_des, u_des, P)`` for the reference angle ``theta_ref`` (rad), cached per reference.
+
+        Offset-free, ``(x_des, u_des)`` hold ``theta_ref`` against the torque estimate ``tau_d``
+        (N m) at every call, and ``P`` is the one of the reference's first target: a Riccati
+        solve takes milliseconds, longer than the solve it weights.
+        """
         key = round(theta_ref, 9)
         if key not in self._targets:
-            x_des, u_des = self._desired(theta_ref)
+            x_des, u_des = self._desired(theta_ref, tau_d)
             self._targets[key] = self._problem.target(x_des, u_des, self._params)
-        return self._targets[key]
+        if not self.offset_free:
+            return self._targets[key]
+        x_des, u_des = self._desired(theta_ref, tau_d)
+        return Target(np.array(x_des), np.array(u_des), self._targets[key].P)
 
-    def _desired(self, theta: float) -> tuple[list[float], list[float]]:
+    def _desired(self, theta: float, tau_d: float = 0.0) -> tuple[list[float], list[float]]:
         model = self.model
         if self.hybrid:
-            stim, current = self._hybrid_hold(theta)
+            stim, current = self._hybrid_hold(theta, tau_d)
             return [theta, 0.0, stim, 1.0], [model.K_m * current, stim]
         try:
-            stim = model.equilibrium_input(theta)[0]
+            stim = model.equilibrium_input(theta, tau_d=tau_d)[0]
         except InfeasibleTargetError:
-            stim = 0.0 if model.holding_torque(theta) <= 0 else 1.0
+            stim = 0.0 if model.holding_torque(theta) - tau_d <= 0 else 1.0
         return [theta, 0.0, stim] + ([] if self.form == "fes" else [1.0]), [stim]
 
-    def _hybrid_hold(self, theta: float) -> tuple[float, float]:
-        """Stimulation and current holding ``theta``.
+    def _hybrid_hold(self, theta: float, tau_d: float = 0.0) -> tuple[float, float]:
+        """Stimulation and current holding ``theta`` (against a torque ``tau_d`` already acting).
 
         ``fes_share`` of the holding torque by FES (6.11); where that needs more current than
         ``i_max``, the motor at its limit and FES the rest; where FES cannot help (a flexing
         torque, or more than full stimulation), the motor alone; else both at their limits.
         """
         model = self.model
-        tau = model.holding_torque(theta)
+        tau = model.holding_torque(theta) - tau_d
         # The smallest FES share that keeps the motor within its limit (1e-9: clear of rounding).
         motor_limited = 1.0 - model.K_m * self._i_max / abs(tau) + 1e-9 if tau != 0 else 0.0
         for share in (self.fes_share, min(max(motor_limited, 0.0), 1.0), 0.0):
             try:
-                return model.equilibrium_input(theta, fes_share=share, i_max=self._i_max)
+                return model.equilibrium_input(theta, fes_share=share, i_max=self._i_max, tau_d=tau_d)
             except InfeasibleTargetError:
                 continue
         current = float(np.clip(tau / model.K_m, -self._i_max, self._i_max))
@@ -275,8 +347,8 @@ class GradientProjectionNMPC(KneeMPC):
     """NMPC of FES solved by the gradient projection algorithm (seed 000, ch. 4.2, GRAMPC-style).
 
     Args:
-        horizon, Q, R, fatigue_model: see :class:`KneeMPC` (``fatigue_model=True`` with the
-            default weights is the FES-only NMPC of ch. 6.3).
+        horizon, Q, R, fatigue_model, offset_free, disturbance_std: see :class:`KneeMPC`
+            (``fatigue_model=True`` with the default weights is the FES-only NMPC of ch. 6.3).
         max_iterations: gradient iterations per control step (the cut-off ``N`` of step 2f).
         tolerance: relative change of the cost that ends the iteration early (step 2f).
         step_init: initial centre of the adaptive line-search interval.
@@ -285,8 +357,10 @@ class GradientProjectionNMPC(KneeMPC):
     name = "nmpc"
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
-                 max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05) -> None:
-        super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model)
+                 max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05,
+                 offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD) -> None:
+        super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model, offset_free=offset_free,
+                         disturbance_std=disturbance_std)
         check_int(max_iterations, "max_iterations", 1)
         check_number(tolerance, "tolerance", 0.0)
         check_number(step_init, "step_init", 0.0, low_open=True)
@@ -302,7 +376,7 @@ class CasadiNMPC(KneeMPC):
     """The same NMPC problem solved by a casadi NLP solver (single shooting, warm-started).
 
     Args:
-        horizon, Q, R, fatigue_model: see :class:`KneeMPC`.
+        horizon, Q, R, fatigue_model, offset_free, disturbance_std: see :class:`KneeMPC`.
         solver: ``"sqpmethod"`` (SQP, Gauss-Newton Hessian, ``qrqp``) or ``"ipopt"``.
         tolerance: solver optimality tolerance.
         max_iterations: solver iteration limit per control step.
@@ -311,8 +385,10 @@ class CasadiNMPC(KneeMPC):
     name = "nmpc_casadi"
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
-                 solver: str = "sqpmethod", tolerance: float = 1e-8, max_iterations: int = 100) -> None:
-        super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model)
+                 solver: str = "sqpmethod", tolerance: float = 1e-8, max_iterations: int = 100,
+                 offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD) -> None:
+        super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model, offset_free=offset_free,
+                         disturbance_std=disturbance_std)
         if solver not in ShootingNLPSolver.SOLVERS:
             raise ValueError(f"solver must be one of {ShootingNLPSolver.SOLVERS}, got {solver!r}")
         check_int(max_iterations, "max_iterations", 1)
