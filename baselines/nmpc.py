@@ -58,6 +58,7 @@ import casadi as ca
 import numpy as np
 
 from fes_gym.envs import EnvDescription
+from fes_gym.errors import ConfigError
 from fes_gym.estimation import DisturbanceEKF, MuscleObserver
 from fes_gym.plants import InfeasibleTargetError, KneePlant
 from fes_gym.plants.knee import DEFAULT_K_M, FATIGUE_ON, K_M, MU_MIN, N_PARAMS, T_A, T_F, T_R
@@ -82,6 +83,7 @@ DISTURBANCE_STD = 20.0  # N m per sqrt(s): the torque estimate settles within ~0
 MEASUREMENT_STD = (math.radians(0.1), math.radians(1.0))  # rad, rad/s
 ACCELERATION_STD = 0.1  # rad/s per sqrt(s): unmodelled angular acceleration besides the torque
 INITIAL_TORQUE_STD = 10.0  # N m
+FATIGUE_STD = 0.05  # 1 per sqrt(s): lets the measured torque correct a model's fatigue constants
 
 # Default weights: (4.18) for ch. 4, and (6.11) ff. for ch. 6 (the FES-only NMPC of ch. 6.3 uses
 # the same Q and R = 20, the stimulation weight of the DCA).
@@ -128,16 +130,19 @@ def horizon_problem(model: KneePlant, form: str, Q: np.ndarray, R: np.ndarray, n
     return _PROBLEMS[key]
 
 
-def knee_disturbance_ekf(f: ca.Function, form: str, dt: float, disturbance_std: float) -> DisturbanceEKF:
+def knee_disturbance_ekf(f: ca.Function, dt: float, disturbance_std: float,
+                         fatigue_std: float = 0.0) -> DisturbanceEKF:
     """The augmented-state EKF of the knee on the prediction model ``f`` (parameters end with ``tau_d``).
 
-    Angle and angular velocity are measured; activation and fatigue are integrated open loop from
-    the applied stimulation (zero process noise, as the observers of the text): fatigue is only
-    observable through the torque, and there indistinguishable from a slow torque offset, which
-    the estimated ``tau_d`` absorbs.
+    Angle and angular velocity are measured; the activation is integrated open loop from the
+    applied stimulation (zero process noise, as the observers of the text), and so is the fatigue
+    (if ``f`` has it) unless ``fatigue_std`` (1 per sqrt(s)) lets the measured motion correct it:
+    fatigue is observable only through the muscle torque, apart from a torque offset only while
+    the activation varies.
     """
     nx = f.size1_in(0)
-    return DisturbanceEKF(f, measured=(0, 1), dt=dt, process_std=(0.0, ACCELERATION_STD) + (0.0,) * (nx - 2),
+    process = (0.0, ACCELERATION_STD, 0.0) + ((fatigue_std,) if nx == 4 else ())
+    return DisturbanceEKF(f, measured=(0, 1), dt=dt, process_std=process,
                           disturbance_std=disturbance_std, measurement_std=MEASUREMENT_STD,
                           initial_std=MEASUREMENT_STD + (0.0,) * (nx - 2) + (INITIAL_TORQUE_STD,),
                           substeps=OBSERVER_SUBSTEPS)
@@ -157,7 +162,9 @@ class KneeMPC(Policy):
         offset_free: estimate an unmodelled torque and feed it to the prediction and the target
             (module docstring, "Offset-free variant"); ``False`` is the controller of the text.
         disturbance_std: random-walk intensity of the estimated torque (N m per sqrt(s)), the
-            estimator's one tuning knob (used with ``offset_free``).
+            estimator's main tuning knob (used with ``offset_free``).
+        fatigue_std: process noise of the estimated fatigue (1 per sqrt(s), used with
+            ``offset_free``); only the fatigue forms have a fatigue state (``None``: 0.05 there).
 
     Subclasses choose the solver (:meth:`_make_solver`). ``stats`` holds per-step ``solve_ms``
     (wall time of :meth:`act`: observer or estimator, target, solve), ``iterations`` and ``cost``,
@@ -175,12 +182,19 @@ class KneeMPC(Policy):
     """Share of the holding torque assigned to FES in the hybrid target ``u_des`` (6.11)."""
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
-                 offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD) -> None:
+                 offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
+                 fatigue_std: float | None = None) -> None:
         self.horizon = check_number(horizon, "horizon", 0.0, low_open=True, unit="s")
         check_bool(fatigue_model, "fatigue_model")
         self.offset_free = check_bool(offset_free, "offset_free")
         self.disturbance_std = check_number(disturbance_std, "disturbance_std", 0.0, low_open=True,
                                             unit="N m/sqrt(s)")
+        predicts_fatigue = self.hybrid or fatigue_model
+        if fatigue_std is not None and not predicts_fatigue:
+            raise ConfigError("fatigue_std: the ch. 4 prediction model (fatigue_model=False) has no fatigue "
+                              "state to estimate; leave it unset or set fatigue_model=True")
+        self.fatigue_std = (check_number(fatigue_std, "fatigue_std", 0.0, unit="1/sqrt(s)")
+                            if fatigue_std is not None else (FATIGUE_STD if predicts_fatigue else 0.0))
         self.form = "hybrid" if self.hybrid else ("fes_fatigue" if fatigue_model else "fes")
         nx, nu = (3, 1) if self.form == "fes" else ((4, 2) if self.hybrid else (4, 1))
         default_Q, default_R = {"fes": (CH4_Q, CH4_R), "fes_fatigue": (CH6_Q, CH6_R_FES),
@@ -212,7 +226,7 @@ class KneeMPC(Policy):
             self._params[FATIGUE_ON] = 1.0
         if self.offset_free:
             self._params = np.append(self._params, 0.0)  # the disturbance torque, updated every step
-            self._estimator = knee_disturbance_ekf(self._problem.f, self.form, dt, self.disturbance_std)
+            self._estimator = knee_disturbance_ekf(self._problem.f, dt, self.disturbance_std, self.fatigue_std)
         # The observers integrate the same activation/fatigue dynamics as the prediction; the
         # fatigue forms always integrate fatigue, whatever the model instance's flag.
         p = model.p
@@ -347,7 +361,7 @@ class GradientProjectionNMPC(KneeMPC):
     """NMPC of FES solved by the gradient projection algorithm (seed 000, ch. 4.2, GRAMPC-style).
 
     Args:
-        horizon, Q, R, fatigue_model, offset_free, disturbance_std: see :class:`KneeMPC`
+        horizon, Q, R, fatigue_model, offset_free, disturbance_std, fatigue_std: see :class:`KneeMPC`
             (``fatigue_model=True`` with the default weights is the FES-only NMPC of ch. 6.3).
         max_iterations: gradient iterations per control step (the cut-off ``N`` of step 2f).
         tolerance: relative change of the cost that ends the iteration early (step 2f).
@@ -358,9 +372,10 @@ class GradientProjectionNMPC(KneeMPC):
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
                  max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05,
-                 offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD) -> None:
+                 offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
+                 fatigue_std: float | None = None) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model, offset_free=offset_free,
-                         disturbance_std=disturbance_std)
+                         disturbance_std=disturbance_std, fatigue_std=fatigue_std)
         check_int(max_iterations, "max_iterations", 1)
         check_number(tolerance, "tolerance", 0.0)
         check_number(step_init, "step_init", 0.0, low_open=True)
@@ -376,7 +391,7 @@ class CasadiNMPC(KneeMPC):
     """The same NMPC problem solved by a casadi NLP solver (single shooting, warm-started).
 
     Args:
-        horizon, Q, R, fatigue_model, offset_free, disturbance_std: see :class:`KneeMPC`.
+        horizon, Q, R, fatigue_model, offset_free, disturbance_std, fatigue_std: see :class:`KneeMPC`.
         solver: ``"sqpmethod"`` (SQP, Gauss-Newton Hessian, ``qrqp``) or ``"ipopt"``.
         tolerance: solver optimality tolerance.
         max_iterations: solver iteration limit per control step.
@@ -386,9 +401,10 @@ class CasadiNMPC(KneeMPC):
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
                  solver: str = "sqpmethod", tolerance: float = 1e-8, max_iterations: int = 100,
-                 offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD) -> None:
+                 offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
+                 fatigue_std: float | None = None) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model, offset_free=offset_free,
-                         disturbance_std=disturbance_std)
+                         disturbance_std=disturbance_std, fatigue_std=fatigue_std)
         if solver not in ShootingNLPSolver.SOLVERS:
             raise ValueError(f"solver must be one of {ShootingNLPSolver.SOLVERS}, got {solver!r}")
         check_int(max_iterations, "max_iterations", 1)

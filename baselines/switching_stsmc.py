@@ -65,9 +65,11 @@ import numpy as np
 from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.estimation import MuscleObserver, rk4
-from fes_gym.validation import check_choice, check_int, check_number
+from fes_gym.plants.knee import FATIGUE_ON
+from fes_gym.validation import check_bool, check_choice, check_int, check_number
 
 from .base import Policy
+from .nmpc import DISTURBANCE_STD, FATIGUE_STD, knee_disturbance_ekf, prediction_dynamics
 
 DISCRETIZATIONS = ("predictive", "euler")
 _MIN_FES_GAIN = 1e-3  # N m: floor of psi_l psi_v (the quadratic form reaches 0; (5.14) divides by it)
@@ -121,9 +123,16 @@ class SwitchingSTSMC(Policy):
         discretization: ``"predictive"`` (default) or ``"euler"`` (see module doc).
         internal_substeps: RK4 steps per control period of the predictive VGSTA.
         activation_compensation: account for the activation lag and residual activation.
+        offset_free: estimate the torque the model leaves out and the fatigue with the
+            augmented-state EKF (module docstring, "Offset-free variant"); ``False`` is ch. 5's law
+            with its open-loop observer.
+        disturbance_std: random-walk intensity of the torque estimate (N m per sqrt(s)).
+        fatigue_std: process noise of the fatigue estimate (1 per sqrt(s)); 0 integrates the
+            fatigue open loop as ch. 5 does.
 
     ``stats``: ``switch_times`` (s), ``modes`` (the mode entered at each switch), ``mode_trace``
-    and ``fatigue_estimate`` (one entry per :meth:`act`), ``saturated_steps``.
+    and ``fatigue_estimate`` (one entry per :meth:`act`), ``saturated_steps``, and with
+    ``offset_free`` the torque estimate ``disturbance_Nm`` (one entry per :meth:`act`).
     """
 
     name = "switching_stsmc"
@@ -134,7 +143,9 @@ class SwitchingSTSMC(Policy):
     def __init__(self, alpha: float = 16.4, k1: float = 0.58, k2: float = 97.6, k3: float = 59.6,
                  kappa_k: float = 1.0, kappa_m: float = 1.0, mu_off: float = 0.5, mu_on: float = 0.9,
                  initial_fatigue: float = 1.0, discretization: str = "predictive",
-                 internal_substeps: int = 20, activation_compensation: bool = True) -> None:
+                 internal_substeps: int = 20, activation_compensation: bool = True,
+                 offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
+                 fatigue_std: float = FATIGUE_STD) -> None:
         for field, value in (("alpha", alpha), ("k1", k1), ("k2", k2), ("kappa_k", kappa_k),
                              ("kappa_m", kappa_m)):
             check_number(value, field, 0.0, low_open=True)
@@ -147,6 +158,10 @@ class SwitchingSTSMC(Policy):
         check_number(initial_fatigue, "initial_fatigue", 0.0, 1.0, low_open=True)
         check_choice(discretization, "discretization", DISCRETIZATIONS)
         check_int(internal_substeps, "internal_substeps", 1, 1000)
+        self.offset_free = check_bool(offset_free, "offset_free")
+        self.disturbance_std = check_number(disturbance_std, "disturbance_std", 0.0, low_open=True,
+                                            unit="N m/sqrt(s)")
+        self.fatigue_std = check_number(fatigue_std, "fatigue_std", 0.0, unit="1/sqrt(s)")
         self.alpha, self.k1, self.k2, self.k3 = float(alpha), float(k1), float(k2), float(k3)
         self.kappa_k, self.kappa_m = float(kappa_k), float(kappa_m)
         self.mu_off, self.mu_on = float(mu_off), float(mu_on)
@@ -180,10 +195,20 @@ class SwitchingSTSMC(Policy):
         self._mode_trace: list[str] = []
         self._mu_trace: list[float] = []
         self._saturated = 0
+        self.tau_d = 0.0
+        if self.offset_free:
+            # On the DCA's prediction model (inputs [tau_m, stimulation]); replaces the observer.
+            f = prediction_dynamics(model, "hybrid", disturbance=True)
+            self._ekf = knee_disturbance_ekf(f, self.dt, self.disturbance_std, self.fatigue_std)
+            self._ekf_params = model.p.copy()
+            self._ekf_params[FATIGUE_ON] = 1.0
+            self._d_trace: list[float] = []
 
     def _update_observer(self, info: Mapping[str, Any]) -> float:
         t = float(info["time"])
-        if self._t_prev is not None:
+        if self.offset_free:
+            self._update_estimator(info, t)
+        elif self._t_prev is not None:
             duration = t - self._t_prev
             if duration > 0.0:
                 n = max(1, math.ceil(duration / OBSERVER_MAX_STEP - 1e-9))
@@ -191,6 +216,18 @@ class SwitchingSTSMC(Policy):
                                                                 float(info["stimulation"]), duration, n)
         self._t_prev = t
         return t
+
+    def _update_estimator(self, info: Mapping[str, Any], t: float) -> None:
+        """Advance the EKF to this measurement: activation, fatigue and torque estimates."""
+        ekf, y = self._ekf, (float(info["angle"]), float(info["angular_velocity"]))
+        if self._t_prev is None:
+            ekf.reset([y[0], y[1], self.a_hat, self.mu_hat])
+        elif t > self._t_prev:
+            u = (self.model.K_m * float(info["motor_current"]), float(info["stimulation"]))
+            ekf.update(u, y, self._ekf_params)
+        self.a_hat, self.mu_hat = float(ekf.z[2]), float(ekf.z[3])
+        self.tau_d = ekf.d
+        self._d_trace.append(self.tau_d)
 
     def _update_mode(self, t: float) -> None:
         mu = self.mu_hat
@@ -239,6 +276,8 @@ class SwitchingSTSMC(Policy):
         u2, z_next = self._sliding_input(s, e2)
         m = self.model
         tau = self.J * (float(info["reference_ddot"]) - u2) - m.gravity_torque(q) - m.passive_torque(q, qd)
+        if self.offset_free:
+            tau -= self.tau_d
         stim, current = self._actuator_commands(tau, q, qd)
         applied = (min(max(stim, self._u_lim[0]), self._u_lim[1]),
                    min(max(current, self._i_lim[0]), self._i_lim[1]))
@@ -252,6 +291,9 @@ class SwitchingSTSMC(Policy):
 
     @property
     def stats(self) -> dict[str, Any]:
-        return {"switch_times": list(self._switch_times), "modes": list(self._modes),
-                "mode_trace": list(self._mode_trace), "fatigue_estimate": list(self._mu_trace),
-                "saturated_steps": self._saturated}
+        out = {"switch_times": list(self._switch_times), "modes": list(self._modes),
+               "mode_trace": list(self._mode_trace), "fatigue_estimate": list(self._mu_trace),
+               "saturated_steps": self._saturated}
+        if self.offset_free:
+            out["disturbance_Nm"] = list(self._d_trace)
+        return out
