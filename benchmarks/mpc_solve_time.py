@@ -10,7 +10,13 @@ RMSE within the episode, the total time spent in ``act``, and the suboptimality 
 target, warm-started from the gradient solution; SQP with Gauss-Newton Hessian) and the relative
 cost gap is reported.
 
-    python benchmarks/mpc_solve_time.py [--nmpc-duration 15] [--dca-duration 10]
+Then the cost of the offset-free variants' estimator (issue 11: at most 0.5 ms added to the median
+solve time per step): the gradient-projection NMPC and DCA with and without ``offset_free`` on the
+same episodes, alternated ``--overhead-repeats`` times in this process; per variant the median over
+repeats of each episode's median ``solve_ms``, their difference and ratio. With the exact model
+the torque estimate stays at zero, so both variants solve the same problems.
+
+    python benchmarks/mpc_solve_time.py [--nmpc-duration 15] [--dca-duration 10] [--overhead-repeats 5]
 
 The dissertation reports 2.0 ms per 10 ms control step for its GRAMPC NMPC (ch. 4.3).
 """
@@ -38,10 +44,10 @@ CASES = (  # label, env id, subject, task, env kwargs, steady-state window start
 
 
 def run(policy: str, env_id: str, subject: str, task: str, duration: float, env_kwargs: dict,
-        quality_every: int = 0) -> dict[str, Any]:
+        quality_every: int = 0, **config: Any) -> dict[str, Any]:
     """One closed-loop episode; optionally the cost gap of each ``quality_every``-th solution."""
     env = gym.make(env_id, subject=subject, task=task, duration=duration, **env_kwargs)
-    pol = make_policy(policy)
+    pol = make_policy(policy, **config)
     obs, info = env.reset(seed=0)
     pol.reset(env.unwrapped.description, KneePlant(subject))
     solver = pol._solver
@@ -71,6 +77,8 @@ def main() -> None:
     parser.add_argument("--nmpc-duration", type=float, default=15.0, help="s of ch4_step (step at 5 s)")
     parser.add_argument("--dca-duration", type=float, default=10.0, help="s of ch6_step (step at 2 s)")
     parser.add_argument("--quality-every", type=int, default=10, help="re-solve every n-th step (0: off)")
+    parser.add_argument("--overhead-repeats", type=int, default=5,
+                        help="alternated episodes per variant for the estimator overhead (0: off)")
     args = parser.parse_args()
     print(f"python {platform.python_version()} on {platform.machine()}, {platform.processor() or 'cpu'}")
     header = (f"{'policy':<12} {'episode':<28} {'median ms':>9} {'p95 ms':>8} {'max ms':>8} "
@@ -96,6 +104,24 @@ def main() -> None:
         print(f"{policy}: cost of the real-time iterate above the casadi re-solve (relative, "
               f"{len(gaps)} steps): median {np.median(gaps):.2e}, p95 {np.percentile(gaps, 95):.2e}, "
               f"max {gaps.max():.2e}, min {gaps.min():.2e}")
+    if args.overhead_repeats:
+        estimator_overhead(args.nmpc_duration, args.dca_duration, args.overhead_repeats)
+
+
+def estimator_overhead(nmpc_duration: float, dca_duration: float, repeats: int) -> None:
+    """Median solve time per step with and without the offset-free estimator, alternated runs."""
+    print(f"\noffset-free estimator overhead ({repeats} alternated episodes per variant; median over "
+          "episodes of each episode's median solve_ms)")
+    print(f"{'policy':<8} {'plain ms':>9} {'offset-free ms':>15} {'added ms':>9} {'ratio':>6}")
+    for label, env_id, subject, task, env_kwargs, _ in CASES:
+        duration = nmpc_duration if label == "nmpc" else dca_duration
+        medians: dict[bool, list[float]] = {False: [], True: []}
+        for _ in range(repeats):
+            for offset_free in (False, True):
+                out = run(label, env_id, subject, task, duration, env_kwargs, offset_free=offset_free)
+                medians[offset_free].append(float(np.median(out["stats"]["solve_ms"])))
+        plain, free = float(np.median(medians[False])), float(np.median(medians[True]))
+        print(f"{label:<8} {plain:9.3f} {free:15.3f} {free - plain:9.3f} {free / plain:6.2f}")
 
 
 if __name__ == "__main__":

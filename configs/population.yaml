@@ -29,7 +29,7 @@ sweeps:
                heldout/P-05, heldout/P-06, heldout/P-07, heldout/P-08]
     tasks: ch4_step
     model_subjects: [kirsch2016/P1, same]
-    policies: [{name: nmpc, label: NMPC}]
+    policies: [{name: nmpc, label: NMPC}, {name: nmpc, config: {offset_free: true}, label: NMPC offset-free}]
     # heldout/P-04's flexion wall (fastest mode 1.57e3 1/s at 115 deg) needs an RK4 step <= 1.8 ms:
     # the env refuses the default 2 substeps of 10 ms for it; 6 for every subject of the sweep.
     env_kwargs: {substeps: 6}
@@ -40,7 +40,7 @@ sweeps:
                heldout/P-05, heldout/P-06, heldout/P-07, heldout/P-08]
     tasks: ch4_step
     model_subjects: [kirsch2016/P1, same]
-    policies: [{name: nmpc, label: NMPC}]
+    policies: [{name: nmpc, label: NMPC}, {name: nmpc, config: {offset_free: true}, label: NMPC offset-free}]
     env_kwargs: {substeps: 6, fatigue: false}
 
   - name: dca_sci_population
@@ -49,26 +49,27 @@ sweeps:
                heldout/SCI-05, heldout/SCI-06, heldout/SCI-07, heldout/SCI-08]
     tasks: ch6_step
     model_subjects: [kirsch2016/SCI, same]
-    policies: [{name: dca, label: DCA}]
+    policies: [{name: dca, label: DCA}, {name: dca, config: {offset_free: true}, label: DCA offset-free}]
 
   - name: switching_p1_model_on_p2
     envs: fes_gym/KneeHybrid-v0
     subjects: kirsch2016/P2
     tasks: ch5_sinusoid
     model_subjects: [kirsch2016/P1, same]
-    policies: [{name: switching_stsmc, label: switching STSMC}]
+    policies: [{name: switching_stsmc, label: switching STSMC},
+               {name: switching_stsmc, config: {offset_free: true}, label: switching STSMC offset-free}]
 
   - name: nmpc_p3_model_on_p1
     envs: fes_gym/KneeFES-v0
     subjects: kirsch2016/P1
     tasks: ch4_step
     model_subjects: [kirsch2016/P3, same]
-    policies: [{name: nmpc, label: NMPC}]
+    policies: [{name: nmpc, label: NMPC}, {name: nmpc, config: {offset_free: true}, label: NMPC offset-free}]
 
   - name: nmpc_p3_model_on_p1_no_fatigue
     envs: fes_gym/KneeFES-v0
     subjects: kirsch2016/P1
     tasks: ch4_step
     model_subjects: [kirsch2016/P3, same]
-    policies: [{name: nmpc, label: NMPC}]
+    policies: [{name: nmpc, label: NMPC}, {name: nmpc, config: {offset_free: true}, label: NMPC offset-free}]
     env_kwargs: {fatigue: false}

@@ -1,0 +1,165 @@
+"""Offset-free variants of the model-based knee controllers (issue 11) and their estimator.
+
+The augmented-state EKF (:class:`fes_gym.estimation.DisturbanceEKF`) on a plant with a known
+constant torque offset; offset-free NMPC, DCA and switching STSMC against their plain forms with a
+mismatched model; option validation. The population runs (POPULATION.md) are ``slow``:
+
+    python -m pytest tests/test_offset_free.py -m slow
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from baselines import make_policy
+from baselines.nmpc import knee_disturbance_ekf, prediction_dynamics
+from fes_gym.errors import ConfigError
+from fes_gym.estimation import DisturbanceEKF, MuscleObserver
+from fes_gym.plants import KneePlant
+from fes_gym.plants.knee import FATIGUE_ON, MU_MIN, T_A, T_F, T_R
+from test_nmpc import FES, HYBRID, P1, run_episode, ss_rmse_deg
+
+DT = 0.01
+
+
+def offset_run(tau_d: float, seconds: float, fatigue_std: float = 0.0, T_f_factor: float = 1.0,
+               stimulation=lambda t: 0.3 + 0.2 * math.sin(2.0 * t)) -> tuple[DisturbanceEKF, np.ndarray, list]:
+    """The P1 plant pushed by a constant torque ``tau_d``, stimulated open loop; the hybrid-form EKF
+    on the P1 model (its fatigue time constant scaled by ``T_f_factor``) watches angle and angular
+    velocity. Returns the filter, the plant state and the estimates ``(t, d_hat, mu_hat, mu)`` per step."""
+    plant = KneePlant(P1)
+    ekf = knee_disturbance_ekf(prediction_dynamics(plant, "hybrid", disturbance=True), DT, 20.0, fatigue_std)
+    p = plant.p.copy()
+    p[FATIGUE_ON] = 1.0
+    p[T_F] *= T_f_factor
+    x = np.array([0.2, 0.0, 0.0, 1.0])
+    ekf.reset([x[0], x[1], 0.0, 1.0])
+    trace = []
+    for k in range(round(seconds / DT)):
+        u = stimulation(k * DT)
+        x = plant.step(x, [u, 0.0], DT, substeps=2, tau_d=tau_d)
+        ekf.update([0.0, u], x[:2], p)
+        trace.append(((k + 1) * DT, ekf.d, float(ekf.z[3]), float(x[3])))
+    return ekf, x, trace
+
+
+@pytest.mark.parametrize("tau_d", [5.0, -12.0])
+def test_estimator_converges_to_a_constant_torque_offset(tau_d):
+    ekf, x, trace = offset_run(tau_d, seconds=1.0)
+    # From 0 N m (initial std 10 N m), exact model: within 2 % after 0.1 s, within 0.01 N m after 1 s.
+    assert trace[9][0] == pytest.approx(0.1) and trace[9][1] == pytest.approx(tau_d, rel=0.02)
+    assert ekf.d == pytest.approx(tau_d, abs=0.01)
+    assert ekf.x[:2] == pytest.approx(x[:2], abs=1e-3)
+
+
+def test_estimator_integrates_activation_and_fatigue_open_loop_without_their_process_noise():
+    model = KneePlant(P1)
+    ekf, _, trace = offset_run(5.0, seconds=2.0)
+    p = model.p
+    observer = MuscleObserver(p[T_A], p[T_F], p[T_R], p[MU_MIN])
+    a, mu = 0.0, 1.0
+    for k in range(200):
+        a, mu = observer.advance(a, mu, 0.3 + 0.2 * math.sin(2.0 * k * DT), DT, 2)
+    assert ekf.z[2] == pytest.approx(a, abs=1e-12) and ekf.z[3] == pytest.approx(mu, abs=1e-12)
+
+
+def test_fatigue_estimate_corrects_a_mismatched_fatigue_model():
+    # A model that fatigues twice as fast as the plant: open loop the estimate drifts from the
+    # plant's fatigue; with fatigue process noise the measured motion pulls it back, as far as the
+    # torque estimate (which explains a slow torque deficit equally well) leaves it to the fatigue.
+    def swing(t: float) -> float:
+        return 0.5 + 0.5 * math.sin(2.0 * t)
+
+    _, _, open_loop = offset_run(0.0, 20.0, T_f_factor=0.5, stimulation=swing)
+    _, _, corrected = offset_run(0.0, 20.0, fatigue_std=0.2, T_f_factor=0.5, stimulation=swing)
+    drift = abs(open_loop[-1][2] - open_loop[-1][3])
+    assert drift > 0.1
+    assert abs(corrected[-1][2] - corrected[-1][3]) < 0.5 * drift
+
+
+def test_offset_free_nmpc_removes_the_offset_plain_nmpc_keeps():
+    """P1 plant, P2 model (REPRODUCTION.md mismatch section: a 3.9 deg offset the other way round)."""
+    kwargs = {"env_kwargs": {"fatigue": False, "duration": 15.0}, "model": KneePlant("kirsch2016/P2")}
+    plain = run_episode(FES, P1, "ch4_step", "nmpc", **kwargs)
+    offset_free = run_episode(FES, P1, "ch4_step", "nmpc", offset_free=True, **kwargs)
+    assert ss_rmse_deg(plain, (10.0, 15.0)) > 1.0
+    assert ss_rmse_deg(offset_free, (10.0, 15.0)) < 0.05
+    d = offset_free["policy"].stats["disturbance_Nm"]
+    assert len(d) == len(offset_free["t"]) and abs(d[-1]) > 1.0
+    assert offset_free["stim"].min() >= 0.0 and offset_free["stim"].max() <= 1.0
+
+
+def test_offset_free_nmpc_breaks_the_never_stimulating_fixed_point():
+    """P3 model on the P1 plant: plain NMPC never stimulates and stays 58 deg off (mismatch section)."""
+    kwargs = {"env_kwargs": {"fatigue": False, "duration": 15.0}, "model": KneePlant("kirsch2016/P3")}
+    plain = run_episode(FES, P1, "ch4_step", "nmpc", **kwargs)
+    offset_free = run_episode(FES, P1, "ch4_step", "nmpc", offset_free=True, **kwargs)
+    assert plain["stim"].max() == 0.0
+    assert ss_rmse_deg(offset_free, (10.0, 15.0)) < 0.1
+
+
+def test_offset_free_casadi_nmpc_matches_the_gradient_projection():
+    kwargs = {"env_kwargs": {"fatigue": False, "duration": 8.0}, "model": KneePlant("kirsch2016/P2"),
+              "offset_free": True}
+    gp = run_episode(FES, P1, "ch4_step", "nmpc", **kwargs)
+    nlp = run_episode(FES, P1, "ch4_step", "nmpc_casadi", **kwargs)
+    # Transients differ a little more than the plain loops' (0.1 deg): the estimate sees them.
+    assert np.max(np.abs(np.degrees(gp["theta"] - nlp["theta"]))) < 0.2
+    assert ss_rmse_deg(nlp, (5.0, 8.0)) < 0.05
+
+
+def test_offset_free_dca_with_a_mismatched_model_tracks_like_the_exact_one():
+    kwargs = {"env_kwargs": {"duration": 20.0}}
+    exact = run_episode(HYBRID, "kirsch2016/P2", "ch6_step", "dca", **kwargs)
+    plain = run_episode(HYBRID, "kirsch2016/P2", "ch6_step", "dca", model=KneePlant(P1), **kwargs)
+    offset_free = run_episode(HYBRID, "kirsch2016/P2", "ch6_step", "dca", model=KneePlant(P1),
+                              offset_free=True, **kwargs)
+    e_exact, e_plain, e_free = (ss_rmse_deg(r, (5.0, 20.0)) for r in (exact, plain, offset_free))
+    # Plain: the P1 model's holding torque shifts where the leg settles (2.2 against 0.94 deg).
+    assert e_plain > e_exact + 1.0
+    assert abs(e_free - e_exact) < 1.0 and e_free < e_plain
+    assert np.abs(offset_free["current"]).max() <= offset_free["policy"]._i_max
+
+
+def test_offset_free_switching_stsmc_with_a_mismatched_model():
+    """P1 model on the P2 plant, ch. 5 sinusoid (issue 11: at most 2 deg; plain 6.03 deg)."""
+    from test_switching_stsmc import rmse
+    from test_switching_stsmc import run_episode as stsmc_episode
+
+    plain = stsmc_episode(plant="kirsch2016/P2", model=P1, duration=60.0)
+    offset_free = stsmc_episode(plant="kirsch2016/P2", model=P1, duration=60.0, offset_free=True)
+    window = plain["t"] >= 4.0
+    assert rmse(plain["e_deg"][window]) > 2.0
+    assert rmse(offset_free["e_deg"][window]) < 1.0
+    # The fatigue estimate follows the plant: FES hands over before the muscle fails.
+    assert offset_free["stats"]["modes"][:1] == ["motor"]
+    assert np.abs(offset_free["observer_error"]).max() < 0.15
+
+
+@pytest.mark.parametrize("policy, config, field", [
+    ("nmpc", {"offset_free": "yes"}, "offset_free"),
+    ("nmpc", {"offset_free": 1}, "offset_free"),
+    ("nmpc", {"offset_free": True, "disturbance_std": 0.0}, "disturbance_std"),
+    ("nmpc", {"offset_free": True, "disturbance_std": math.inf}, "disturbance_std"),
+    ("nmpc", {"offset_free": True, "fatigue_std": 0.05}, "fatigue_std"),  # ch. 4 model: no fatigue state
+    ("nmpc_casadi", {"offset_free": None}, "offset_free"),
+    ("dca", {"offset_free": True, "fatigue_std": -0.1}, "fatigue_std"),
+    ("dca_casadi", {"disturbance_std": "20"}, "disturbance_std"),
+    ("switching_stsmc", {"offset_free": "true"}, "offset_free"),
+    ("switching_stsmc", {"offset_free": True, "fatigue_std": math.nan}, "fatigue_std"),
+    ("switching_stsmc", {"disturbance_std": -1.0}, "disturbance_std"),
+])
+def test_bad_offset_free_options_raise_config_error(policy, config, field):
+    with pytest.raises(ConfigError, match=field):
+        make_policy(policy, **config)
+
+
+def test_estimator_rejects_inconsistent_noise_settings():
+    f = prediction_dynamics(KneePlant(P1), "fes", disturbance=True)
+    with pytest.raises(ValueError, match="process_std"):
+        DisturbanceEKF(f, (0, 1), DT, (0.0, 0.1), 20.0, (1e-3, 1e-2), (1e-3, 1e-2, 0.0, 10.0))
+    with pytest.raises(ValueError, match="measured"):
+        DisturbanceEKF(f, (0, 3), DT, (0.0, 0.1, 0.0), 20.0, (1e-3, 1e-2), (1e-3, 1e-2, 0.0, 10.0))
