@@ -45,6 +45,23 @@ fatigue ``mu`` are not measured: open-loop observers integrate the model's activ
 fatigue (6.6) dynamics driven by the applied stimulation ``info["stimulation"]``, starting from a
 rested, inactive muscle (``a = 0``, ``mu = 1``). The controllers never read ``info["activation"]``
 or ``info["fatigue"]``.
+
+Offset-free variant (``offset_free=True``; not in the text, issue 11). A controller's model is
+never the person: a wrong holding torque or muscle gain becomes a steady offset, and a model that
+predicts the leg will rise by itself can keep the NMPC from ever stimulating (REPRODUCTION.md,
+mismatch section). The variant estimates the torque its model leaves out, ``tau_d`` (N m, the
+knee dynamics' additive torque), with the augmented-state EKF of
+:class:`fes_gym.estimation.DisturbanceEKF` on the very prediction model the solver uses (the
+model's casadi dynamics with ``tau_d`` as a last parameter), measuring ``theta`` and
+``theta_dot``; the activation (and, in the fatigue forms, the fatigue, corrected by the
+measurements with process noise ``fatigue_std``) are its other states. Each step the estimate
+replaces the open-loop observers' state, enters the prediction as a constant torque over the
+horizon, and moves the target: ``u_des`` (and ``a_des``) hold ``theta_r`` against the estimated
+torque (``KneePlant.equilibrium_input(tau_d=...)``), so that a converged estimate makes the
+target an equilibrium of the plant and the offset vanishes. The terminal weight ``P`` stays the
+one of the reference's first target. In the ch. 4 form, whose model holds ``mu = 1``, the
+estimate also takes up the fatigue of a fatiguing plant. With the exact model and the plant's own
+integration scheme the estimate stays at zero.
 """
 
 from __future__ import annotations

@@ -52,6 +52,16 @@ Two departures from ch. 5, both needed on this simulator:
   instants ``(s, z)`` then follow the continuous VGSTA flow, whose stability is Theorem 2's.
   When a command saturates, the integral state keeps its value (conditional integration), since
   the predicted end point will not be reached.
+
+Offset-free variant (``offset_free=True``; not in the text, issue 11). With a model of another
+person the residual of the linearization (5.14) is a large disturbance for the super-twisting loop,
+and an open-loop fatigue observer on the wrong constants switches too late. The variant runs the
+augmented-state EKF of :class:`fes_gym.estimation.DisturbanceEKF` on the model's hybrid dynamics
+(the DCA's prediction model, :func:`baselines.nmpc.prediction_dynamics`) in place of the
+observer: from the measured angle and angular velocity it estimates the activation, the fatigue
+(process noise ``fatigue_std``: the measured motion corrects the model's fatigue constants while
+the muscle works) and the unmodelled torque ``tau_d``, which is subtracted from the linearizing
+torque ``tau``. Switching uses the EKF's fatigue estimate.
 """
 
 from __future__ import annotations

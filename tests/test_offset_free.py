@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 import pytest
+from test_nmpc import FES, HYBRID, P1, run_episode, ss_rmse_deg
 
 from baselines import make_policy
 from baselines.nmpc import knee_disturbance_ekf, prediction_dynamics
@@ -20,7 +21,6 @@ from fes_gym.errors import ConfigError
 from fes_gym.estimation import DisturbanceEKF, MuscleObserver
 from fes_gym.plants import KneePlant
 from fes_gym.plants.knee import FATIGUE_ON, MU_MIN, T_A, T_F, T_R
-from test_nmpc import FES, HYBRID, P1, run_episode, ss_rmse_deg
 
 DT = 0.01
 
@@ -163,3 +163,26 @@ def test_estimator_rejects_inconsistent_noise_settings():
         DisturbanceEKF(f, (0, 1), DT, (0.0, 0.1), 20.0, (1e-3, 1e-2), (1e-3, 1e-2, 0.0, 10.0))
     with pytest.raises(ValueError, match="measured"):
         DisturbanceEKF(f, (0, 3), DT, (0.0, 0.1, 0.0), 20.0, (1e-3, 1e-2), (1e-3, 1e-2, 0.0, 10.0))
+
+
+# --- issue 11's acceptance runs (slow: ~2 min) ----------------------------------------------------
+@pytest.mark.slow
+def test_offset_free_nmpc_on_the_p_population():
+    """NMPC with the nominal P1 model on ch4_step over heldout/P-01..08 (plant fatigues): median
+    SS-RMSE (10-30 s) <= 2 deg, worst <= 4 deg; P3 model on the P1 plant <= 3 deg."""
+    errors = [ss_rmse_deg(run_episode(FES, f"heldout/P-{i:02d}", "ch4_step", "nmpc", model=KneePlant(P1),
+                                      env_kwargs={"substeps": 6}, offset_free=True), (10.0, 30.0))
+              for i in range(1, 9)]
+    assert np.median(errors) <= 2.0 and max(errors) <= 4.0
+    p3_on_p1 = run_episode(FES, P1, "ch4_step", "nmpc", model=KneePlant("kirsch2016/P3"), offset_free=True)
+    assert ss_rmse_deg(p3_on_p1, (10.0, 30.0)) <= 3.0
+
+
+@pytest.mark.slow
+def test_offset_free_switching_stsmc_p1_model_on_p2_full_sinusoid():
+    """Issue 11: switching STSMC with a P1 model on the P2 plant, ch5_sinusoid (4-90 s) <= 2 deg."""
+    from test_switching_stsmc import rmse
+    from test_switching_stsmc import run_episode as stsmc_episode
+
+    run = stsmc_episode(plant="kirsch2016/P2", model=P1, offset_free=True)
+    assert rmse(run["e_deg"][run["t"] >= 4.0]) <= 2.0

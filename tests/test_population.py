@@ -74,7 +74,15 @@ def test_population_config_plans_every_controller_on_its_population():
         assert ("dca_sci_population", "dca", subject, None) in runs  # the exact model (same) beside it
     assert ("switching_p1_model_on_p2", "switching_stsmc", "kirsch2016/P2", "kirsch2016/P1") in runs
     assert ("nmpc_p3_model_on_p1", "nmpc", "kirsch2016/P1", "kirsch2016/P3") in runs
-    assert len(p.runs) == 54
+    # Each controller also as its offset-free variant (issue 11), on the same runs.
+    plain = [r for r in p.runs if not r.policy.config.get("offset_free")]
+    offset_free = [r for r in p.runs if r.policy.config.get("offset_free") is True]
+    assert len(plain) == len(offset_free) == 54
+    def key(r):
+        return r.sweep, r.policy.name, r.subject_id, str(r.model_subject_id)
+
+    assert sorted(map(key, plain)) == sorted(map(key, offset_free))
+    assert len(p.runs) == 108
     for r in p.runs:  # every planned plant integrates (the env refuses an RK4 step beyond its stability limit)
         if r.sweep.startswith("nmpc_p_population"):
             gym.make(r.env_id, subject=r.subject, task=r.task, **r.env_kwargs).close()

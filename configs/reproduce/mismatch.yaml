@@ -2,6 +2,9 @@
 # the plant is P2, next to the same run with the exact (P2) model. Plus the NMPC with a P3 model on the
 # P1 plant, the case in which it never stimulates (see the row notes). The ch. 4 NMPC sweeps hold the
 # plant's fatigue off so that the exact run is exact for its time-invariant model; the others fatigue.
+# The NMPC, DCA and switching STSMC sweeps also run the offset-free variants (issue 11,
+# `offset_free: true`: an augmented-state EKF of the unmodelled torque); POPULATION.md has them on
+# the held-out populations.
 name: mismatch
 description: >
   Model-based controllers (NMPC, FC, DCA, switching STSMC, motor-only PD) with a P1 model on the P2
@@ -13,14 +16,14 @@ sweeps:
     subjects: kirsch2016/P2
     tasks: ch4_step
     model_subjects: [same, kirsch2016/P1]
-    policies: [{name: nmpc, label: NMPC}]
+    policies: [{name: nmpc, label: NMPC}, {name: nmpc, config: {offset_free: true}, label: NMPC offset-free}]
     env_kwargs: {fatigue: false}
   - name: nmpc_p3_model_on_p1
     envs: fes_gym/KneeFES-v0
     subjects: kirsch2016/P1
     tasks: ch4_step
     model_subjects: [same, kirsch2016/P3]
-    policies: [{name: nmpc, label: NMPC}]
+    policies: [{name: nmpc, label: NMPC}, {name: nmpc, config: {offset_free: true}, label: NMPC offset-free}]
     env_kwargs: {fatigue: false}
   - name: fc
     envs: fes_gym/KneeFES-v0
@@ -33,13 +36,14 @@ sweeps:
     subjects: kirsch2016/P2
     tasks: ch6_step
     model_subjects: [same, kirsch2016/P1]
-    policies: [{name: dca, label: DCA}]
+    policies: [{name: dca, label: DCA}, {name: dca, config: {offset_free: true}, label: DCA offset-free}]
   - name: switching
     envs: fes_gym/KneeHybrid-v0
     subjects: kirsch2016/P2
     tasks: ch5_sinusoid
     model_subjects: [same, kirsch2016/P1]
-    policies: [{name: switching_stsmc, label: switching STSMC}]
+    policies: [{name: switching_stsmc, label: switching STSMC},
+               {name: switching_stsmc, config: {offset_free: true}, label: switching STSMC offset-free}]
   - name: motor_only
     envs: fes_gym/KneeHybrid-v0
     subjects: kirsch2016/P2
@@ -56,12 +60,18 @@ paper:
     No dissertation numbers: this section shows how much of each exact-model result survives a
     wrong model. The models differ in every Table 2.1 parameter (P1's theta_eq is 0.416 rad against
     P2's 0.309, its passive stiffness d1 0.86 against 9.0 N m, its muscle gain at 40 deg 99 against
-    81 N m) and, for the fatiguing tasks, in the Table 3.1 fatigue constants.
+    81 N m) and, for the fatiguing tasks, in the Table 3.1 fatigue constants. The offset-free rows
+    are the same controllers with `offset_free: true` (not in the dissertation; its ch. 4.5 and 9
+    name robust MPC as the remedy): an augmented-state EKF on the controller's own model estimates
+    the torque the model leaves out from the measured angle and velocity and feeds it to the
+    prediction and the target (baselines/nmpc.py), or to the feedback linearization
+    (baselines/switching_stsmc.py, which also corrects its fatigue estimate).
   notes:
     - >
       None of the ch. 3-6 controllers has integral action or a disturbance estimate except the FC
       controller's adaptive NN and the super-twisting integral, so a model error becomes a steady
-      offset for NMPC, DCA and the motor-only PD.
+      offset for NMPC, DCA and the motor-only PD. The offset-free variants remove most of it; with
+      the exact model their torque estimate stays at zero and they repeat the exact-model rows.
   rows:
     - quantity: SS-RMS 10-30 s (deg), ch4_step, no fatigue
       sweeps: nmpc
@@ -76,6 +86,14 @@ paper:
       note: >
         P1's model puts the 40 deg equilibrium at a different stimulation than P2 needs, and without
         integral action the NMPC settles where its model's u_des puts the leg.
+    - quantity: SS-RMS 10-30 s (deg), ch4_step, no fatigue, offset-free
+      sweeps: nmpc
+      policy: NMPC offset-free
+      model_subject: kirsch2016/P1
+      metric: ss_rmse_deg
+      note: >
+        The estimated torque moves the target stimulation to where P2 holds 40 deg and corrects the
+        prediction, so the offset goes.
     - quantity: RMS stimulation, NMPC on the P1 plant with its own model
       sweeps: nmpc_p3_model_on_p1
       policy: NMPC
@@ -98,13 +116,21 @@ paper:
         gradient projection) keeps the first inputs at 0 and stimulates only late in the horizon. The
         plant does not move, the next measurement is the same, and the same plan is made again.
         Offset-free MPC (a disturbance torque estimated from the prediction error and added to the
-        prediction model, or integral action) would break the fixed point.
+        prediction model) breaks the fixed point: see the offset-free row below.
     - quantity: SS-RMS 10-30 s (deg), NMPC on the P1 plant with a P3 model
       sweeps: nmpc_p3_model_on_p1
       policy: NMPC
       model_subject: kirsch2016/P3
       metric: ss_rmse_deg
       note: The leg stays at its rest angle, far below the reference, for the whole run.
+    - quantity: SS-RMS 10-30 s (deg), NMPC on the P1 plant with a P3 model, offset-free
+      sweeps: nmpc_p3_model_on_p1
+      policy: NMPC offset-free
+      model_subject: kirsch2016/P3
+      metric: ss_rmse_deg
+      note: >
+        The leg that does not rise as predicted makes the estimate a flexing torque within a few
+        control periods; the prediction then no longer expects the rise, and the NMPC stimulates.
     - id: fc_exact
       quantity: RMS error 0-120 s (deg), ch3_sinusoid_120s
       sweeps: fc
@@ -141,6 +167,26 @@ paper:
     - quantity: mismatched / exact SS-RMS, DCA
       ratio: [dca_p1, dca_exact]
       note: See the two rows above.
+    - quantity: SS-RMS 5-60 s (deg), ch6_step, offset-free
+      sweeps: dca
+      policy: DCA offset-free
+      model_subject: kirsch2016/P1
+      metric: ss_rmse_deg
+      note: >
+        Below the exact model's error: the exact-model DCA's own offset is the cost's trade of
+        tracking against stimulation and fatigue (its target assumes a rested muscle), and the
+        estimated torque also takes up part of that fatigue deficit.
+    - quantity: final fatigue, ch6_step, offset-free
+      sweeps: dca
+      policy: DCA offset-free
+      model_subject: kirsch2016/P1
+      metric: final_fatigue
+      note: The price of the smaller error, against the next row.
+    - quantity: final fatigue, ch6_step
+      sweeps: dca
+      policy: DCA
+      metric: final_fatigue
+      note: Exact model.
     - id: sw_exact
       quantity: SS-RMS 4-90 s (deg), ch5_sinusoid
       sweeps: switching
@@ -175,6 +221,20 @@ paper:
     - quantity: mismatched / exact SS-RMS, switching STSMC
       ratio: [sw_p1, sw_exact]
       note: See the two rows above.
+    - quantity: SS-RMS 4-90 s (deg), ch5_sinusoid, offset-free
+      sweeps: switching
+      policy: switching STSMC offset-free
+      model_subject: kirsch2016/P1
+      metric: ss_rmse_deg
+      note: >
+        The estimated torque completes the linearization, and the EKF's fatigue estimate, corrected
+        by the measured motion, hands over to the motor before the P2 muscle fails.
+    - quantity: switch times, P1 model, offset-free
+      sweeps: switching
+      policy: switching STSMC offset-free
+      model_subject: kirsch2016/P1
+      metric: switch_log
+      note: Close to the exact model's switch time.
     - quantity: SS-RMS 5-60 s (deg), ch6_step
       sweeps: motor_only
       policy: motor-only PD
