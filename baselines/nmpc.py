@@ -57,11 +57,16 @@ model's casadi dynamics with ``tau_d`` as a last parameter), measuring ``theta``
 measurements with process noise ``fatigue_std``) are its other states. Each step the estimate
 replaces the open-loop observers' state, enters the prediction as a constant torque over the
 horizon, and moves the target: ``u_des`` (and ``a_des``) hold ``theta_r`` against the estimated
-torque (``KneePlant.equilibrium_input(tau_d=...)``), so that a converged estimate makes the
-target an equilibrium of the plant and the offset vanishes. The terminal weight ``P`` stays the
-one of the reference's first target. In the ch. 4 form, whose model holds ``mu = 1``, the
-estimate also takes up the fatigue of a fatiguing plant. With the exact model and the plant's own
-integration scheme the estimate stays at zero.
+torque (``KneePlant.equilibrium_input(tau_d=...)``) at the estimated fatigue, so that a
+converged estimate makes the target an equilibrium of the plant and the offset vanishes. The
+text's targets assume a rested muscle (``mu_des = 1``), which a fatiguing muscle cannot hold, and
+the DCA's exact-model offset of several degrees on ch. 6's step is that mismatch traded against
+the fatigue weight; offset-free, the DCA keeps its rested stimulation split and the motor makes up
+the torque the fatigued muscle lacks, and ``mu_des`` is the current estimate
+(:meth:`KneeMPC._desired`). The terminal weight ``P`` stays the one of the reference's first
+target. In the ch. 4 form, whose model holds ``mu = 1``, the torque estimate also takes up the
+fatigue of a fatiguing plant. With the exact model and the plant's own integration scheme the
+torque estimate stays at zero.
 """
 
 from __future__ import annotations
@@ -100,6 +105,7 @@ DISTURBANCE_STD = 20.0  # N m per sqrt(s): the torque estimate settles within ~0
 MEASUREMENT_STD = (math.radians(0.1), math.radians(1.0))  # rad, rad/s
 ACCELERATION_STD = 0.1  # rad/s per sqrt(s): unmodelled angular acceleration besides the torque
 INITIAL_TORQUE_STD = 10.0  # N m
+MU_TARGET_FLOOR = 0.05  # lowest fatigue estimate an offset-free target is computed for
 FATIGUE_STD = 0.05  # 1 per sqrt(s): lets the measured torque correct a model's fatigue constants
 
 # Default weights: (4.18) for ch. 4, and (6.11) ff. for ch. 6 (the FES-only NMPC of ch. 6.3 uses
@@ -273,7 +279,8 @@ class KneeMPC(Policy):
         if self.offset_free:
             x0, tau_d = self._estimate(info)
             self._log["disturbance_Nm"].append(tau_d)
-            target = self.target(float(info["reference"]), tau_d)
+            mu_hat = 1.0 if self.form == "fes" else float(x0[3])
+            target = self.target(float(info["reference"]), tau_d, mu_hat)
         else:
             self._observe(info)
             x0 = np.array([theta, theta_dot, self._a_hat] + ([] if self.form == "fes" else [self._mu_hat]))
@@ -322,40 +329,60 @@ class KneeMPC(Policy):
         return ekf.x, ekf.d
 
     # --- targets -----------------------------------------------------------------------------
-    def target(self, theta_ref: float, tau_d: float = 0.0) -> Target:
+    def target(self, theta_ref: float, tau_d: float = 0.0, mu: float = 1.0) -> Target:
         """``(x_des, u_des, P)`` for the reference angle ``theta_ref`` (rad), cached per reference.
 
-        Offset-free, ``(x_des, u_des)`` hold ``theta_ref`` against the torque estimate ``tau_d``
-        (N m) at every call, and ``P`` is the one of the reference's first target: a Riccati
-        solve takes milliseconds, longer than the solve it weights.
+        Offset-free, ``(x_des, u_des)`` are recomputed at every call to hold ``theta_ref`` against
+        the torque estimate ``tau_d`` (N m) at the fatigue estimate ``mu`` (see :meth:`_desired`),
+        and ``P`` is the one of the reference's first target: a Riccati solve takes milliseconds,
+        longer than the solve it weights.
         """
         key = round(theta_ref, 9)
         if key not in self._targets:
-            x_des, u_des = self._desired(theta_ref, tau_d)
+            x_des, u_des = self._desired(theta_ref, tau_d, mu)
             self._targets[key] = self._problem.target(x_des, u_des, self._params)
         if not self.offset_free:
             return self._targets[key]
-        x_des, u_des = self._desired(theta_ref, tau_d)
+        x_des, u_des = self._desired(theta_ref, tau_d, mu)
         return Target(np.array(x_des), np.array(u_des), self._targets[key].P)
 
-    def _desired(self, theta: float, tau_d: float = 0.0) -> tuple[list[float], list[float]]:
+    def _desired(self, theta: float, tau_d: float = 0.0, mu: float = 1.0) -> tuple[list[float], list[float]]:
+        """``(x_des, u_des)`` holding ``theta`` against ``tau_d`` at fatigue ``mu`` (fatigue forms).
+
+        The text's targets are those of a rested muscle (``mu = 1``). Offset-free, ``mu`` is the
+        estimate, taken within ``[MU_TARGET_FLOOR, 1]``: the FES-only form stimulates as much more
+        as the fatigue needs; the DCA keeps the stimulation of its rested split and has the motor
+        make up what the fatigued muscle falls short of (:meth:`_hybrid_hold`). ``mu_des = mu``,
+        so the fatigue weight of (6.11) penalizes fatiguing further, not the fatigue already there.
+        """
         model = self.model
+        mu = min(max(mu, MU_TARGET_FLOOR), 1.0)
         if self.hybrid:
-            stim, current = self._hybrid_hold(theta, tau_d)
-            return [theta, 0.0, stim, 1.0], [model.K_m * current, stim]
+            stim, current = self._hybrid_hold(theta, tau_d, mu)
+            return [theta, 0.0, stim, mu], [model.K_m * current, stim]
         try:
-            stim = model.equilibrium_input(theta, tau_d=tau_d)[0]
+            stim = model.equilibrium_input(theta, mu=mu, tau_d=tau_d)[0]
         except InfeasibleTargetError:
             stim = 0.0 if model.holding_torque(theta) - tau_d <= 0 else 1.0
-        return [theta, 0.0, stim] + ([] if self.form == "fes" else [1.0]), [stim]
+        return [theta, 0.0, stim] + ([] if self.form == "fes" else [mu]), [stim]
 
-    def _hybrid_hold(self, theta: float, tau_d: float = 0.0) -> tuple[float, float]:
+    def _hybrid_hold(self, theta: float, tau_d: float = 0.0, mu: float = 1.0) -> tuple[float, float]:
         """Stimulation and current holding ``theta`` (against a torque ``tau_d`` already acting).
 
         ``fes_share`` of the holding torque by FES (6.11); where that needs more current than
         ``i_max``, the motor at its limit and FES the rest; where FES cannot help (a flexing
         torque, or more than full stimulation), the motor alone; else both at their limits.
+        With a fatigued muscle (``mu < 1``) the motor adds the FES torque it lacks, within
+        ``i_max``.
         """
+        stim, current = self._rested_hold(theta, tau_d)
+        if mu == 1.0:
+            return stim, current
+        deficit_Nm = self.model.fes_gain(theta) * stim * (1.0 - mu)
+        return stim, min(max(current + deficit_Nm / self.model.K_m, -self._i_max), self._i_max)
+
+    def _rested_hold(self, theta: float, tau_d: float) -> tuple[float, float]:
+        """:meth:`_hybrid_hold` with a rested muscle."""
         model = self.model
         tau = model.holding_torque(theta) - tau_d
         # The smallest FES share that keeps the motor within its limit (1e-9: clear of rounding).
