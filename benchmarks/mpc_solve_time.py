@@ -45,11 +45,18 @@ CASES = (  # label, env id, subject, task, env kwargs, steady-state window start
 
 def run(policy: str, env_id: str, subject: str, task: str, duration: float, env_kwargs: dict,
         quality_every: int = 0, **config: Any) -> dict[str, Any]:
-    """One closed-loop episode; optionally the cost gap of each ``quality_every``-th solution."""
+    """One closed-loop episode; optionally the cost gap of each ``quality_every``-th solution.
+
+    Offset-free, ``estimator_ms`` holds the time of each step's estimator update and target.
+    """
     env = gym.make(env_id, subject=subject, task=task, duration=duration, **env_kwargs)
     pol = make_policy(policy, **config)
     obs, info = env.reset(seed=0)
     pol.reset(env.unwrapped.description, KneePlant(subject))
+    estimator_ms: list[float] = []
+    if config.get("offset_free"):
+        for method in ("_estimate", "target"):
+            setattr(pol, method, _timed(getattr(pol, method), estimator_ms))
     solver = pol._solver
     checker = ShootingNLPSolver(solver.problem, solver.params, solver.u_lb, solver.u_ub) if quality_every else None
     t, err, gaps = [], [], []
@@ -69,7 +76,17 @@ def run(policy: str, env_id: str, subject: str, task: str, duration: float, env_
         err.append(info["error"])
         done = terminated or truncated
     wall = control_s
-    return {"stats": pol.stats, "t": np.array(t), "error": np.array(err), "wall": wall, "gaps": np.array(gaps)}
+    return {"stats": pol.stats, "t": np.array(t), "error": np.array(err), "wall": wall, "gaps": np.array(gaps),
+            "estimator_ms": np.add.reduceat(estimator_ms, np.arange(0, len(estimator_ms), 2)) if estimator_ms else None}
+
+
+def _timed(method: Any, log: list[float]) -> Any:
+    def timed(*args: Any) -> Any:
+        start = time.perf_counter()
+        out = method(*args)
+        log.append(1e3 * (time.perf_counter() - start))
+        return out
+    return timed
 
 
 def main() -> None:
@@ -112,16 +129,25 @@ def estimator_overhead(nmpc_duration: float, dca_duration: float, repeats: int) 
     """Median solve time per step with and without the offset-free estimator, alternated runs."""
     print(f"\noffset-free estimator overhead ({repeats} alternated episodes per variant; median over "
           "episodes of each episode's median solve_ms)")
-    print(f"{'policy':<8} {'plain ms':>9} {'offset-free ms':>15} {'added ms':>9} {'ratio':>6}")
+    print("(iters: mean solver iterations per step; estimator ms: median time of the EKF update and "
+          "the target per step, inside the offset-free solve time)")
+    print(f"{'policy':<8} {'plain ms':>9} {'offset-free ms':>15} {'added ms':>9} {'ratio':>6} "
+          f"{'iters plain':>11} {'iters o-f':>9} {'estimator ms':>12}")
     for label, env_id, subject, task, env_kwargs, _ in CASES:
         duration = nmpc_duration if label == "nmpc" else dca_duration
         medians: dict[bool, list[float]] = {False: [], True: []}
+        iterations: dict[bool, float] = {}
+        estimator: list[float] = []
         for _ in range(repeats):
             for offset_free in (False, True):
                 out = run(label, env_id, subject, task, duration, env_kwargs, offset_free=offset_free)
                 medians[offset_free].append(float(np.median(out["stats"]["solve_ms"])))
+                iterations[offset_free] = float(np.mean(out["stats"]["iterations"]))
+                if offset_free:
+                    estimator.append(float(np.median(out["estimator_ms"])))
         plain, free = float(np.median(medians[False])), float(np.median(medians[True]))
-        print(f"{label:<8} {plain:9.3f} {free:15.3f} {free - plain:9.3f} {free / plain:6.2f}")
+        print(f"{label:<8} {plain:9.3f} {free:15.3f} {free - plain:9.3f} {free / plain:6.2f} "
+              f"{iterations[False]:11.2f} {iterations[True]:9.2f} {np.median(estimator):12.3f}")
 
 
 if __name__ == "__main__":
