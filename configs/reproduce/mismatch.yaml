@@ -129,8 +129,8 @@ paper:
       model_subject: kirsch2016/P3
       metric: ss_rmse_deg
       note: >
-        The leg that does not rise as predicted makes the estimate a flexing torque within a few
-        control periods; the prediction then no longer expects the rise, and the NMPC stimulates.
+        The leg that does not rise as predicted moves the torque estimate within a few control
+        periods; the prediction then no longer expects the rise, and the NMPC stimulates.
     - id: fc_exact
       quantity: RMS error 0-120 s (deg), ch3_sinusoid_120s
       sweeps: fc
@@ -173,20 +173,28 @@ paper:
       model_subject: kirsch2016/P1
       metric: ss_rmse_deg
       note: >
-        Below the exact model's error: the exact-model DCA's own offset is the cost's trade of
-        tracking against stimulation and fatigue (its target assumes a rested muscle), and the
-        estimated torque also takes up part of that fatigue deficit.
+        Far below the plain exact-model error: the offset-free target is computed at the estimated
+        torque and fatigue (the motor makes up what the fatigued muscle lacks), which removes the
+        model's offset and also the plain DCA's own, whose target assumes a rested muscle so that
+        the optimizer trades tracking against the fatigue weight.
+    - quantity: SS-RMS 5-60 s (deg), ch6_step, offset-free, exact model
+      sweeps: dca
+      policy: DCA offset-free
+      metric: ss_rmse_deg
+      note: The same with the exact model.
+    - quantity: final fatigue, ch6_step
+      sweeps: dca
+      policy: DCA
+      metric: final_fatigue
+      note: Exact model, plain.
     - quantity: final fatigue, ch6_step, offset-free
       sweeps: dca
       policy: DCA offset-free
       model_subject: kirsch2016/P1
       metric: final_fatigue
-      note: The price of the smaller error, against the next row.
-    - quantity: final fatigue, ch6_step
-      sweeps: dca
-      policy: DCA
-      metric: final_fatigue
-      note: Exact model.
+      note: >
+        Less fatigued than the plain exact-model DCA: P1's larger muscle gain in the model asks
+        for less stimulation for the FES half of the holding torque, and the motor does the rest.
     - id: sw_exact
       quantity: SS-RMS 4-90 s (deg), ch5_sinusoid
       sweeps: switching
