@@ -138,6 +138,27 @@ def test_offset_free_switching_stsmc_with_a_mismatched_model():
     assert np.abs(offset_free["observer_error"]).max() < 0.15
 
 
+@pytest.mark.parametrize("env_id, policy, config", [
+    (FES, "nmpc", {}), (FES, "nmpc", {"fatigue_model": True}), (FES, "nmpc_casadi", {}),
+    (HYBRID, "dca", {}), (HYBRID, "dca_casadi", {}),
+])
+def test_offset_free_with_the_exact_model_estimates_no_torque_and_reads_no_hidden_state(env_id, policy, config):
+    from test_nmpc import SCI, _MeasuredOnly
+
+    subject = SCI if env_id == HYBRID or config else P1
+    task = "ch6_step" if subject == SCI else "ch4_step"
+    # The ch. 4 model holds mu = 1: it is exact only on a plant that does not fatigue.
+    env_kwargs = {"duration": 2.5, "fatigue": subject == SCI}
+    run = run_episode(env_id, subject, task, policy, info_filter=_MeasuredOnly, env_kwargs=env_kwargs,
+                      offset_free=True, **config)
+    pol = run["policy"]
+    # The filter predicts with the plant's own scheme: no innovation, no torque, exact muscle states.
+    assert np.max(np.abs(pol.stats["disturbance_Nm"])) < 1e-6
+    assert pol.last_state[2] == pytest.approx(run["a"][-2], abs=1e-6)
+    if pol.form != "fes":
+        assert pol.last_state[3] == pytest.approx(run["mu"][-2], abs=1e-6)
+
+
 @pytest.mark.parametrize("policy, config, field", [
     ("nmpc", {"offset_free": "yes"}, "offset_free"),
     ("nmpc", {"offset_free": 1}, "offset_free"),
@@ -164,7 +185,7 @@ def test_estimator_rejects_inconsistent_noise_settings():
         DisturbanceEKF(f, (0, 3), DT, (0.0, 0.1, 0.0), 20.0, (1e-3, 1e-2), (1e-3, 1e-2, 0.0, 10.0))
 
 
-# --- issue 11's acceptance runs (slow: ~2 min) ----------------------------------------------------
+# --- issue 11's acceptance runs (slow: about 8 min on the loaded 2-core machine) ----------------
 @pytest.mark.slow
 def test_offset_free_nmpc_on_the_p_population():
     """NMPC with the nominal P1 model on ch4_step over heldout/P-01..08 (plant fatigues): median
@@ -185,3 +206,18 @@ def test_offset_free_switching_stsmc_p1_model_on_p2_full_sinusoid():
 
     run = stsmc_episode(plant="kirsch2016/P2", model=P1, offset_free=True)
     assert rmse(run["e_deg"][run["t"] >= 4.0]) <= 2.0
+
+
+@pytest.mark.slow
+def test_offset_free_dca_on_the_sci_population():
+    """DCA with the nominal SCI model on ch6_step over heldout/SCI-01..08 within 1 deg of the
+    offset-free DCA with the exact model on each subject, and below the plain exact-model DCA.
+    (The final-fatigue half of issue 11's target is not met: POPULATION.md.)"""
+    for i in range(1, 9):
+        subject = f"heldout/SCI-{i:02d}"
+        nominal, exact = (ss_rmse_deg(run_episode(HYBRID, subject, "ch6_step", "dca", model=model,
+                                                  offset_free=True), (5.0, 60.0))
+                          for model in (KneePlant("kirsch2016/SCI"), KneePlant(subject)))
+        plain_exact = ss_rmse_deg(run_episode(HYBRID, subject, "ch6_step", "dca", model=KneePlant(subject)),
+                                  (5.0, 60.0))
+        assert abs(nominal - exact) <= 1.0 and nominal < plain_exact, subject
