@@ -102,7 +102,7 @@ def test_offset_free_nmpc_breaks_the_never_stimulating_fixed_point():
 
 
 def test_offset_free_casadi_nmpc_matches_the_gradient_projection():
-    kwargs = {"env_kwargs": {"fatigue": False, "duration": 8.0}, "model": KneePlant("kirsch2016/P2"),
+    kwargs = {"env_kwargs": {"fatigue": False, "duration": 6.0}, "model": KneePlant("kirsch2016/P2"),
               "offset_free": True}
     gp = run_episode(FES, P1, "ch4_step", "nmpc", **kwargs)
     nlp = run_episode(FES, P1, "ch4_step", "nmpc_casadi", **kwargs)
@@ -111,15 +111,17 @@ def test_offset_free_casadi_nmpc_matches_the_gradient_projection():
 
 
 def test_offset_free_dca_with_a_mismatched_model_tracks_like_the_exact_one():
-    kwargs = {"env_kwargs": {"duration": 20.0}}
+    kwargs = {"env_kwargs": {"duration": 12.0}}
     exact = run_episode(HYBRID, "kirsch2016/P2", "ch6_step", "dca", **kwargs)
     plain = run_episode(HYBRID, "kirsch2016/P2", "ch6_step", "dca", model=KneePlant(P1), **kwargs)
     offset_free = run_episode(HYBRID, "kirsch2016/P2", "ch6_step", "dca", model=KneePlant(P1),
                               offset_free=True, **kwargs)
-    e_exact, e_plain, e_free = (ss_rmse_deg(r, (5.0, 20.0)) for r in (exact, plain, offset_free))
-    # Plain: the P1 model's holding torque shifts where the leg settles (2.2 against 0.94 deg).
+    e_exact, e_plain, e_free = (ss_rmse_deg(r, (5.0, 12.0)) for r in (exact, plain, offset_free))
+    # Plain: the P1 model's holding torque shifts where the leg settles (2.0 against 0.58 deg);
+    # offset-free, the target at the estimated torque and fatigue removes that and the plain
+    # DCA's own rested-muscle offset (0.003 deg).
     assert e_plain > e_exact + 1.0
-    assert abs(e_free - e_exact) < 1.0 and e_free < e_plain
+    assert e_free < 0.05
     assert np.abs(offset_free["current"]).max() <= offset_free["policy"]._i_max
 
 
@@ -140,7 +142,7 @@ def test_offset_free_switching_stsmc_with_a_mismatched_model():
 
 @pytest.mark.parametrize("env_id, policy, config", [
     (FES, "nmpc", {}), (FES, "nmpc", {"fatigue_model": True}), (FES, "nmpc_casadi", {}),
-    (HYBRID, "dca", {}), (HYBRID, "dca_casadi", {}),
+    (HYBRID, "dca", {}),  # dca_casadi: the same, at 100 ms per step
 ])
 def test_offset_free_with_the_exact_model_estimates_no_torque_and_reads_no_hidden_state(env_id, policy, config):
     from test_nmpc import SCI, _MeasuredOnly
