@@ -11,7 +11,7 @@ import pytest
 from fes_gym.physiology import (
     CASADI,
     MATH,
-    MUSCLE_FORMS,
+    TORQUE_FORMS,
     NUMPY,
     activation_rate,
     fatigue_after,
@@ -132,6 +132,8 @@ def test_fatigue_rate_on_the_boundary_points_inwards():
 
 # --- torque families across backends -------------------------------------------------------------
 def _coefficients(form):
+    if form == "quadratic_capped":  # the gait's quadriceps row (shared/spec/gait.md sec. 8.2)
+        return [43.2, 282.0, -98.6, 0.3, 1.5]
     subject = load_subject("kirsch2016/P1" if form == "quadratic" else "kirsch2016/SCI-ch5")
     return [subject.values.get(f"c{j}", 0.0) for j in range(6)]
 
@@ -144,7 +146,7 @@ def _grid():
     return phi, phid
 
 
-@pytest.mark.parametrize("form", MUSCLE_FORMS)
+@pytest.mark.parametrize("form", TORQUE_FORMS)
 def test_torque_functions_agree_across_math_numpy_casadi(form):
     c = _coefficients(form)
     phi, phid = _grid()
@@ -177,6 +179,17 @@ def test_quadratic_family_values_and_floors():
     assert t.velocity(-1.0 / c[3] - 0.1, c) == 0.0  # fast flexion: lower branch of (2.5)
     assert t.length(2.5, c) < 0.0 and t.gain(2.5, 0.0, c) == 0.0  # a muscle only pulls
     assert t.gain(phi, 0.2, c) == pytest.approx(t.length(phi, c) * t.velocity(0.2, c))
+
+
+def test_capped_quadratic_family_caps_eccentric_and_floors_concentric():
+    c = _coefficients("quadratic_capped")
+    t = make_torque_functions("quadratic_capped")
+    assert t.velocity(0.0, c) == 1.0
+    assert t.velocity(0.5, c) == pytest.approx(1.0 + 0.3 * 0.5)
+    assert t.velocity(10.0, c) == 1.5  # eccentric cap c4
+    assert t.velocity(-1.0 / 0.3 - 0.1, c) == 0.0  # faster shortening than 1/c3: no torque
+    assert t.length(1.43, c) == pytest.approx(43.2 + 282 * 1.43 - 98.6 * 1.43**2)
+    assert t.length(4.0, c) == 0.0 and t.gain(4.0, 0.0, c) == 0.0  # the parabola floored: a muscle only pulls
 
 
 def test_gaussian_family_values():

@@ -9,12 +9,12 @@ from .activation import activation_rate, time_constant_from_calcium_frequency
 from .backend import CASADI, MATH, NUMPY, Ops, ops_for
 from .fatigue import fatigue_after, fatigue_rate, steady_fatigue
 from .recruitment import ding_inverse, ding_recruitment, make_ding_recruitment, recruitment, stimulation_level
-from .torque import MUSCLE_FORMS, TorqueFunctions, make_torque_functions
+from .torque import MUSCLE_FORMS, TORQUE_FORMS, TorqueFunctions, make_torque_functions
 
 __all__ = [
     "CASADI", "MATH", "NUMPY", "Ops", "ops_for",
     "activation_rate", "time_constant_from_calcium_frequency",
     "fatigue_after", "fatigue_rate", "steady_fatigue",
     "ding_inverse", "ding_recruitment", "make_ding_recruitment", "recruitment", "stimulation_level",
-    "MUSCLE_FORMS", "TorqueFunctions", "make_torque_functions",
+    "MUSCLE_FORMS", "TORQUE_FORMS", "TorqueFunctions", "make_torque_functions",
 ]

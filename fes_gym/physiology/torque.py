@@ -10,9 +10,13 @@ Angles are the anatomical knee angle ``phi`` (0 = full extension, flexion positi
 * ``gaussian`` (ch. 5, after eq. 5.6): ``psi_l = c1 exp(-(phi - c2)^2 / (2 c3))`` and
   ``psi_v = c4 (1 + tanh(c5 phi_dot + 1 / c4))``, strictly positive and smooth, which feedback
   linearization needs.
+* ``quadratic_capped`` (ch. 7 sec. 7.1, the gait's six groups; ``shared/spec/gait.md`` sec. 8.2):
+  ``psi_l`` as ``quadratic`` (floored at 0) and ``psi_v = clip(1 + c3 phi_dot, 0, c4)``: the
+  concentric branch of ``quadratic`` with the eccentric cap ``c4 > 1`` that (2.5) and ch. 7 print.
+  This is the extensor form; a flexor (pulling toward +phi) takes ``-phi_dot``.
 
 Coefficients arrive as a sequence ``c`` indexed as in the text: for ``quadratic`` ``c[0..3] =
-(c0, c1, c2, c3)``; for ``gaussian`` ``c[1..5] = (c1, ..., c5)`` with ``c[0]`` unused.
+(c0, c1, c2, c3)``; for ``quadratic_capped`` ``c[0..4] = (c0, c1, c2, c3, c4)``; for ``gaussian`` ``c[1..5] = (c1, ..., c5)`` with ``c[0]`` unused.
 
 The functions are built per backend by :func:`make_torque_functions` so that they close over the
 backend's elementary functions (which lets numba compile them as well).
@@ -26,6 +30,9 @@ from typing import Any, NamedTuple
 from .backend import MATH, Ops
 
 MUSCLE_FORMS = ("quadratic", "gaussian")
+"""The knee extensors' families (the knee subjects' ``muscle_form``)."""
+TORQUE_FORMS = (*MUSCLE_FORMS, "quadratic_capped")
+"""Every family :func:`make_torque_functions` builds."""
 
 
 def _identity(f: Callable) -> Callable:
@@ -46,7 +53,7 @@ def make_torque_functions(form: str, ops: Ops = MATH, compile: Callable = _ident
 
     ``compile`` is applied to each function (identity, or ``numba.njit``).
     """
-    exp, tanh, fmax = ops.exp, ops.tanh, ops.fmax
+    exp, tanh, fmax, fmin = ops.exp, ops.tanh, ops.fmax, ops.fmin
     if form == "quadratic":
         def length(phi, c):
             return (c[2] * phi + c[1]) * phi + c[0]
@@ -58,6 +65,17 @@ def make_torque_functions(form: str, ops: Ops = MATH, compile: Callable = _ident
 
         def gain(phi, phid, c):
             return fmax(length(phi, c) * velocity(phid, c), 0.0)
+    elif form == "quadratic_capped":
+        def length(phi, c):
+            return fmax((c[2] * phi + c[1]) * phi + c[0], 0.0)
+
+        def velocity(phid, c):
+            return fmin(fmax(1.0 + c[3] * phid, 0.0), c[4])
+
+        length, velocity = compile(length), compile(velocity)
+
+        def gain(phi, phid, c):
+            return length(phi, c) * velocity(phid, c)
     elif form == "gaussian":
         def length(phi, c):
             d = phi - c[2]
@@ -71,5 +89,5 @@ def make_torque_functions(form: str, ops: Ops = MATH, compile: Callable = _ident
         def gain(phi, phid, c):
             return length(phi, c) * velocity(phid, c)
     else:
-        raise ValueError(f"muscle form must be one of {MUSCLE_FORMS}, got {form!r}")
+        raise ValueError(f"muscle form must be one of {TORQUE_FORMS}, got {form!r}")
     return TorqueFunctions(length, velocity, compile(gain))
