@@ -1,0 +1,62 @@
+"""Walker, motors and the electrical power of the gait's actuators (seed 000 ch. 7 sec. 7.1, 7.3;
+``shared/spec/gait.md`` sec. 8.1, 10).
+
+* Walker moment ``tau_w`` on the stance leg about the ankle, ``|tau_w| <= 200`` N m; not billed.
+* Motors at the swing hip, knee and ankle (Harmonic Drive LPA-17-100-SP): ``T = K_m i`` with
+  ``K_m = 6`` N m/A, ``|i| <= 9`` A; electrical power ``|K_m i phi_dot| / eta`` with ``eta = 0.8``:
+  absolute mechanical power, no regenerative credit (spec sec. 8.1, assumed).
+* FES per channel (eq. 7.4): ``P = (f_s w_p I)^2 R_s`` with the current from the inverse of (7.3),
+  ``I = I_t + u (I_s - I_t)`` (Parastep: 24 Hz, 150 us; K16 L1955). Two conventions (spec sec. 10):
+  ``"zero_at_rest"`` bills nothing for ``u = 0``; ``"threshold_floor"`` bills ``I_t`` even at
+  ``u = 0`` (what K16's 6.85e-4 J/step suggests).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..units import A_PER_MA, S_PER_US
+
+FES_POWER_CONVENTIONS = ("zero_at_rest", "threshold_floor")
+"""Billing of an idle stimulation channel (spec sec. 10 (a), (b))."""
+
+
+@dataclass(frozen=True)
+class GaitDevice:
+    """The orthosis and stimulator settings (device, not subject).
+
+    Attributes:
+        K_m: motor torque constant (N m/A).
+        i_max: motor current bound (A).
+        efficiency: motor efficiency ``eta`` (1).
+        walker_max: walker moment bound (N m).
+        f_s: stimulation frequency (Hz).
+        w_p: pulse width (us).
+    """
+
+    K_m: float = 6.0
+    i_max: float = 9.0
+    efficiency: float = 0.8
+    walker_max: float = 200.0
+    f_s: float = 24.0
+    w_p: float = 150.0
+
+
+def motor_power_W(K_m: float, efficiency: float, current_A: Any, joint_rate: Any) -> Any:
+    """Electrical power of a motor (W): ``|K_m i phi_dot| / eta`` (no regeneration)."""
+    return np.abs(K_m * current_A * joint_rate) / efficiency
+
+
+def fes_power_W(u: Any, I_t_mA: Any, I_s_mA: Any, R_s_ohm: Any, f_s: float, w_p_us: float,
+                convention: str) -> Any:
+    """Electrical power of a stimulation channel (W), eq. 7.4, in one of :data:`FES_POWER_CONVENTIONS`."""
+    current_A = (I_t_mA + u * (I_s_mA - I_t_mA)) * A_PER_MA
+    p = (f_s * w_p_us * S_PER_US * current_A) ** 2 * R_s_ohm
+    if convention == "zero_at_rest":
+        return np.where(np.asarray(u) > 0.0, p, 0.0)
+    if convention == "threshold_floor":
+        return p
+    raise ValueError(f"FES power convention must be one of {FES_POWER_CONVENTIONS}, got {convention!r}")
