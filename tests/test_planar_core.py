@@ -145,3 +145,20 @@ def test_frame_shows_the_legs_where_the_state_puts_them(backend):
         assert (patch[:, 2] - patch[:, 0] > 20).any(), (name, patch)
     assert np.abs(frames["start"].astype(int) - frames["end"]).sum() > 0
     renderer.close()
+
+
+def test_site_jacobians_match_the_twin():
+    tree = swing_leg()
+    sym = SymbolicTree(tree)
+    rng = np.random.default_rng(2)
+    q, qd = rng.uniform(-1, 1, (2, 4)), rng.uniform(-1, 1, (2, 4))
+    batch = MujocoBatch(tree, 2, timestep_s=1e-3)
+    batch.set_state(q, qd)
+    for name in ("heel", "toe"):
+        jac = batch.site_jacobian_xz(name)
+        for i in range(2):
+            np.testing.assert_allclose(jac[i], np.array(sym.site_jacobian(name)(q[i])), atol=1e-12)
+            np.testing.assert_allclose(jac[i] @ qd[i], batch.site_velocity_xz(name)[i], atol=1e-12)
+    one = MujocoTree(tree, timestep_s=1e-3)
+    one.set_state(q[1], qd[1])
+    np.testing.assert_array_equal(one.site_jacobian_xz("toe"), batch.site_jacobian_xz("toe")[1])

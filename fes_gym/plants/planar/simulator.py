@@ -27,6 +27,12 @@ def _refresh(model: mujoco.MjModel, data: mujoco.MjData) -> None:
     mujoco.mj_comVel(model, data)
 
 
+def _site_jacobian(model: mujoco.MjModel, data: mujoco.MjData, site_id: int) -> np.ndarray:
+    jacp = np.empty((3, model.nv))
+    mujoco.mj_jacSite(model, data, jacp, None, site_id)
+    return jacp[[0, 2]]  # world x and z rows
+
+
 def _site_velocity(model: mujoco.MjModel, data: mujoco.MjData, site_id: int) -> np.ndarray:
     out = np.empty(6)
     mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_SITE, site_id, out, 0)
@@ -78,6 +84,11 @@ class MujocoTree:
     def site_velocity_xz(self, name: str) -> np.ndarray:
         return _site_velocity(self.model, self.data, self._sites[name])
 
+    def site_jacobian_xz(self, name: str) -> np.ndarray:
+        """``d(x, z)/dq`` (2 x nq) of a site at the current state: a force ``F`` there is the
+        generalized force ``J^T F``."""
+        return _site_jacobian(self.model, self.data, self._sites[name])
+
 
 class MujocoBatch:
     """``n`` independent copies of ``tree`` sharing one model; arrays have a leading batch axis."""
@@ -122,3 +133,8 @@ class MujocoBatch:
     def site_velocity_xz(self, name: str) -> np.ndarray:
         i = self._sites[name]
         return np.stack([_site_velocity(self.model, d, i) for d in self.datas])
+
+    def site_jacobian_xz(self, name: str) -> np.ndarray:
+        """``(n, 2, nq)`` site Jacobians (see :meth:`MujocoTree.site_jacobian_xz`)."""
+        i = self._sites[name]
+        return np.stack([_site_jacobian(self.model, d, i) for d in self.datas])
