@@ -162,3 +162,11 @@ def test_site_jacobians_match_the_twin():
     one = MujocoTree(tree, timestep_s=1e-3)
     one.set_state(q[1], qd[1])
     np.testing.assert_array_equal(one.site_jacobian_xz("toe"), batch.site_jacobian_xz("toe")[1])
+
+
+def test_instabilities_count_mujocos_resets():
+    sim = MujocoTree(three_link(), timestep_s=1e-3)
+    sim.set_state(np.zeros(3), np.zeros(3))
+    assert sim.instabilities == 0
+    sim.step(np.array([1e300, 0.0, 0.0]))
+    assert sim.instabilities == 1

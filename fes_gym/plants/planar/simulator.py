@@ -63,6 +63,12 @@ class MujocoTree:
             mujoco.mj_step(self.model, self.data)
         _refresh(self.model, self.data)
 
+    @property
+    def instabilities(self) -> int:
+        """How often MuJoCo found bad accelerations and reset the state (its ``mjWARN_BADQACC``
+        count): a plant that sees it grow knows its state was replaced by the model's ``qpos0``."""
+        return int(self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number)
+
     def accelerations(self, q: np.ndarray, qd: np.ndarray, qfrc: np.ndarray) -> np.ndarray:
         """``qdd`` at ``(q, qd)`` under the generalized force ``qfrc``."""
         self.data.qfrc_applied[:] = qfrc
