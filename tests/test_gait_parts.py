@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from fes_gym.physiology import fatigue_after
-from fes_gym.physiology.backend import CASADI, MATH, NUMPY
+from fes_gym.physiology.backend import CASADI, MATH
 from fes_gym.plants.gait_actuators import fes_power_W, motor_power_W
 from fes_gym.plants.gait_contact import ground_force
 from fes_gym.plants.gait_muscles import (

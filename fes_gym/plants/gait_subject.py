@@ -42,7 +42,7 @@ _RANGES: dict[str, tuple[float, float, bool, str]] = {
     "m_hat": (5.0, 200.0, False, "kg"),            # shipped 61.7
     "step_length": (0.1, 1.5, False, "m"),          # shipped 0.80
     "heel_m": (0.0, 0.2, False, "m"),               # heel behind the ankle point (shipped 0)
-    "k_ground": (1e3, 1e7, False, "N/m"),           # shipped 89.3 kN/m
+    "k_ground": (1e3, 5e5, False, "N/m"),           # shipped 89.3 kN/m; 5e5 = 100 kg on 2 mm
     "v_ground_max": (1e-3, 1.0, False, "m/s"),      # shipped 0.03
     "mu_ground": (0.0, 2.0, False, "1"),            # shipped 0.8
     "I_t": (0.0, 250.0, False, "mA"),

@@ -1,0 +1,423 @@
+"""Environments of the hybrid FES + motor gait plant: ``fes_gym/Gait-v0`` (seed 000 ch. 7).
+
+The single env is the batch of one: :class:`GaitCore` holds ``N`` plants as columns and computes
+the step, reward, termination, observation and info once, for :class:`GaitEnv` (``N = 1``) and the
+native :class:`GaitVectorEnv` alike. Physics in :mod:`fes_gym.plants.gait`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from ..errors import ConfigError
+from ..plants.gait import N_GROUPS, GaitPlantBatch, GaitSubjectPlant, initial_fatigue
+from ..plants.gait_actuators import GaitDevice
+from ..plants.gait_muscles import anatomical_angles
+from ..plants.gait_subject import GROUPS, step_angle
+from ..plants.gait_tree import q_of_theta
+from ..plants.planar import TreeRenderer
+from ..subjects import Subject
+from ..tasks.gait import GaitTask, make_gait_task
+from ..validation import check_bool, check_choice, check_number
+from ._checks import check_interval, check_timing_and_reward, resolve_subject
+from .actuators import Actuator, EnvDescription
+from .base import PlantEnv, PlantVectorEnv
+
+DEFAULT_SUBJECT = "kirsch2016/gait"
+ACTUATIONS = ("hybrid", "fes", "motor")
+JOINT_NAMES = ("hip", "knee", "ankle")
+REWARD_TERMS = ("tracking", "stimulation", "motor_power", "walker", "fatigue", "terminal")
+DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.01, "motor_power": 0.001, "walker": 0.01,
+                          "fatigue": 0.1, "terminal": 10.0}
+MEASURED = ("q1", "phi_h", "phi_k", "phi_a", "q1_dot", "phi_h_dot", "phi_k_dot", "phi_a_dot", "step_phase",
+            "heel_z", "toe_z")
+FULL_EXTRA = tuple(f"fatigue_{g}" for g in GROUPS) + tuple(f"fatigue_stance_{g}" for g in GROUPS)
+SIGNAL_ROWS = {"fes_torque": 3, "motor_torque": 3, "passive_torque": 3, "ground_force": 4, "fes_energy_J": 2,
+               "motor_energy_J": 3}
+"""Per-step signals of :class:`~fes_gym.plants.gait.StepSignals` the info reports, and their rows."""
+OBS_BOUND = 50.0  # observation box; angular rates beyond it terminate
+# Anatomical ranges (rad) an orthosis keeps its joints in (info "joint_limit_steps" counts the steps
+# ending outside; the passive walls, not a stop, hold the joints): hip -35..100 deg, knee -10..140
+# deg, ankle -50..35 deg (assumed: beyond the ranges of Winter's gait data, inside the joints' own).
+DEFAULT_JOINT_LIMITS = ((-0.6, 1.75), (-0.17, 2.45), (-0.87, 0.6))
+
+
+@dataclass
+class GaitConfig:
+    """Validated env settings."""
+
+    subject: Any = DEFAULT_SUBJECT
+    task: Any = "gait_step"
+    duration: float | None = None
+    dt: float = 0.01
+    substeps: int = 10
+    observe: str = "measured"
+    reward_weights: Mapping[str, float] = field(default_factory=dict)
+    disturbance: Callable[[float], float] | None = None  # external swing-hip moment t -> N m
+    fatigue: bool = True
+    initial_fatigue: float = 1.0
+    initial_angle_noise: float = 0.0
+    actuation: str = "hybrid"
+    K_m: float = 6.0
+    i_max: float = 9.0
+    walker_max: float = 200.0
+    motor_efficiency: float = 0.8
+    stimulation_frequency: float = 24.0
+    pulse_width: float = 150.0
+    safe_stance_angle: tuple[float, float] = (-1.2, 1.2)
+    joint_limits: tuple[tuple[float, float], ...] = DEFAULT_JOINT_LIMITS
+    max_penetration: float = 0.05
+
+    task_obj: GaitTask = field(init=False)
+    weights: dict = field(init=False)
+    device: GaitDevice = field(init=False)
+    sampler: Any = field(init=False, default=None)
+    fixed_subject: Subject | None = field(init=False, default=None)
+
+    def __post_init__(self) -> None:
+        self.sampler, self.fixed_subject = resolve_subject(self.subject, "gait", DEFAULT_SUBJECT)
+        self.duration, self.dt, self.substeps, self.weights = check_timing_and_reward(
+            self.duration, self.dt, 0.05, self.substeps, self.observe, self.reward_weights, REWARD_TERMS,
+            DEFAULT_REWARD_WEIGHTS)
+        self.task_obj = make_gait_task(self.task, self.duration)
+        if self.disturbance is not None and not callable(self.disturbance):
+            raise ConfigError(f"disturbance must be None or a function t -> hip moment (N m), got {self.disturbance!r}")
+        self.fatigue = check_bool(self.fatigue, "fatigue")
+        self.initial_fatigue = check_number(self.initial_fatigue, "initial_fatigue", 0.0, 1.0, low_open=True)
+        self.initial_angle_noise = check_number(self.initial_angle_noise, "initial_angle_noise", 0.0, 0.5, unit="rad")
+        self.actuation = check_choice(self.actuation, "actuation", ACTUATIONS)
+        self.device = GaitDevice(
+            K_m=check_number(self.K_m, "K_m", 0.0, low_open=True, unit="N m/A"),
+            i_max=check_number(self.i_max, "i_max", 0.0, low_open=True, unit="A"),
+            efficiency=check_number(self.motor_efficiency, "motor_efficiency", 0.0, 1.0, low_open=True),
+            walker_max=check_number(self.walker_max, "walker_max", 0.0, unit="N m"),
+            f_s=check_number(self.stimulation_frequency, "stimulation_frequency", 0.0, 200.0, low_open=True, unit="Hz"),
+            w_p=check_number(self.pulse_width, "pulse_width", 0.0, 1000.0, low_open=True, unit="us"))
+        self.safe_stance_angle = check_interval(self.safe_stance_angle, "safe_stance_angle", "rad")
+        if not isinstance(self.joint_limits, (tuple, list)) or len(self.joint_limits) != 3:
+            raise ConfigError(f"joint_limits must be three (low, high) pairs (rad) for {list(JOINT_NAMES)}, "
+                              f"got {self.joint_limits!r}")
+        self.joint_limits = tuple(check_interval(lim, f"joint_limits[{name!r}]", "rad")
+                                  for name, lim in zip(JOINT_NAMES, self.joint_limits))
+        self.max_penetration = check_number(self.max_penetration, "max_penetration", 0.0, low_open=True, unit="m")
+
+    @classmethod
+    def from_kwargs(cls, kwargs: Mapping[str, Any]) -> GaitConfig:
+        allowed = [f.name for f in fields(cls) if f.init]
+        unknown = sorted(set(kwargs) - set(allowed))
+        if unknown:
+            raise ConfigError(f"unknown keyword argument(s) {unknown} for the gait env; "
+                              f"allowed: {allowed + ['render_mode', 'backend']}")
+        return cls(**kwargs)
+
+    @property
+    def n_steps(self) -> int:
+        """Control steps of the episode."""
+        return int(round(self.task_obj.duration / self.dt))
+
+    @property
+    def steps_per_gait_step(self) -> int:
+        return max(1, int(round(self.task_obj.step_time_s / self.dt)))
+
+    def actuators(self) -> tuple[Actuator, ...]:
+        dev = self.device
+        out = [Actuator("walker", "walker", "N m", -dev.walker_max, dev.walker_max)]
+        if self.actuation != "fes":
+            out += [Actuator(f"motor_{j}", "motor", "A", -dev.i_max, dev.i_max) for j in JOINT_NAMES]
+        if self.actuation != "motor":
+            out += [Actuator(f"stimulation_{g}", "stimulation", "1", 0.0, 1.0) for g in GROUPS]
+        return tuple(out)
+
+    def disturbance_grid(self) -> np.ndarray:
+        times = np.arange(self.n_steps + 1) * self.dt
+        if self.disturbance is None:
+            return np.zeros(len(times))
+        tau = np.array([float(self.disturbance(t)) for t in times])
+        if not np.all(np.isfinite(tau)):
+            raise ConfigError("disturbance: the function must return a finite hip moment (N m)")
+        return tau
+
+
+class GaitCore:
+    """``N`` gait episodes as columns: the plant batch plus time, step count, inputs and signals."""
+
+    def __init__(self, cfg: GaitConfig, n: int) -> None:
+        self.cfg, self.n = cfg, n
+        self.plant = GaitPlantBatch(n, cfg.device, cfg.dt, cfg.substeps, cfg.fatigue)
+        acts = cfg.actuators()
+        self.low = np.array([a.low for a in acts])[:, None]
+        self.span = np.array([a.high - a.low for a in acts])[:, None]
+        self.motor_rows = [i for i, a in enumerate(acts) if a.kind == "motor"]
+        self.stim_rows = [i for i, a in enumerate(acts) if a.kind == "stimulation"]
+        self.tau_d = cfg.disturbance_grid()
+        self.k = np.zeros(n, dtype=np.int64)       # control steps since reset
+        self.k_step = np.zeros(n, dtype=np.int64)  # control steps since the current gait step began
+        self.steps_done = np.zeros(n, dtype=np.int64)
+        self.limit_hits = np.zeros(n, dtype=np.int64)  # control steps ending outside joint_limits
+        self.alpha = np.zeros(n)
+        self.theta0, self.thetaf = np.zeros((4, n)), np.zeros((4, n))
+        self.tau_w, self.current, self.u = np.zeros(n), np.zeros((3, n)), np.zeros((N_GROUPS, n))
+        self.signals = {key: np.zeros((rows, n)) for key, rows in SIGNAL_ROWS.items()}
+        self.ids = np.full(n, "", dtype=object)
+
+    def load(self, j: int, plant: GaitSubjectPlant, x0: np.ndarray, mu: np.ndarray, mu_stance: np.ndarray) -> None:
+        theta0, thetaf = plant.poses  # type: ignore[attr-defined]
+        self.plant.load(j, plant, x0[:4], x0[4:], mu, mu_stance)
+        self.theta0[:, j], self.thetaf[:, j] = theta0, thetaf
+        self.alpha[j] = step_angle(plant.subject.values)
+        self.k[j] = self.k_step[j] = self.steps_done[j] = self.limit_hits[j] = 0
+        self.tau_w[j], self.current[:, j], self.u[:, j] = 0.0, 0.0, 0.0
+        self.ids[j] = plant.subject.id
+        for value in self.signals.values():
+            value[:, j] = 0.0
+
+    def step(self, A: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        cfg, w = self.cfg, self.cfg.weights
+        phys = self.low + (A.T + 1.0) * (0.5 * self.span)
+        tau_w = phys[0]
+        current = phys[self.motor_rows] if self.motor_rows else np.zeros((3, self.n))
+        u = phys[self.stim_rows] if self.stim_rows else np.zeros((N_GROUPS, self.n))
+        self.tau_w = np.where(active, tau_w, self.tau_w)
+        self.current = np.where(active, current, self.current)
+        self.u = np.where(active, u, self.u)
+        s = self.plant.step(active, tau_w, current, u, self.tau_d[self.k])
+        sig = {"fes_torque": s.fes_torque, "motor_torque": s.motor_torque, "passive_torque": s.passive_torque,
+               "ground_force": s.ground_force, "fes_energy_J": s.fes_energy_J, "motor_energy_J": s.motor_energy_J}
+        self.signals = {key: np.where(active, value, self.signals[key]) for key, value in sig.items()}
+        self.k = np.where(active, self.k + 1, self.k)
+        self.k_step = np.where(active, self.k_step + 1, self.k_step)
+
+        theta = self.plant.theta
+        residual = self.residual(theta)
+        truncated = self.k >= cfg.n_steps
+        at_end = active & (self.k_step >= cfg.steps_per_gait_step)
+        reached = np.all(np.abs(residual) <= cfg.task_obj.terminal_tolerance_rad, axis=0)
+        self.steps_done = np.where(at_end & reached, self.steps_done + 1, self.steps_done)
+        missed = at_end & ~reached & ~truncated
+        reward = -(w["tracking"] * (self.error(theta) ** 2).sum(axis=0)
+                   + w["stimulation"] * (u ** 2).mean(axis=0)
+                   + w["motor_power"] * s.motor_energy_J.sum(axis=0) / cfg.dt
+                   + w["walker"] * (tau_w / max(cfg.device.walker_max, 1.0)) ** 2
+                   + w["fatigue"] * (1.0 - self.plant.mu).mean(axis=0)
+                   + np.where(at_end, w["terminal"] * (residual ** 2).sum(axis=0), 0.0))
+        for j in np.flatnonzero(at_end & reached & ~truncated).tolist():  # the next step, legs swapped
+            self.plant.swap_legs(j)
+            self.plant.set_state(j, self.theta0[:, j], np.zeros(4))
+            self.k_step[j] = 0
+        theta, theta_dot = self.plant.theta, self.plant.theta_dot
+        finite = np.all(np.isfinite(theta), axis=0) & np.all(np.isfinite(theta_dot), axis=0) & ~s.unstable
+        lo, hi = cfg.safe_stance_angle
+        fell = ~((theta[0] >= lo) & (theta[0] <= hi))
+        sunk = ~(s.max_penetration_m <= cfg.max_penetration)
+        self.limit_hits = np.where(active, self.limit_hits + self.outside_limits(theta), self.limit_hits)
+        reasons = [(~finite, "state not finite (MuJoCo found the simulation unstable)"),
+                   (sunk, f"foot more than {cfg.max_penetration:g} m into the ground"),
+                   (fell, f"fall: the stance leg left safe_stance_angle ({lo:g}, {hi:g}) rad"),
+                   (missed, f"step not completed: an angle ended more than "
+                            f"{cfg.task_obj.terminal_tolerance_rad:g} rad from qf")]
+        terminated = np.zeros(self.n, dtype=bool)
+        reason = np.full(self.n, "", dtype=object)
+        for mask, text in reasons:
+            new = active & mask & ~terminated
+            reason[new] = text
+            terminated |= new
+        reward = np.where(np.isfinite(reward), reward, -1e6)
+        return reward, terminated, truncated & active, reason
+
+    # --- signals ---------------------------------------------------------------------------------
+    def outside_limits(self, theta: np.ndarray) -> np.ndarray:
+        """Whether an anatomical angle lies outside ``joint_limits`` (N,)."""
+        phi = np.stack([theta[0] + theta[1], -theta[2], theta[3]])
+        lows, highs = np.array(self.cfg.joint_limits).T
+        return ~np.all((phi >= lows[:, None]) & (phi <= highs[:, None]), axis=0)
+
+    def residual(self, theta: np.ndarray) -> np.ndarray:
+        """``q - qf`` (4, N), absolute angles (rad)."""
+        return q_of_theta(theta.T).T - q_of_theta(self.thetaf.T).T
+
+    def reference(self) -> np.ndarray:
+        return self.cfg.task_obj.reference(self.cfg.task_obj.phase(self.k_step * self.cfg.dt), self.alpha)
+
+    def error(self, theta: np.ndarray) -> np.ndarray:
+        """Reference minus ``[q1, phi_h, phi_k, phi_a]`` (4, N), rad."""
+        phi = [theta[0] + theta[1], -theta[2], theta[3]]  # anatomical angles (gait_muscles)
+        return self.reference() - np.stack([theta[0], *phi])
+
+    def observation(self) -> np.ndarray:
+        theta, theta_dot = self.plant.theta, self.plant.theta_dot
+        phi, phid = anatomical_angles(theta, theta_dot)
+        pos, _, _ = self.plant.points()
+        cols = [theta[0], *phi, theta_dot[0], *phid, self.cfg.task_obj.phase(self.k_step * self.cfg.dt),
+                pos[0, 1], pos[1, 1]]
+        if self.cfg.observe == "full":
+            cols += [*self.plant.mu, *self.plant.mu_stance]
+        obs = np.stack(cols, axis=1)
+        return np.clip(np.nan_to_num(obs, nan=0.0), -OBS_BOUND, OBS_BOUND).astype(np.float32)
+
+    def info(self) -> dict[str, np.ndarray]:
+        cfg = self.cfg
+        theta, theta_dot = self.plant.theta, self.plant.theta_dot
+        phi, phid = anatomical_angles(theta, theta_dot)
+        pos, _, _ = self.plant.points()
+        sig = self.signals
+        phid_arr = np.stack(phid)
+        motor_power = np.abs(sig["motor_torque"] * phid_arr) / cfg.device.efficiency
+        ref = self.reference()
+        return {
+            "time": self.k * cfg.dt, "steps_completed": self.steps_done.copy(),
+            "swing_leg": (self.steps_done % 2).astype(np.int64), "joint_limit_steps": self.limit_hits.copy(),
+            "q": q_of_theta(theta.T), "q_dot": np.cumsum(theta_dot.T, axis=1),
+            "joint_angle": np.stack(phi, axis=1), "joint_velocity": phid_arr.T,
+            "reference": ref.T, "error": self.error(theta).T,
+            "terminal_residual": self.residual(theta).T,
+            "stimulation": self.u.T.copy(), "fatigue": self.plant.mu.T.copy(),
+            "fatigue_stance": self.plant.mu_stance.T.copy(),
+            "fes_torque": sig["fes_torque"].T.copy(), "motor_current": self.current.T.copy(),
+            "motor_torque": sig["motor_torque"].T.copy(), "passive_torque": sig["passive_torque"].T.copy(),
+            "walker_moment": self.tau_w.copy(), "motor_power_W": motor_power.T,
+            "fes_energy_J": sig["fes_energy_J"].T.copy(), "motor_energy_J": sig["motor_energy_J"].T.copy(),
+            "ground_force": sig["ground_force"].T.copy(), "heel_xz": pos[0].T.copy(), "toe_xz": pos[1].T.copy(),
+            "subject": self.ids.copy(),
+        }
+
+
+class GaitEnv(PlantEnv):
+    """Hybrid FES + motor gait: one step of a four-link swing leg with a walker (seed 000 ch. 7).
+
+    The stance ankle is pinned and the stance knee locked; the HAT is a point mass at the hip; the
+    swing thigh, shank and foot move in MuJoCo under the walker moment, hip/knee/ankle motors
+    (``K_m = 6`` N m/A, ``|i| <= 9`` A) and six stimulated muscle groups with their own fatigue,
+    passive joint moments and a spring-damper-friction ground at the heel and toe
+    (``shared/spec/gait.md``). ``actuation``: ``"hybrid"`` (all), ``"fes"`` (walker + FES) or
+    ``"motor"`` (walker + motors).
+
+    ## Action Space
+    ``Box(-1, 1, (n,))``: the walker moment (``a walker_max`` N m), then with motors the hip, knee
+    and ankle currents (``a i_max`` A), then with FES the stimulation of hf, he, kf, ke, af, ae
+    (``(a + 1) / 2``): ``n`` = 10 (hybrid), 7 (fes), 4 (motor).
+
+    ## Observation Space
+    ``[q1, phi_h, phi_k, phi_a]`` (stance angle and anatomical swing-leg angles, rad), their rates,
+    the phase of the step (0-1), heel and toe heights (m); ``observe="full"`` adds the twelve
+    fatigue states (swing leg, then stance leg). float32, clipped to +-50.
+
+    ## Rewards
+    ``-(w_tracking |ref - angles|^2 + w_stimulation mean(u^2) + w_motor_power P_motor
+    + w_walker (tau_w / walker_max)^2 + w_fatigue mean(1 - mu))``, and at the end of each step
+    ``-w_terminal |q - qf|^2`` (the task's reference and ``qf``: :mod:`fes_gym.tasks.gait`).
+
+    ## Episode End
+    Terminated when the state is not finite (or MuJoCo finds it unstable), a foot sinks more than
+    ``max_penetration`` into the ground, the stance leg leaves ``safe_stance_angle``, or (walking) a
+    step ends farther than the task's tolerance from ``qf``; truncated when the task's duration
+    elapses. Leaving ``joint_limits`` ends nothing: ``info["joint_limit_steps"]`` counts it.
+
+    ## Version History
+    * v0: initial release.
+    """
+
+    plant_name = "gait"
+
+    def __init__(self, render_mode: str | None = None, backend: str | None = None, **kwargs: Any) -> None:
+        self.config = GaitConfig.from_kwargs(kwargs)
+        self._init_template(render_mode, backend, {})
+        self._set_render_fps(self.config.dt)
+        cfg = self.config
+        self.actuators = cfg.actuators()
+        self.n_act = len(self.actuators)
+        self.observation_names = MEASURED + (FULL_EXTRA if cfg.observe == "full" else ())
+        self.action_space = spaces.Box(-1.0, 1.0, (self.n_act,), dtype=np.float32)
+        high = np.full(len(self.observation_names), OBS_BOUND, dtype=np.float32)
+        self.observation_space = spaces.Box(-high, high, dtype=np.float32)
+        self._core = GaitCore(cfg, 1)
+        self._renderer: TreeRenderer | None = None
+
+    @property
+    def description(self) -> EnvDescription:
+        cfg = self.config
+        return EnvDescription(env_id=self.env_id, dt=cfg.dt, actuators=self.actuators,
+                              observation_names=self.observation_names, observe=cfg.observe,
+                              subject=self.subject, task=cfg.task_obj,
+                              K_m=None if cfg.actuation == "fes" else cfg.device.K_m)
+
+    def _use_subject(self, subject: Subject) -> None:
+        self._plant = GaitSubjectPlant(subject, self.config.dt / self.config.substeps)
+
+    def _initial_state(self, options: dict) -> np.ndarray:
+        cfg = self.config
+        try:
+            mu, mu_stance = initial_fatigue(options.get("fatigue", cfg.initial_fatigue))
+        except ValueError as exc:
+            raise ConfigError(f"reset option 'fatigue': {exc}") from None
+        theta0, _ = self._plant.poses
+        theta = theta0.copy()
+        if cfg.initial_angle_noise > 0:
+            theta += self.np_random.uniform(-cfg.initial_angle_noise, cfg.initial_angle_noise, 4)
+        x = np.concatenate([theta, np.zeros(4)])
+        if "state" in options:
+            x = np.asarray(options["state"], dtype=float)
+            if x.shape != (8,):
+                raise ConfigError("reset option 'state' must be 8 finite numbers: the hinge angles "
+                                  f"[th1, hip, knee, ankle] (rad) and their rates (rad/s), got {options['state']!r}")
+        return np.concatenate([x, mu, mu_stance])
+
+    def _start(self, x0: np.ndarray) -> None:
+        self._core.load(0, self._plant, x0[:8], x0[8:8 + N_GROUPS], x0[8 + N_GROUPS:])
+
+    def _step(self, action: list[float]) -> tuple:
+        reward, terminated, truncated, reason = self._core.step(np.array([action]), np.ones(1, dtype=bool))
+        info = self._info()
+        if terminated[0]:
+            info["termination_reason"] = reason[0]
+        return self._observation(), float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
+
+    def _observation(self) -> np.ndarray:
+        return self._core.observation()[0]
+
+    def _info(self) -> dict[str, Any]:
+        return {key: value[0].item() if isinstance(value[0], np.generic) else value[0]
+                for key, value in self._core.info().items()}
+
+    def render(self) -> np.ndarray | None:
+        if not self._check_render():
+            return None
+        sim = self._core.plant.sims[0]
+        assert sim is not None
+        if self._renderer is None or self._renderer.model is not sim.model:
+            if self._renderer is not None:
+                self._renderer.close()
+            self._renderer = TreeRenderer(sim.model, 480, 480)
+        return self._renderer.render(sim.data)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+        super().close()
+
+
+class GaitVectorEnv(PlantVectorEnv):
+    """Batched :class:`GaitEnv` (the same :class:`GaitCore`, ``N`` columns)."""
+
+    env_class = GaitEnv
+
+    def __init__(self, num_envs: int = 1, backend: str | None = None, **kwargs: Any) -> None:
+        super().__init__(num_envs, backend, **kwargs)
+        self._core = GaitCore(self.config, self.num_envs)
+
+    def _load(self, j: int, x0: np.ndarray) -> None:
+        self._core.load(j, self.template.plant, x0[:8], x0[8:8 + N_GROUPS], x0[8 + N_GROUPS:])
+
+    def _step_batch(self, actions: np.ndarray, pending: np.ndarray) -> tuple:
+        return self._core.step(actions, ~pending)
+
+    def _observation(self) -> np.ndarray:
+        return self._core.observation()
+
+    def _info(self) -> dict[str, Any]:
+        return self._core.info()
