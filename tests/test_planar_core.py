@@ -164,7 +164,8 @@ def test_site_jacobians_match_the_twin():
     np.testing.assert_array_equal(one.site_jacobian_xz("toe"), batch.site_jacobian_xz("toe")[1])
 
 
-def test_instabilities_count_mujocos_resets():
+def test_instabilities_count_mujocos_resets(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes its warning to MUJOCO_LOG.TXT here
     sim = MujocoTree(three_link(), timestep_s=1e-3)
     sim.set_state(np.zeros(3), np.zeros(3))
     assert sim.instabilities == 0
