@@ -63,6 +63,13 @@ class MujocoTree:
             mujoco.mj_step(self.model, self.data)
         _refresh(self.model, self.data)
 
+    def advance(self, qfrc_applied: np.ndarray) -> None:
+        """One MuJoCo step with ``qfrc_applied``, without :meth:`step`'s refresh, for a plant that
+        evaluates its own kinematics: ``qpos``/``qvel`` are the new state, while the frames,
+        :meth:`mass_matrix` and :meth:`bias` still belong to the state the step started from."""
+        self.data.qfrc_applied[:] = qfrc_applied
+        mujoco.mj_step(self.model, self.data)
+
     @property
     def instabilities(self) -> int:
         """How often MuJoCo found bad accelerations and reset the state (its ``mjWARN_BADQACC``
