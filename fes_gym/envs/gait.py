@@ -20,7 +20,7 @@ from ..plants.gait_actuators import GaitDevice
 from ..plants.gait_muscles import anatomical_angles
 from ..plants.gait_subject import GROUPS, step_angle
 from ..plants.gait_tree import q_of_theta
-from ..plants.planar import TreeRenderer
+from ..plants.planar import MujocoTree, TreeRenderer
 from ..subjects import Subject
 from ..tasks.gait import GaitTask, make_gait_task
 from ..validation import check_bool, check_choice, check_number
@@ -146,9 +146,9 @@ class GaitConfig:
 class GaitCore:
     """``N`` gait episodes as columns: the plant batch plus time, step count, inputs and signals."""
 
-    def __init__(self, cfg: GaitConfig, n: int) -> None:
+    def __init__(self, cfg: GaitConfig, n: int, backend: str) -> None:
         self.cfg, self.n = cfg, n
-        self.plant = GaitPlantBatch(n, cfg.device, cfg.dt, cfg.substeps, cfg.fatigue)
+        self.plant = GaitPlantBatch(n, cfg.device, cfg.dt, cfg.substeps, cfg.fatigue, backend)
         acts = cfg.actuators()
         self.low = np.array([a.low for a in acts])[:, None]
         self.span = np.array([a.high - a.low for a in acts])[:, None]
@@ -251,7 +251,7 @@ class GaitCore:
     def observation(self) -> np.ndarray:
         theta, theta_dot = self.plant.theta, self.plant.theta_dot
         phi, phid = anatomical_angles(theta, theta_dot)
-        pos, _, _ = self.plant.points()
+        pos = self.plant.points()
         cols = [theta[0], *phi, theta_dot[0], *phid, self.cfg.task_obj.phase(self.k_step * self.cfg.dt),
                 pos[0, 1], pos[1, 1]]
         if self.cfg.observe == "full":
@@ -263,7 +263,7 @@ class GaitCore:
         cfg = self.cfg
         theta, theta_dot = self.plant.theta, self.plant.theta_dot
         phi, phid = anatomical_angles(theta, theta_dot)
-        pos, _, _ = self.plant.points()
+        pos = self.plant.points()
         sig = self.signals
         phid_arr = np.stack(phid)
         motor_power = np.abs(sig["motor_torque"] * phid_arr) / cfg.device.efficiency
@@ -334,8 +334,10 @@ class GaitEnv(PlantEnv):
         self.action_space = spaces.Box(-1.0, 1.0, (self.n_act,), dtype=np.float32)
         high = np.full(len(self.observation_names), OBS_BOUND, dtype=np.float32)
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)
-        self._core = GaitCore(cfg, 1)
+        self._core = GaitCore(cfg, 1, self.backend)
         self._renderer: TreeRenderer | None = None
+        self._render_sim: MujocoTree | None = None
+        self._render_plant: GaitSubjectPlant | None = None
 
     @property
     def description(self) -> EnvDescription:
@@ -386,18 +388,20 @@ class GaitEnv(PlantEnv):
     def render(self) -> np.ndarray | None:
         if not self._check_render():
             return None
-        sim = self._core.plant.sims[0]
-        assert sim is not None
-        if self._renderer is None or self._renderer.model is not sim.model:
-            if self._renderer is not None:
-                self._renderer.close()
-            self._renderer = TreeRenderer(sim.model, 480, 480)
-        return self._renderer.render(sim.data)
+        sim, plant = self._core.plant.sims[0], self._core.plant.plants[0]
+        assert sim is not None and plant is not None
+        if self._render_plant is not plant:  # a copy of the model to draw: drawing leaves the plant alone
+            self.close()
+            self._render_sim, self._render_plant = plant.simulator(), plant
+            self._renderer = TreeRenderer(self._render_sim.model, 480, 480)
+        assert self._render_sim is not None and self._renderer is not None
+        self._render_sim.set_state(sim.data.qpos, sim.data.qvel)
+        return self._renderer.render(self._render_sim.data)
 
     def close(self) -> None:
         if self._renderer is not None:
             self._renderer.close()
-            self._renderer = None
+        self._renderer, self._render_sim, self._render_plant = None, None, None
         super().close()
 
 
@@ -408,7 +412,7 @@ class GaitVectorEnv(PlantVectorEnv):
 
     def __init__(self, num_envs: int = 1, backend: str | None = None, **kwargs: Any) -> None:
         super().__init__(num_envs, backend, **kwargs)
-        self._core = GaitCore(self.config, self.num_envs)
+        self._core = GaitCore(self.config, self.num_envs, self.backend)
 
     def _load(self, j: int, x0: np.ndarray) -> None:
         self._core.load(j, self.template.plant, x0[:8], x0[8:8 + N_GROUPS], x0[8 + N_GROUPS:])

@@ -7,8 +7,8 @@ the plant computes at its start from the state (spec sec. 5):
 
     qfrc = J_theta^T (T_fes + K_m i - tau_p + tau_dist) + [tau_w, 0, 0, 0] + sum_points J_point^T F_point
 
-(:mod:`.gait_muscles` for the joint moments, :mod:`.gait_contact` for the heel and toe forces,
-``J_point`` from :meth:`~fes_gym.plants.planar.MujocoTree.site_jacobian_xz`). The fatigue states of
+(:mod:`.gait_muscles` for the joint moments, :mod:`.gait_contact` for the heel and toe forces, all
+evaluated per column by the compiled kernel of :mod:`.gait_kernels`). The fatigue states of
 the swing leg's six groups (eq. 7.5, driven by the stimulation) and of the stance leg's six
 (recovering, ``u = 0``; spec sec. 11.2) advance by the exact solution of eq. 7.5 over each MuJoCo
 step with the stimulation held, so they carry no integration error.
@@ -23,11 +23,12 @@ import numpy as np
 
 from ..physiology import steady_fatigue
 from ..subjects import Subject
-from .gait_actuators import GaitDevice, fes_power_W, motor_power_W
-from .gait_contact import friction_force, implicit_normal_forces
-from .gait_muscles import GaitMuscles, anatomical_angles, fes_moments, hinge_forces, muscle_gains, passive_moment
+from .gait_actuators import FES_POWER_CONVENTIONS, GaitDevice, fes_power_W
+from .gait_kernels import GEOMETRY, SIGNALS, foot_points, gait_force_kernel
+from .gait_muscles import GaitMuscles
 from .gait_subject import GROUPS
-from .gait_tree import HEEL, TOE, gait_tree, step_poses
+from .gait_tree import gait_tree, step_poses
+from .kernel_cache import HoldsKernels
 from .planar import MujocoTree
 
 N_GROUPS = len(GROUPS)
@@ -35,7 +36,6 @@ INTEGRATOR = "Euler"
 """MuJoCo's semi-implicit Euler: the applied forces are held over each MuJoCo step, so the scheme is
 first order in them whatever the integrator; RK4 would cost four times as much for no order."""
 
-POINTS = (HEEL, TOE)
 
 
 @dataclass(frozen=True)
@@ -69,18 +69,23 @@ class StepSignals:
     unstable: np.ndarray          # (N,) MuJoCo reset the state (bad accelerations)
 
 
-class GaitPlantBatch:
+class GaitPlantBatch(HoldsKernels):
     """``N`` gait plants stepped together (the single env is ``N = 1``: the same code, bit for bit)."""
 
-    def __init__(self, n: int, device: GaitDevice, dt: float, substeps: int, fatigue: bool) -> None:
+    def __init__(self, n: int, device: GaitDevice, dt: float, substeps: int, fatigue: bool,
+                 backend: str = "numba") -> None:
         self.n, self.device, self.dt, self.substeps, self.fatigue = n, device, dt, substeps, fatigue
         self.h = dt / substeps
+        self.kernel = gait_force_kernel(backend)
         self.plants: list[GaitSubjectPlant | None] = [None] * n
         self.sims: list[MujocoTree | None] = [None] * n
+        self.theta, self.theta_dot = np.zeros((4, n)), np.zeros((4, n))
+        self._M, self._bias = np.tile(np.eye(4)[:, :, None], (1, 1, n)), np.zeros((4, n))
         self._passive = np.zeros((3, 7, n))
         self._muscle = np.zeros((N_GROUPS, 5, n))
         self._fatigue_par = np.ones((N_GROUPS, 3, n))
-        self._ground = np.zeros((3, n))  # k, v_max, mu
+        self._geometry = np.zeros((len(GEOMETRY), n))
+        self._ground = np.ones((3, n))  # k, v_max, mu
         self._stim = np.zeros((3, n))     # I_t, I_s, R_s
         self.mu = np.ones((N_GROUPS, n))        # swing leg
         self.mu_stance = np.ones((N_GROUPS, n))  # stance leg (recovering)
@@ -92,6 +97,7 @@ class GaitPlantBatch:
             self.plants[j], self.sims[j] = plant, plant.simulator()
             m, p = plant.muscles, plant.subject.values  # type: ignore[attr-defined]
             self._passive[:, :, j], self._muscle[:, :, j], self._fatigue_par[:, :, j] = m.passive, m.muscle, m.fatigue
+            self._geometry[:, j] = (p["L_thigh"] + p["L_shank"], p["L_thigh"], p["L_shank"], p["L_foot"], p["heel_m"])
             self._ground[:, j] = p["k_ground"], p["v_ground_max"], p["mu_ground"]
             self._stim[:, j] = p["I_t"], p["I_s"], p["R_s"]
         self.set_state(j, theta, theta_dot)
@@ -101,30 +107,15 @@ class GaitPlantBatch:
         sim = self.sims[j]
         assert sim is not None
         sim.set_state(np.asarray(theta, dtype=float), np.asarray(theta_dot, dtype=float))
+        self._gather(j, sim)
 
-    # --- state -----------------------------------------------------------------------------------
-    @property
-    def theta(self) -> np.ndarray:
-        """Hinge angles ``(4, N)`` (rad)."""
-        return np.stack([s.data.qpos for s in self.sims], axis=1)  # type: ignore[union-attr]
+    def _gather(self, j: int, sim: MujocoTree) -> None:
+        self.theta[:, j], self.theta_dot[:, j] = sim.data.qpos, sim.data.qvel
+        self._M[:, :, j], self._bias[:, j] = sim.mass_matrix(), sim.data.qfrc_bias
 
-    @property
-    def theta_dot(self) -> np.ndarray:
-        return np.stack([s.data.qvel for s in self.sims], axis=1)  # type: ignore[union-attr]
-
-    def points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Heel and toe positions ``(2, 2, N)``, velocities ``(2, 2, N)`` and Jacobians ``(2, 2, 4, N)``."""
-        pos = np.empty((2, 2, self.n))
-        vel = np.empty((2, 2, self.n))
-        jac = np.empty((2, 2, 4, self.n))
-        for j, sim in enumerate(self.sims):
-            assert sim is not None
-            for k, name in enumerate(POINTS):
-                pos[k, :, j] = sim.site_xz(name)
-                J = sim.site_jacobian_xz(name)
-                jac[k, :, :, j] = J
-                vel[k, :, j] = J @ sim.data.qvel
-        return pos, vel, jac
+    def points(self) -> np.ndarray:
+        """Heel and toe ``(x, z)`` (m), ``(2, 2, N)``."""
+        return foot_points(self.theta, self._geometry)
 
     # --- dynamics --------------------------------------------------------------------------------
     def step(self, active: np.ndarray, tau_w: np.ndarray, current_A: np.ndarray, u: np.ndarray,
@@ -132,47 +123,30 @@ class GaitPlantBatch:
         """Advance the ``active`` columns by one control step with the inputs held: walker moment
         ``(N,)`` N m, motor currents ``(3, N)`` A, stimulation ``(6, N)`` in [0, 1], external hip
         moment ``(N,)`` N m."""
-        dev, h = self.device, self.h
-        n = self.n
-        fes_e, motor_e = np.zeros((2, n)), np.zeros((3, n))
-        pen_max = np.zeros(n)
-        bad0 = np.array([s.instabilities for s in self.sims])  # type: ignore[union-attr]
-        T_motor = dev.K_m * current_A
-        k_g, v_g, mu_g = self._ground
+        dev, h, n = self.device, self.h, self.n
+        motor_e = np.zeros((3, n))
+        T_motor = np.ascontiguousarray(dev.K_m * current_A)
         I_t, I_s, R_s = self._stim
-        p_fes = np.stack([fes_power_W(u, I_t, I_s, R_s, dev.f_s, dev.w_p, c)
-                          for c in ("zero_at_rest", "threshold_floor")]).sum(axis=1)
+        fes_e = self.dt * np.stack([fes_power_W(u, I_t, I_s, R_s, dev.f_s, dev.w_p, c)
+                                    for c in FES_POWER_CONVENTIONS]).sum(axis=1)
         T_f, T_r, mu_min = self._fatigue_par[:, 0], self._fatigue_par[:, 1], self._fatigue_par[:, 2]
-        mu_inf, rate = steady_fatigue(u, T_f, T_r, mu_min), u / T_f + (1.0 - u) / T_r
-        decay = np.exp(-rate * h)
-        decay_stance, mu_inf_stance = np.exp(-h / T_r), 1.0
+        mu_inf = steady_fatigue(u, T_f, T_r, mu_min)
+        decay, decay_stance = np.exp(-(u / T_f + (1.0 - u) / T_r) * h), np.exp(-h / T_r)
+        qfrc, sig = np.zeros((4, n)), np.zeros((len(SIGNALS), n))
+        pen_max = np.zeros(n)
+        tau_w, tau_dist, u = (np.ascontiguousarray(x, dtype=float) for x in (tau_w, tau_dist, u))
+        bad0 = [s.instabilities for s in self.sims]  # type: ignore[union-attr]
+        columns = [(j, self.sims[j]) for j in np.flatnonzero(active).tolist()]
         for _ in range(self.substeps):
-            th, thd = self.theta, self.theta_dot
-            phi, phid = anatomical_angles(th, thd)
-            tau_p = [passive_moment(phi[i], phid[i], self._passive[i]) for i in range(3)]
-            T_fes = fes_moments(muscle_gains(phi, phid, self._muscle), self.mu, u)
-            T = [T_fes[i] + T_motor[i] - tau_p[i] for i in range(3)]
-            T[0] = T[0] + tau_dist
-            Q = hinge_forces(tau_w, T)
-            pos, vel, jac = self.points()
-            fz = implicit_normal_forces(pos[:, 1], vel[:, 1], jac[:, 1], np.stack(Q), self.sims, k_g, v_g, h)
-            forces = []
-            for k in range(2):
-                fx = friction_force(fz[k], vel[k, 0], mu_g)
-                forces += [fx, fz[k]]
-                Q = [Q[i] + jac[k, 0, i] * fx + jac[k, 1, i] * fz[k] for i in range(4)]
-                pen_max = np.maximum(pen_max, -pos[k, 1])
-            qfrc = np.stack(Q)
-            for j in np.flatnonzero(active).tolist():
-                self.sims[j].step(qfrc[:, j])  # type: ignore[union-attr]
-            motor_e += h * motor_power_W(dev.K_m, dev.efficiency, current_A, np.stack(phid))
-            fes_e += h * p_fes
-            if self.fatigue:
-                self.mu = np.where(active, mu_inf + (self.mu - mu_inf) * decay, self.mu)
-                self.mu_stance = np.where(active, mu_inf_stance + (self.mu_stance - mu_inf_stance) * decay_stance,
-                                          self.mu_stance)
-        bad = np.array([s.instabilities for s in self.sims]) > bad0  # type: ignore[union-attr]
-        return StepSignals(np.stack(T_fes), T_motor, np.stack(tau_p), np.stack(forces), fes_e, motor_e, pen_max, bad)
+            self.kernel(self.theta, self.theta_dot, self._M, self._bias, active, tau_w, T_motor, u, self.mu,
+                        tau_dist, self._passive, self._muscle, self._geometry, self._ground, h, mu_inf, decay,
+                        decay_stance, self.mu_stance, self.fatigue, dev.efficiency, qfrc, sig, motor_e)
+            np.maximum(pen_max, sig[10], out=pen_max)
+            for j, sim in columns:
+                sim.advance(qfrc[:, j])  # type: ignore[union-attr]
+                self._gather(j, sim)  # type: ignore[arg-type]
+        bad = np.array([s.instabilities > b for s, b in zip(self.sims, bad0)])  # type: ignore[union-attr]
+        return StepSignals(sig[0:3].copy(), T_motor, sig[3:6].copy(), sig[6:10].copy(), fes_e, motor_e, pen_max, bad)
 
     def swap_legs(self, j: int) -> None:
         """After a completed step the swing leg becomes the stance leg: the fatigue sets trade places."""

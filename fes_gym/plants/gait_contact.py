@@ -13,14 +13,19 @@ optimization's casadi model) replaces the kinks by smooth functions: ``max(z, 0)
 damping factor) and ``sgn`` by ``tanh(x_dot / smooth_m_per_s)`` (spec sec. 6 suggests softplus and
 ``tanh(x_dot / 0.01)``; the backends hold no ``log``, and the square-root form differs from the
 exact law by at most ``eps / 2``).
+
+The MuJoCo plant (:mod:`.gait_kernels`) applies this law with the normal damping taken at the end of
+each MuJoCo step (backward Euler on ``c = k d / v_max``): ``c`` grows with the penetration ``d``, and
+on the 1.3 kg foot a millimetre already gives ``c h / m_eff > 2`` at ``h = 1`` ms, where the law taken
+at the start of the step pumps energy in and the foot chatters. Each step solves, over the points in
+contact, ``F = k d - C (y_dot + h (a_0 + A F))`` with ``A = J_y M^-1 G``, ``a_0 = J_y M^-1 (Q - b)``,
+``G`` the points' force directions (normal plus the Coulomb friction ``-mu sgn(x_dot)`` it drags
+along), keeps ``F >= 0``, and tends to the law itself as ``h -> 0``.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import Any
-
-import numpy as np
 
 from ..physiology.backend import NUMPY, Ops
 
@@ -45,44 +50,3 @@ def ground_force(y: Any, x_dot: Any, y_dot: Any, k: Any, v_max: Any, mu: Any, op
         sgn = ops.tanh(x_dot / smooth_m_per_s)
     return -mu * f_y * sgn, f_y
 
-
-def friction_force(f_y: Any, x_dot: Any, mu: Any) -> Any:
-    """Coulomb friction ``-mu F_y sgn(x_dot)`` (N) of the exact law, numpy."""
-    return -mu * f_y * np.sign(x_dot)
-
-
-def implicit_normal_forces(y: np.ndarray, y_dot: np.ndarray, jac_y: np.ndarray, q_other: np.ndarray,
-                           sims: Sequence[Any], k: np.ndarray, v_max: np.ndarray, h: float) -> np.ndarray:
-    """Normal forces ``(points, N)`` of the law ``F_y = k d (1 - y_dot / v_max)``, ``F_y >= 0``, with
-    the damping taken at the end of the MuJoCo step (backward Euler on ``c = k d / v_max``).
-
-    The damping coefficient of the law grows with the penetration ``d``; on the 1.3 kg foot a
-    millimetre already gives ``c h / m_eff > 2`` at ``h = 1`` ms, where the forward law pumps energy
-    in and the foot chatters. Each step therefore solves, over the points in contact,
-    ``F = k d - C (y_dot + h (a_0 + A F))`` with ``A = J_y M^-1 J_y^T`` and
-    ``a_0 = J_y M^-1 (Q_other - b)`` (``M``, ``b`` of the state MuJoCo last evaluated), keeps
-    ``F >= 0``, and gives the law's own value when ``h -> 0``. ``jac_y``: ``(points, nq, N)`` rows
-    of the points' height Jacobians; ``q_other``: ``(nq, N)`` every other generalized force.
-    """
-    n_points, n = y.shape
-    out = np.zeros((n_points, n))
-    d = np.maximum(-y, 0.0)
-    spring, c = k * d, k * d / v_max
-    for j in np.flatnonzero(np.any(d > 0.0, axis=0)).tolist():
-        sim = sims[j]
-        J = jac_y[:, :, j]
-        X = np.linalg.solve(sim.mass_matrix(), J.T)  # M^-1 J^T
-        A, a0 = J @ X, X.T @ (q_other[:, j] - sim.bias())
-        on = d[:, j] > 0.0
-        for _ in range(n_points):  # drop the points that would pull, then solve again
-            idx = np.flatnonzero(on)
-            if not idx.size:
-                break
-            C = c[idx, j]
-            lhs = np.eye(idx.size) + h * C[:, None] * A[np.ix_(idx, idx)]
-            f = np.linalg.solve(lhs, spring[idx, j] - C * (y_dot[idx, j] + h * a0[idx]))
-            if np.all(f >= 0.0):
-                out[idx, j] = f
-                break
-            on[idx[f < 0.0]] = False
-    return out

@@ -27,7 +27,7 @@ including the hip moment's missing reaction on the stance leg that spec sec. 5 a
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -36,6 +36,11 @@ import numpy as np
 from ..physiology import fatigue_rate, make_torque_functions
 from ..physiology.backend import NUMPY, Ops
 from .gait_subject import GROUP_JOINT, GROUP_SIGN, GROUPS, JOINTS, MUSCLE_FORM
+
+
+def _identity(f: Callable) -> Callable:
+    return f
+
 
 J_THETA = np.array([[1.0, 1.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
 """``dphi/dtheta``: rows hip, knee, ankle; columns the stance, hip, knee and ankle hinges."""
@@ -74,9 +79,19 @@ def anatomical_angles(theta: Sequence[Any], theta_dot: Sequence[Any]) -> tuple[l
             [theta_dot[0] + theta_dot[1], -theta_dot[2], theta_dot[3]])
 
 
+def make_passive_moment(ops: Ops = NUMPY, compile: Callable = _identity) -> Callable[[Any, Any, Any], Any]:
+    """:func:`passive_moment` closed over backend ``ops`` (``compile``: identity or ``numba.njit``)."""
+    exp = ops.exp
+
+    def passive(phi, phid, d):
+        return d[1] * (phi - d[0]) + d[2] * phid + d[3] * exp(d[4] * phi) - d[5] * exp(d[6] * phi)
+
+    return compile(passive)
+
+
 def passive_moment(phi: Any, phid: Any, d: Sequence[Any], ops: Ops = NUMPY) -> Any:
     """``tau_p`` of one joint (N m), with ``d = (phi0, d1, ..., d6)`` (spec sec. 7); it resists."""
-    return (d[1] * (phi - d[0]) + d[2] * phid + d[3] * ops.exp(d[4] * phi) - d[5] * ops.exp(d[6] * phi))
+    return make_passive_moment(ops)(phi, phid, d)
 
 
 def muscle_gains(phi: Sequence[Any], phid: Sequence[Any], c: Any, ops: Ops = NUMPY) -> list[Any]:

@@ -1,0 +1,176 @@
+"""The gait plant's per-MuJoCo-step force kernel, compiled with numba (or run as Python on the
+``numpy`` backend), one loop over the columns so that a batch of one is bit for bit a column of a
+batch of many.
+
+For each column it evaluates, from the hinge angles and rates, the joint moments of
+:mod:`.gait_muscles` (compiled from the same source), the heel and toe positions, velocities and
+height Jacobians, and the ground forces of :mod:`.gait_contact` with the normal damping taken
+implicitly (that module's docstring); it writes the generalized force MuJoCo applies over the next step and advances the fatigue states by
+their exact solution.
+
+Contact-point kinematics (spec sec. 2): with ``q = cumsum(theta) + [0, 0, 0, pi/2]`` the ankle is
+``A = L_l (-sin q1, cos q1) + L_t (sin q2, -cos q2) + L_s (sin q3, -cos q3)`` and a foot point at
+``s`` along the foot is ``A + s (sin q4, -cos q4)`` (heel ``s = -heel_m``, toe ``s = L_f``), the
+same points as the tree's sites (``tests/test_gait_plant.py`` checks them against MuJoCo's).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ..physiology import make_torque_functions
+from ..physiology.backend import MATH
+from .gait_muscles import make_passive_moment
+from .gait_subject import GROUP_JOINT, GROUP_SIGN, MUSCLE_FORM
+from .kernel_cache import kernel_factory
+
+SIGNALS = ("fes_h", "fes_k", "fes_a", "passive_h", "passive_k", "passive_a", "heel_fx", "heel_fz", "toe_fx",
+           "toe_fz", "penetration")
+"""Rows of the kernel's per-column signal output (joint moments N m, ground forces N, the deepest
+penetration m)."""
+GEOMETRY = ("L_stance", "L_thigh", "L_shank", "L_foot", "heel_m")
+"""Rows of the geometry input (m)."""
+
+
+def _identity(f: Callable) -> Callable:
+    return f
+
+
+def make_force_kernel(ops: Any, compile: Callable) -> Callable[..., None]:
+    gain = make_torque_functions(MUSCLE_FORM, ops, compile).gain
+    passive = make_passive_moment(ops, compile)
+    joint_of = np.array(GROUP_JOINT, dtype=np.int64)
+    sign_of = np.array(GROUP_SIGN)
+    half_pi = 0.5 * math.pi
+
+    def forces(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h,
+               mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e):
+        n = theta.shape[1]
+        phi = np.empty(3)
+        phid = np.empty(3)
+        T = np.empty(3)
+        Jy = np.empty((2, 4))
+        Jx = np.empty((2, 4))
+        pz = np.empty(2)
+        vx = np.empty(2)
+        vz = np.empty(2)
+        for j in range(n):
+            q1 = theta[0, j]
+            q2 = q1 + theta[1, j]
+            q3 = q2 + theta[2, j]
+            q4 = q3 + theta[3, j] + half_pi
+            phi[0], phi[1], phi[2] = q2, -theta[2, j], theta[3, j]
+            phid[0], phid[1], phid[2] = thetad[0, j] + thetad[1, j], -thetad[2, j], thetad[3, j]
+            for i in range(3):
+                tau_p = passive(phi[i], phid[i], P[i, :, j])
+                T[i] = T_motor[i, j] - tau_p
+                sig[3 + i, j] = tau_p
+                sig[i, j] = 0.0
+            for g in range(6):
+                i = joint_of[g]
+                m = sign_of[g] * gain(phi[i], -sign_of[g] * phid[i], C[g, :, j]) * mu[g, j] * u[g, j]
+                sig[i, j] += m
+                T[i] += m
+            T[0] += tau_d[j]
+            Q0, Q1, Q2, Q3 = tau_w[j] + T[0], T[0], -T[1], T[2]
+            # contact points: positions, Jacobians (d(x, z)/dtheta) and velocities
+            L_l, L_t, L_s, L_f, heel = geo[0, j], geo[1, j], geo[2, j], geo[3, j], geo[4, j]
+            az = L_l * math.cos(q1) - L_t * math.cos(q2) - L_s * math.cos(q3)
+            jq = ((-L_l * math.cos(q1), -L_l * math.sin(q1)), (L_t * math.cos(q2), L_t * math.sin(q2)),
+                  (L_s * math.cos(q3), L_s * math.sin(q3)))
+            pen = 0.0
+            for k in range(2):
+                s = -heel if k == 0 else L_f
+                pz[k] = az - s * math.cos(q4)
+                cx, cz = s * math.cos(q4), s * math.sin(q4)
+                # d/dtheta_i = sum over q_m, m >= i (q = S theta)
+                Jx[k, 3], Jy[k, 3] = cx, cz
+                Jx[k, 2], Jy[k, 2] = cx + jq[2][0], cz + jq[2][1]
+                Jx[k, 1], Jy[k, 1] = Jx[k, 2] + jq[1][0], Jy[k, 2] + jq[1][1]
+                Jx[k, 0], Jy[k, 0] = Jx[k, 1] + jq[0][0], Jy[k, 1] + jq[0][1]
+                vx[k] = Jx[k, 0] * thetad[0, j] + Jx[k, 1] * thetad[1, j] + Jx[k, 2] * thetad[2, j] \
+                    + Jx[k, 3] * thetad[3, j]
+                vz[k] = Jy[k, 0] * thetad[0, j] + Jy[k, 1] * thetad[1, j] + Jy[k, 2] * thetad[2, j] \
+                    + Jy[k, 3] * thetad[3, j]
+                pen = max(pen, -pz[k])
+            sig[10, j] = pen
+            fz0, fz1 = 0.0, 0.0
+            mu_g = ground[2, j]
+            s0 = -mu_g * (1.0 if vx[0] > 0.0 else (-1.0 if vx[0] < 0.0 else 0.0))  # friction per unit F_z
+            s1 = -mu_g * (1.0 if vx[1] > 0.0 else (-1.0 if vx[1] < 0.0 else 0.0))
+            if pen > 0.0:
+                k_g, v_g = ground[0, j], ground[1, j]
+                # force directions G = J_y^T + s J_x^T, X = M^-1 G, A = J_y X, a0 = J_y M^-1 (Q - b)
+                G = np.empty((4, 2))
+                r = np.empty((4, 1))
+                for i in range(4):
+                    G[i, 0] = Jy[0, i] + s0 * Jx[0, i]
+                    G[i, 1] = Jy[1, i] + s1 * Jx[1, i]
+                r[0, 0], r[1, 0], r[2, 0], r[3, 0] = Q0 - bias[0, j], Q1 - bias[1, j], Q2 - bias[2, j], Q3 - bias[3, j]
+                Mj = np.ascontiguousarray(M[:, :, j])
+                X = np.linalg.solve(Mj, G)
+                Y = np.linalg.solve(Mj, r)
+                a0 = Jy[0, 0] * Y[0, 0] + Jy[0, 1] * Y[1, 0] + Jy[0, 2] * Y[2, 0] + Jy[0, 3] * Y[3, 0]
+                a1 = Jy[1, 0] * Y[0, 0] + Jy[1, 1] * Y[1, 0] + Jy[1, 2] * Y[2, 0] + Jy[1, 3] * Y[3, 0]
+                A00 = Jy[0, 0] * X[0, 0] + Jy[0, 1] * X[1, 0] + Jy[0, 2] * X[2, 0] + Jy[0, 3] * X[3, 0]
+                A01 = Jy[0, 0] * X[0, 1] + Jy[0, 1] * X[1, 1] + Jy[0, 2] * X[2, 1] + Jy[0, 3] * X[3, 1]
+                A10 = Jy[1, 0] * X[0, 0] + Jy[1, 1] * X[1, 0] + Jy[1, 2] * X[2, 0] + Jy[1, 3] * X[3, 0]
+                A11 = Jy[1, 0] * X[0, 1] + Jy[1, 1] * X[1, 1] + Jy[1, 2] * X[2, 1] + Jy[1, 3] * X[3, 1]
+                d0, d1 = max(-pz[0], 0.0), max(-pz[1], 0.0)
+                c0, c1 = k_g * d0 / v_g, k_g * d1 / v_g
+                b0 = k_g * d0 - c0 * (vz[0] + h * a0)
+                b1 = k_g * d1 - c1 * (vz[1] + h * a1)
+                on0, on1 = d0 > 0.0, d1 > 0.0
+                f0, f1 = 0.0, 0.0
+                for _ in range(2):  # drop a point that would pull, then solve again
+                    if on0 and on1:
+                        m00, m01 = 1.0 + h * c0 * A00, h * c0 * A01
+                        m10, m11 = h * c1 * A10, 1.0 + h * c1 * A11
+                        det = m00 * m11 - m01 * m10
+                        f0, f1 = (m11 * b0 - m01 * b1) / det, (m00 * b1 - m10 * b0) / det
+                    elif on0:
+                        f0, f1 = b0 / (1.0 + h * c0 * A00), 0.0
+                    elif on1:
+                        f0, f1 = 0.0, b1 / (1.0 + h * c1 * A11)
+                    else:
+                        f0, f1 = 0.0, 0.0
+                    if f0 >= 0.0 and f1 >= 0.0:
+                        break
+                    on0, on1 = on0 and f0 >= 0.0, on1 and f1 >= 0.0
+                fz0, fz1 = max(f0, 0.0), max(f1, 0.0)
+            fx0, fx1 = s0 * fz0, s1 * fz1
+            sig[6, j], sig[7, j], sig[8, j], sig[9, j] = fx0, fz0, fx1, fz1
+            qfrc[0, j] = Q0 + Jx[0, 0] * fx0 + Jy[0, 0] * fz0 + Jx[1, 0] * fx1 + Jy[1, 0] * fz1
+            qfrc[1, j] = Q1 + Jx[0, 1] * fx0 + Jy[0, 1] * fz0 + Jx[1, 1] * fx1 + Jy[1, 1] * fz1
+            qfrc[2, j] = Q2 + Jx[0, 2] * fx0 + Jy[0, 2] * fz0 + Jx[1, 2] * fx1 + Jy[1, 2] * fz1
+            qfrc[3, j] = Q3 + Jx[0, 3] * fx0 + Jy[0, 3] * fz0 + Jx[1, 3] * fx1 + Jy[1, 3] * fz1
+            if active[j]:
+                for i in range(3):
+                    motor_e[i, j] += h * abs(T_motor[i, j] * phid[i]) / efficiency
+                for g in range(6 if fatigue else 0):
+                    mu[g, j] = mu_inf[g, j] + (mu[g, j] - mu_inf[g, j]) * decay[g, j]
+                    mu_stance[g, j] = 1.0 + (mu_stance[g, j] - 1.0) * decay_stance[g, j]
+
+    return compile(forces)
+
+
+def foot_points(theta: np.ndarray, geo: np.ndarray) -> np.ndarray:
+    """Heel and toe ``(x, z)`` (m) of hinge angles ``theta (4, N)``: ``(2, 2, N)``, the kernel's formula."""
+    q = np.cumsum(theta, axis=0)
+    ax = -geo[0] * np.sin(q[0]) + geo[1] * np.sin(q[1]) + geo[2] * np.sin(q[2])
+    az = geo[0] * np.cos(q[0]) - geo[1] * np.cos(q[1]) - geo[2] * np.cos(q[2])
+    q4 = q[3] + 0.5 * math.pi
+    return np.stack([np.stack([ax + s * np.sin(q4), az - s * np.cos(q4)]) for s in (-geo[4], geo[3])])
+
+
+@kernel_factory
+def gait_force_kernel(backend: str = "numba") -> Callable[..., None]:
+    """The force kernel: numba-compiled (``"numba"``) or plain Python on ``math`` (``"numpy"``)."""
+    if backend == "numba":
+        from ._jit import NUMBA_OPS, njit
+        return make_force_kernel(NUMBA_OPS, njit)
+    return make_force_kernel(MATH, _identity)
