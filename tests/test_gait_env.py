@@ -1,0 +1,70 @@
+"""fes_gym/Gait-v0 beyond the generic suites: a real MuJoCo frame where the state says, the info
+signals and their units, the energy conventions through the metrics, the walk's bookkeeping."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from fes_gym.evaluation.gait_metrics import GAIT_METRICS
+from fes_gym.evaluation.metric_common import MetricParams
+
+
+def test_render_draws_a_mujoco_frame_with_the_legs_where_the_state_says():
+    env = gym.make("fes_gym/Gait-v0", render_mode="rgb_array")
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step(np.zeros(10))
+    frame = env.render()
+    u = env.unwrapped
+    if u._renderer.backend != "mujoco":
+        pytest.skip("no OpenGL context (EGL/OSMesa) on this machine: the flat fallback drew the frame")
+    sim = u._render_sim
+    np.testing.assert_array_equal(sim.data.qpos, u._core.plant.theta[:, 0])  # drawn at the plant's state
+    for name in ("heel", "toe", "hip"):
+        r, c = u._renderer.pixel_of(sim.data, sim.site_xz(name))
+        red, green, blue = (int(v) for v in frame[r, c])
+        assert blue > red + 30 and blue > green + 30, (name, frame[r, c])  # on a limb (bluish)
+    r, c = u._renderer.pixel_of(sim.data, sim.site_xz("hip") + np.array([0.0, 0.5]))
+    assert not (int(frame[r, c, 2]) > int(frame[r, c, 0]) + 30)  # half a metre above the hip: no limb
+
+
+def test_info_signals_of_an_fes_step():
+    env = gym.make("fes_gym/Gait-v0", actuation="fes")
+    env.reset(seed=0)
+    a = -np.ones(7)
+    a[0] = 0.0
+    a[1 + 3] = 1.0  # quadriceps fully on
+    _, _, _, _, info = env.step(a)
+    assert info["stimulation"].tolist() == [0, 0, 0, 1, 0, 0]
+    assert info["fes_torque"][1] < 0.0  # the extensors pull toward -phi_k
+    assert info["fatigue"][3] < 1.0 and np.all(np.delete(info["fatigue"], 3) == 1.0)
+    # FES energy over the 10 ms step: only the quadriceps channel at 300 mA billed in convention (a);
+    # all six channels (five at the 100 mA threshold) in (b)
+    assert info["fes_energy_J"][0] == pytest.approx(0.01 * 1.166e-3, rel=1e-3)
+    assert info["fes_energy_J"][1] == pytest.approx(0.01 * (1.166e-3 + 5 * 1.296e-4), rel=1e-3)
+    assert np.all(info["motor_energy_J"] == 0.0) and info["walker_moment"] == 0.0
+
+
+def test_energy_metrics_integrate_the_steps_per_gait_step():
+    env = gym.make("fes_gym/Gait-v0", actuation="motor")
+    env.reset(seed=0)
+    traj: dict[str, list] = {}
+    _, info = env.reset(seed=0)
+    for key, value in info.items():
+        traj.setdefault(key, []).append(value)
+    rng = np.random.default_rng(1)
+    for _ in range(75):
+        _, _, terminated, truncated, info = env.step(rng.uniform(-0.3, 0.3, 4))
+        info.pop("termination_reason", None)
+        for key, value in info.items():
+            traj[key].append(value)
+        if terminated or truncated:
+            break
+    arrays = {k: np.asarray(v) for k, v in traj.items() if k != "subject"}
+    params = MetricParams()
+    energy = GAIT_METRICS["motor_energy_per_step_J"](arrays, params)
+    assert energy == pytest.approx(arrays["motor_energy_J"][1:].sum() / (arrays["steps_completed"][-1] + 1))
+    assert energy > 0.0 and GAIT_METRICS["fes_energy_per_step_J"](arrays, params) == 0.0
+    assert GAIT_METRICS["fes_share"](arrays, params) == 0.0
