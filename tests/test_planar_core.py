@@ -173,7 +173,7 @@ def test_instabilities_count_mujocos_resets(tmp_path, monkeypatch):
     assert sim.instabilities == 1
 
 
-def test_advance_is_step_without_the_refresh():
+def test_advance_steps_the_state_as_step_does():
     tree = three_link()
     a, b = MujocoTree(tree, timestep_s=1e-3), MujocoTree(tree, timestep_s=1e-3)
     q, qd, f = np.array([0.1, -0.2, 0.3]), np.array([0.5, 0.0, -1.0]), np.array([1.0, -2.0, 0.5])
@@ -183,4 +183,3 @@ def test_advance_is_step_without_the_refresh():
     b.step(f)
     np.testing.assert_array_equal(a.data.qpos, b.data.qpos)
     np.testing.assert_array_equal(a.data.qvel, b.data.qvel)
-    assert not np.allclose(a.site_xz("swing_foot"), b.site_xz("swing_foot"))  # a's frames still at q

@@ -65,8 +65,9 @@ class MujocoTree:
 
     def advance(self, qfrc_applied: np.ndarray) -> None:
         """One MuJoCo step with ``qfrc_applied``, without :meth:`step`'s refresh, for a plant that
-        evaluates its own kinematics: ``qpos``/``qvel`` are the new state, while the frames,
-        :meth:`mass_matrix` and :meth:`bias` still belong to the state the step started from."""
+        evaluates its own kinematics: ``qpos``/``qvel`` are the new state; frames,
+        :meth:`mass_matrix` and :meth:`bias` are as ``mj_step`` leaves them (``qM`` and
+        ``qfrc_bias`` of the state the step started from)."""
         self.data.qfrc_applied[:] = qfrc_applied
         mujoco.mj_step(self.model, self.data)
 
