@@ -66,8 +66,8 @@ class MujocoTree:
     def advance(self, qfrc_applied: np.ndarray) -> None:
         """One MuJoCo step with ``qfrc_applied``, without :meth:`step`'s refresh, for a plant that
         evaluates its own kinematics: ``qpos``/``qvel`` are the new state; frames,
-        :meth:`mass_matrix` and :meth:`bias` are as ``mj_step`` leaves them (``qM`` and
-        ``qfrc_bias`` of the state the step started from)."""
+        :meth:`mass_matrix` and :meth:`bias` are as ``mj_step`` leaves them, not refreshed for it
+        (MuJoCo 4.1 leaves them near the new state, not at it)."""
         self.data.qfrc_applied[:] = qfrc_applied
         mujoco.mj_step(self.model, self.data)
 
