@@ -31,6 +31,7 @@ SUBJECTS = {
     "fes_gym/KneeHybrid-v0": ("kirsch2016/P2", "kirsch2016/SCI"),
     "fes_gym/Cycle-v0": ("cousin2019/AB", "cousin2019/SCI"),
     "fes_gym/SplitCrankCycle-v0": ("cousin2019/AB", "cousin2019/SCI"),
+    "fes_gym/Gait-v0": ("kirsch2016/gait", "kirsch2016/gait-APknee"),
 }
 # One paper controller per env: (policy, task, duration s).
 CONTROLLERS = {
@@ -40,7 +41,7 @@ CONTROLLERS = {
     "fes_gym/SplitCrankCycle-v0": ("adaptive_admittance", "split_admittance", 1.0),
 }
 # Short episodes (s) so that random runs and vector runs cross truncations and autoresets.
-RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1}  # 50 steps each
+RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1, "gait": 0.5}  # 50 steps each
 RANDOM_STEPS, VECTOR_STEPS = 200, 125
 SHIPPED_MODELS = {
     "models/ppo_knee_hybrid_allocation": ("fes_gym/KneeHybrid-v0", "ch6_step", 2.5),
@@ -52,7 +53,9 @@ TIMING_KEYS = ("act_ms", "solve_ms")  # wall-clock measurements, not behaviour
 
 
 def _kind(env_id: str) -> str:
-    return "cycle" if "Cycle" in env_id else "knee"
+    import fes_gym
+
+    return fes_gym.plant_of_env(env_id).name
 
 
 def _update(h: Any, value: Any) -> None:
@@ -155,7 +158,8 @@ def cases() -> Iterator[tuple[str, Callable[[], dict[str, str]]]]:
                 tag = f"{env_id}|{subject}|{seed}"
                 yield f"random|{tag}", lambda e=env_id, s=subject, n=seed: run_random_single(e, s, n)
                 yield f"vector|{tag}", lambda e=env_id, s=subject, n=seed: run_random_vector(e, s, n)
-                yield f"controller|{tag}", lambda e=env_id, s=subject, n=seed: run_controller(e, s, n)
+                if env_id in CONTROLLERS:  # a plant without a paper controller yet has none
+                    yield f"controller|{tag}", lambda e=env_id, s=subject, n=seed: run_controller(e, s, n)
     for model_dir, (env_id, _, _) in SHIPPED_MODELS.items():
         for subject in SUBJECTS[env_id]:
             yield f"shipped|{model_dir}|{subject}|0", lambda m=model_dir, s=subject: run_shipped(m, s, 0)
