@@ -68,3 +68,25 @@ def test_energy_metrics_integrate_the_steps_per_gait_step():
     assert energy == pytest.approx(arrays["motor_energy_J"][1:].sum() / (arrays["steps_completed"][-1] + 1))
     assert energy > 0.0 and GAIT_METRICS["fes_energy_per_step_J"](arrays, params) == 0.0
     assert GAIT_METRICS["fes_share"](arrays, params) == 0.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("subject", ["kirsch2016/gait", "kirsch2016/gait-APknee"])
+def test_a_hundred_steps_of_random_inputs_stay_finite_and_on_the_ground(subject):
+    """``pytest -m slow tests/test_gait_env.py``: 100 steps of 0.75 s on the stiff SCI knee row and on
+    the soft one, every step handed over (a tolerance no pose misses) under random inputs; no NaN, no
+    MuJoCo reset, no foot deep in the ground, fatigue inside [mu_min, 1]."""
+    task = {"n_steps": 100, "terminal_tolerance_rad": 100.0}
+    env = gym.make("fes_gym/Gait-v0", subject=subject, task=task, safe_stance_angle=(-3.0, 3.0))
+    env.reset(seed=3)
+    rng = np.random.default_rng(3)
+    steps = 0
+    while True:
+        _, reward, terminated, truncated, info = env.step(rng.uniform(-1.0, 1.0, 10))
+        steps += 1
+        assert not terminated, info.get("termination_reason")
+        assert np.isfinite(reward) and np.all(np.isfinite(info["q"]))
+        assert np.all(info["fatigue"] >= 0.1 - 1e-12) and np.all(info["fatigue"] <= 1.0)
+        if truncated:
+            break
+    assert steps == 7500 and info["steps_completed"] == 100

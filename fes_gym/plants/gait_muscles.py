@@ -73,8 +73,10 @@ class GaitMuscles:
         return cls(*(np.stack([getattr(m, f) for m in items], axis=-1) for f in ("passive", "muscle", "fatigue")))
 
 
-def anatomical_angles(theta: Sequence[Any], theta_dot: Sequence[Any]) -> tuple[list[Any], list[Any]]:
-    """``([phi_h, phi_k, phi_a], [rates])`` from the hinge coordinates and rates (spec sec. 2, 5)."""
+def anatomical_angles(theta: Sequence[Any] | np.ndarray, theta_dot: Sequence[Any] | np.ndarray
+                      ) -> tuple[list[Any], list[Any]]:
+    """``([phi_h, phi_k, phi_a], [rates])`` from the hinge coordinates and rates (spec sec. 2, 5);
+    rows of an array are columns of a batch."""
     return ([theta[0] + theta[1], -theta[2], theta[3]],
             [theta_dot[0] + theta_dot[1], -theta_dot[2], theta_dot[3]])
 
