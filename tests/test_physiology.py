@@ -11,8 +11,8 @@ import pytest
 from fes_gym.physiology import (
     CASADI,
     MATH,
-    TORQUE_FORMS,
     NUMPY,
+    TORQUE_FORMS,
     activation_rate,
     fatigue_after,
     fatigue_rate,
