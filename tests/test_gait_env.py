@@ -45,6 +45,8 @@ def test_info_signals_of_an_fes_step():
     assert info["fes_energy_J"][0] == pytest.approx(0.01 * 1.166e-3, rel=1e-3)
     assert info["fes_energy_J"][1] == pytest.approx(0.01 * (1.166e-3 + 5 * 1.296e-4), rel=1e-3)
     assert np.all(info["motor_energy_J"] == 0.0) and info["walker_moment"] == 0.0
+    np.testing.assert_allclose(info["fes_power_W"], [0, 0, 0, 1.166e-3, 0, 0], rtol=1e-3)  # W, per channel
+    np.testing.assert_allclose(info["fes_power_floor_W"], [1.296e-4] * 3 + [1.166e-3] + [1.296e-4] * 2, rtol=1e-3)
 
 
 def test_energy_metrics_integrate_the_steps_per_gait_step():

@@ -16,7 +16,7 @@ from gymnasium import spaces
 
 from ..errors import ConfigError
 from ..plants.gait import N_GROUPS, GaitPlantBatch, GaitSubjectPlant, initial_fatigue
-from ..plants.gait_actuators import GaitDevice
+from ..plants.gait_actuators import GaitDevice, fes_power_W
 from ..plants.gait_muscles import anatomical_angles
 from ..plants.gait_subject import GROUPS, step_angle
 from ..plants.gait_tree import q_of_theta
@@ -266,7 +266,9 @@ class GaitCore:
         pos = self.plant.points()
         sig = self.signals
         phid_arr = np.stack(phid)
-        motor_power = np.abs(sig["motor_torque"] * phid_arr) / cfg.device.efficiency
+        dev = cfg.device
+        motor_power = np.abs(sig["motor_torque"] * phid_arr) / dev.efficiency
+        I_t, I_s, R_s = self.plant.stimulation_calibration
         ref = self.reference()
         return {
             "time": self.k * cfg.dt, "steps_completed": self.steps_done.copy(),
@@ -280,6 +282,8 @@ class GaitCore:
             "fes_torque": sig["fes_torque"].T.copy(), "motor_current": self.current.T.copy(),
             "motor_torque": sig["motor_torque"].T.copy(), "passive_torque": sig["passive_torque"].T.copy(),
             "walker_moment": self.tau_w.copy(), "motor_power_W": motor_power.T,
+            **{key: fes_power_W(self.u, I_t, I_s, R_s, dev.f_s, dev.w_p, conv).T
+               for key, conv in (("fes_power_W", "zero_at_rest"), ("fes_power_floor_W", "threshold_floor"))},
             "fes_energy_J": sig["fes_energy_J"].T.copy(), "motor_energy_J": sig["motor_energy_J"].T.copy(),
             "ground_force": sig["ground_force"].T.copy(), "heel_xz": pos[0].T.copy(), "toe_xz": pos[1].T.copy(),
             "subject": self.ids.copy(),

@@ -113,6 +113,11 @@ class GaitPlantBatch(HoldsKernels):
         self.theta[:, j], self.theta_dot[:, j] = sim.data.qpos, sim.data.qvel
         self._M[:, :, j], self._bias[:, j] = sim.mass_matrix(), sim.data.qfrc_bias
 
+    @property
+    def stimulation_calibration(self) -> np.ndarray:
+        """``(3, N)``: each column's threshold and saturation currents (mA) and skin resistance (ohm)."""
+        return self._stim
+
     def points(self) -> np.ndarray:
         """Heel and toe ``(x, z)`` (m), ``(2, 2, N)``."""
         return foot_points(self.theta, self._geometry)
