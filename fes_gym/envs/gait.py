@@ -315,6 +315,16 @@ class GaitEnv(PlantEnv):
     + w_walker (tau_w / walker_max)^2 + w_fatigue mean(1 - mu))``, and at the end of each step
     ``-w_terminal |q - qf|^2`` (the task's reference and ``qf``: :mod:`fes_gym.tasks.gait`).
 
+    ## Info
+    Physical signals per step: ``q``/``q_dot`` (K16's absolute angles), ``joint_angle``/
+    ``joint_velocity`` (``[phi_h, phi_k, phi_a]``), ``reference``, ``error``, ``terminal_residual``
+    (``q - qf``), ``stimulation`` and ``fatigue`` (six groups; ``fatigue_stance`` the other leg's),
+    ``fes_torque``, ``motor_current``, ``motor_torque``, ``passive_torque`` (N m per joint),
+    ``walker_moment``, ``motor_power_W``, ``fes_power_W`` / ``fes_power_floor_W`` (per channel, idle
+    channels free / at the threshold current), ``fes_energy_J`` (both conventions) and
+    ``motor_energy_J`` over the step, ``ground_force`` (heel ``F_x, F_z``, toe ``F_x, F_z``, N),
+    ``heel_xz``/``toe_xz``, ``steps_completed``, ``swing_leg``, ``joint_limit_steps``.
+
     ## Episode End
     Terminated when the state is not finite (or MuJoCo finds it unstable), a foot sinks more than
     ``max_penetration`` into the ground, the stance leg leaves ``safe_stance_angle``, or (walking) a
