@@ -34,6 +34,7 @@ SUBJECTS = {
     "fes_gym/SitToStand-v0": ("molazadeh2020/S1", "molazadeh2020/S3"),
     "fes_gym/SitToStandFES-v0": ("molazadeh2020/S2",),
     "fes_gym/SitToStandMotor-v0": ("molazadeh2020/P4",),
+    "fes_gym/Gait-v0": ("kirsch2016/gait", "kirsch2016/gait-APknee"),
 }
 # One paper controller per env: (policy, task, duration s).
 CONTROLLERS = {
@@ -46,7 +47,7 @@ CONTROLLERS = {
     "fes_gym/SitToStandMotor-v0": ("rnnilsc", "sts_rise", 1.0),
 }
 # Short episodes (s) so that random runs and vector runs cross truncations and autoresets.
-RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1, "sit_to_stand": 0.5}  # 50 steps each
+RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1, "gait": 0.5, "sit_to_stand": 0.5}  # 50 steps each
 RANDOM_STEPS, VECTOR_STEPS = 200, 125
 SHIPPED_MODELS = {
     "models/ppo_knee_hybrid_allocation": ("fes_gym/KneeHybrid-v0", "ch6_step", 2.5),
@@ -163,7 +164,8 @@ def cases() -> Iterator[tuple[str, Callable[[], dict[str, str]]]]:
                 tag = f"{env_id}|{subject}|{seed}"
                 yield f"random|{tag}", lambda e=env_id, s=subject, n=seed: run_random_single(e, s, n)
                 yield f"vector|{tag}", lambda e=env_id, s=subject, n=seed: run_random_vector(e, s, n)
-                yield f"controller|{tag}", lambda e=env_id, s=subject, n=seed: run_controller(e, s, n)
+                if env_id in CONTROLLERS:  # a plant without a paper controller yet has none
+                    yield f"controller|{tag}", lambda e=env_id, s=subject, n=seed: run_controller(e, s, n)
     for model_dir, (env_id, _, _) in SHIPPED_MODELS.items():
         for subject in SUBJECTS[env_id]:
             yield f"shipped|{model_dir}|{subject}|0", lambda m=model_dir, s=subject: run_shipped(m, s, 0)

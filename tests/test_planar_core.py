@@ -177,6 +177,18 @@ def test_instabilities_count_mujocos_resets(tmp_path, monkeypatch):
     assert sim.instabilities == 1
 
 
+def test_advance_steps_the_state_as_step_does():
+    tree = three_link()
+    a, b = MujocoTree(tree, timestep_s=1e-3), MujocoTree(tree, timestep_s=1e-3)
+    q, qd, f = np.array([0.1, -0.2, 0.3]), np.array([0.5, 0.0, -1.0]), np.array([1.0, -2.0, 0.5])
+    for sim in (a, b):
+        sim.set_state(q, qd)
+    a.advance(f)
+    b.step(f)
+    np.testing.assert_array_equal(a.data.qpos, b.data.qpos)
+    np.testing.assert_array_equal(a.data.qvel, b.data.qvel)
+
+
 @pytest.mark.parametrize("make", [swing_leg, three_link, lambda: three_link("floating")])
 def test_compiled_kernels_match_the_casadi_twin(make):
     from fes_gym.plants.planar import kernels
