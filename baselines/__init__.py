@@ -24,6 +24,8 @@ POLICIES: dict[str, str] = {
     "dca": "baselines.dca:GradientProjectionDCA",
     "dca_casadi": "baselines.dca:CasadiDCA",
     "switching_stsmc": "baselines.switching_stsmc:SwitchingSTSMC",
+    # ORACLE upper bound (issue 10): knows the plant; no real controller can reach it
+    "optimal_allocation": "baselines.optimal_allocation:OptimalAllocation",
     # FES cycling (seed 001, Cousin 2019)
     "cadence_power_a": "baselines.cadence_power:CadencePowerA",
     "cadence_power_b": "baselines.cadence_power:CadencePowerB",
