@@ -14,6 +14,7 @@ EXPECTED = {
     "pd": KNEE, "pid": KNEE, "fatigue_compensation_nn": KNEE, "nmpc": KNEE, "nmpc_casadi": KNEE,
     "dca": ("fes_gym/KneeHybrid-v0",), "dca_casadi": ("fes_gym/KneeHybrid-v0",),
     "switching_stsmc": ("fes_gym/KneeHybrid-v0",),
+    "optimal_allocation": ("fes_gym/KneeHybrid-v0",),
     "cadence_power_a": ("fes_gym/Cycle-v0",), "cadence_power_b": ("fes_gym/Cycle-v0",),
     "cadence_power_c": ("fes_gym/Cycle-v0",), "admittance": ("fes_gym/Cycle-v0",),
     "adaptive_admittance": ("fes_gym/SplitCrankCycle-v0",),
