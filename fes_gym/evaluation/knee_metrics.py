@@ -27,11 +27,23 @@ def ss_rmse_deg(traj: Trajectory, params: MetricParams) -> float | None:
     ``(start, end)`` is ``params.ss_window`` (the task's window, e.g. 10-30 s for ``ch4_step``,
     Table 4.1). ``None`` if no sample falls inside (e.g. a shortened episode).
     """
+    return rms(_error(traj)[_ss_inside(traj, params)] * DEG_PER_RAD)
+
+
+def _ss_inside(traj: Trajectory, params: MetricParams) -> np.ndarray:
     t = step_samples(traj, "time")
     start, end = params.ss_window
     eps = 1e-9 * max(1.0, time_step(traj))  # sample times are k*dt in floating point
-    inside = (t >= start - eps) & (t <= end + eps)
-    return rms(_error(traj)[inside] * DEG_PER_RAD)
+    return (t >= start - eps) & (t <= end + eps)
+
+
+def ss_max_abs_error_deg(traj: Trajectory, params: MetricParams) -> float | None:
+    """Largest tracking error (deg) over the steady-state window (``|e| <= bound`` after the rise).
+
+    The samples of :func:`ss_rmse_deg`; ``None`` if none falls inside.
+    """
+    e = np.abs(_error(traj)[_ss_inside(traj, params)])
+    return float(e.max() * DEG_PER_RAD) if e.size else None
 
 
 def max_abs_error_deg(traj: Trajectory, params: MetricParams) -> float | None:
@@ -120,7 +132,7 @@ def time_to_failure_s(traj: Trajectory, params: MetricParams) -> float | None:
 
 
 KNEE_METRICS: dict[str, MetricFn] = {f.__name__: f for f in (
-    rmse_deg, ss_rmse_deg, max_abs_error_deg, stim_rms, stim_rms_mA, motor_current_rms_A,
+    rmse_deg, ss_rmse_deg, max_abs_error_deg, ss_max_abs_error_deg, stim_rms, stim_rms_mA, motor_current_rms_A,
     motor_energy_J, fes_energy_J, fes_torque_share, final_fatigue, min_fatigue, time_to_failure_s,
     *GENERIC_METRICS,
 )}
