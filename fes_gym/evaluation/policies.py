@@ -32,7 +32,7 @@ spec's ``config`` mapping, usually empty)."""
 POLICY_PREFIXES: dict[str, PolicyLoader] = {}
 """Registered spec prefixes (``"ppo"`` -> loader)."""
 
-PREFIX_PROVIDERS: list[str] = ["agents.policy:register_with_harness"]
+PREFIX_PROVIDERS: list[str] = ["agents.policy:register_with_harness", "agents.knee_fixed_share:register_with_harness"]
 """``"module:function"`` hooks called (once each, on demand) when a spec names a prefix that is not
 registered yet; each function registers its prefixes. A missing module is ignored."""
 
