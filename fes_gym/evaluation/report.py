@@ -176,6 +176,9 @@ def write_summary(out_dir: Path, config: Any, result: Any, figures: Sequence[Pat
             lines += ["## Population", "", "Per policy run on several subjects in one sweep: median [min, max] over "
                       "the subjects of each subject's mean over seeds (`(m/n)`: only m of n subjects have a "
                       "value).", ""] + population
+    from .allocation_front import front_section
+
+    lines += front_section(result.records)
     terminated = [r for r in result.records if r["metrics"].get("terminated")]
     if terminated:
         lines += ["## Terminated runs", ""]

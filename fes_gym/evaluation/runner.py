@@ -531,9 +531,10 @@ def _write_outputs(result: ExperimentResult, plots: bool) -> None:
     result.files = {"results_json": out / "results.json", "results_csv": out / "results.csv"}
     figures: list[Path] = []
     if plots and result.records:
+        from .allocation_front import plot_fronts
         from .plots import plot_experiment, plot_populations
 
-        figures = plot_experiment(out, result.records)
+        figures = plot_experiment(out, result.records) + plot_fronts(out, result.records)
         if config.summary_metrics:
             figures += plot_populations(out, result.records, config.summary_metrics[0])
     result.files["plots"] = figures
