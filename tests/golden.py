@@ -39,6 +39,12 @@ CONTROLLERS = {
     "fes_gym/Cycle-v0": ("cadence_power_c", "cycle_power", 1.0),
     "fes_gym/SplitCrankCycle-v0": ("adaptive_admittance", "split_admittance", 1.0),
 }
+# Harness policies beyond the paper controllers: (policy spec, env, task, duration s), one seed.
+EXTRA_POLICIES = {
+    "optimal_allocation": ({"name": "optimal_allocation", "config": {"bound_deg": 2.0, "rise_s": 2.9}},
+                           "fes_gym/KneeHybrid-v0", "ch6_step", 3.0),
+    "share:0.2": ("share:0.2", "fes_gym/KneeHybrid-v0", "ch6_step", 3.0),
+}
 # Short episodes (s) so that random runs and vector runs cross truncations and autoresets.
 RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1}  # 50 steps each
 RANDOM_STEPS, VECTOR_STEPS = 200, 125
@@ -115,7 +121,7 @@ def run_random_vector(env_id: str, subject: str, seed: int) -> dict[str, str]:
     return _stack(records)
 
 
-def _harness_run(env_id: str, policy_spec: str, subject: str, task: str, duration: float,
+def _harness_run(env_id: str, policy_spec: Any, subject: str, task: str, duration: float,
                  seed: int) -> dict[str, str]:
     from fes_gym.evaluation.policies import build_policy, make_model, parse_policy_spec
     from fes_gym.evaluation.runner import run_episode
@@ -147,6 +153,11 @@ def run_shipped(model_dir: str, subject: str, seed: int) -> dict[str, str]:
     return _harness_run(env_id, f"{algo}:{ROOT / model_dir}", subject, task, duration, seed)
 
 
+def run_extra(name: str, subject: str, seed: int) -> dict[str, str]:
+    spec, env_id, task, duration = EXTRA_POLICIES[name]
+    return _harness_run(env_id, spec, subject, task, duration, seed)
+
+
 def cases() -> Iterator[tuple[str, Callable[[], dict[str, str]]]]:
     """``(case name, run)`` for every golden case."""
     for env_id, subjects in SUBJECTS.items():
@@ -159,6 +170,9 @@ def cases() -> Iterator[tuple[str, Callable[[], dict[str, str]]]]:
     for model_dir, (env_id, _, _) in SHIPPED_MODELS.items():
         for subject in SUBJECTS[env_id]:
             yield f"shipped|{model_dir}|{subject}|0", lambda m=model_dir, s=subject: run_shipped(m, s, 0)
+    for name, (_, env_id, _, _) in EXTRA_POLICIES.items():
+        for subject in SUBJECTS[env_id]:
+            yield f"policy|{name}|{subject}|0", lambda n=name, s=subject: run_extra(n, s, 0)
 
 
 def main() -> None:
