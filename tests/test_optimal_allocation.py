@@ -25,6 +25,7 @@ from fes_gym.evaluation.runner import run_episode
 ENV = "fes_gym/KneeHybrid-v0"
 SHORT_TASK = {"name": "short_step", "duration": 4.0, "ss_window": [2.0, 4.0],
               "reference": {"type": "setpoints", "times": [0.5], "values_deg": [0.0, 40.0]}}
+GRID_SLACK = 1.05  # the bound holds on the plan's 0.02 s grid; the 0.01 s samples between may exceed it by a few %
 TIRED = 0.1  # initial fatigue of the short runs: the tired muscle alone cannot hold 40 deg
 
 
@@ -57,7 +58,7 @@ def module_memory_cache():
 def test_replay_keeps_the_bound_and_spends_what_the_plan_predicts():
     traj, extras, policy = run(bound_deg=1.0)
     assert policy.plan.success
-    assert after_rise_max_error_deg(traj, 2.0) <= 1.0 * 1.02  # the bound holds on the plan's 0.02 s grid
+    assert after_rise_max_error_deg(traj, 2.0) <= 1.0 * GRID_SLACK
     assert energy_J(traj) == pytest.approx(policy.plan.motor_energy_J, rel=0.02)
     assert extras["policy_stats"]["oracle"] is True
 
@@ -77,7 +78,7 @@ def test_fes_saves_motor_energy_against_the_motor_only_optimum():
     motor, _, p_motor = run(bound_deg=1.0, max_stimulation=0.0)
     assert np.all(motor["stimulation"] == 0.0)
     assert energy_J(both) < 0.8 * energy_J(motor)
-    assert after_rise_max_error_deg(motor, 2.0) <= 1.02
+    assert after_rise_max_error_deg(motor, 2.0) <= GRID_SLACK
 
 
 def test_a_looser_bound_never_costs_more():
@@ -148,4 +149,40 @@ def test_issue_figures_on_the_sci_participant(config, energy_J_issue, final_mu_i
     assert energy_J(traj) == pytest.approx(energy_J_issue, rel=0.05)
     if final_mu_issue is not None:
         assert traj["fatigue"][-1] == pytest.approx(final_mu_issue, abs=0.01)
-    assert after_rise_max_error_deg(traj, 5.0) <= config["bound_deg"] * 1.02
+    assert after_rise_max_error_deg(traj, 5.0) <= config["bound_deg"] * GRID_SLACK
+
+
+# --- the protocol task: repeated holds with rests -------------------------------------------------
+def test_repeated_holds_ramp_hold_and_rest_with_consistent_rates():
+    from fes_gym.tasks import make_task
+    from fes_gym.tasks.references import RepeatedHolds
+
+    task = make_task("protocol_holds")
+    assert task.duration == 600.0
+    ref = task.reference
+    deg = math.radians
+    for t, want in [(0.0, 0.0), (3.0, 20.0), (4.0, 40.0), (29.9, 40.0), (31.0, 20.0), (45.0, 0.0), (63.0, 20.0),
+                    (599.0, 0.0)]:
+        assert ref(t)[0] == pytest.approx(deg(want), abs=1e-12), t
+    t = np.arange(0.0, 130.0, 1e-3)
+    r, rd, _ = ref(t)
+    assert np.max(np.abs(np.gradient(r, t) - rd)) < 1e-3  # the rate is the derivative (continuous ramps)
+    mapped = make_task({"reference": {"type": "repeated_holds", "low_deg": 0, "high_deg": 40, "hold": 26, "rest": 30},
+                        "duration": 600})
+    np.testing.assert_array_equal(mapped.reference(t)[0], r)
+    with pytest.raises(ValueError, match="'rest' must be > 0"):
+        RepeatedHolds(0.0, 1.0, hold=1.0, rest=0.0)
+
+
+def test_the_oracle_uses_the_rests_to_recover_on_a_short_protocol():
+    task = {"name": "short_protocol", "duration": 12.0, "ss_window": [1.0, 12.0],
+            "reference": {"type": "repeated_holds", "low_deg": 0, "high_deg": 40, "hold": 3, "rest": 3,
+                          "ramp": 1, "start": 1}}
+    traj, _, policy = run(task=task, initial_fatigue=0.3, bound_deg=1.0, reserve=0.4)
+    assert policy.plan.success
+    assert after_rise_max_error_deg(traj, 1.0) <= GRID_SLACK
+    assert traj["fatigue"][-1] >= 0.4 - 1e-4
+    t, mu = traj["time"], traj["fatigue"]
+    rest = (t >= 6.0) & (t <= 9.0)  # the first rest at 0 deg
+    assert mu[rest][-1] > mu[rest][0]  # the muscle recovers while the motor holds the rest
+    assert np.any(traj["stimulation"][(t >= 2.0) & (t <= 5.0)] > 0.05)  # and works in the hold

@@ -15,7 +15,15 @@ import numpy as np
 
 from ..units import RAD_PER_DEG
 from ..validation import check_number, check_window
-from .references import FunctionReference, Number, Reference, Setpoints, Sinusoid, reference_from_mapping
+from .references import (
+    FunctionReference,
+    Number,
+    Reference,
+    RepeatedHolds,
+    Setpoints,
+    Sinusoid,
+    reference_from_mapping,
+)
 
 
 @dataclass(frozen=True)
@@ -108,6 +116,13 @@ KNEE_TASKS: dict[str, Task] = {
                    "takes ~46 s with T_r = 28.5 s)."),
         Task("ch6_step", _step(2.0, 40.0), 60.0, ss_window=(5.0, 60.0), chapter="6.3",
              notes="Step 0 -> 40 deg at t = 2 s (6.11), 60 s, SSRMS 5-60 s (DCA vs FES-only NMPC)."),
+        Task("protocol_holds", RepeatedHolds(0.0, 40 * RAD_PER_DEG, hold=26.0, rest=30.0, ramp=2.0, start=2.0),
+             600.0, ss_window=(2.0, 600.0), chapter="user",
+             notes="Training protocol (issue 10, not from the seeds): ten 1-min cycles from t = 2 s of a 2 s "
+                   "cosine ramp to 40 deg, a 26 s hold, a ramp down and a 30 s rest at 0 deg, 10 min in all. "
+                   "Fatigue recovers in the rests with T_r, so when to stimulate matters: an allocation can "
+                   "spend the muscle in one hold and let it recover, or spread it. The ramps are trackable, "
+                   "so the tracking window starts at the first ramp (2 s)."),
     )
 }
 

@@ -102,6 +102,49 @@ class Samples(Reference):
 
 
 @dataclass(frozen=True)
+class RepeatedHolds(Reference):
+    """Holds at ``high`` separated by rests at ``low``, joined by cosine ramps (a training protocol).
+
+    Cycle ``k`` starts at ``start + k * (ramp + hold + ramp + rest)``: a ramp up over ``ramp`` s,
+    the hold, a ramp down, the rest. Before ``start`` the reference stays at ``low``. The ramps are
+    ``low + (high - low) (1 - cos(pi s / ramp)) / 2``, so rate and acceleration are finite.
+    """
+
+    low: float
+    high: float
+    hold: float
+    rest: float
+    ramp: float = 2.0
+    start: float = 2.0
+
+    def __post_init__(self) -> None:
+        for name in ("hold", "rest", "ramp"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"RepeatedHolds: {name!r} must be > 0 s, got {getattr(self, name)}")
+        if not self.start >= 0:
+            raise ValueError(f"RepeatedHolds: 'start' must be >= 0 s, got {self.start}")
+
+    def __call__(self, t: Number) -> tuple[Number, Number, Number]:
+        ts = np.asarray(t, dtype=float)
+        period = 2.0 * self.ramp + self.hold + self.rest
+        s = np.mod(ts - self.start, period)
+        up, down = s < self.ramp, (s >= self.ramp + self.hold) & (s < 2.0 * self.ramp + self.hold)
+        phase = np.where(up, s, np.where(down, s - self.ramp - self.hold, 0.0))
+        w = math.pi / self.ramp
+        amp = 0.5 * (self.high - self.low)
+        sign = np.where(up, 1.0, np.where(down, -1.0, 0.0))
+        ramp_r = np.where(up, self.low + amp * (1.0 - np.cos(w * phase)), self.high - amp * (1.0 - np.cos(w * phase)))
+        held = np.where(s < 2.0 * self.ramp + self.hold, self.high, self.low)
+        before = ts < self.start
+        r = np.where(before, self.low, np.where(up | down, ramp_r, held))
+        rd = np.where(before, 0.0, sign * amp * w * np.sin(w * phase))
+        rdd = np.where(before, 0.0, sign * amp * w * w * np.cos(w * phase) * (up | down))
+        if np.ndim(t) == 0:
+            return float(r), float(rd), float(rdd)
+        return r, rd, rdd
+
+
+@dataclass(frozen=True)
 class FunctionReference(Reference):
     """Wrap a user function ``f(t) -> r`` or ``f(t) -> (r, r_dot, r_ddot)`` (rad, rad/s, rad/s^2).
 
@@ -138,8 +181,9 @@ class FunctionReference(Reference):
         return out, np.zeros_like(out, dtype=float), np.zeros_like(out, dtype=float)
 
 
-_REFERENCE_TYPES = {"setpoints": Setpoints, "sinusoid": Sinusoid, "samples": Samples}
-_ANGLE_FIELDS = {"setpoints": ("values",), "sinusoid": ("low", "high"), "samples": ("values",)}
+_REFERENCE_TYPES = {"setpoints": Setpoints, "sinusoid": Sinusoid, "samples": Samples, "repeated_holds": RepeatedHolds}
+_ANGLE_FIELDS = {"setpoints": ("values",), "sinusoid": ("low", "high"), "samples": ("values",),
+                 "repeated_holds": ("low", "high")}
 
 
 def reference_from_mapping(spec: Any, where: str = "reference") -> Reference:
