@@ -34,7 +34,7 @@ def test_an_explicit_duration_applies_to_a_callable():
 
 
 @pytest.mark.parametrize("task, match", [
-    ({"reference": "step"}, r"task 'reference' must be a Reference, a function .*\{'type': one of \['samples', 'setpoints', 'sinusoid'\]"),
+    ({"reference": "step"}, r"task 'reference' must be a Reference, a function .*\{'type': one of \['repeated_holds', 'samples', 'setpoints', 'sinusoid'\]"),
     ({"reference": {"type": "sinusoid", "low_deg": "a"}}, r"'sinusoid' reference takes numbers in the fields \['low', 'high'"),
     ({"reference": {"type": "step"}}, r"field 'type' must be one of"),
     ({"reference": lambda t: 0.1, "duration": "x"}, r"task 'duration' must be a number"),
