@@ -1,7 +1,8 @@
 # Allocation front (issue 10): motor energy against final fatigue reserve on the ch. 6 step, at the
 # fixed tracking bounds |e| <= 1 and 2 deg after the 5 s rise, traced by the ORACLE
 # optimal_allocation (it knows the plant: an upper bound no real controller reaches) over reserve
-# targets; constant FES shares, DCA, switching STSMC and the shipped PPO/SAC agents placed on it.
+# targets (and its motor-only optimum, the front's mu = 1 end); constant FES shares, DCA, switching
+# STSMC and the shipped PPO/SAC agents placed on it.
 # summary.md's "Allocation front" section gives each policy's excess motor energy over the front at
 # its own reserve and tracking; plots/front__*.png draw it (fes_gym/evaluation/allocation_front.py).
 # Run: fes-gym benchmark --config configs/allocation_front.yaml --out results/allocation_front
@@ -31,9 +32,15 @@ sweeps:
       - {name: optimal_allocation, config: {bound_deg: 1.0}, label: "ORACLE 1 deg, free"}
       - {name: optimal_allocation, config: {bound_deg: 1.0, reserve: 0.5}, label: "ORACLE 1 deg, mu>=0.5"}
       - {name: optimal_allocation, config: {bound_deg: 1.0, reserve: 0.8}, label: "ORACLE 1 deg, mu>=0.8"}
+      - {name: optimal_allocation, config: {bound_deg: 1.0, reserve: 0.9}, label: "ORACLE 1 deg, mu>=0.9"}
+      - {name: optimal_allocation, config: {bound_deg: 1.0, reserve: 0.95}, label: "ORACLE 1 deg, mu>=0.95"}
+      - {name: optimal_allocation, config: {bound_deg: 1.0, max_stimulation: 0.0}, label: "ORACLE 1 deg, motor only"}
       - {name: optimal_allocation, config: {bound_deg: 2.0}, label: "ORACLE 2 deg, free"}
       - {name: optimal_allocation, config: {bound_deg: 2.0, reserve: 0.5}, label: "ORACLE 2 deg, mu>=0.5"}
       - {name: optimal_allocation, config: {bound_deg: 2.0, reserve: 0.8}, label: "ORACLE 2 deg, mu>=0.8"}
+      - {name: optimal_allocation, config: {bound_deg: 2.0, reserve: 0.9}, label: "ORACLE 2 deg, mu>=0.9"}
+      - {name: optimal_allocation, config: {bound_deg: 2.0, reserve: 0.95}, label: "ORACLE 2 deg, mu>=0.95"}
+      - {name: optimal_allocation, config: {bound_deg: 2.0, max_stimulation: 0.0}, label: "ORACLE 2 deg, motor only"}
 
   - name: placed
     envs: fes_gym/KneeHybrid-v0

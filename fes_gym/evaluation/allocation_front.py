@@ -200,7 +200,7 @@ def plot_fronts(out_dir: Path, records: Sequence[Mapping[str, Any]]) -> list[Pat
     markers = "osD^v<>pP*Xh"
     paths = []
     for (task, bound), subject_fronts in sorted(panels.items()):
-        fig = Figure(figsize=(8, 5.5), layout="constrained")
+        fig = Figure(figsize=(9.5, 6), layout="constrained")
         FigureCanvasAgg(fig)
         ax = fig.subplots()
         subjects = sorted(s for s, _ in subject_fronts)
@@ -220,6 +220,6 @@ def plot_fronts(out_dir: Path, records: Sequence[Mapping[str, Any]]) -> list[Pat
         ax.legend(fontsize=7, ncol=2, loc="upper left")
         fig.suptitle(f"{task}: allocation front at |e| <= {bound:g} deg after the rise\n"
                      "lines: ORACLE optimal_allocation (an upper bound: it knows the plant); "
-                     "markers: policies meeting the bound, colour = subject", fontsize=9)
+                     "markers: policies meeting the bound, colour = subject", fontsize=8)
         paths.append(save_figure(fig, Path(out_dir) / "plots" / f"front__{rs.slug(task)}__{bound:g}deg.png"))
     return paths
