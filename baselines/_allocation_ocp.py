@@ -1,21 +1,22 @@
 """The full-horizon FES/motor allocation problem of the knee and its ipopt solve (issue 10).
 
 Direct multiple shooting over ``N`` intervals of length ``T / N`` with the plant's own RK4
-(:func:`fes_gym.plants.knee.make_knee_rk4`, ``substeps`` per interval), piecewise-constant
-stimulation ``u`` and motor current ``i``::
+(:func:`fes_gym.plants.knee.make_knee_rk4`, ``m = substeps`` steps of ``h = T / (N m)`` per
+interval), piecewise-constant stimulation ``u`` and motor current ``i``; ``j`` runs over the RK4
+substep boundaries::
 
-    min   w_motor * sum_k s_k + w_stimulation * sum_k u_k^2 dt + w_smooth * sum_k ((u_k - u_{k-1})^2 + ((i_k - i_{k-1}) / i_max)^2)
-    s.t.  x_{k+1} = RK4(x_k, u_k, i_k),  x_0 = the episode's initial state
-          s_k >= R i_k^2 dt + K_m i_k (theta_{k+1} - theta_k),  s_k >= 0       (motor energy, J)
-          |r(t_k) - theta_k| <= bound  for t_k >= rise_s                        (tracking)
+    min   w_motor * sum_j s_j + w_stimulation * sum_k u_k^2 T/N + w_smooth * sum_k ((u_k - u_{k-1})^2 + ((i_k - i_{k-1}) / i_max)^2)
+    s.t.  x_{k+1} = RK4^m(x_k, u_k, i_k),  x_0 = the episode's initial state
+          s_j >= R i^2 h + K_m i (theta_{j+1} - theta_j),  s_j >= 0            (motor energy, J)
+          |r(t_j) - theta_j| <= bound  for t_j >= rise_s                        (tracking)
           mu_N >= reserve                                                       (optional)
-          0 <= u_k <= 1,  |i_k| <= i_max
+          0 <= u_k <= max_stimulation,  |i_k| <= i_max
 
-``s_k`` is the interval's electrical energy ``int (R i^2 + K_m i theta_dot) dt`` (exact for a
-constant current) with regeneration not credited, as the harness's ``motor_energy_J`` counts it
-(per interval rather than per env step: the two differ only where the sign of the power changes
-inside an interval). The solution is the optimum for the *known* plant, subject, task and initial
-state: an upper bound on what any real controller can reach (an oracle), not a controller.
+``s_j`` is the substep's electrical energy ``int (R i^2 + K_m i theta_dot) dt`` (exact for a
+constant current) with regeneration not credited, as the harness's ``motor_energy_J`` counts it.
+The bound holds at every substep boundary: held only at the interval nodes, the optimum swings
+through it between them. The solution is the optimum for the *known* plant, subject, task and
+initial state: an upper bound on what any real controller can reach (an oracle), not a controller.
 
 Solves are deterministic and cached by problem (in memory, and on disk under ``cache_dir``).
 """
@@ -100,7 +101,7 @@ class AllocationPlan:
 
 
 TOLERANCE = 1e-6
-"""ipopt's convergence tolerance (the energies it gives agree with a 1e-8 solve to ~0.2 %)."""
+"""ipopt's convergence tolerance."""
 MAX_ITERATIONS = 3000
 
 _MEMORY: dict[AllocationProblem, AllocationPlan] = {}

@@ -1,7 +1,7 @@
 """The optimal_allocation oracle: the full-horizon optimum solves, replays within its bound, and is cached.
 
 The default tests use a 4 s step so that each solve takes seconds. The issue 10 figures on
-``kirsch2016/SCI``, ``ch6_step`` (600 intervals over 60 s, ~40 s per solve) are ``@pytest.mark.slow``:
+``kirsch2016/SCI``, ``ch6_step`` (600 intervals over 60 s) are ``@pytest.mark.slow``:
 ``python -m pytest tests/test_optimal_allocation.py -m slow``.
 """
 
