@@ -1,5 +1,5 @@
 """The built-in plants' registry records, one module each (see :mod:`fes_gym.registry`)."""
 
-from . import knee, cycle  # noqa: I001  (listing order)
+from . import knee, cycle, walker  # noqa: I001  (listing order)
 
-__all__ = ["knee", "cycle"]
+__all__ = ["knee", "cycle", "walker"]
