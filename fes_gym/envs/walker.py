@@ -27,7 +27,7 @@ from ..plants.walker_gait import start_state
 from ..subjects import Subject
 from ..tasks.walker import WalkerTask, make_walker_task
 from ..validation import check_bool, check_choice, check_number, check_numbers
-from ._checks import check_timing_and_reward, resolve_subject
+from ._checks import check_interval, check_timing_and_reward, resolve_subject
 from .actuators import Actuator, EnvDescription
 from .base import PlantEnv, PlantVectorEnv
 
@@ -60,8 +60,8 @@ class WalkerConfig:
     links: int = 3
     K_m: float = 6.0
     i_max: float = 9.0
-    min_hip_height: float = 0.5
-    max_torso_lean: float = 1.2
+    safe_hip_height: tuple[float, float] = (0.5, 1.5)
+    safe_torso_angle: tuple[float, float] = (-1.2, 1.2)
 
     task_obj: WalkerTask = field(init=False)
     weights: dict = field(init=False)
@@ -82,10 +82,8 @@ class WalkerConfig:
         self.links = check_choice(self.links, "links", (3,))
         self.K_m = check_number(self.K_m, "K_m", 0.0, low_open=True, unit="N m/A")
         self.i_max = check_number(self.i_max, "i_max", 0.0, low_open=True, unit="A")
-        self.min_hip_height = check_number(self.min_hip_height, "min_hip_height", 0.0, 1.0, low_open=True,
-                                           high_open=True, unit="x leg length")
-        self.max_torso_lean = check_number(self.max_torso_lean, "max_torso_lean", 0.0, math.pi, low_open=True,
-                                           unit="rad")
+        self.safe_hip_height = check_interval(self.safe_hip_height, "safe_hip_height", "leg lengths")
+        self.safe_torso_angle = check_interval(self.safe_torso_angle, "safe_torso_angle", "rad")
         if self.fixed_subject is not None:
             check_links(self.fixed_subject, self.links)
 
@@ -142,7 +140,6 @@ class WalkerPlant:
         assert len(names) == n
         self.signs = [float(v) for v in lay.anatomical_sign]
         self.torso_list = self.torso_row.tolist()
-        self.gain = gaussian_gain
 
 
 class WalkerCore:
@@ -184,7 +181,7 @@ class WalkerCore:
         (anatomical sign) is kept for the info."""
         plant = self.plant
         assert plant is not None
-        gain, coeff, u, mu, motor = plant.gain, plant.coefficients, self.u, self.mu, self.motor_torque
+        gain, coeff, u, mu, motor = gaussian_gain, plant.coefficients, self.u, self.mu, self.motor_torque
         qfrc = [0.0] * len(q)
         for j, s in enumerate(plant.signs):
             th, thd = s * q[j + 1], s * qd[j + 1]
@@ -231,10 +228,12 @@ class WalkerCore:
         self.motor_energy += self.motor_power * cfg.dt
         self._measure()
         if not terminated:
-            if self.hip_z < cfg.min_hip_height * plant.leg_length_m:
-                terminated, self.reason = True, f"fall: hip below min_hip_height x leg length ({self.hip_z:.3f} m)"
-            elif abs(self.torso) > cfg.max_torso_lean:
-                terminated, self.reason = True, f"fall: torso lean beyond max_torso_lean ({self.torso:.3f} rad)"
+            lo, hi = cfg.safe_hip_height
+            height = self.hip_z / plant.leg_length_m
+            if not lo <= height <= hi:
+                terminated, self.reason = True, f"fall: hip height {height:.3f} leg lengths left safe_hip_height"
+            elif not cfg.safe_torso_angle[0] <= self.torso <= cfg.safe_torso_angle[1]:
+                terminated, self.reason = True, f"fall: torso angle {self.torso:.3f} rad left safe_torso_angle"
         w = cfg.weights
         reward = (w["speed"] * self.hip_speed - w["stimulation"] * sum(u * u for u in self.u)
                   - w["motor_power"] * self.motor_power - w["fatigue"] * (1.0 - sum(self.mu) / len(self.mu)))
@@ -338,8 +337,8 @@ class WalkerEnv(PlantEnv):
     ``w_speed v_hip - w_stimulation sum u^2 - w_motor_power P_motor - w_fatigue mean(1 - mu)``.
 
     ## Episode End
-    Terminated on a fall (hip below ``min_hip_height`` leg lengths, or the torso leaning more than
-    ``max_torso_lean`` rad from vertical) or an inadmissible impact (``F_N <= 0`` or ``|F_T| > mu
+    Terminated on a fall (the hip's height leaves ``safe_hip_height``, in leg lengths, or the
+    torso's absolute angle leaves ``safe_torso_angle``, rad, CCW from vertical) or an inadmissible impact (``F_N <= 0`` or ``|F_T| > mu
     F_N``); truncated when the task's duration elapses.
 
     ## Info
@@ -350,11 +349,11 @@ class WalkerEnv(PlantEnv):
 
     ## Arguments
     ``subject`` (default ``grizzle2001/walker3``), ``task`` (``walk``, ``walk_stsmc``, ``walk_ilc``),
-    ``dt`` (s, default 0.01) and ``substeps`` (MuJoCo RK4 steps per control step, default 2; the
+    ``dt`` (s, default 0.01) and ``substeps`` (MuJoCo RK4 steps per control step, default 1; the
     FES torques are recomputed each substep, the impact is found per substep by linear
     interpolation of the swing foot's height), ``K_m`` (6 N m/A) and ``i_max`` (9 A) of the
-    LPA-17-100-SP hip motors (seed 002 L1339), ``links`` (3), ``min_hip_height``,
-    ``max_torso_lean``, ``disturbance`` (torso moment ``t -> N m``), ``fatigue``,
+    LPA-17-100-SP hip motors (seed 002 L1339), ``links`` (3), ``safe_hip_height``,
+    ``safe_torso_angle``, ``disturbance`` (torso moment ``t -> N m``), ``fatigue``,
     ``initial_fatigue``, ``initial_angle_noise`` (uniform on every angle, rad).
     The episode starts at the start of a step of the designed gait (:mod:`fes_gym.plants.walker_gait`).
     ``backend`` is accepted for the common interface; MuJoCo does the dynamics on either.

@@ -174,6 +174,10 @@ class WalkerModel:
         self._relabel_offset = np.linalg.solve(A, P @ phi0[rows] - phi0[rows])
         self.B = np.vstack([np.zeros((1, n - 1)), np.eye(n - 1)])
 
+    def __reduce__(self) -> tuple[Any, tuple[Subject]]:
+        # casadi symbols do not pickle; the model is a function of its subject (one per process)
+        return walker_model, (self.subject,)
+
     @cached_property
     def symbolic(self) -> SymbolicTree:
         return SymbolicTree(self.tree)
