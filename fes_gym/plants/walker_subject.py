@@ -19,6 +19,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+from ..errors import ConfigError
 from ..validation import check_number
 
 WALKER_LINKS = (3, 5)
@@ -67,20 +68,20 @@ def validate_walker_subject(values: Mapping[str, Any], muscle_form: str, where: 
     Raises ``ValueError`` (:class:`~fes_gym.errors.ConfigError`) naming the field and its range.
     """
     if muscle_form != "gaussian":
-        raise ValueError(f"{where}: field 'muscle_form' must be 'gaussian' for plant 'walker' (seed 002 "
+        raise ConfigError(f"{where}: field 'muscle_form' must be 'gaussian' for plant 'walker' (seed 002 "
                          f"eqs. 2.6-2.7), got {muscle_form!r}")
     if "n_links" not in values:
-        raise ValueError(f"{where}: missing parameter 'n_links' (one of {WALKER_LINKS})")
+        raise ConfigError(f"{where}: missing parameter 'n_links' (one of {WALKER_LINKS})")
     n = values["n_links"]
     if isinstance(n, bool) or n not in WALKER_LINKS:
-        raise ValueError(f"{where}: parameter 'n_links' must be one of {WALKER_LINKS}, got {n!r}")
+        raise ConfigError(f"{where}: parameter 'n_links' must be one of {WALKER_LINKS}, got {n!r}")
     names = walker_parameters(int(n))
     unknown = sorted(set(values) - set(names))
     if unknown:
-        raise ValueError(f"{where}: unknown parameter(s) {unknown} for a {n}-link walker; allowed: {list(names)}")
+        raise ConfigError(f"{where}: unknown parameter(s) {unknown} for a {n}-link walker; allowed: {list(names)}")
     missing = [k for k in names if k not in values]
     if missing:
-        raise ValueError(f"{where}: missing parameter(s) {missing}")
+        raise ConfigError(f"{where}: missing parameter(s) {missing}")
     out = {"n_links": float(n)}
     for name in names[1:]:
         lo, hi, lo_open = next((r for suffix, r in _RANGES.items() if name.endswith(suffix)), (None, None, False))
@@ -99,5 +100,5 @@ def validate_walker_subject(values: Mapping[str, Any], muscle_form: str, where: 
     moving = [s for s in ("torso",) + walker_segments(int(n))
               if out[f"{s}_mass_kg"] == 0.0 and out[f"{s}_inertia_kgm2"] == 0.0]
     if moving:
-        raise ValueError(f"{where}: segment(s) {moving} have neither mass nor inertia; every link needs one")
+        raise ConfigError(f"{where}: segment(s) {moving} have neither mass nor inertia; every link needs one")
     return out
