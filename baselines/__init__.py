@@ -31,6 +31,8 @@ POLICIES: dict[str, str] = {
     "admittance": "baselines.admittance:AdmittanceController",
     "adaptive_admittance": "baselines.adaptive_admittance:AdaptiveAdmittance",
     "neuroadaptive_admittance": "baselines.neuroadaptive_admittance:NeuroadaptiveAdmittance",
+    # walkers with impacts (seed 002, Molazadeh 2020)
+    "switching_stsmc_vc": "baselines.switching_stsmc_vc:SwitchingSTSMCVC",
 }
 
 

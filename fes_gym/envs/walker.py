@@ -62,6 +62,7 @@ class WalkerConfig:
     i_max: float = 9.0
     safe_hip_height: tuple[float, float] = (0.5, 1.5)
     safe_torso_angle: tuple[float, float] = (-1.2, 1.2)
+    min_step_length: float = 0.15
 
     task_obj: WalkerTask = field(init=False)
     weights: dict = field(init=False)
@@ -84,6 +85,7 @@ class WalkerConfig:
         self.i_max = check_number(self.i_max, "i_max", 0.0, low_open=True, unit="A")
         self.safe_hip_height = check_interval(self.safe_hip_height, "safe_hip_height", "leg lengths")
         self.safe_torso_angle = check_interval(self.safe_torso_angle, "safe_torso_angle", "rad")
+        self.min_step_length = check_number(self.min_step_length, "min_step_length", 0.0, 1.0, unit="leg lengths")
         if self.fixed_subject is not None:
             check_links(self.fixed_subject, self.links)
 
@@ -157,6 +159,7 @@ class WalkerCore:
         if plant is not self.plant:
             self.plant = plant
             self.sim = MujocoTree(plant.model.tree, timestep_s=cfg.dt / cfg.substeps)
+            self.min_step_m = cfg.min_step_length * plant.leg_length_m
             self.site_index = {name: mujoco.mj_name2id(self.sim.model, mujoco.mjtObj.mjOBJ_SITE, name)
                                for name in ("hip", "swing_foot")}
         lay = plant.layout
@@ -169,7 +172,8 @@ class WalkerCore:
         self.fes_torque, self.motor_torque = [0.0] * nj, [0.0] * nj
         self.fes_power, self.motor_power, self.fes_energy, self.motor_energy = 0.0, 0.0, 0.0, 0.0
         self.impact_now = False
-        self.last_pre_qd, self.last_post_qd, self.last_impulse = np.zeros(n), np.zeros(n), np.zeros(2)
+        self.last_pre_q, self.last_pre_qd, self.last_post_qd = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.last_impulse = np.zeros(2)
         self.last_pre_hip, self.last_post_hip, self.last_step_length, self.last_energy_loss = 0.0, 0.0, 0.0, 0.0
         self.foot_z = float(self.sim.site_xz("swing_foot")[1])
         self.reason = ""
@@ -203,6 +207,7 @@ class WalkerCore:
         moment = float(self.tau_d[self.k])
         self.impact_now = False
         terminated = False
+        mu_start = self.mu
         for _ in range(cfg.substeps):
             q, qd = data.qpos.tolist(), data.qvel.tolist()
             qfrc = self._joint_torques(q, qd)
@@ -210,7 +215,7 @@ class WalkerCore:
                 qfrc = [f + moment * r for f, r in zip(qfrc, plant.torso_list)]
             sim.step(np.array(qfrc))
             x, _, z = data.site_xpos[foot].tolist()
-            if self.foot_z > 0.0 >= z and x > 0.0:
+            if self.foot_z > 0.0 >= z and x > self.min_step_m:
                 if not self._impact(np.array(q), np.array(qd), self.foot_z / (self.foot_z - z)):
                     terminated = True
                     break
@@ -218,7 +223,8 @@ class WalkerCore:
             self.foot_z = z
         if cfg.fatigue:  # exact over the step with u held (eq. 2.8); the torques used mu at its start
             T_f, T_r, mu_min, dt = plant.T_f, plant.T_r, plant.mu_min, cfg.dt
-            self.mu = [fatigue_after(dt, m, u, T_f, T_r, mu_min) for m, u in zip(self.mu, self.u)]
+            mu = [fatigue_after(dt, m, u, T_f, T_r, mu_min) for m, u in zip(mu_start, self.u)]
+            self.mu = [mu[g] for g in plant.swap] if self.impact_now and not terminated else mu
         self.k += 1
         qd_now = data.qvel.tolist()
         self.fes_power = sum(_fes_power(u) for u in self.u)
@@ -259,7 +265,7 @@ class WalkerCore:
         imp = model.impact(q, qd)
         foot_x = float(model.swing_foot(q)[0])
         sym = model.symbolic
-        self.last_pre_qd, self.last_post_qd, self.last_impulse = qd, imp.qd, imp.impulse_Ns
+        self.last_pre_q, self.last_pre_qd, self.last_post_qd, self.last_impulse = q, qd, imp.qd, imp.impulse_Ns
         self.last_pre_hip = float(model.hip_velocity(q, qd)[0])
         self.last_post_hip = float(model.hip_velocity(imp.q, imp.qd)[0])
         self.last_step_length = foot_x
@@ -274,7 +280,8 @@ class WalkerCore:
         sim.set_state(imp.q, imp.qd)
         self.stance_x += foot_x
         self.stance_leg = 1 - self.stance_leg
-        self.mu = [self.mu[g] for g in plant.swap]
+        if not self.cfg.fatigue:
+            self.mu = [self.mu[g] for g in plant.swap]
         return True
 
     # --- outputs ----------------------------------------------------------------------------------
@@ -296,7 +303,7 @@ class WalkerCore:
             "motor_current_A": np.array(self.current), "motor_torque_Nm": np.array(self.motor_torque),
             "fes_power_W": self.fes_power, "motor_power_W": self.motor_power,
             "fes_energy_J": self.fes_energy, "motor_energy_J": self.motor_energy,
-            "last_impact_pre_qd": self.last_pre_qd.copy(), "last_impact_post_qd": self.last_post_qd.copy(),
+            "last_impact_pre_q": self.last_pre_q.copy(), "last_impact_pre_qd": self.last_pre_qd.copy(), "last_impact_post_qd": self.last_post_qd.copy(),
             "last_impact_impulse_Ns": self.last_impulse.copy(),
             "last_impact_pre_hip_speed_mps": self.last_pre_hip, "last_impact_post_hip_speed_mps": self.last_post_hip,
             "last_impact_step_length_m": self.last_step_length,
@@ -316,8 +323,8 @@ class WalkerEnv(PlantEnv):
     """Planar biped with impacts driven by FES flexor/extensor groups and motors at each hip (seed 002 ch. 2-3).
 
     The three-link walker of Grizzle-Abba-Plestan (two legs, hip mass, torso; spec gait.md A.2):
-    the stance foot is pinned during a step; when the swing foot reaches the ground ahead of it
-    an instantaneous impact (angular momentum conserved, spec A.1) exchanges the legs. Each hip
+    the stance foot is pinned during a step; when the swing foot comes down to the ground at least
+    ``min_step_length`` leg lengths ahead of it an instantaneous impact (angular momentum conserved, spec A.1) exchanges the legs. Each hip
     (stance hip: torso on the stance leg; swing hip: swing leg on the torso) has a flexor and an
     extensor FES group (seed 002 eqs. 2.5-2.8, fatigue per group) and a motor ``K_m i`` (eq. 2.4).
     The groups follow the legs: at an impact the stance and swing groups exchange their fatigue.
@@ -353,7 +360,9 @@ class WalkerEnv(PlantEnv):
     FES torques are recomputed each substep, the impact is found per substep by linear
     interpolation of the swing foot's height), ``K_m`` (6 N m/A) and ``i_max`` (9 A) of the
     LPA-17-100-SP hip motors (seed 002 L1339), ``links`` (3), ``safe_hip_height``,
-    ``safe_torso_angle``, ``disturbance`` (torso moment ``t -> N m``), ``fatigue``,
+    ``safe_torso_angle``, ``min_step_length`` (0.15: a straight-legged point-foot walker passes its
+    swing foot through the ground near mid-step, where the legs pass each other; that contact is
+    ignored, as seed 002's angle-defined step end does), ``disturbance`` (torso moment ``t -> N m``), ``fatigue``,
     ``initial_fatigue``, ``initial_angle_noise`` (uniform on every angle, rad).
     The episode starts at the start of a step of the designed gait (:mod:`fes_gym.plants.walker_gait`).
     ``backend`` is accepted for the common interface; MuJoCo does the dynamics on either.
