@@ -33,6 +33,7 @@ POLICIES: dict[str, str] = {
     "neuroadaptive_admittance": "baselines.neuroadaptive_admittance:NeuroadaptiveAdmittance",
     # walkers with impacts (seed 002, Molazadeh 2020)
     "switching_stsmc_vc": "baselines.switching_stsmc_vc:SwitchingSTSMCVC",
+    "switching_ilc_vc": "baselines.switching_ilc_vc:SwitchingILCVC",
 }
 
 

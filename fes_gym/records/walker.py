@@ -1,6 +1,6 @@
 """Registry record of the N-link planar walkers with impacts (seed 002 ch. 2-3, spec gait.md A)."""
 
-from ..registry import EnvVariant, PlantRecord, register_plant
+from ..registry import EnvVariant, PlantRecord, SpeedGoals, register_plant
 
 RECORD = register_plant(PlantRecord(
     name="walker",
@@ -22,4 +22,7 @@ RECORD = register_plant(PlantRecord(
                            "(CCW, 0 = vertical), then relative joint angles; anatomical flexion = sign * hinge",
                  "torque": "N m", "stimulation": "normalized [0, 1] per FES group", "motor": "current (A)",
                  "impulse": "N s on the swing foot (tangential, normal)"},
+    # MuJoCo yardstick; the native vector env steps one MuJoCo model per sub-env in a loop (each
+    # may be another subject), so it is held to the sync vector env's speed, not a multiple of it
+    speed_goals=SpeedGoals(baseline="Hopper-v5", single=2.0, native_envs=64, vector=1.0),
 ))
