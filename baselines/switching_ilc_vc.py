@@ -47,10 +47,13 @@ class SwitchingILCVC(WalkerVCPolicy):
                  alpha3: float = 10.0, beta1: float = 2.0, beta2: float = 0.5, learning_rate: float = 0.5,
                  eta: float = 0.1, gamma: float = 1.0, bins: int = 40, **kwargs: Any) -> None:
         super().__init__(**kwargs)
-        names = ("lambda1", "lambda2", "alpha1", "alpha2", "alpha3", "beta1", "beta2", "learning_rate", "eta", "gamma")
-        for name, value in zip(names, (lambda1, lambda2, alpha1, alpha2, alpha3, beta1, beta2, learning_rate, eta,
-                                       gamma)):
-            setattr(self, name, check_number(value, name, 0.0, low_open=name in ("lambda1", "lambda2")))
+        self.lambda1 = check_number(lambda1, "lambda1", 0.0, low_open=True)
+        self.lambda2 = check_number(lambda2, "lambda2", 0.0, low_open=True)
+        self.alpha1, self.alpha2, self.alpha3 = (check_number(v, n, 0.0) for v, n in
+                                                 ((alpha1, "alpha1"), (alpha2, "alpha2"), (alpha3, "alpha3")))
+        self.beta1, self.beta2 = check_number(beta1, "beta1", 0.0), check_number(beta2, "beta2", 0.0)
+        self.learning_rate = check_number(learning_rate, "learning_rate", 0.0)
+        self.eta, self.gamma = check_number(eta, "eta", 0.0), check_number(gamma, "gamma", 0.0)
         self.bins = check_int(bins, "bins", 2, 1000)
 
     def reset(self, description: EnvDescription, model: Any | None = None) -> None:

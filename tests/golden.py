@@ -31,6 +31,7 @@ SUBJECTS = {
     "fes_gym/KneeHybrid-v0": ("kirsch2016/P2", "kirsch2016/SCI"),
     "fes_gym/Cycle-v0": ("cousin2019/AB", "cousin2019/SCI"),
     "fes_gym/SplitCrankCycle-v0": ("cousin2019/AB", "cousin2019/SCI"),
+    "fes_gym/Walker-v0": ("grizzle2001/walker3", "winter2009/walker3"),
 }
 # One paper controller per env: (policy, task, duration s).
 CONTROLLERS = {
@@ -38,6 +39,11 @@ CONTROLLERS = {
     "fes_gym/KneeHybrid-v0": ("dca", "ch6_step", 3.0),
     "fes_gym/Cycle-v0": ("cadence_power_c", "cycle_power", 1.0),
     "fes_gym/SplitCrankCycle-v0": ("adaptive_admittance", "split_admittance", 1.0),
+    "fes_gym/Walker-v0": ("switching_stsmc_vc", "walk", 2.0),
+}
+# Further paper controllers of an env (cases "controller:<policy>|..."), same form.
+MORE_CONTROLLERS = {
+    "fes_gym/Walker-v0": (("switching_ilc_vc", "walk", 2.0),),
 }
 # Short episodes (s) so that random runs and vector runs cross truncations and autoresets.
 RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1}  # 50 steps each
@@ -141,6 +147,11 @@ def run_controller(env_id: str, subject: str, seed: int) -> dict[str, str]:
     return _harness_run(env_id, name, subject, task, duration, seed)
 
 
+def run_more_controller(env_id: str, k: int, subject: str, seed: int) -> dict[str, str]:
+    name, task, duration = MORE_CONTROLLERS[env_id][k]
+    return _harness_run(env_id, name, subject, task, duration, seed)
+
+
 def run_shipped(model_dir: str, subject: str, seed: int) -> dict[str, str]:
     env_id, task, duration = SHIPPED_MODELS[model_dir]
     algo = Path(model_dir).name.split("_")[0]
@@ -156,6 +167,9 @@ def cases() -> Iterator[tuple[str, Callable[[], dict[str, str]]]]:
                 yield f"random|{tag}", lambda e=env_id, s=subject, n=seed: run_random_single(e, s, n)
                 yield f"vector|{tag}", lambda e=env_id, s=subject, n=seed: run_random_vector(e, s, n)
                 yield f"controller|{tag}", lambda e=env_id, s=subject, n=seed: run_controller(e, s, n)
+                for k, (policy, _, _) in enumerate(MORE_CONTROLLERS.get(env_id, ())):
+                    yield (f"controller:{policy}|{tag}",
+                           lambda e=env_id, k=k, s=subject, n=seed: run_more_controller(e, k, s, n))
     for model_dir, (env_id, _, _) in SHIPPED_MODELS.items():
         for subject in SUBJECTS[env_id]:
             yield f"shipped|{model_dir}|{subject}|0", lambda m=model_dir, s=subject: run_shipped(m, s, 0)

@@ -6,9 +6,9 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
+from test_envs_generic import run_side_by_side, uniform_policy
 
 from fes_gym.subjects import load_subject
-from test_envs_generic import run_side_by_side, uniform_policy
 
 ENV = "fes_gym/Walker-v0"
 

@@ -9,7 +9,6 @@ same code bit for bit.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
@@ -471,7 +470,7 @@ class WalkerVectorEnv(PlantVectorEnv):
 
     def __init__(self, num_envs: int = 1, backend: str | None = None, **kwargs: Any) -> None:
         super().__init__(num_envs, backend, **kwargs)
-        self.links = self.template.links
+        self.links = self.config.links
         self._cores = [WalkerCore(self.config) for _ in range(self.num_envs)]
 
     def _load(self, j: int, x0: tuple[np.ndarray, np.ndarray]) -> None:

@@ -26,7 +26,8 @@ def distance_m(traj: Trajectory, params: MetricParams) -> float | None:
 def speed_mps(traj: Trajectory, params: MetricParams) -> float | None:
     """Mean forward hip speed (m/s): distance over the episode's duration."""
     n = len(step_samples(traj, "time"))
-    return None if n == 0 else distance_m(traj, params) / (n * time_step(traj))
+    x = np.asarray(traj["hip_x_m"], dtype=float)
+    return None if n == 0 else float(x[-1] - x[0]) / (n * time_step(traj))
 
 
 def _impact_rows(traj: Trajectory, key: str) -> np.ndarray:

@@ -125,10 +125,12 @@ def walker_tree(subject: Subject, base: str = "pinned") -> BodyTree:
     if v["hip_mass_kg"] > 0.0:
         segments.append(Segment("hip", stance_top, None, 0.0, v["hip_mass_kg"], 0.0, POINT_MASS_INERTIA_KGM2))
     segments.append(Segment("torso", stance_top, "stance_hip", l_t, m_t, c_t, _inertia(i_t), axis="up"))
-    parent, attach = "torso", 0.0
+    parent, attach = "torso", 0.0  # the swing leg hangs at the hip, the torso's proximal end
+    attach_at: float | None
     for name, joint, length, mass, com, inertia in swing:
-        segments.append(Segment(name, parent, joint, length, mass, com, _inertia(inertia), attach_m=attach))
-        parent, attach = name, None
+        attach_at = attach if parent == "torso" else None
+        segments.append(Segment(name, parent, joint, length, mass, com, _inertia(inertia), attach_m=attach_at))
+        parent = name
     last = segments[-1]
     sites = (Site("stance_foot", segments[0].name, 0.0), Site("hip", "torso", 0.0),
              Site("head", "torso", l_t), Site("swing_foot", last.name, last.length_m))

@@ -203,8 +203,8 @@ class ZeroDynamics:
         pre-impact hip speed, or ``None`` where the map is undefined (the walker stops and falls
         back, or the stance foot would lift or slip), with the reason."""
         z_plus = self.delta ** 2 * self.zeta_of_speed(v_minus)
-        z_end, zetas, reactions, time, effort = self._step(z_plus)
-        zetas, reactions = np.asarray(zetas).ravel(), np.asarray(reactions)
+        z_end, zeta_grid, reaction_grid, time, effort = self._step(z_plus)
+        zetas, reactions = np.asarray(zeta_grid).ravel(), np.asarray(reaction_grid)
         mu = self.model.friction_coefficient
         if np.min(zetas) <= 0.0:
             return {"next": None, "reason": "not enough energy to pass over the stance foot"}
