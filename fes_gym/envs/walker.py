@@ -141,6 +141,9 @@ class WalkerPlant:
         assert len(names) == n
         self.signs = [float(v) for v in lay.anatomical_sign]
         self.torso_list = self.torso_row.tolist()
+        assert set(self.torso_list) <= {0.0, 1.0}
+        self.torso_chain = [i for i, r in enumerate(self.torso_list) if r == 1.0]
+        self.n_groups = len(groups)
 
 
 class WalkerCore:
@@ -199,7 +202,7 @@ class WalkerCore:
         assert plant is not None and sim is not None
         data, foot = sim.data, self.site_index["swing_foot"]
         a = action.tolist()
-        ng = len(plant.layout.groups)
+        ng = plant.n_groups
         self.u = [0.5 * (v + 1.0) for v in a[:ng]]
         self.current = [v * cfg.i_max for v in a[ng:]]
         self.motor_torque = [cfg.K_m * i for i in self.current]
@@ -226,9 +229,14 @@ class WalkerCore:
             self.mu = [mu[g] for g in plant.swap] if self.impact_now and not terminated else mu
         self.k += 1
         qd_now = data.qvel.tolist()
-        self.fes_power = sum(_fes_power(u) for u in self.u)
-        self.motor_power = sum(abs(tau * s * qd_now[j + 1]) for j, (tau, s) in
-                               enumerate(zip(self.motor_torque, plant.signs))) / MOTOR_EFFICIENCY
+        fes_power = stim_sq = 0.0
+        for u in self.u:
+            fes_power += _fes_power(u)
+            stim_sq += u * u
+        motor_power = 0.0
+        for j, s in enumerate(plant.signs):
+            motor_power += abs(self.motor_torque[j] * s * qd_now[j + 1])
+        self.fes_power, self.motor_power = fes_power, motor_power / MOTOR_EFFICIENCY
         self.fes_energy += self.fes_power * cfg.dt
         self.motor_energy += self.motor_power * cfg.dt
         self._measure()
@@ -240,7 +248,7 @@ class WalkerCore:
             elif not cfg.safe_torso_angle[0] <= self.torso <= cfg.safe_torso_angle[1]:
                 terminated, self.reason = True, f"fall: torso angle {self.torso:.3f} rad left safe_torso_angle"
         w = cfg.weights
-        reward = (w["speed"] * self.hip_speed - w["stimulation"] * sum(u * u for u in self.u)
+        reward = (w["speed"] * self.hip_speed - w["stimulation"] * stim_sq
                   - w["motor_power"] * self.motor_power - w["fatigue"] * (1.0 - sum(self.mu) / len(self.mu)))
         return reward, terminated, self.k >= self.n_steps and not terminated, self.reason if terminated else ""
 
@@ -251,7 +259,10 @@ class WalkerCore:
         data = sim.data
         self.hip_x, _, self.hip_z = data.site_xpos[self.site_index["hip"]].tolist()
         self.hip_speed = float(sim.site_velocity_xz("hip")[0])
-        self.torso = sum(r * v for r, v in zip(plant.torso_list, data.qpos.tolist()))
+        q = data.qpos.tolist()
+        self.torso = 0.0
+        for i in plant.torso_chain:  # the absolute angle sums the hinges from the root (zero_rad = 0)
+            self.torso += q[i]
 
     def _impact(self, q0: np.ndarray, qd0: np.ndarray, s: float) -> bool:
         """Apply the impact at the swing foot's ground crossing, a fraction ``s`` into the substep
