@@ -367,13 +367,17 @@ class WalkerEnv(PlantEnv):
     ## Arguments
     ``subject`` (default ``grizzle2001/walker3``), ``task`` (``walk``, ``walk_stsmc``, ``walk_ilc``),
     ``dt`` (s, default 0.01) and ``substeps`` (MuJoCo RK4 steps per control step, default 1; the
-    FES torques are recomputed each substep, the impact is found per substep by linear
-    interpolation of the swing foot's height), ``K_m`` (6 N m/A) and ``i_max`` (9 A) of the
-    LPA-17-100-SP hip motors (seed 002 L1339), ``links`` (3), ``safe_hip_height``,
-    ``safe_torso_angle``, ``min_step_length`` (0.15: a straight-legged point-foot walker passes its
-    swing foot through the ground near mid-step, where the legs pass each other; that contact is
-    ignored, as seed 002's angle-defined step end does), ``disturbance`` (torso moment ``t -> N m``), ``fatigue``,
-    ``initial_fatigue``, ``initial_angle_noise`` (uniform on every angle, rad).
+    FES torques are recomputed each substep; the impact is placed at the swing foot's ground
+    crossing by linear interpolation of the state within the substep, and the rest of that
+    substep is not integrated again; fatigue advances exactly over each control step with the
+    stimulation held, the torques using its value at the step's start), ``K_m`` (6 N m/A) and
+    ``i_max`` (9 A) of the LPA-17-100-SP hip motors (seed 002 L1339), ``links`` (3),
+    ``safe_hip_height``, ``safe_torso_angle``, ``min_step_length`` (0.15: a straight-legged
+    point-foot walker passes its swing foot through the ground near mid-step, where the legs pass
+    each other; that contact is ignored, as seed 002's angle-defined step end does),
+    ``disturbance`` (torso moment ``t -> N m``), ``fatigue``, ``initial_fatigue``,
+    ``initial_angle_noise`` (uniform on every angle, rad). The RK4 stability check of the ODE
+    plants is not made (MuJoCo integrates; the walker's modes are slow, about 5 rad/s).
     The episode starts at the start of a step of the designed gait (:mod:`fes_gym.plants.walker_gait`).
     ``backend`` is accepted for the common interface; MuJoCo does the dynamics on either.
 

@@ -38,9 +38,9 @@ class WalkerTask:
 
 
 WALKER_TASKS: dict[str, WalkerTask] = {t.name: t for t in (
-    WalkerTask("walk", 10.0, (2.0, math.inf), "a short walk"),
-    WalkerTask("walk_stsmc", 90.0, (5.0, math.inf), "seed 002 ch. 2.4: 90 s under switching STSMC"),
-    WalkerTask("walk_ilc", 100.0, (5.0, math.inf), "seed 002 ch. 3.4: 100 s under switching ILC"),
+    WalkerTask("walk", 10.0, (2.0, math.inf), "2-3 of seed 002 (a short walk)"),
+    WalkerTask("walk_stsmc", 90.0, (5.0, math.inf), "2.4 of seed 002 (90 s, switching STSMC)"),
+    WalkerTask("walk_ilc", 100.0, (5.0, math.inf), "3.4 of seed 002 (100 s, switching ILC)"),
 )}
 
 _FIELDS = ("name", "duration", "ss_window", "chapter")
