@@ -18,6 +18,7 @@ EXPECTED = {
     "cadence_power_c": ("fes_gym/Cycle-v0",), "admittance": ("fes_gym/Cycle-v0",),
     "adaptive_admittance": ("fes_gym/SplitCrankCycle-v0",),
     "neuroadaptive_admittance": ("fes_gym/Cycle-v0",),
+    "switching_stsmc_vc": ("fes_gym/Walker-v0",), "switching_ilc_vc": ("fes_gym/Walker-v0",),
 }
 
 
