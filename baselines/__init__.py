@@ -10,6 +10,8 @@ from __future__ import annotations
 from importlib import import_module
 from typing import Any
 
+from fes_gym.errors import ConfigError
+
 from .base import Policy
 
 # name -> "module:Class" (imported on first use so that the CLI starts fast).
@@ -31,6 +33,9 @@ POLICIES: dict[str, str] = {
     "admittance": "baselines.admittance:AdmittanceController",
     "adaptive_admittance": "baselines.adaptive_admittance:AdaptiveAdmittance",
     "neuroadaptive_admittance": "baselines.neuroadaptive_admittance:NeuroadaptiveAdmittance",
+    # sit-to-stand (seed 002, Molazadeh 2020)
+    "rnnilsc": "baselines.rnnilsc:RNNILSC",
+    "nnilc_mpc": "baselines.nnilc_mpc:NNILCMPC",
     # walkers with impacts (seed 002, Molazadeh 2020)
     "switching_stsmc_vc": "baselines.switching_stsmc_vc:SwitchingSTSMCVC",
     "switching_ilc_vc": "baselines.switching_ilc_vc:SwitchingILCVC",
@@ -46,10 +51,13 @@ def policy_class(name: str) -> type[Policy]:
 
 
 def make_policy(name: str, **config: Any) -> Policy:
-    """Create the policy ``name`` from its config; unknown config keys raise ``ValueError``."""
+    """Create the policy ``name`` from its config; unknown config keys raise ``ValueError``, bad
+    values the policy's :class:`~fes_gym.errors.ConfigError`."""
     cls = policy_class(name)
     try:
         return cls(**config)
+    except ConfigError:  # a TypeError too, but already names the field
+        raise
     except TypeError as exc:
         raise ValueError(f"policy {name!r}: bad config {sorted(config)}: {exc}") from exc
 

@@ -31,6 +31,10 @@ SUBJECTS = {
     "fes_gym/KneeHybrid-v0": ("kirsch2016/P2", "kirsch2016/SCI"),
     "fes_gym/Cycle-v0": ("cousin2019/AB", "cousin2019/SCI"),
     "fes_gym/SplitCrankCycle-v0": ("cousin2019/AB", "cousin2019/SCI"),
+    "fes_gym/SitToStand-v0": ("molazadeh2020/S1", "molazadeh2020/S3"),
+    "fes_gym/SitToStandFES-v0": ("molazadeh2020/S2",),
+    "fes_gym/SitToStandMotor-v0": ("molazadeh2020/P4",),
+    "fes_gym/Gait-v0": ("kirsch2016/gait", "kirsch2016/gait-APknee"),
     "fes_gym/Walker-v0": ("grizzle2001/walker3", "winter2009/walker3"),
 }
 # One paper controller per env: (policy, task, duration s).
@@ -39,6 +43,9 @@ CONTROLLERS = {
     "fes_gym/KneeHybrid-v0": ("dca", "ch6_step", 3.0),
     "fes_gym/Cycle-v0": ("cadence_power_c", "cycle_power", 1.0),
     "fes_gym/SplitCrankCycle-v0": ("adaptive_admittance", "split_admittance", 1.0),
+    "fes_gym/SitToStand-v0": ("rnnilsc", "sts_rise", 1.0),
+    "fes_gym/SitToStandFES-v0": ("rnnilsc", "sts_rise", 1.0),
+    "fes_gym/SitToStandMotor-v0": ("rnnilsc", "sts_rise", 1.0),
     "fes_gym/Walker-v0": ("switching_stsmc_vc", "walk", 2.0),
 }
 # Further paper controllers of an env (cases "controller:<policy>|..."), same form.
@@ -46,7 +53,7 @@ MORE_CONTROLLERS = {
     "fes_gym/Walker-v0": (("switching_ilc_vc", "walk", 2.0),),
 }
 # Short episodes (s) so that random runs and vector runs cross truncations and autoresets.
-RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1}  # 50 steps each
+RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1, "gait": 0.5, "sit_to_stand": 0.5, "biped": 0.5}  # 50 steps each
 RANDOM_STEPS, VECTOR_STEPS = 200, 125
 SHIPPED_MODELS = {
     "models/ppo_knee_hybrid_allocation": ("fes_gym/KneeHybrid-v0", "ch6_step", 2.5),
@@ -58,7 +65,9 @@ TIMING_KEYS = ("act_ms", "solve_ms")  # wall-clock measurements, not behaviour
 
 
 def _kind(env_id: str) -> str:
-    return "cycle" if "Cycle" in env_id else "knee"
+    from fes_gym import plant_of_env
+
+    return plant_of_env(env_id).name
 
 
 def _update(h: Any, value: Any) -> None:
@@ -166,7 +175,8 @@ def cases() -> Iterator[tuple[str, Callable[[], dict[str, str]]]]:
                 tag = f"{env_id}|{subject}|{seed}"
                 yield f"random|{tag}", lambda e=env_id, s=subject, n=seed: run_random_single(e, s, n)
                 yield f"vector|{tag}", lambda e=env_id, s=subject, n=seed: run_random_vector(e, s, n)
-                yield f"controller|{tag}", lambda e=env_id, s=subject, n=seed: run_controller(e, s, n)
+                if env_id in CONTROLLERS:  # a plant without a paper controller yet has none
+                    yield f"controller|{tag}", lambda e=env_id, s=subject, n=seed: run_controller(e, s, n)
                 for k, (policy, _, _) in enumerate(MORE_CONTROLLERS.get(env_id, ())):
                     yield (f"controller:{policy}|{tag}",
                            lambda e=env_id, k=k, s=subject, n=seed: run_more_controller(e, k, s, n))

@@ -94,6 +94,10 @@ def test_batch_matches_single():
         np.testing.assert_allclose(batch.site_velocity_xz("swing_foot")[i],
                                    np.array(SymbolicTree(tree).site_velocity("swing_foot")(
                                        one.data.qpos, one.data.qvel)).ravel(), atol=1e-12)
+        np.testing.assert_array_equal(batch.site_jacobian_xz("swing_foot")[i], one.site_jacobian_xz("swing_foot"))
+        np.testing.assert_allclose(one.site_jacobian_xz("swing_foot"),
+                                   np.array(SymbolicTree(tree).site_jacobian("swing_foot")(one.data.qpos)),
+                                   atol=1e-12)
 
 
 @pytest.mark.parametrize("bad, field", [
@@ -145,3 +149,67 @@ def test_frame_shows_the_legs_where_the_state_puts_them(backend):
         assert (patch[:, 2] - patch[:, 0] > 20).any(), (name, patch)
     assert np.abs(frames["start"].astype(int) - frames["end"]).sum() > 0
     renderer.close()
+
+
+def test_site_jacobians_match_the_twin():
+    tree = swing_leg()
+    sym = SymbolicTree(tree)
+    rng = np.random.default_rng(2)
+    q, qd = rng.uniform(-1, 1, (2, 4)), rng.uniform(-1, 1, (2, 4))
+    batch = MujocoBatch(tree, 2, timestep_s=1e-3)
+    batch.set_state(q, qd)
+    for name in ("heel", "toe"):
+        jac = batch.site_jacobian_xz(name)
+        for i in range(2):
+            np.testing.assert_allclose(jac[i], np.array(sym.site_jacobian(name)(q[i])), atol=1e-12)
+            np.testing.assert_allclose(jac[i] @ qd[i], batch.site_velocity_xz(name)[i], atol=1e-12)
+    one = MujocoTree(tree, timestep_s=1e-3)
+    one.set_state(q[1], qd[1])
+    np.testing.assert_array_equal(one.site_jacobian_xz("toe"), batch.site_jacobian_xz("toe")[1])
+
+
+def test_instabilities_count_mujocos_resets(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes its warning to MUJOCO_LOG.TXT here
+    sim = MujocoTree(three_link(), timestep_s=1e-3)
+    sim.set_state(np.zeros(3), np.zeros(3))
+    assert sim.instabilities == 0
+    sim.step(np.array([1e300, 0.0, 0.0]))
+    assert sim.instabilities == 1
+
+
+def test_advance_steps_the_state_as_step_does():
+    tree = three_link()
+    a, b = MujocoTree(tree, timestep_s=1e-3), MujocoTree(tree, timestep_s=1e-3)
+    q, qd, f = np.array([0.1, -0.2, 0.3]), np.array([0.5, 0.0, -1.0]), np.array([1.0, -2.0, 0.5])
+    for sim in (a, b):
+        sim.set_state(q, qd)
+    a.advance(f)
+    b.step(f)
+    np.testing.assert_array_equal(a.data.qpos, b.data.qpos)
+    np.testing.assert_array_equal(a.data.qvel, b.data.qvel)
+
+
+@pytest.mark.parametrize("make", [swing_leg, three_link, lambda: three_link("floating")])
+def test_compiled_kernels_match_the_casadi_twin(make):
+    from fes_gym.plants.planar import kernels
+
+    tree = make()
+    sym = SymbolicTree(tree)
+    table, sites, ws = kernels.tree_table(tree), kernels.site_table(tree), kernels.workspace(tree)
+    floating = tree.base == "floating"
+    rng = np.random.default_rng(3)
+    pos, vel, qdd = np.empty((len(tree.sites), 2)), np.empty((len(tree.sites), 2)), np.empty(tree.nq)
+    for _ in range(20):
+        q, qd = rng.uniform(-3, 3, tree.nq), rng.uniform(-5, 5, tree.nq)
+        tau = rng.uniform(-50, 50, tree.nq)
+        kernels.forward_dynamics(table, floating, tree.gravity_mps2, q, qd, tau, ws, qdd)
+        np.testing.assert_allclose(ws[2], np.array(sym.mass_matrix(q)), rtol=1e-10, atol=1e-10)
+        np.testing.assert_allclose(ws[3], np.array(sym.bias(q, qd)).ravel(), rtol=1e-10, atol=1e-9)
+        np.testing.assert_allclose(qdd, np.array(sym.forward_dynamics(q, qd, tau)).ravel(),
+                                   rtol=1e-9, atol=1e-8)
+        kernels.sites(table, sites, floating, q, qd, ws, pos, vel)
+        for k, site in enumerate(tree.sites):
+            np.testing.assert_allclose(pos[k], np.array(sym.site_position(site.name)(q)).ravel(),
+                                       atol=1e-12)
+            np.testing.assert_allclose(
+                vel[k], np.array(sym.site_velocity(site.name)(q, qd)).ravel(), atol=1e-11)

@@ -48,7 +48,7 @@ def test_bad_controller_settings_name_the_field():
 def test_the_controllers_run_only_on_the_walker():
     policy = make_policy("switching_stsmc_vc")
     env = gym.make("fes_gym/KneeHybrid-v0")
-    with pytest.raises(ConfigError, match="walker"):
+    with pytest.raises(ConfigError, match="Walker-v0"):
         policy.reset(env.unwrapped.description)
 
 

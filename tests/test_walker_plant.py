@@ -49,7 +49,7 @@ def _values(name: str) -> dict:
 @pytest.mark.parametrize("name", SUBJECTS + ["rabbit"])
 def test_shipped_subjects_validate_with_a_source_for_every_value(name):
     s = subject(name)
-    assert s.plant == "walker" and list(s.values) == list(walker_parameters(int(s["n_links"])))
+    assert s.plant == "biped" and list(s.values) == list(walker_parameters(int(s["n_links"])))
     assert all(s.sources.get(k) for k in s.values), [k for k in s.values if not s.sources.get(k)]
 
 

@@ -69,7 +69,7 @@ class WalkerConfig:
     fixed_subject: Subject | None = field(init=False, default=None)
 
     def __post_init__(self) -> None:
-        self.sampler, self.fixed_subject = resolve_subject(self.subject, "walker", DEFAULT_SUBJECT)
+        self.sampler, self.fixed_subject = resolve_subject(self.subject, "biped", DEFAULT_SUBJECT)
         self.duration, self.dt, self.substeps, self.weights = check_timing_and_reward(
             self.duration, self.dt, 0.05, self.substeps, self.observe, self.reward_weights, REWARD_TERMS,
             DEFAULT_REWARD_WEIGHTS)
@@ -385,7 +385,7 @@ class WalkerEnv(PlantEnv):
     * v0: initial release.
     """
 
-    plant_name = "walker"
+    plant_name = "biped"
 
     def __init__(self, render_mode: str | None = None, backend: str | None = None, **kwargs: Any) -> None:
         self.config = WalkerConfig.from_kwargs(kwargs)

@@ -68,7 +68,7 @@ def validate_walker_subject(values: Mapping[str, Any], muscle_form: str, where: 
     Raises ``ValueError`` (:class:`~fes_gym.errors.ConfigError`) naming the field and its range.
     """
     if muscle_form != "gaussian":
-        raise ConfigError(f"{where}: field 'muscle_form' must be 'gaussian' for plant 'walker' (seed 002 "
+        raise ConfigError(f"{where}: field 'muscle_form' must be 'gaussian' for plant 'biped' (seed 002 "
                          f"eqs. 2.6-2.7), got {muscle_form!r}")
     if "n_links" not in values:
         raise ConfigError(f"{where}: missing parameter 'n_links' (one of {WALKER_LINKS})")

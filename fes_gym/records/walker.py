@@ -1,9 +1,12 @@
-"""Registry record of the N-link planar walkers with impacts (seed 002 ch. 2-3, spec gait.md A)."""
+"""Registry record of the N-link planar walkers with impacts (seed 002 ch. 2-3, spec gait.md A).
+
+The plant is named ``biped`` (its env ``fes_gym/Walker-v0``): the gait plant's "walker" is the
+walking frame of seed 000 ch. 7."""
 
 from ..registry import EnvVariant, PlantRecord, SpeedGoals, register_plant
 
 RECORD = register_plant(PlantRecord(
-    name="walker",
+    name="biped",
     summary="Planar biped with impacts: hip FES flexor/extensor groups and a motor per hip (seed 002 ch. 2-3).",
     env="fes_gym.envs.walker:WalkerEnv",
     vector_env="fes_gym.envs.walker:WalkerVectorEnv",

@@ -27,6 +27,12 @@ def _refresh(model: mujoco.MjModel, data: mujoco.MjData) -> None:
     mujoco.mj_comVel(model, data)
 
 
+def _site_jacobian(model: mujoco.MjModel, data: mujoco.MjData, site_id: int) -> np.ndarray:
+    jacp = np.empty((3, model.nv))
+    mujoco.mj_jacSite(model, data, jacp, None, site_id)
+    return jacp[[0, 2]]  # world x and z rows
+
+
 def _site_velocity(model: mujoco.MjModel, data: mujoco.MjData, site_id: int) -> np.ndarray:
     out = np.empty(6)
     mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_SITE, site_id, out, 0)
@@ -57,6 +63,20 @@ class MujocoTree:
             mujoco.mj_step(self.model, self.data)
         _refresh(self.model, self.data)
 
+    def advance(self, qfrc_applied: np.ndarray) -> None:
+        """One MuJoCo step with ``qfrc_applied``, without :meth:`step`'s refresh, for a plant that
+        evaluates its own kinematics: ``qpos``/``qvel`` are the new state; frames,
+        :meth:`mass_matrix` and :meth:`bias` are as ``mj_step`` leaves them, not refreshed for it
+        (MuJoCo 4.1 leaves them near the new state, not at it)."""
+        self.data.qfrc_applied[:] = qfrc_applied
+        mujoco.mj_step(self.model, self.data)
+
+    @property
+    def instabilities(self) -> int:
+        """How often MuJoCo found bad accelerations and reset the state (its ``mjWARN_BADQACC``
+        count): a plant that sees it grow knows its state was replaced by the model's ``qpos0``."""
+        return int(self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number)
+
     def accelerations(self, q: np.ndarray, qd: np.ndarray, qfrc: np.ndarray) -> np.ndarray:
         """``qdd`` at ``(q, qd)`` under the generalized force ``qfrc``."""
         self.data.qfrc_applied[:] = qfrc
@@ -77,6 +97,11 @@ class MujocoTree:
 
     def site_velocity_xz(self, name: str) -> np.ndarray:
         return _site_velocity(self.model, self.data, self._sites[name])
+
+    def site_jacobian_xz(self, name: str) -> np.ndarray:
+        """``d(x, z)/dq`` (2 x nq) of a site at the current state: a force ``F`` there is the
+        generalized force ``J^T F``."""
+        return _site_jacobian(self.model, self.data, self._sites[name])
 
 
 class MujocoBatch:
@@ -122,3 +147,8 @@ class MujocoBatch:
     def site_velocity_xz(self, name: str) -> np.ndarray:
         i = self._sites[name]
         return np.stack([_site_velocity(self.model, d, i) for d in self.datas])
+
+    def site_jacobian_xz(self, name: str) -> np.ndarray:
+        """``(n, 2, nq)`` site Jacobians (see :meth:`MujocoTree.site_jacobian_xz`)."""
+        i = self._sites[name]
+        return np.stack([_site_jacobian(self.model, d, i) for d in self.datas])

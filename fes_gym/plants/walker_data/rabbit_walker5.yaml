@@ -1,6 +1,6 @@
 # Five-link planar walker RABBIT (Chevallereau et al. 2003), the N = 5 walker of spec gait.md A.2.
 id: chevallereau2003/walker5
-plant: walker
+plant: biped
 muscle_form: gaussian
 description: Five-link biped RABBIT (torso, two femurs, two tibias, point feet) with hip and knee FES groups and a motor per actuated joint (seed 002 ch. 4.4 walks five links).
 assumptions:

@@ -1,6 +1,6 @@
 # The Grizzle-Abba-Plestan three-link walker with the fatigue of paraplegic muscle (seed 000 Table 5.1).
 id: grizzle2001/walker3-SCI
-plant: walker
+plant: biped
 muscle_form: gaussian
 description: As grizzle2001/walker3 with the fast fatigue of seed 000 Table 5.1 (Riener et al. 1996, five paraplegic participants), the set seed 000 ch. 5 runs its fatigue-switched controller on. Three-link biped (two point-mass legs, hip mass, torso point mass) of Grizzle-Abba-Plestan 2001 as coded in the Westervelt et al. 2007 book software, with hip FES groups and hip motors (seed 002 ch. 2-3).
 assumptions:

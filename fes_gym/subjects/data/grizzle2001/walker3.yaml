@@ -1,6 +1,6 @@
 # Three-link planar walker of Grizzle, Abba and Plestan (2001), used by Molazadeh (seed 002) ch. 2-3.
 id: grizzle2001/walker3
-plant: walker
+plant: biped
 muscle_form: gaussian
 description: Three-link biped (two point-mass legs, hip mass, torso point mass) of Grizzle-Abba-Plestan 2001 as coded in the Westervelt et al. 2007 book software, with hip FES groups and hip motors (seed 002 ch. 2-3).
 assumptions:

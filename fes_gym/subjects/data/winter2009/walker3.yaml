@@ -1,6 +1,6 @@
 # A human-scale three-link walker: seed 002's three-link topology with Winter's segments (91 kg, 1.80 m).
 id: winter2009/walker3
-plant: walker
+plant: biped
 muscle_form: gaussian
 description: Three-link walker (torso = head-arms-trunk, two rigid legs with locked knees, point feet) with the segment data of a 91 kg, 1.80 m person from Winter's Table 4.1 as transcribed in spec gait.md sec. 3 and A.2; hip FES groups and hip motors as grizzle2001/walker3.
 assumptions:
