@@ -38,6 +38,9 @@ POLICIES: dict[str, str] = {
     # sit-to-stand (seed 002, Molazadeh 2020)
     "rnnilsc": "baselines.rnnilsc:RNNILSC",
     "nnilc_mpc": "baselines.nnilc_mpc:NNILCMPC",
+    # walkers with impacts (seed 002, Molazadeh 2020)
+    "switching_stsmc_vc": "baselines.switching_stsmc_vc:SwitchingSTSMCVC",
+    "switching_ilc_vc": "baselines.switching_ilc_vc:SwitchingILCVC",
 }
 
 

@@ -35,6 +35,7 @@ SUBJECTS = {
     "fes_gym/SitToStandFES-v0": ("molazadeh2020/S2",),
     "fes_gym/SitToStandMotor-v0": ("molazadeh2020/P4",),
     "fes_gym/Gait-v0": ("kirsch2016/gait", "kirsch2016/gait-APknee"),
+    "fes_gym/Walker-v0": ("grizzle2001/walker3", "winter2009/walker3"),
 }
 # One paper controller per env: (policy, task, duration s).
 CONTROLLERS = {
@@ -45,6 +46,11 @@ CONTROLLERS = {
     "fes_gym/SitToStand-v0": ("rnnilsc", "sts_rise", 1.0),
     "fes_gym/SitToStandFES-v0": ("rnnilsc", "sts_rise", 1.0),
     "fes_gym/SitToStandMotor-v0": ("rnnilsc", "sts_rise", 1.0),
+    "fes_gym/Walker-v0": ("switching_stsmc_vc", "walk", 2.0),
+}
+# Further paper controllers of an env (cases "controller:<policy>|..."), same form.
+MORE_CONTROLLERS = {
+    "fes_gym/Walker-v0": (("switching_ilc_vc", "walk", 2.0),),
 }
 # Harness policies beyond the paper controllers: (policy spec, env, task, duration s), one seed.
 EXTRA_POLICIES = {
@@ -53,7 +59,7 @@ EXTRA_POLICIES = {
     "share:0.2": ("share:0.2", "fes_gym/KneeHybrid-v0", "ch6_step", 3.0),
 }
 # Short episodes (s) so that random runs and vector runs cross truncations and autoresets.
-RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1, "gait": 0.5, "sit_to_stand": 0.5}  # 50 steps each
+RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1, "gait": 0.5, "sit_to_stand": 0.5, "biped": 0.5}  # 50 steps each
 RANDOM_STEPS, VECTOR_STEPS = 200, 125
 SHIPPED_MODELS = {
     "models/ppo_knee_hybrid_allocation": ("fes_gym/KneeHybrid-v0", "ch6_step", 2.5),
@@ -156,6 +162,11 @@ def run_controller(env_id: str, subject: str, seed: int) -> dict[str, str]:
     return _harness_run(env_id, name, subject, task, duration, seed)
 
 
+def run_more_controller(env_id: str, k: int, subject: str, seed: int) -> dict[str, str]:
+    name, task, duration = MORE_CONTROLLERS[env_id][k]
+    return _harness_run(env_id, name, subject, task, duration, seed)
+
+
 def run_shipped(model_dir: str, subject: str, seed: int) -> dict[str, str]:
     env_id, task, duration = SHIPPED_MODELS[model_dir]
     algo = Path(model_dir).name.split("_")[0]
@@ -177,6 +188,9 @@ def cases() -> Iterator[tuple[str, Callable[[], dict[str, str]]]]:
                 yield f"vector|{tag}", lambda e=env_id, s=subject, n=seed: run_random_vector(e, s, n)
                 if env_id in CONTROLLERS:  # a plant without a paper controller yet has none
                     yield f"controller|{tag}", lambda e=env_id, s=subject, n=seed: run_controller(e, s, n)
+                for k, (policy, _, _) in enumerate(MORE_CONTROLLERS.get(env_id, ())):
+                    yield (f"controller:{policy}|{tag}",
+                           lambda e=env_id, k=k, s=subject, n=seed: run_more_controller(e, k, s, n))
     for model_dir, (env_id, _, _) in SHIPPED_MODELS.items():
         for subject in SUBJECTS[env_id]:
             yield f"shipped|{model_dir}|{subject}|0", lambda m=model_dir, s=subject: run_shipped(m, s, 0)
