@@ -48,15 +48,13 @@ CONTROLLERS = {
     "fes_gym/SitToStandMotor-v0": ("rnnilsc", "sts_rise", 1.0),
     "fes_gym/Walker-v0": ("switching_stsmc_vc", "walk", 2.0),
 }
-# Further paper controllers of an env (cases "controller:<policy>|..."), same form.
-MORE_CONTROLLERS = {
-    "fes_gym/Walker-v0": (("switching_ilc_vc", "walk", 2.0),),
-}
-# Harness policies beyond the paper controllers: (policy spec, env, task, duration s), one seed.
+# Further harness policies (a second paper controller of an env, oracles, baselines):
+# name -> (policy spec, env, task, duration s, seeds), on the env's golden subjects.
 EXTRA_POLICIES = {
+    "switching_ilc_vc": ("switching_ilc_vc", "fes_gym/Walker-v0", "walk", 2.0, SEEDS),
     "optimal_allocation": ({"name": "optimal_allocation", "config": {"bound_deg": 2.0, "rise_s": 2.9}},
-                           "fes_gym/KneeHybrid-v0", "ch6_step", 3.0),
-    "share:0.2": ("share:0.2", "fes_gym/KneeHybrid-v0", "ch6_step", 3.0),
+                           "fes_gym/KneeHybrid-v0", "ch6_step", 3.0, (0,)),
+    "share:0.2": ("share:0.2", "fes_gym/KneeHybrid-v0", "ch6_step", 3.0, (0,)),
 }
 # Short episodes (s) so that random runs and vector runs cross truncations and autoresets.
 RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1, "gait": 0.5, "sit_to_stand": 0.5, "biped": 0.5}  # 50 steps each
@@ -162,11 +160,6 @@ def run_controller(env_id: str, subject: str, seed: int) -> dict[str, str]:
     return _harness_run(env_id, name, subject, task, duration, seed)
 
 
-def run_more_controller(env_id: str, k: int, subject: str, seed: int) -> dict[str, str]:
-    name, task, duration = MORE_CONTROLLERS[env_id][k]
-    return _harness_run(env_id, name, subject, task, duration, seed)
-
-
 def run_shipped(model_dir: str, subject: str, seed: int) -> dict[str, str]:
     env_id, task, duration = SHIPPED_MODELS[model_dir]
     algo = Path(model_dir).name.split("_")[0]
@@ -174,7 +167,7 @@ def run_shipped(model_dir: str, subject: str, seed: int) -> dict[str, str]:
 
 
 def run_extra(name: str, subject: str, seed: int) -> dict[str, str]:
-    spec, env_id, task, duration = EXTRA_POLICIES[name]
+    spec, env_id, task, duration, _ = EXTRA_POLICIES[name]
     return _harness_run(env_id, spec, subject, task, duration, seed)
 
 
@@ -188,15 +181,14 @@ def cases() -> Iterator[tuple[str, Callable[[], dict[str, str]]]]:
                 yield f"vector|{tag}", lambda e=env_id, s=subject, n=seed: run_random_vector(e, s, n)
                 if env_id in CONTROLLERS:  # a plant without a paper controller yet has none
                     yield f"controller|{tag}", lambda e=env_id, s=subject, n=seed: run_controller(e, s, n)
-                for k, (policy, _, _) in enumerate(MORE_CONTROLLERS.get(env_id, ())):
-                    yield (f"controller:{policy}|{tag}",
-                           lambda e=env_id, k=k, s=subject, n=seed: run_more_controller(e, k, s, n))
     for model_dir, (env_id, _, _) in SHIPPED_MODELS.items():
         for subject in SUBJECTS[env_id]:
             yield f"shipped|{model_dir}|{subject}|0", lambda m=model_dir, s=subject: run_shipped(m, s, 0)
-    for name, (_, env_id, _, _) in EXTRA_POLICIES.items():
+    for name, (_, env_id, _, _, seeds) in EXTRA_POLICIES.items():
         for subject in SUBJECTS[env_id]:
-            yield f"policy|{name}|{subject}|0", lambda n=name, s=subject: run_extra(n, s, 0)
+            for seed in seeds:
+                yield (f"policy|{name}|{subject}|{seed}",
+                       lambda n=name, s=subject, k=seed: run_extra(n, s, k))
 
 
 def main() -> None:
