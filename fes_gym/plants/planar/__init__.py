@@ -10,19 +10,11 @@ then cost no Python call per substep). Everything is sagittal: the x-z plane of 
 z up, every hinge about ``0 -1 0`` (a positive angle turns "down" towards +x).
 """
 
-import os
-import sys
-
-# MuJoCo picks its OpenGL platform once, on import: offscreen EGL where no display exists and the
-# user chose nothing (the renderer falls back to a flat drawing where EGL is missing too).
-if "mujoco" not in sys.modules and not os.environ.get("DISPLAY") and sys.platform == "linux":
-    os.environ.setdefault("MUJOCO_GL", "egl")
-
-from .mjcf import to_mjcf  # noqa: E402
-from .render import TreeRenderer  # noqa: E402
-from .simulator import MujocoBatch, MujocoTree  # noqa: E402
-from .symbolic import SymbolicTree  # noqa: E402
-from .tree import BodyTree, Segment, Site  # noqa: E402
+from .mjcf import to_mjcf
+from .render import TreeRenderer
+from .simulator import MujocoBatch, MujocoTree
+from .symbolic import SymbolicTree
+from .tree import BodyTree, Segment, Site
 
 __all__ = ["BodyTree", "MujocoBatch", "MujocoTree", "Segment", "Site", "SymbolicTree",
            "TreeRenderer", "to_mjcf"]

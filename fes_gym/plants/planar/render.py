@@ -1,9 +1,9 @@
 """Offscreen frames of a planar MuJoCo model, seen from the side (the subject's right).
 
 MuJoCo's own renderer needs an OpenGL context; on a machine without a display that is EGL or
-OSMesa, which MuJoCo picks from ``MUJOCO_GL`` when it is imported (:mod:`fes_gym.plants.planar`
-sets ``MUJOCO_GL=egl`` there when nothing is set and no display exists). Where no GL context can
-be made, :class:`TreeRenderer` draws the same capsules and spheres flat with numpy instead, so
+OSMesa, which MuJoCo picks from ``MUJOCO_GL`` when it is imported (``import fes_gym`` sets
+``MUJOCO_GL=egl`` when nothing is set, no display exists and MuJoCo is not imported yet). Where
+no GL context can be made, :class:`TreeRenderer` draws the same capsules and spheres flat with numpy instead, so
 ``render()`` never fails for want of a graphics stack; ``backend`` says which one drew.
 """
 
