@@ -313,3 +313,48 @@ def test_a_substep_beyond_the_seats_damping_limit_is_refused():
     sticky["id"], sticky["parameters"]["v_slip"] = "sticky", {"value": 0.01}  # the spec's friction regularization
     with pytest.raises(ConfigError, match=r"'sticky': use substeps >= 5"):
         gym.make("fes_gym/SitToStand-v0", subject=sticky)
+
+
+@pytest.mark.parametrize("subject_id", ["molazadeh2020/S1", "molazadeh2020/S3"])
+def test_compiled_and_mujoco_physics_agree_through_seat_off(subject_id):
+    """The default compiled step (planar core's numba dynamics, RK4) against MuJoCo's RK4 on the
+    same held forces: a lunge on knee and hip motors that leaves the seat and throws the trunk
+    back until the hip leaves its range (both physics end on the same step); states within 1e-9
+    rad, 1e-8 rad/s, forces within 1e-6 N."""
+    actions = np.tile(np.float32([0.0, 0.0, -0.6, -0.6, -0.2, -0.2]), (200, 1))
+    runs = {}
+    for physics in ("compiled", "mujoco"):
+        env = gym.make("fes_gym/SitToStand-v0", subject=subject_id, physics=physics)
+        env.reset(seed=0)
+        rows = []
+        for a in actions:
+            _, _, terminated, truncated, info = env.step(a)
+            rows.append(np.concatenate([info["angle"], info["angular_velocity"], info["fatigue"], info["seat_force_N"],
+                                        [info["handle_force_N"]], [float(info["seated"])]]))
+            if terminated or truncated:
+                break
+        runs[physics] = np.array(rows)
+    got, ref = runs["compiled"], runs["mujoco"]
+    assert got.shape == ref.shape and 50 < len(ref) < len(actions)  # the same terminating step
+    assert ref[0, -1] == 1.0 and ref[-1, -1] == 0.0 and ref[:, 9].max() > 0.0  # seated, then off; handle used
+    np.testing.assert_allclose(got[:, :3], ref[:, :3], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(got[:, 3:6], ref[:, 3:6], rtol=0, atol=1e-8)
+    np.testing.assert_allclose(got[:, 6:8], ref[:, 6:8], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(got[:, 8:], ref[:, 8:], rtol=0, atol=1e-6)
+
+
+def test_physics_is_checked_and_the_render_model_follows_the_compiled_state():
+    with pytest.raises(ConfigError, match="physics"):
+        gym.make("fes_gym/SitToStand-v0", physics="euler")
+    with pytest.raises(ConfigError, match="physics='compiled' needs backend='numba'"):
+        gym.make("fes_gym/SitToStand-v0", physics="compiled", backend="numpy")
+    assert gym.make("fes_gym/SitToStand-v0", backend="numpy").unwrapped.config.physics == "mujoco"
+    env = gym.make("fes_gym/SitToStand-v0").unwrapped
+    env.reset(seed=0)
+    for _ in range(30):
+        env.step(np.float32([0.6, 0.6, 0.7, 0.7, -0.3, -0.3]))
+    sim = env._core.sim
+    laws = make_laws(MATH)
+    hip, shoulder = laws.kinematics(sim.Q[:, 0], sim.QD[:, 0], sim.P[:, 0])[:2]
+    np.testing.assert_allclose(sim.sim(0).site_xz("hip"), hip[:2], atol=1e-12)
+    np.testing.assert_allclose(sim.sim(0).site_xz("shoulder"), shoulder[:2], atol=1e-12)

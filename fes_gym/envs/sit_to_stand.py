@@ -23,6 +23,7 @@ from ..plants.sit_to_stand import (
     ANATOMICAL_RANGE_RAD,
     GRAVITY_MPS2,
     JOINTS,
+    PHYSICS,
     ROW,
     SitToStandPlant,
     SitToStandSim,
@@ -36,7 +37,17 @@ from ..validation import check_bool, check_choice, check_number
 from ._checks import check_interval, check_timing_and_reward, resolve_subject, subjects_to_check
 from .actuators import Actuator, EnvDescription
 from .base import PlantEnv, PlantVectorEnv
-from .sit_to_stand_report import BOOL_INFO, INFO_ROWS, MAX_SPEED, N_INFO, N_OBS, REASONS, constants, report_kernel
+from .sit_to_stand_report import (
+    BOOL_INFO,
+    INFO_ROWS,
+    MAX_SPEED,
+    N_INFO,
+    N_OBS,
+    REASONS,
+    clock_kernel,
+    constants,
+    report_kernel,
+)
 
 DEFAULT_SUBJECT = "molazadeh2020/S1"
 ACTUATIONS = ("hybrid", "fes_knee", "motor")
@@ -51,6 +62,7 @@ OBSERVATIONS = ("knee_angle", "hip_angle", "ankle_angle", "knee_velocity", "hip_
 FULL_OBSERVATIONS = ("activation_L", "activation_R", "fatigue_L", "fatigue_R")
 OBS_BOUND = 50.0  # observation bound; velocities beyond MAX_SPEED end the episode first
 MOTOR_POWER_SCALE_W = 100.0
+_INFO_ENTRIES = tuple((name, rows, name in BOOL_INFO) for name, rows in INFO_ROWS.items())
 _REST_POSES: dict[tuple[float, ...], np.ndarray] = {}
 """Seated equilibrium (hinge angles) per subject parameter set, solved on first use."""
 
@@ -71,6 +83,7 @@ class SitToStandConfig:
     initial_fatigue: float = 1.0
     initial_angle_noise: float = 0.0
     actuation: str = "hybrid"
+    physics: str | None = None  # None: "compiled" on the numba backend, else "mujoco"
     handle_force_max_N: float | None = None
     safe_ankle_angle: tuple[float, float] = ANATOMICAL_RANGE_RAD["ankle"]
     safe_knee_angle: tuple[float, float] = ANATOMICAL_RANGE_RAD["knee"]
@@ -96,6 +109,8 @@ class SitToStandConfig:
         self.initial_fatigue = check_number(self.initial_fatigue, "initial_fatigue", 0.0, 1.0, low_open=True)
         self.initial_angle_noise = check_number(self.initial_angle_noise, "initial_angle_noise", 0.0, 0.3, unit="rad")
         self.actuation = check_choice(self.actuation, "actuation", ACTUATIONS)
+        if self.physics is not None:
+            self.physics = check_choice(self.physics, "physics", PHYSICS)
         if self.handle_force_max_N is not None:
             self.handle_force_max_N = check_number(self.handle_force_max_N, "handle_force_max_N", 0.0, 5000.0,
                                                    unit="N")
@@ -176,7 +191,8 @@ class SitToStandBatch(HoldsKernels):
 
     def __init__(self, cfg: SitToStandConfig, n: int, backend: str) -> None:
         self.cfg, self.n = cfg, n
-        self.sim = SitToStandSim(n, cfg.dt, cfg.substeps, backend, cfg.fatigue)
+        assert cfg.physics is not None  # the env resolved it from the backend
+        self.sim = SitToStandSim(n, cfg.dt, cfg.substeps, backend, cfg.fatigue, cfg.physics)
         self.times = cfg.time_grid()
         task = cfg.task_obj
         self.ref = task.reference(self.times)  # (2, steps + 1)
@@ -191,10 +207,13 @@ class SitToStandBatch(HoldsKernels):
         self.seated = np.ones(n, dtype=bool)
         self.seat_off_time = np.full(n, -1.0)  # trial time of seat-off; -1 while seated
         self._trial: np.ndarray = np.zeros(n, dtype=np.int64)
+        self._within: np.ndarray = np.zeros(n, dtype=np.int64)  # steps into the current trial
         self._trial_time: np.ndarray = np.zeros(n)
-        self.report = report_kernel(backend)
+        self.report, self.advance = report_kernel(backend), clock_kernel(backend)
+        self._none, self.all_active = np.zeros(n, dtype=bool), np.ones(n, dtype=bool)
         self._reasons = np.array(REASONS, dtype=object)
         self._last = len(self.times) - 1
+        self._last_ends_trial = self._last % self.trial_steps == 0
         n_act = len(CHANNELS[cfg.actuation])
         self._map, self._offset = np.zeros((6, n_act)), np.zeros((6, 1))
         for col, row in enumerate(CHANNELS[cfg.actuation]):
@@ -229,14 +248,14 @@ class SitToStandBatch(HoldsKernels):
         self.U[:, j] = 0.0
         self.seated[j] = True
         self.seat_off_time[j] = -1.0
-        self._clock()
+        self._advance(self._none)
         self._report()
 
     # --- stepping ----------------------------------------------------------------------------------
-    def _commands(self, A: np.ndarray, active: np.ndarray) -> None:
+    def _commands(self, A: np.ndarray, active: np.ndarray, every: bool) -> None:
         """Physical commands ``U`` of the ``active`` columns from normalized actions ``A (N, n_act)``."""
         U = (self._map @ A.T + self._offset) * self.scale
-        self.U = U if self._all(active) else np.where(active, U, self.U)
+        self.U = U if every else np.where(active, U, self.U)
 
     @staticmethod
     def _all(active: np.ndarray) -> bool:
@@ -245,27 +264,21 @@ class SitToStandBatch(HoldsKernels):
     def step(self, A: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Advance the ``active`` columns by one control step; ``(reward, terminated, truncated, reason)``."""
         every = self._all(active)
-        self._commands(A, active)
+        self._commands(A, active, every)
         self.sim.step(self.U, self.D[:, self.k], active)
-        self.k = self.k + 1 if every else np.where(active, self.k + 1, self.k)
-        self._clock()
-        fz = self.sim.out[ROW["seat_Fz"]]
-        off = self.seated & (fz <= 0.0)
-        if off.any():
-            self.seat_off_time = np.where(off & active, self.trial_time(), self.seat_off_time)
-        self.seated = fz > 0.0 if every else np.where(active, fz > 0.0, self.seated)
+        self._advance(active)
         self._report()
         reward, code = self.reward.copy(), self.code.copy()
         terminated = code != 0
         truncated = self.k >= self._last
-        if (self.k % self.trial_steps == 0).any() and self._next_trial(active & ~terminated & ~truncated):
+        if (self._within == 0).any() and self._next_trial(active & ~terminated & ~truncated):
             self._report()  # the observation and info of the next trial's seated start
         return reward, terminated, truncated, self._reasons[code]
 
     def _report(self) -> None:
         sim = self.sim
         self.report(sim.Q, sim.QD, sim.X, self.U, sim.out, self.ref[:, self.k], sim.P, self.bw,
-                    self.trial_time() / self.cfg.task_obj.trial_s, self.C, self.obs, self.reward, self.code, self.S)
+                    self._trial_time / self.cfg.task_obj.trial_s, self.C, self.obs, self.reward, self.code, self.S)
 
     def _next_trial(self, active: np.ndarray) -> bool:
         """The rest between trials where a trial just ended: seated at rest again, activations 0,
@@ -286,26 +299,20 @@ class SitToStandBatch(HoldsKernels):
         return bool(starting)
 
     # --- what the env reports ------------------------------------------------------------------------
-    def _clock(self) -> None:
-        """The iteration of the protocol and the time within it, after ``k`` changed (the
-        episode's last sample ends its trial and starts none)."""
-        trial = self.k // self.trial_steps
-        last = (self.k == self._last) & (self.k % self.trial_steps == 0) & (self.k > 0)
-        self._trial = np.where(last, trial - 1, trial) if last.any() else trial
-        self._trial_time = (self.k - self._trial * self.trial_steps) * self.cfg.dt
-
-    def trial(self) -> np.ndarray:
-        return self._trial
-
-    def trial_time(self) -> np.ndarray:
-        return self._trial_time
+    def _advance(self, active: np.ndarray) -> None:
+        """``k`` one on in the ``active`` columns, the trial clock of every column (the episode's
+        last sample ends its trial and starts none) and seat-off (:func:`clock_kernel`)."""
+        self.advance(self.k, active, self._last, self.trial_steps, self._last_ends_trial, self.cfg.dt,
+                     self.sim.out[ROW["seat_Fz"]], self.seated, self.seat_off_time, self._trial, self._within,
+                     self._trial_time)
 
     def observation(self) -> np.ndarray:
         return self.obs[:, :self.n_obs].astype(np.float32)
 
     def info(self) -> dict[str, Any]:
         S = self.S
-        out: dict[str, Any] = {"time": self.times[self.k], "trial": self.trial(), "trial_time": self.trial_time()}
+        out: dict[str, Any] = {"time": self.times[self.k], "trial": self._trial.copy(),
+                               "trial_time": self._trial_time.copy()}
         for name, rows in INFO_ROWS.items():
             value = S[rows].T if rows.stop - rows.start > 1 else S[rows.start]
             out[name] = value.astype(bool) if name in BOOL_INFO else value.copy()
@@ -316,13 +323,14 @@ class SitToStandBatch(HoldsKernels):
     def info_one(self, j: int) -> dict[str, Any]:
         """Sub-env ``j``'s entries of :meth:`info` (scalars as Python numbers), from one copy."""
         row = self.S[:, j].copy()
+        values = row.tolist()
         out: dict[str, Any] = {"time": float(self.times[self.k[j]]), "trial": int(self._trial[j]),
                                "trial_time": float(self._trial_time[j])}
-        for name, rows in INFO_ROWS.items():
+        for name, rows, flag in _INFO_ENTRIES:
             if rows.stop - rows.start > 1:
-                out[name] = row[rows].astype(bool) if name in BOOL_INFO else row[rows]
+                out[name] = row[rows].astype(bool) if flag else row[rows]
             else:
-                out[name] = bool(row[rows.start]) if name in BOOL_INFO else float(row[rows.start])
+                out[name] = bool(values[rows.start]) if flag else values[rows.start]
         out.update(seated=bool(self.seated[j]), seat_off_time=float(self.seat_off_time[j]),
                    ankle_reaction_N=self.sim.ankle[:, j].copy(), subject=self.ids[j])
         return out
@@ -332,7 +340,7 @@ class SitToStandEnv(PlantEnv):
     """Sit-to-stand in a hybrid exoskeleton: rise from a seat, then hold standing (seed 002 ch. 4-5).
 
     A three-link sagittal chain (shanks, thighs, HAT; both legs lumped, actuators per leg) on the
-    shared planar MuJoCo core, seated on a compliant seat, with a virtual arm on walker handles,
+    shared planar core (compiled rigid-body dynamics; MuJoCo as the reference and renderer), seated on a compliant seat, with a virtual arm on walker handles,
     quadriceps FES per leg with fatigue, knee and hip motors per leg (:mod:`fes_gym.plants.sit_to_stand`,
     ``shared/spec/sit_to_stand.md``). An episode is the task's iteration protocol: ``iterations``
     trials of ``trial_s`` (20 s: rise, then hold), each starting seated at rest, with the rest between
@@ -364,7 +372,8 @@ class SitToStandEnv(PlantEnv):
     ## Arguments
     ``subject`` (``"molazadeh2020/S1"``; S2, S3, P4), ``task`` (``"sts_c"``; see
     :data:`~fes_gym.tasks.sit_to_stand.STS_TASKS`), ``duration``, ``dt`` (0.01 s), ``substeps`` (3; the seat's damping limits ``dt / substeps`` to ``2 v_seat / g``),
-    ``observe``, ``reward_weights``, ``disturbance`` (``t -> N m`` on every joint or ``(ankle, knee,
+    ``observe``, ``reward_weights``, ``physics`` (``"compiled"``, the default on the numba backend,
+    or ``"mujoco"``, the default on numpy; see the Version History), ``disturbance`` (``t -> N m`` on every joint or ``(ankle, knee,
     hip)``), ``fatigue``, ``initial_fatigue``, ``initial_angle_noise`` (uniform trunk lean of the
     seated start, rad), ``actuation``, ``handle_force_max_N`` (the handle-force bound, >= 0; default
     the subject's ``handle_cap_bw`` body weights), ``safe_ankle_angle``, ``safe_knee_angle``,
@@ -373,7 +382,10 @@ class SitToStandEnv(PlantEnv):
     ``[ankle, knee, hip angle, their rates, a_L, a_R, mu_L, mu_R]``, angles inside the joint ranges).
 
     ## Version History
-    * v0: initial release.
+    * v0: initial release. ``physics`` added (``"compiled"``, the default on the numba backend: the
+      planar core's numba rigid-body dynamics inside one compiled control step; ``"mujoco"``:
+      MuJoCo's RK4, one call per substep, as before, and the default on the numpy backend). Both integrate the same held forces with RK4 and agree to rounding,
+      so trajectories changed only in the last bits (the golden cases were re-recorded).
     """
 
     plant_name = "sit_to_stand"
@@ -383,6 +395,11 @@ class SitToStandEnv(PlantEnv):
         self.config = SitToStandConfig.from_kwargs({**kwargs, "actuation": actuation})
         self.actuation = self.config.actuation
         self._init_template(render_mode, backend, {"actuation": self.actuation})
+        if self.config.physics is None:
+            self.config.physics = "compiled" if self.backend == "numba" else "mujoco"
+        elif self.config.physics == "compiled" and self.backend != "numba":
+            raise ConfigError("physics='compiled' needs backend='numba' (the planar core's rigid-body kernels are "
+                              "numba); use physics='mujoco' with the numpy backend")
         self._set_render_fps(self.config.dt)
         cfg = self.config
         first = cfg.fixed_subject or self._first_sampled()
@@ -419,7 +436,7 @@ class SitToStandEnv(PlantEnv):
         self._core.load(0, self._plant.subject, x0)
 
     def _step(self, action: list[float]) -> tuple:
-        reward, terminated, truncated, reason = self._core.step(np.array([action]), np.ones(1, dtype=bool))
+        reward, terminated, truncated, reason = self._core.step(np.array([action]), self._core.all_active)
         info = self._info()
         if terminated[0]:
             info["termination_reason"] = reason[0]

@@ -163,3 +163,34 @@ def constants(safe: tuple[tuple[float, float], ...], weights: dict[str, float], 
     c[C_W:C_W + 5] = [weights[k] for k in ("tracking", "stimulation", "motor_power", "fatigue", "handle")]
     c[C_MAX_SPEED], c[C_OBS_BOUND], c[C_POWER_SCALE] = max_speed, obs_bound, power_scale
     return c
+
+
+@kernel_factory
+def clock_kernel(backend: str) -> Callable:
+    """``advance(k, active, last, trial_steps, last_ends_trial, dt, seat_fz, seated, seat_off_time,
+    trial, within, trial_time)`` on ``backend``: after a step of the ``active`` columns, their
+    sample index ``k`` one on, the iteration protocol's clock of every column (``trial``, steps
+    ``within`` it and its time ``trial_time``; the episode's last sample ``last`` ends its trial and
+    starts none where ``last_ends_trial``), and for the active columns seat-off (``seated`` from
+    the seat's normal force ``seat_fz``, ``seat_off_time`` the trial time where it fell to zero)."""
+
+    def advance(k, active, last, trial_steps, last_ends_trial, dt, seat_fz, seated, seat_off_time, trial, within,
+                trial_time):
+        for j in range(k.shape[0]):
+            if active[j]:
+                k[j] += 1
+            t, w = k[j] // trial_steps, k[j] % trial_steps
+            if last_ends_trial and k[j] == last:
+                t, w = t - 1, w + trial_steps
+            trial[j], within[j] = t, w
+            trial_time[j] = w * dt
+            if active[j]:
+                if seated[j] and seat_fz[j] <= 0.0:
+                    seat_off_time[j] = trial_time[j]
+                seated[j] = seat_fz[j] > 0.0
+
+    if backend == "numba":
+        from ..plants._jit import njit
+
+        return njit(advance)
+    return advance

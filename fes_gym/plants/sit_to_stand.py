@@ -2,11 +2,13 @@
 
 ``shared/spec/sit_to_stand.md`` sections 2-8. The rigid bodies are the shared planar core's
 (:mod:`fes_gym.plants.planar`): shanks (ankle -> knee), thighs (knee -> hip) and HAT (hip ->
-shoulder), pinned at the ankle, built from the subject's segment table (:func:`body_tree`), with
-MuJoCo for the simulation and :class:`~fes_gym.plants.planar.SymbolicTree` as the casadi twin.
-Every other force (seat, walker handles, passive joints with the ankle-foot orthosis, the
+shoulder), pinned at the ankle, built from the subject's segment table (:func:`body_tree`),
+simulated by the core's compiled dynamics inside one numba control step (:func:`compiled_step`)
+or by MuJoCo (:data:`PHYSICS`), with :class:`~fes_gym.plants.planar.SymbolicTree` as the casadi
+twin. Every other force (seat, walker handles, passive joints with the ankle-foot orthosis, the
 quadriceps per leg, the knee and hip motors per leg, the env's disturbance) comes from
-:mod:`fes_gym.plants.sit_to_stand_forces` and enters as ``qfrc_applied``.
+:mod:`fes_gym.plants.sit_to_stand_forces` and enters as a generalized force (MuJoCo's
+``qfrc_applied``).
 
 Legs are lumped (spec sec. 2): one chain with both legs' masses, because the mechanics of the
 symmetric rise do not need two chains, and M20 runs one controller per leg on the *same* virtual
@@ -147,6 +149,84 @@ def force_kernels(backend: str, fatigue: bool) -> tuple[Callable, Callable]:
     return substep_np, evaluate_np
 
 
+@kernel_factory
+def compiled_step(fatigue: bool) -> Callable:
+    """The whole control step of the ``active`` columns in one call (``physics="compiled"``).
+
+    ``step(Q, QD, X, U, D, P, CAP, out, h, substeps, active, TABLE, ws, mass, mean_ext, ankle)``:
+    per substep the forces at the substep's start (held over it, as MuJoCo's ``qfrc_applied``
+    would be), MuJoCo's RK4 over the rigid bodies from the planar core's compiled dynamics
+    (:func:`~fes_gym.plants.planar.kernels.forward_dynamics` on sub-env ``j``'s segment table
+    ``TABLE[j]``) and the muscle step; then ``out`` at the new state for every column, and for the
+    active ones ``mean_ext`` and ``ankle`` as :class:`SitToStandSim` describes them (``mass`` in
+    kg). ``ws`` is a :func:`~fes_gym.plants.planar.kernels.workspace` of the tree. numba only: the
+    core's rigid-body kernels exist only in numba (the numpy backend steps MuJoCo).
+    """
+    from ._jit import NUMBA_OPS, njit
+    from .planar.kernels import forward_dynamics
+
+    laws: Laws = make_laws(NUMBA_OPS, njit)
+    compile = njit
+    one, muscle = laws.forces, laws.muscle_step
+    r_fx, r_fz, r_hx, r_hz = ROW["seat_Fx"], ROW["seat_Fz"], ROW["handle_Fx"], ROW["handle_Fz"]
+    r_vx, r_vz = ROW["com_vx"], ROW["com_vz"]
+    gravity = GRAVITY_MPS2
+
+    def rk4(table, q, qd, tau, h, ws, s):
+        """One RK4 step of ``(q, qd)`` in place under ``tau`` held (MuJoCo's tableau); ``s`` (7, nq)
+        is scratch: start state, stage state, stage acceleration, weighted sums of the rates."""
+        n = q.shape[0]
+        for i in range(n):
+            s[0, i], s[1, i], s[2, i], s[3, i] = q[i], qd[i], q[i], qd[i]
+            s[5, i], s[6, i] = 0.0, 0.0
+        for stage in range(4):
+            forward_dynamics(table, False, gravity, s[2], s[3], tau, ws, s[4])
+            w = 1.0 if stage == 0 or stage == 3 else 2.0
+            c = 0.5 * h if stage < 2 else h
+            for i in range(n):
+                s[5, i] += w * s[3, i]
+                s[6, i] += w * s[4, i]
+                s[2, i] = s[0, i] + c * s[3, i]  # the next stage's state (unused after the last)
+                s[3, i] = s[1, i] + c * s[4, i]
+        for i in range(n):
+            q[i] = s[0, i] + h / 6.0 * s[5, i]
+            qd[i] = s[1, i] + h / 6.0 * s[6, i]
+
+    rk4 = compile(rk4)
+
+    def step(Q, QD, X, U, D, P, CAP, out, h, substeps, active, TABLE, ws, mass, mean_ext, ankle):
+        nq = Q.shape[0]
+        q, qd, tau, s = np.empty(nq), np.empty(nq), np.empty(nq), np.empty((7, nq))
+        dt = h * substeps
+        for j in range(Q.shape[1]):
+            if active[j]:
+                vx0, vz0 = out[r_vx, j], out[r_vz, j]
+                for i in range(nq):
+                    q[i], qd[i] = Q[i, j], QD[i, j]
+                x = X[:, j]
+                ex, ez = 0.0, 0.0
+                for _ in range(substeps):
+                    r = one(q, qd, x, U[:, j], D[:, j], P[:, j], CAP[j])
+                    ex += r[r_fx] + r[r_hx]
+                    ez += r[r_fz] + r[r_hz]
+                    for i in range(nq):
+                        tau[i] = r[i]
+                    rk4(TABLE[j], q, qd, tau, h, ws, s)
+                    a_l, a_r, mu_l, mu_r = muscle(x, U[:, j], h, P[:, j], fatigue)
+                    x[0], x[1], x[2], x[3] = a_l, a_r, mu_l, mu_r
+                for i in range(nq):
+                    Q[i, j], QD[i, j] = q[i], qd[i]
+            r = one(Q[:, j], QD[:, j], X[:, j], U[:, j], D[:, j], P[:, j], CAP[j])
+            for k in range(len(r)):
+                out[k, j] = r[k]
+            if active[j]:
+                mean_ext[0, j], mean_ext[1, j] = ex / substeps, ez / substeps
+                ankle[0, j] = mass[j] * (out[r_vx, j] - vx0) / dt - mean_ext[0, j]
+                ankle[1, j] = mass[j] * ((out[r_vz, j] - vz0) / dt + gravity) - mean_ext[1, j]
+
+    return compile(step)
+
+
 @dataclass(frozen=True)
 class SitToStandPlant:
     """The episode's plant as the env exposes it (``env.plant``): the subject and its numbers."""
@@ -162,9 +242,18 @@ class SitToStandPlant:
         return body_weight_N(self.subject.values)
 
 
+PHYSICS = ("compiled", "mujoco")
+"""What integrates the rigid bodies: the planar core's numba dynamics inside one compiled control
+step (:func:`compiled_step`; the default on the numba backend, fast), or MuJoCo, one ``mj_step``
+call per substep (the reference the compiled step is tested against; the numba-free fallback).
+Both hold the forces over a substep and use RK4."""
+
+
 class SitToStandSim(HoldsKernels):
-    """``N`` sit-to-stand plants: one MuJoCo model per sub-env (subjects may differ in their
-    segments), the muscle states and the per-step forces, advanced by :meth:`step`.
+    """``N`` sit-to-stand plants: one segment table per sub-env (subjects may differ in their
+    segments), the muscle states and the per-step forces, advanced by :meth:`step` with ``physics``
+    (:data:`PHYSICS`). The MuJoCo model of a sub-env is built when first needed (``physics="mujoco"``
+    or rendering, :meth:`sim`).
 
     Arrays hold one column per sub-env: ``Q``, ``QD`` hinge angles and rates (3, N), ``X`` muscle
     states ``(a_L, a_R, mu_L, mu_R)``, ``P`` parameters, ``CAP`` the handle bound (N), ``out`` the
@@ -174,12 +263,18 @@ class SitToStandSim(HoldsKernels):
     the body's momentum.
     """
 
-    def __init__(self, n: int, dt: float, substeps: int, backend: str, fatigue: bool) -> None:
-        self.n, self.dt, self.substeps = n, dt, substeps
+    def __init__(self, n: int, dt: float, substeps: int, backend: str, fatigue: bool,
+                 physics: str = "compiled") -> None:
+        self.n, self.dt, self.substeps, self.physics = n, dt, substeps, physics
         self.h = dt / substeps
         self.substep, self.evaluate_kernel = force_kernels(backend, fatigue)
+        self.step_kernel = compiled_step(fatigue) if physics == "compiled" else None
+        self.trees: list[BodyTree | None] = [None] * n
         self.sims: list[MujocoTree | None] = [None] * n
         self._keys: list[tuple[float, ...] | None] = [None] * n
+        self.TABLE = np.zeros((n, 0, 0))  # each sub-env's tree_table(), sized on the first load()
+        self.ws: tuple[np.ndarray, ...] = ()
+        self._active_all = np.ones(n, dtype=bool)
         self.mass = np.zeros(n)
         self.Q, self.QD = np.zeros((3, n)), np.zeros((3, n))
         self.X = np.zeros((4, n))
@@ -197,8 +292,16 @@ class SitToStandSim(HoldsKernels):
         """Start sub-env ``j``: subject ``values``, handle bound, hinge state and muscle state."""
         key = segment_key(values)
         if key != self._keys[j]:
-            self.sims[j] = MujocoTree(body_tree(values), timestep_s=self.h)
-            self._keys[j] = key
+            tree = body_tree(values)
+            self.trees[j], self.sims[j], self._keys[j] = tree, None, key
+            if self.physics == "compiled":
+                from .planar.kernels import tree_table, workspace
+
+                table = tree_table(tree)
+                if self.TABLE.shape[1:] != table.shape:
+                    self.TABLE = np.zeros((self.n,) + table.shape)
+                    self.ws = workspace(tree)
+                self.TABLE[j] = table
         self.P[:, j] = parameter_vector(values)
         self.mass[j] = body_weight_N(values) / GRAVITY_MPS2
         self.CAP[j] = cap_N
@@ -206,15 +309,24 @@ class SitToStandSim(HoldsKernels):
 
     def set_state(self, j: int, q: np.ndarray, qd: np.ndarray, x: np.ndarray) -> None:
         """Put sub-env ``j`` at rest-free state ``(q, qd)`` with muscle state ``x``, no input."""
-        self.sim(j).set_state(q, qd)
+        if self.physics == "mujoco":
+            self.sim(j).set_state(q, qd)
         self.Q[:, j], self.QD[:, j], self.X[:, j] = q, qd, x
         self.evaluate(self._zero_u, self._zero_d, j)
         self.ankle[:, j] = (0.0, self.mass[j] * GRAVITY_MPS2)  # at rest before the first step
         self.mean_ext[:, j] = 0.0
 
     def sim(self, j: int) -> MujocoTree:
+        """Sub-env ``j``'s MuJoCo model at its current state (for rendering; ``physics="mujoco"``
+        steps it)."""
         sim = self.sims[j]
-        assert sim is not None  # load() made it
+        if sim is None:
+            tree = self.trees[j]
+            assert tree is not None  # load() made it
+            sim = self.sims[j] = MujocoTree(tree, timestep_s=self.h)
+            sim.set_state(self.Q[:, j], self.QD[:, j])
+        elif self.physics == "compiled":
+            sim.set_state(self.Q[:, j], self.QD[:, j])
         return sim
 
     # --- one control step -------------------------------------------------------------------------
@@ -232,6 +344,14 @@ class SitToStandSim(HoldsKernels):
     def step(self, U: np.ndarray, D: np.ndarray, active: np.ndarray) -> None:
         """Advance the ``active`` columns by one control step with commands ``U (6, N)`` (physical:
         stimulation in [0, 1], knee motor N m, hip current A) and disturbances ``D (3, N)`` held."""
+        if self.step_kernel is not None:
+            self.step_kernel(self.Q, self.QD, self.X, U, D, self.P, self.CAP, self.out, self.h, self.substeps, active,
+                             self.TABLE, self.ws, self.mass, self.mean_ext, self.ankle)
+        else:
+            self._mujoco_step(U, D, active)
+
+    def _mujoco_step(self, U: np.ndarray, D: np.ndarray, active: np.ndarray) -> None:
+        """:meth:`step` through MuJoCo, one ``mj_step`` call per sub-env and substep."""
         ext = np.zeros((2, self.n))
         v0 = self.out[_COM_V].copy()
         every = bool(active.all())
@@ -246,15 +366,12 @@ class SitToStandSim(HoldsKernels):
                 Q[:, j] = sim.data.qpos
                 QD[:, j] = sim.data.qvel
         if X0 is not None:
-            self.X = np.where(active, self.X, X0)
+            self.X[:] = np.where(active, self.X, X0)
         self.evaluate(U, D)
         ext /= self.substeps
         ankle = self.mass * ((self.out[_COM_V] - v0) / self.dt + self._gravity) - ext
-        if every:
-            self.mean_ext, self.ankle = ext, ankle
-        else:
-            self.mean_ext = np.where(active, ext, self.mean_ext)
-            self.ankle = np.where(active, ankle, self.ankle)
+        self.mean_ext[:] = np.where(active, ext, self.mean_ext)
+        self.ankle[:] = np.where(active, ankle, self.ankle)
 
     # --- equilibria ----------------------------------------------------------------------------------
     def accelerations(self, j: int, q: np.ndarray, qd: np.ndarray, U: np.ndarray) -> np.ndarray:
@@ -264,7 +381,14 @@ class SitToStandSim(HoldsKernels):
         Uc = np.zeros((6, self.n))
         Uc[:, j] = U
         self.evaluate(Uc, self._zero_d, j)
-        return self.sim(j).accelerations(q, qd, self.out[:3, j])
+        if self.physics == "mujoco":
+            return self.sim(j).accelerations(q, qd, self.out[:3, j])
+        from .planar.kernels import forward_dynamics
+
+        qdd = np.empty(3)
+        forward_dynamics(self.TABLE[j], False, GRAVITY_MPS2, np.asarray(q, dtype=float), np.asarray(qd, dtype=float),
+                         self.out[:3, j].copy(), self.ws, qdd)
+        return qdd
 
     def seated_rest(self, j: int) -> np.ndarray:
         """Hinge angles of the seated equilibrium without any input (Newton from the nominal
