@@ -16,30 +16,35 @@ clipped to [0, 1]:
   per joint, control points ``bezier_knee`` and ``bezier_hip``. The default points lean the trunk
   forward by about 33 deg before the knees extend (seat-off with the centre of mass brought
   forward), which the spec's actuators need: an upright rise asks about 240 N m of the knees at
-  seat-off. They are set by hand [ASSUMED]; the minimum-effort design of spec sec. 9 is not done
-  here. The phase is time, not a monotone state function ``theta(q)`` as in M20 eq. 4.7.
+  seat-off. They are set by hand [ASSUMED]. The minimum-effort design of spec sec. 9
+  (:mod:`fes_gym.plants.sit_to_stand_design`, stored in :data:`BEZIER_DATA`) is the task
+  ``sts_c_min_effort``; it is not the default because ``rnnilsc`` does not yet complete the rise
+  on it (its deeper trunk flexion ends the first trial). The phase is time, not a monotone state function ``theta(q)`` as in M20 eq. 4.7.
 * ``cubic`` (NA17's time-based blend, spec sec. 9): ``phi(t) = phi_sit + (phi_stand - phi_sit)
   (3 w^2 - 2 w^3)`` in joint space (NA17 blends knee angle and COM position; the joint-space form
   keeps the task independent of the subject's segments). Without a trunk lean it is a hard task:
   the knees must lift the upright body.
 
-==================  ======  =====  ==========  =====================================================
-task                trials  rise   trial (s)   source
-==================  ======  =====  ==========  =====================================================
-``sts_rise``        1       6 s    20          STS-C: rise in 5-10 s, then hold (one trial)
-``sts_a``           4       10 s   20          STS-A, M20 ch. 4: 4 iterations, 60 s rest
-``sts_b``           4       5.5 s  20          STS-B, M20 ch. 5: rise in 5-6 s, hold to 15 s after it
-``sts_b_sim``       10      5.5 s  20          STS-B as M20's simulation (10 iterations)
-``sts_c``           4       7.5 s  20          STS-C, this project: rise in 5-10 s, hold to 20 s
-``sts_c_cubic``     4       7.5 s  20          STS-C with the time-based cubic (the second profile)
-==================  ======  =====  ==========  =====================================================
+====================  ======  =====  ==========  =====================================================
+task                  trials  rise   trial (s)   source
+====================  ======  =====  ==========  =====================================================
+``sts_rise``          1       6 s    20          STS-C: rise in 5-10 s, then hold (one trial)
+``sts_a``             4       10 s   20          STS-A, M20 ch. 4: 4 iterations, 60 s rest
+``sts_b``             4       5.5 s  20          STS-B, M20 ch. 5: rise in 5-6 s, hold to 15 s after it
+``sts_b_sim``         10      5.5 s  20          STS-B as M20's simulation (10 iterations)
+``sts_c``             4       7.5 s  20          STS-C, this project: rise in 5-10 s, hold to 20 s
+``sts_c_cubic``       4       7.5 s  20          STS-C with the time-based cubic (the second profile)
+``sts_c_min_effort``  4       7.5 s  20          STS-C with the minimum-effort Bezier design (data)
+====================  ======  =====  ==========  =====================================================
 """
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -53,6 +58,9 @@ SITTING_RAD = (math.pi / 2, math.pi / 2)
 BEZIER_KNEE = (math.pi / 2, math.pi / 2, math.pi / 2, 0.8, 0.09, 0.09)
 BEZIER_HIP = (math.pi / 2, 2.3, 2.4, 1.2, 0.05, 0.05)
 """Default Bezier control points (rad): sitting to the standing target of spec sec. 9 with a lean."""
+BEZIER_DATA = Path(__file__).resolve().parent / "data" / "sit_to_stand_bezier.json"
+"""The minimum-effort design of spec sec. 9 (written by ``python -m fes_gym.plants.sit_to_stand_design``)."""
+MIN_EFFORT = json.loads(BEZIER_DATA.read_text())
 
 
 @dataclass(frozen=True)
@@ -125,6 +133,8 @@ STS_TASKS: dict[str, SitToStandTask] = {t.name: t for t in (
     _task("sts_b_sim", 10, 5.5),
     _task("sts_c", 4, 7.5),
     _task("sts_c_cubic", 4, 7.5, profile="cubic"),
+    replace(_task("sts_c_min_effort", 4, 7.5), bezier_knee=tuple(MIN_EFFORT["bezier_knee"]),
+            bezier_hip=tuple(MIN_EFFORT["bezier_hip"])),
 )}
 DEFAULT_TASK = "sts_c"
 
