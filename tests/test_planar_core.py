@@ -177,13 +177,17 @@ def test_instabilities_count_mujocos_resets(tmp_path, monkeypatch):
     assert sim.instabilities == 1
 
 
-def test_advance_steps_the_state_as_step_does():
+def test_split_step_steps_the_state_as_step_does_with_m_and_bias_of_the_start_state():
     tree = three_link()
-    a, b = MujocoTree(tree, timestep_s=1e-3), MujocoTree(tree, timestep_s=1e-3)
+    a, b = (MujocoTree(tree, timestep_s=1e-3, integrator="Euler") for _ in range(2))
     q, qd, f = np.array([0.1, -0.2, 0.3]), np.array([0.5, 0.0, -1.0]), np.array([1.0, -2.0, 0.5])
     for sim in (a, b):
         sim.set_state(q, qd)
-    a.advance(f)
+    m0, b0 = b.mass_matrix(), b.bias()
+    a.prepare_step()
+    np.testing.assert_array_equal(a.mass_matrix(), m0)
+    np.testing.assert_array_equal(a.bias(), b0)
+    a.finish_step(f)
     b.step(f)
     np.testing.assert_array_equal(a.data.qpos, b.data.qpos)
     np.testing.assert_array_equal(a.data.qvel, b.data.qvel)

@@ -63,13 +63,17 @@ class MujocoTree:
             mujoco.mj_step(self.model, self.data)
         _refresh(self.model, self.data)
 
-    def advance(self, qfrc_applied: np.ndarray) -> None:
-        """One MuJoCo step with ``qfrc_applied``, without :meth:`step`'s refresh, for a plant that
-        evaluates its own kinematics: ``qpos``/``qvel`` are the new state; frames,
-        :meth:`mass_matrix` and :meth:`bias` are as ``mj_step`` leaves them, not refreshed for it
-        (MuJoCo 4.1 leaves them near the new state, not at it)."""
+    def prepare_step(self) -> None:
+        """MuJoCo's ``mj_step1`` at the current state: frames, :meth:`mass_matrix` and :meth:`bias`
+        current, for a plant whose forces need them; :meth:`finish_step` then integrates (Euler and
+        the implicit integrators only: MuJoCo does not split RK4)."""
+        mujoco.mj_step1(self.model, self.data)
+
+    def finish_step(self, qfrc_applied: np.ndarray) -> None:
+        """MuJoCo's ``mj_step2`` after :meth:`prepare_step`: the accelerations under
+        ``qfrc_applied`` and the integration (``qpos``/``qvel`` are the new state)."""
         self.data.qfrc_applied[:] = qfrc_applied
-        mujoco.mj_step(self.model, self.data)
+        mujoco.mj_step2(self.model, self.data)
 
     @property
     def instabilities(self) -> int:
