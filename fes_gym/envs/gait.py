@@ -15,7 +15,7 @@ import numpy as np
 from gymnasium import spaces
 
 from ..errors import ConfigError
-from ..plants.gait import N_GROUPS, GaitPlantBatch, GaitSubjectPlant, initial_fatigue
+from ..plants.gait import N_GROUPS, PHYSICS, GaitPlantBatch, GaitSubjectPlant, initial_fatigue
 from ..plants.gait_actuators import GaitDevice, fes_power_W
 from ..plants.gait_muscles import anatomical_angles
 from ..plants.gait_subject import GROUPS, step_angle
@@ -72,6 +72,7 @@ class GaitConfig:
     safe_stance_angle: tuple[float, float] = (-1.2, 1.2)
     joint_limits: tuple[tuple[float, float], ...] = DEFAULT_JOINT_LIMITS
     max_penetration: float = 0.05
+    physics: str = "compiled"
 
     task_obj: GaitTask = field(init=False)
     weights: dict = field(init=False)
@@ -105,6 +106,7 @@ class GaitConfig:
         self.joint_limits = tuple(check_interval(lim, f"joint_limits[{name!r}]", "rad")
                                   for name, lim in zip(JOINT_NAMES, self.joint_limits))
         self.max_penetration = check_number(self.max_penetration, "max_penetration", 0.0, low_open=True, unit="m")
+        self.physics = check_choice(self.physics, "physics", PHYSICS)
 
     @classmethod
     def from_kwargs(cls, kwargs: Mapping[str, Any]) -> GaitConfig:
@@ -148,7 +150,7 @@ class GaitCore:
 
     def __init__(self, cfg: GaitConfig, n: int, backend: str) -> None:
         self.cfg, self.n = cfg, n
-        self.plant = GaitPlantBatch(n, cfg.device, cfg.dt, cfg.substeps, cfg.fatigue, backend)
+        self.plant = GaitPlantBatch(n, cfg.device, cfg.dt, cfg.substeps, cfg.fatigue, backend, cfg.physics)
         acts = cfg.actuators()
         self.low = np.array([a.low for a in acts])[:, None]
         self.span = np.array([a.high - a.low for a in acts])[:, None]
@@ -402,14 +404,14 @@ class GaitEnv(PlantEnv):
     def render(self) -> np.ndarray | None:
         if not self._check_render():
             return None
-        sim, plant = self._core.plant.sims[0], self._core.plant.plants[0]
-        assert sim is not None and plant is not None
+        plant = self._core.plant.plants[0]
+        assert plant is not None
         if self._render_plant is not plant:  # a copy of the model to draw: drawing leaves the plant alone
             self.close()
             self._render_sim, self._render_plant = plant.simulator(), plant
             self._renderer = TreeRenderer(self._render_sim.model, 480, 480)
         assert self._render_sim is not None and self._renderer is not None
-        self._render_sim.set_state(sim.data.qpos, sim.data.qvel)
+        self._render_sim.set_state(self._core.plant.theta[:, 0], self._core.plant.theta_dot[:, 0])
         return self._renderer.render(self._render_sim.data)
 
     def close(self) -> None:

@@ -1,9 +1,13 @@
-"""The hybrid FES + motor gait plant: four-link swing leg in MuJoCo (seed 000 ch. 7 sec. 7.1,
-eq. 7.1; ``shared/spec/gait.md`` sec. 2-10).
+"""The hybrid FES + motor gait plant: four-link swing leg (seed 000 ch. 7 sec. 7.1, eq. 7.1;
+``shared/spec/gait.md`` sec. 2-10).
 
-``N`` plants as columns, one :class:`~fes_gym.plants.planar.MujocoTree` each (sampled subjects have
-their own segment tables). Each MuJoCo step of ``h = dt / substeps`` holds the generalized force that
-the plant computes at its start from the state (spec sec. 5):
+``N`` plants as columns (sampled subjects have their own segment tables). ``physics="compiled"``
+runs the whole control step in one numba kernel (:func:`.gait_kernels.gait_step_kernel`: the rigid
+bodies of :mod:`.planar.kernels`); ``physics="mujoco"`` steps one
+:class:`~fes_gym.plants.planar.MujocoTree` per column, the tested reference (and the physics where
+numba is missing). Both take the same semi-implicit Euler steps of ``h = dt / substeps``, each
+holding the generalized force that the plant computes at its start from the state, ``M`` and
+``C qd + G`` (spec sec. 5):
 
     qfrc = J_theta^T (T_fes + K_m i - tau_p + tau_dist) + [tau_w, 0, 0, 0] + sum_points J_point^T F_point
 
@@ -24,7 +28,8 @@ import numpy as np
 from ..physiology import steady_fatigue
 from ..subjects import Subject
 from .gait_actuators import FES_POWER_CONVENTIONS, GaitDevice, fes_power_W
-from .gait_kernels import GEOMETRY, SIGNALS, foot_points, gait_force_kernel
+from ..validation import check_choice
+from .gait_kernels import GEOMETRY, SIGNALS, foot_points, gait_force_kernel, gait_step_kernel
 from .gait_muscles import GaitMuscles
 from .gait_subject import GROUPS
 from .gait_tree import gait_tree, step_poses
@@ -35,7 +40,14 @@ N_GROUPS = len(GROUPS)
 INTEGRATOR = "Euler"
 """MuJoCo's semi-implicit Euler: the applied forces are held over each MuJoCo step, so the scheme is
 first order in them whatever the integrator; RK4 would cost four times as much for no order."""
+PHYSICS = ("compiled", "mujoco")
 
+
+def resolve_physics(physics: object, backend: str) -> str:
+    """``physics`` checked against :data:`PHYSICS`; the compiled step needs numba, so on the
+    ``numpy`` backend MuJoCo steps the plant whatever was asked."""
+    checked = check_choice(physics, "physics", PHYSICS)
+    return checked if backend == "numba" else "mujoco"
 
 
 @dataclass(frozen=True)
@@ -73,12 +85,16 @@ class GaitPlantBatch(HoldsKernels):
     """``N`` gait plants stepped together (the single env is ``N = 1``: the same code, bit for bit)."""
 
     def __init__(self, n: int, device: GaitDevice, dt: float, substeps: int, fatigue: bool,
-                 backend: str = "numba") -> None:
+                 backend: str = "numba", physics: str = "compiled") -> None:
         self.n, self.device, self.dt, self.substeps, self.fatigue = n, device, dt, substeps, fatigue
         self.h = dt / substeps
+        self.physics = resolve_physics(physics, backend)
         self.kernel = gait_force_kernel(backend)
+        self.step_kernel = gait_step_kernel() if self.physics == "compiled" else None
         self.plants: list[GaitSubjectPlant | None] = [None] * n
-        self.sims: list[MujocoTree | None] = [None] * n
+        self.sims: list[MujocoTree | None] = [None] * n  # physics="mujoco" only
+        self._tables = np.zeros((n, 5, 9))  # each column's segment table (planar.kernels.tree_table)
+        self._gravity = np.zeros(n)
         self.theta, self.theta_dot = np.zeros((4, n)), np.zeros((4, n))
         self._M, self._bias = np.tile(np.eye(4)[:, :, None], (1, 1, n)), np.zeros((4, n))
         self._passive = np.zeros((3, 7, n))
@@ -94,7 +110,13 @@ class GaitPlantBatch(HoldsKernels):
              mu: np.ndarray, mu_stance: np.ndarray) -> None:
         """Column ``j`` starts at the given state with ``plant`` (its simulator rebuilt on a new subject)."""
         if self.plants[j] is not plant:
-            self.plants[j], self.sims[j] = plant, plant.simulator()
+            self.plants[j] = plant
+            if self.physics == "mujoco":
+                self.sims[j] = plant.simulator()
+            else:
+                from .planar.kernels import tree_table
+                self._tables[j] = tree_table(plant.tree)  # type: ignore[attr-defined]
+                self._gravity[j] = plant.tree.gravity_mps2  # type: ignore[attr-defined]
             m, p = plant.muscles, plant.subject.values  # type: ignore[attr-defined]
             self._passive[:, :, j], self._muscle[:, :, j], self._fatigue_par[:, :, j] = m.passive, m.muscle, m.fatigue
             self._geometry[:, j] = (p["L_thigh"] + p["L_shank"], p["L_thigh"], p["L_shank"], p["L_foot"], p["heel_m"])
@@ -105,11 +127,14 @@ class GaitPlantBatch(HoldsKernels):
 
     def set_state(self, j: int, theta: np.ndarray, theta_dot: np.ndarray) -> None:
         sim = self.sims[j]
-        assert sim is not None
+        if sim is None:  # compiled: M and C qd + G are evaluated at each step's start
+            self.theta[:, j], self.theta_dot[:, j] = theta, theta_dot
+            return
         sim.set_state(np.asarray(theta, dtype=float), np.asarray(theta_dot, dtype=float))
-        self._gather(j, sim)
+        self.theta[:, j], self.theta_dot[:, j] = sim.data.qpos, sim.data.qvel
 
     def _gather(self, j: int, sim: MujocoTree) -> None:
+        """The state, ``M`` and ``C qd + G`` of column ``j`` after MuJoCo's ``mj_step1``."""
         self.theta[:, j], self.theta_dot[:, j] = sim.data.qpos, sim.data.qvel
         self._M[:, :, j], self._bias[:, j] = sim.mass_matrix(), sim.data.qfrc_bias
 
@@ -140,18 +165,39 @@ class GaitPlantBatch(HoldsKernels):
         qfrc, sig = np.zeros((4, n)), np.zeros((len(SIGNALS), n))
         pen_max = np.zeros(n)
         tau_w, tau_dist, u = (np.ascontiguousarray(x, dtype=float) for x in (tau_w, tau_dist, u))
-        bad0 = [s.instabilities for s in self.sims]  # type: ignore[union-attr]
+        if self.step_kernel is not None:
+            bad = np.zeros(n, dtype=bool)
+            self.step_kernel(self.substeps, self._tables, self._gravity, self.theta, self.theta_dot, self._M,
+                             self._bias, active, tau_w, T_motor, u, self.mu, tau_dist, self._passive, self._muscle,
+                             self._geometry, self._ground, h, mu_inf, decay, decay_stance, self.mu_stance,
+                             self.fatigue, dev.efficiency, qfrc, sig, motor_e, pen_max, bad)
+        else:
+            bad = self._step_mujoco(active, tau_w, T_motor, u, tau_dist, mu_inf, decay, decay_stance, qfrc, sig,
+                                    motor_e, pen_max)
+        return StepSignals(sig[0:3].copy(), T_motor, sig[3:6].copy(), sig[6:10].copy(), fes_e, motor_e, pen_max, bad)
+
+    def _step_mujoco(self, active: np.ndarray, tau_w: np.ndarray, T_motor: np.ndarray, u: np.ndarray,
+                     tau_dist: np.ndarray, mu_inf: np.ndarray, decay: np.ndarray, decay_stance: np.ndarray,
+                     qfrc: np.ndarray, sig: np.ndarray, motor_e: np.ndarray, pen_max: np.ndarray) -> np.ndarray:
+        """The control step on MuJoCo (the reference): per step and column, ``mj_step1`` for ``M``
+        and ``C qd + G`` at the state, the force kernel, ``mj_step2``. Returns which columns MuJoCo
+        found unstable (it then resets them to ``qpos0``)."""
+        sims = [s for s in self.sims if s is not None]
+        bad0 = [s.instabilities for s in sims]
         columns = [(j, self.sims[j]) for j in np.flatnonzero(active).tolist()]
         for _ in range(self.substeps):
+            for j, sim in columns:
+                sim.prepare_step()  # type: ignore[union-attr]
+                self._gather(j, sim)  # type: ignore[arg-type]
             self.kernel(self.theta, self.theta_dot, self._M, self._bias, active, tau_w, T_motor, u, self.mu,
-                        tau_dist, self._passive, self._muscle, self._geometry, self._ground, h, mu_inf, decay,
-                        decay_stance, self.mu_stance, self.fatigue, dev.efficiency, qfrc, sig, motor_e)
+                        tau_dist, self._passive, self._muscle, self._geometry, self._ground, self.h, mu_inf, decay,
+                        decay_stance, self.mu_stance, self.fatigue, self.device.efficiency, qfrc, sig, motor_e)
             np.maximum(pen_max, sig[10], out=pen_max)
             for j, sim in columns:
-                sim.advance(qfrc[:, j])  # type: ignore[union-attr]
-                self._gather(j, sim)  # type: ignore[arg-type]
-        bad = np.array([s.instabilities > b for s, b in zip(self.sims, bad0)])  # type: ignore[union-attr]
-        return StepSignals(sig[0:3].copy(), T_motor, sig[3:6].copy(), sig[6:10].copy(), fes_e, motor_e, pen_max, bad)
+                sim.finish_step(qfrc[:, j])  # type: ignore[union-attr]
+        for j, sim in columns:
+            self.theta[:, j], self.theta_dot[:, j] = sim.data.qpos, sim.data.qvel  # type: ignore[union-attr]
+        return np.array([s.instabilities > b for s, b in zip(sims, bad0)])
 
     def swap_legs(self, j: int) -> None:
         """After a completed step the swing leg becomes the stance leg: the fatigue sets trade places."""

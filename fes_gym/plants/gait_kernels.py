@@ -1,6 +1,6 @@
-"""The gait plant's per-MuJoCo-step force kernel, compiled with numba (or run as Python on the
-``numpy`` backend), one loop over the columns so that a batch of one is bit for bit a column of a
-batch of many.
+"""The gait plant's force kernel (one MuJoCo step's generalized force), compiled with numba (or run
+as Python on the ``numpy`` backend), and its compiled control step (:func:`gait_step_kernel`); one
+loop over the columns so that a batch of one is bit for bit a column of a batch of many.
 
 For each column it evaluates, from the hinge angles and rates, the joint moments of
 :mod:`.gait_muscles` (compiled from the same source), the heel and toe positions, velocities and
@@ -165,6 +165,66 @@ def foot_points(theta: np.ndarray, geo: np.ndarray) -> np.ndarray:
     az = geo[0] * np.cos(q[0]) - geo[1] * np.cos(q[1]) - geo[2] * np.cos(q[2])
     q4 = q[3] + 0.5 * math.pi
     return np.stack([np.stack([ax + s * np.sin(q4), az - s * np.cos(q4)]) for s in (-geo[4], geo[3])])
+
+
+MAX_ACCELERATION = 1e10
+"""Bigger (or non-finite) accelerations count as unstable, MuJoCo's ``mjMAXVAL`` test (``mjWARN_BADQACC``)."""
+
+
+def make_step_kernel(forces: Callable[..., None], mass_and_bias: Callable[..., None],
+                     solve_spd: Callable[..., None], compile: Callable) -> Callable[..., None]:
+    """``substeps`` steps of MuJoCo's semi-implicit Euler (``qd += h qdd``, then ``q += h qd``) in
+    one call: each step evaluates ``M`` and ``C qd + G`` at its start from the column's segment
+    table, the forces of :func:`make_force_kernel` from them, and ``qdd = M^-1 (qfrc - C qd - G)``.
+    A column whose accelerations turn unstable stops where it is and is flagged in ``bad``."""
+
+    def control_step(substeps, tables, gravity, theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d,
+                     P, C, geo, ground, h, mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, qfrc,
+                     sig, motor_e, pen_max, bad):
+        n, nq, n_seg = theta.shape[1], theta.shape[0], tables.shape[1]
+        ws = (np.zeros((6, n_seg)), np.zeros((2, nq)), np.zeros((nq, nq)), np.zeros(nq), np.zeros((nq, nq)),
+              np.zeros(nq))
+        q, qd, qdd = np.empty(nq), np.empty(nq), np.empty(nq)
+        run = active.copy()
+        for _ in range(substeps):
+            for j in range(n):
+                for a in range(nq):
+                    q[a], qd[a] = theta[a, j], thetad[a, j]
+                mass_and_bias(tables[j], False, gravity[j], q, qd, ws)
+                for a in range(nq):
+                    bias[a, j] = ws[3][a]
+                    for b in range(nq):
+                        M[a, b, j] = ws[2][a, b]
+            forces(theta, thetad, M, bias, run, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h, mu_inf,
+                   decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e)
+            for j in range(n):
+                if not run[j]:
+                    continue
+                pen_max[j] = max(pen_max[j], sig[10, j])
+                for a in range(nq):
+                    qd[a] = qfrc[a, j] - bias[a, j]
+                    for b in range(nq):
+                        ws[2][a, b] = M[a, b, j]
+                solve_spd(ws[2], qd, ws[4], qdd)
+                ok = True
+                for a in range(nq):
+                    ok = ok and abs(qdd[a]) < MAX_ACCELERATION  # False for NaN too
+                if not ok:
+                    bad[j], run[j] = True, False
+                    continue
+                for a in range(nq):
+                    thetad[a, j] += h * qdd[a]
+                    theta[a, j] += h * thetad[a, j]
+
+    return compile(control_step)
+
+
+@kernel_factory
+def gait_step_kernel() -> Callable[..., None]:
+    """The compiled control step (numba only: without it MuJoCo steps the plant)."""
+    from ._jit import NUMBA_OPS, njit
+    from .planar.kernels import mass_and_bias, solve_spd
+    return make_step_kernel(make_force_kernel(NUMBA_OPS, njit), mass_and_bias, solve_spd, njit)
 
 
 @kernel_factory
