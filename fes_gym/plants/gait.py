@@ -153,15 +153,9 @@ class GaitPlantBatch(HoldsKernels):
         """Advance the ``active`` columns by one control step with the inputs held: walker moment
         ``(N,)`` N m, motor currents ``(3, N)`` A, stimulation ``(6, N)`` in [0, 1], external hip
         moment ``(N,)`` N m."""
-        dev, h, n = self.device, self.h, self.n
-        motor_e = np.zeros((3, n))
+        dev, n = self.device, self.n
+        motor_e, fes_e = np.zeros((3, n)), np.zeros((2, n))
         T_motor = np.ascontiguousarray(dev.K_m * current_A)
-        I_t, I_s, R_s = self._stim
-        fes_e = self.dt * np.stack([fes_power_W(u, I_t, I_s, R_s, dev.f_s, dev.w_p, c)
-                                    for c in FES_POWER_CONVENTIONS]).sum(axis=1)
-        T_f, T_r, mu_min = self._fatigue_par[:, 0], self._fatigue_par[:, 1], self._fatigue_par[:, 2]
-        mu_inf = steady_fatigue(u, T_f, T_r, mu_min)
-        decay, decay_stance = np.exp(-(u / T_f + (1.0 - u) / T_r) * h), np.exp(-h / T_r)
         qfrc, sig = np.zeros((4, n)), np.zeros((len(SIGNALS), n))
         pen_max = np.zeros(n)
         tau_w, tau_dist, u = (np.ascontiguousarray(x, dtype=float) for x in (tau_w, tau_dist, u))
@@ -169,19 +163,26 @@ class GaitPlantBatch(HoldsKernels):
             bad = np.zeros(n, dtype=bool)
             self.step_kernel(self.substeps, self._tables, self._gravity, self.theta, self.theta_dot, self._M,
                              self._bias, active, tau_w, T_motor, u, self.mu, tau_dist, self._passive, self._muscle,
-                             self._geometry, self._ground, h, mu_inf, decay, decay_stance, self.mu_stance,
-                             self.fatigue, dev.efficiency, qfrc, sig, motor_e, pen_max, bad)
+                             self._geometry, self._ground, self.h, self._fatigue_par, self._stim, dev.f_s, dev.w_p,
+                             self.dt, self.mu_stance, self.fatigue, dev.efficiency, qfrc, sig, motor_e, fes_e,
+                             pen_max, bad)
         else:
-            bad = self._step_mujoco(active, tau_w, T_motor, u, tau_dist, mu_inf, decay, decay_stance, qfrc, sig,
-                                    motor_e, pen_max)
-        return StepSignals(sig[0:3].copy(), T_motor, sig[3:6].copy(), sig[6:10].copy(), fes_e, motor_e, pen_max, bad)
+            I_t, I_s, R_s = self._stim
+            fes_e[:] = self.dt * np.stack([fes_power_W(u, I_t, I_s, R_s, dev.f_s, dev.w_p, c)
+                                           for c in FES_POWER_CONVENTIONS]).sum(axis=1)
+            bad = self._step_mujoco(active, tau_w, T_motor, u, tau_dist, qfrc, sig, motor_e, pen_max)
+        return StepSignals(sig[0:3], T_motor, sig[3:6], sig[6:10], fes_e, motor_e, pen_max, bad)
 
     def _step_mujoco(self, active: np.ndarray, tau_w: np.ndarray, T_motor: np.ndarray, u: np.ndarray,
-                     tau_dist: np.ndarray, mu_inf: np.ndarray, decay: np.ndarray, decay_stance: np.ndarray,
-                     qfrc: np.ndarray, sig: np.ndarray, motor_e: np.ndarray, pen_max: np.ndarray) -> np.ndarray:
+                     tau_dist: np.ndarray, qfrc: np.ndarray, sig: np.ndarray, motor_e: np.ndarray,
+                     pen_max: np.ndarray) -> np.ndarray:
         """The control step on MuJoCo (the reference): per step and column, ``mj_step1`` for ``M``
         and ``C qd + G`` at the state, the force kernel, ``mj_step2``. Returns which columns MuJoCo
         found unstable (it then resets them to ``qpos0``)."""
+        h = self.h
+        T_f, T_r, mu_min = self._fatigue_par[:, 0], self._fatigue_par[:, 1], self._fatigue_par[:, 2]
+        mu_inf = steady_fatigue(u, T_f, T_r, mu_min)
+        decay, decay_stance = np.exp(-(u / T_f + (1.0 - u) / T_r) * h), np.exp(-h / T_r)
         sims = [s for s in self.sims if s is not None]
         bad0 = [s.instabilities for s in sims]
         columns = [(j, self.sims[j]) for j in np.flatnonzero(active).tolist()]
@@ -190,7 +191,7 @@ class GaitPlantBatch(HoldsKernels):
                 sim.prepare_step()  # type: ignore[union-attr]
                 self._gather(j, sim)  # type: ignore[arg-type]
             self.kernel(self.theta, self.theta_dot, self._M, self._bias, active, tau_w, T_motor, u, self.mu,
-                        tau_dist, self._passive, self._muscle, self._geometry, self._ground, self.h, mu_inf, decay,
+                        tau_dist, self._passive, self._muscle, self._geometry, self._ground, h, mu_inf, decay,
                         decay_stance, self.mu_stance, self.fatigue, self.device.efficiency, qfrc, sig, motor_e)
             np.maximum(pen_max, sig[10], out=pen_max)
             for j, sim in columns:

@@ -50,11 +50,17 @@ def motor_power_W(K_m: float, efficiency: float, current_A: Any, joint_rate: Any
     return np.abs(K_m * current_A * joint_rate) / efficiency
 
 
+def pulse_power_W(u: Any, I_t_mA: Any, I_s_mA: Any, R_s_ohm: Any, f_s: float, w_p_us: float) -> Any:
+    """Eq. 7.4 at stimulation ``u`` with the current from the threshold up (the ``threshold_floor``
+    convention); plain arithmetic, so compiled kernels call it too."""
+    current_A = (I_t_mA + u * (I_s_mA - I_t_mA)) * A_PER_MA
+    return (f_s * w_p_us * S_PER_US * current_A) ** 2 * R_s_ohm
+
+
 def fes_power_W(u: Any, I_t_mA: Any, I_s_mA: Any, R_s_ohm: Any, f_s: float, w_p_us: float,
                 convention: str) -> Any:
     """Electrical power of a stimulation channel (W), eq. 7.4, in one of :data:`FES_POWER_CONVENTIONS`."""
-    current_A = (I_t_mA + u * (I_s_mA - I_t_mA)) * A_PER_MA
-    p = (f_s * w_p_us * S_PER_US * current_A) ** 2 * R_s_ohm
+    p = pulse_power_W(u, I_t_mA, I_s_mA, R_s_ohm, f_s, w_p_us)
     if convention == "zero_at_rest":
         return np.where(np.asarray(u) > 0.0, p, 0.0)
     if convention == "threshold_floor":

@@ -22,8 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from ..physiology import make_torque_functions
+from ..physiology import make_torque_functions, steady_fatigue
 from ..physiology.backend import MATH
+from .gait_actuators import pulse_power_W
 from .gait_muscles import make_passive_moment
 from .gait_subject import GROUP_JOINT, GROUP_SIGN, MUSCLE_FORM
 from .kernel_cache import kernel_factory
@@ -40,7 +41,13 @@ def _identity(f: Callable) -> Callable:
     return f
 
 
-def make_force_kernel(ops: Any, compile: Callable) -> Callable[..., None]:
+def _numpy_solve(a: np.ndarray, rhs: np.ndarray, low: np.ndarray, x: np.ndarray) -> None:
+    """:func:`.planar.kernels.solve_spd`'s contract on LAPACK, for the ``numpy`` backend (no numba)."""
+    x[:] = np.linalg.solve(a, rhs)
+
+
+def make_force_kernel(ops: Any, compile: Callable, solve: Callable[..., None] = _numpy_solve) -> Callable[..., None]:
+    """The force kernel on backend ``ops``; ``solve(a, rhs, scratch, x)`` writes ``a^-1 rhs`` into ``x``."""
     gain = make_torque_functions(MUSCLE_FORM, ops, compile).gain
     passive = make_passive_moment(ops, compile)
     joint_of = np.array(GROUP_JOINT, dtype=np.int64)
@@ -58,6 +65,8 @@ def make_force_kernel(ops: Any, compile: Callable) -> Callable[..., None]:
         pz = np.empty(2)
         vx = np.empty(2)
         vz = np.empty(2)
+        Mj, low = np.empty((4, 4)), np.empty((4, 4))
+        g0, g1, r, x0, x1, y = np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4)
         for j in range(n):
             q1 = theta[0, j]
             q2 = q1 + theta[1, j]
@@ -104,22 +113,21 @@ def make_force_kernel(ops: Any, compile: Callable) -> Callable[..., None]:
             s1 = -mu_g * (1.0 if vx[1] > 0.0 else (-1.0 if vx[1] < 0.0 else 0.0))
             if pen > 0.0:
                 k_g, v_g = ground[0, j], ground[1, j]
-                # force directions G = J_y^T + s J_x^T, X = M^-1 G, A = J_y X, a0 = J_y M^-1 (Q - b)
-                G = np.empty((4, 2))
-                r = np.empty((4, 1))
+                # force directions g = J_y^T + s J_x^T, x = M^-1 g, A = J_y x, a0 = J_y M^-1 (Q - b)
                 for i in range(4):
-                    G[i, 0] = Jy[0, i] + s0 * Jx[0, i]
-                    G[i, 1] = Jy[1, i] + s1 * Jx[1, i]
-                r[0, 0], r[1, 0], r[2, 0], r[3, 0] = Q0 - bias[0, j], Q1 - bias[1, j], Q2 - bias[2, j], Q3 - bias[3, j]
-                Mj = np.ascontiguousarray(M[:, :, j])
-                X = np.linalg.solve(Mj, G)
-                Y = np.linalg.solve(Mj, r)
-                a0 = Jy[0, 0] * Y[0, 0] + Jy[0, 1] * Y[1, 0] + Jy[0, 2] * Y[2, 0] + Jy[0, 3] * Y[3, 0]
-                a1 = Jy[1, 0] * Y[0, 0] + Jy[1, 1] * Y[1, 0] + Jy[1, 2] * Y[2, 0] + Jy[1, 3] * Y[3, 0]
-                A00 = Jy[0, 0] * X[0, 0] + Jy[0, 1] * X[1, 0] + Jy[0, 2] * X[2, 0] + Jy[0, 3] * X[3, 0]
-                A01 = Jy[0, 0] * X[0, 1] + Jy[0, 1] * X[1, 1] + Jy[0, 2] * X[2, 1] + Jy[0, 3] * X[3, 1]
-                A10 = Jy[1, 0] * X[0, 0] + Jy[1, 1] * X[1, 0] + Jy[1, 2] * X[2, 0] + Jy[1, 3] * X[3, 0]
-                A11 = Jy[1, 0] * X[0, 1] + Jy[1, 1] * X[1, 1] + Jy[1, 2] * X[2, 1] + Jy[1, 3] * X[3, 1]
+                    g0[i] = Jy[0, i] + s0 * Jx[0, i]
+                    g1[i] = Jy[1, i] + s1 * Jx[1, i]
+                    Mj[i, 0], Mj[i, 1], Mj[i, 2], Mj[i, 3] = M[i, 0, j], M[i, 1, j], M[i, 2, j], M[i, 3, j]
+                r[0], r[1], r[2], r[3] = Q0 - bias[0, j], Q1 - bias[1, j], Q2 - bias[2, j], Q3 - bias[3, j]
+                solve(Mj, g0, low, x0)
+                solve(Mj, g1, low, x1)
+                solve(Mj, r, low, y)
+                a0 = Jy[0, 0] * y[0] + Jy[0, 1] * y[1] + Jy[0, 2] * y[2] + Jy[0, 3] * y[3]
+                a1 = Jy[1, 0] * y[0] + Jy[1, 1] * y[1] + Jy[1, 2] * y[2] + Jy[1, 3] * y[3]
+                A00 = Jy[0, 0] * x0[0] + Jy[0, 1] * x0[1] + Jy[0, 2] * x0[2] + Jy[0, 3] * x0[3]
+                A01 = Jy[0, 0] * x1[0] + Jy[0, 1] * x1[1] + Jy[0, 2] * x1[2] + Jy[0, 3] * x1[3]
+                A10 = Jy[1, 0] * x0[0] + Jy[1, 1] * x0[1] + Jy[1, 2] * x0[2] + Jy[1, 3] * x0[3]
+                A11 = Jy[1, 0] * x1[0] + Jy[1, 1] * x1[1] + Jy[1, 2] * x1[2] + Jy[1, 3] * x1[3]
                 d0, d1 = max(-pz[0], 0.0), max(-pz[1], 0.0)
                 c0, c1 = k_g * d0 / v_g, k_g * d1 / v_g
                 b0 = k_g * d0 - c0 * (vz[0] + h * a0)
@@ -172,19 +180,35 @@ MAX_ACCELERATION = 1e10
 
 
 def make_step_kernel(forces: Callable[..., None], mass_and_bias: Callable[..., None],
-                     solve_spd: Callable[..., None], compile: Callable) -> Callable[..., None]:
-    """``substeps`` steps of MuJoCo's semi-implicit Euler (``qd += h qdd``, then ``q += h qd``) in
-    one call: each step evaluates ``M`` and ``C qd + G`` at its start from the column's segment
+                     solve_spd: Callable[..., None], steady: Callable[..., float], power: Callable[..., float],
+                     compile: Callable) -> Callable[..., None]:
+    """The whole control step in one call: the stimulation's energy (``fes_e``, both conventions of
+    :func:`.gait_actuators.fes_power_W`) and the fatigue targets and decay factors of the held
+    stimulation, then ``substeps`` steps of MuJoCo's semi-implicit Euler (``qd += h qdd``, then
+    ``q += h qd``), each evaluating ``M`` and ``C qd + G`` at its start from the column's segment
     table, the forces of :func:`make_force_kernel` from them, and ``qdd = M^-1 (qfrc - C qd - G)``.
     A column whose accelerations turn unstable stops where it is and is flagged in ``bad``."""
 
     def control_step(substeps, tables, gravity, theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d,
-                     P, C, geo, ground, h, mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, qfrc,
-                     sig, motor_e, pen_max, bad):
+                     P, C, geo, ground, h, fat, stim, f_s, w_p, dt, mu_stance, fatigue, efficiency, qfrc, sig,
+                     motor_e, fes_e, pen_max, bad):
         n, nq, n_seg = theta.shape[1], theta.shape[0], tables.shape[1]
         ws = (np.zeros((6, n_seg)), np.zeros((2, nq)), np.zeros((nq, nq)), np.zeros(nq), np.zeros((nq, nq)),
               np.zeros(nq))
         q, qd, qdd = np.empty(nq), np.empty(nq), np.empty(nq)
+        n_g = u.shape[0]
+        mu_inf, decay, decay_stance = np.ones((n_g, n)), np.ones((n_g, n)), np.ones((n_g, n))
+        for j in range(n):
+            e_rest, e_floor = 0.0, 0.0
+            for g in range(n_g):
+                a, T_f, T_r = u[g, j], fat[g, 0, j], fat[g, 1, j]
+                mu_inf[g, j] = steady(a, T_f, T_r, fat[g, 2, j])
+                decay[g, j] = math.exp(-(a / T_f + (1.0 - a) / T_r) * h)
+                decay_stance[g, j] = math.exp(-h / T_r)
+                p = power(a, stim[0, j], stim[1, j], stim[2, j], f_s, w_p)
+                e_floor += p
+                e_rest += p if a > 0.0 else 0.0
+            fes_e[0, j], fes_e[1, j] = dt * e_rest, dt * e_floor
         run = active.copy()
         for _ in range(substeps):
             for j in range(n):
@@ -222,9 +246,10 @@ def make_step_kernel(forces: Callable[..., None], mass_and_bias: Callable[..., N
 @kernel_factory
 def gait_step_kernel() -> Callable[..., None]:
     """The compiled control step (numba only: without it MuJoCo steps the plant)."""
-    from ._jit import NUMBA_OPS, njit
+    from ._jit import njit
     from .planar.kernels import mass_and_bias, solve_spd
-    return make_step_kernel(make_force_kernel(NUMBA_OPS, njit), mass_and_bias, solve_spd, njit)
+    return make_step_kernel(gait_force_kernel("numba"), mass_and_bias, solve_spd, njit(steady_fatigue),
+                            njit(pulse_power_W), njit)
 
 
 @kernel_factory
@@ -232,5 +257,6 @@ def gait_force_kernel(backend: str = "numba") -> Callable[..., None]:
     """The force kernel: numba-compiled (``"numba"``) or plain Python on ``math`` (``"numpy"``)."""
     if backend == "numba":
         from ._jit import NUMBA_OPS, njit
-        return make_force_kernel(NUMBA_OPS, njit)
+        from .planar.kernels import solve_spd
+        return make_force_kernel(NUMBA_OPS, njit, solve_spd)
     return make_force_kernel(MATH, _identity)
