@@ -12,7 +12,7 @@ import pytest
 
 from fes_gym.errors import ConfigError
 from fes_gym.physiology import fatigue_after
-from fes_gym.plants.gait import GaitPlantBatch, GaitSubjectPlant, initial_fatigue
+from fes_gym.plants.gait import PHYSICS, GaitPlantBatch, GaitSubjectPlant, initial_fatigue
 from fes_gym.plants.gait_actuators import GaitDevice
 from fes_gym.plants.gait_tree import gait_tree, q_of_theta, step_poses, theta_of_q
 from fes_gym.plants.planar import SymbolicTree
@@ -22,12 +22,13 @@ from fes_gym.subjects import load_subject
 SUBJECTS = ("kirsch2016/gait", "kirsch2016/gait-APknee")
 
 
-def _batch(subject="kirsch2016/gait", n=1, h=1e-3, substeps=1, fatigue=True, **changes) -> tuple[GaitPlantBatch, GaitSubjectPlant]:
+def _batch(subject="kirsch2016/gait", n=1, h=1e-3, substeps=1, fatigue=True, physics="mujoco",
+           **changes) -> tuple[GaitPlantBatch, GaitSubjectPlant]:
     s = load_subject(subject)
     if changes:
         s = s.with_values(**changes)
     plant = GaitSubjectPlant(s, h)
-    batch = GaitPlantBatch(n, GaitDevice(), h * substeps, substeps, fatigue)
+    batch = GaitPlantBatch(n, GaitDevice(), h * substeps, substeps, fatigue, physics=physics)
     theta0, _ = plant.poses
     for j in range(n):
         batch.load(j, plant, theta0, np.zeros(4), np.ones(6), np.ones(6))
@@ -103,9 +104,10 @@ def test_actuator_signs_of_spec_sec_5():
     assert _applied(u=u)[2] > 0.0
 
 
-def test_ground_force_follows_the_spec_law_at_the_end_of_the_step():
+@pytest.mark.parametrize("physics", PHYSICS)
+def test_ground_force_follows_the_spec_law_at_the_end_of_the_step(physics):
     # heel 3 mm below the ground, moving down at 0.2 m/s and forward at 0.5 m/s; the toe in the air
-    batch, plant = _batch()
+    batch, plant = _batch(physics=physics)
     theta0, _ = plant.poses
     sym = SymbolicTree(plant.tree)
     jac = np.array(sym.site_jacobian("heel")(theta0))
@@ -132,7 +134,7 @@ def test_ground_force_follows_the_spec_law_at_the_end_of_the_step():
     assert fz > k * depth  # moving down: damping adds to the spring
     assert fx == pytest.approx(-mu * fz * np.sign(vel0[0]), rel=1e-12)  # Coulomb, against the slip
     # as h -> 0 the force tends to the law at the start-of-step velocity
-    fine, _ = _batch(h=1e-7)
+    fine, _ = _batch(h=1e-7, physics=physics)
     fine.set_state(0, theta + shift, thetad)
     f_fine = _forces_after_one_step(fine).ground_force[1, 0]
     assert f_fine == pytest.approx(k * depth * (1.0 - vel0[1] / v_max), rel=1e-3)
@@ -142,9 +144,10 @@ def _energy(sym, theta, thetad):
     return float(sym.kinetic_energy(theta, thetad) + sym.potential_energy(theta))
 
 
-def test_free_swing_without_passive_moments_or_ground_conserves_energy():
+@pytest.mark.parametrize("physics", PHYSICS)
+def test_free_swing_without_passive_moments_or_ground_conserves_energy(physics):
     zero_passive = {f"{k}_{j}": 0.0 for j in "hka" for k in ("d1", "d2", "d3", "d5")}
-    batch, plant = _batch(h=1e-4, substeps=100, **zero_passive)
+    batch, plant = _batch(h=1e-4, substeps=100, physics=physics, **zero_passive)
     sym = SymbolicTree(plant.tree)
     theta, thetad = np.array([0.0, 0.6, -1.4, 0.3]), np.array([0.0, 1.0, 0.5, -1.0])  # foot well above
     batch.set_state(0, theta, thetad)
@@ -156,9 +159,10 @@ def test_free_swing_without_passive_moments_or_ground_conserves_energy():
     assert _energy(sym, batch.theta[:, 0], batch.theta_dot[:, 0]) == pytest.approx(e0, rel=1e-4)
 
 
-def test_passive_damping_only_takes_energy_out():
+@pytest.mark.parametrize("physics", PHYSICS)
+def test_passive_damping_only_takes_energy_out(physics):
     no_walls = {f"{k}_{j}": 0.0 for j in "hka" for k in ("d1", "d3", "d5")}
-    batch, plant = _batch(h=1e-4, substeps=100, **no_walls)
+    batch, plant = _batch(h=1e-4, substeps=100, physics=physics, **no_walls)
     sym = SymbolicTree(plant.tree)
     theta, thetad = np.array([0.0, 0.6, -1.4, 0.3]), np.array([0.0, 1.0, 0.5, -1.0])
     batch.set_state(0, theta, thetad)
@@ -169,8 +173,9 @@ def test_passive_damping_only_takes_energy_out():
     assert np.all(np.diff(energies) < 0.0)
 
 
-def test_fatigue_follows_eq_7_5_and_the_stance_leg_recovers():
-    batch, plant = _batch(substeps=10)
+@pytest.mark.parametrize("physics", PHYSICS)
+def test_fatigue_follows_eq_7_5_and_the_stance_leg_recovers(physics):
+    batch, plant = _batch(substeps=10, physics=physics)
     batch.mu[:, 0], batch.mu_stance[:, 0] = 1.0, 0.5
     u = np.array([[1.0], [0.0], [0.5], [0.0], [0.2], [0.0]])
     for _ in range(75):  # one 0.75 s step

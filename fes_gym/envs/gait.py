@@ -16,10 +16,9 @@ from gymnasium import spaces
 
 from ..errors import ConfigError
 from ..plants.gait import N_GROUPS, PHYSICS, GaitPlantBatch, GaitSubjectPlant, initial_fatigue
-from ..plants.gait_actuators import GaitDevice, fes_power_W
-from ..plants.gait_muscles import anatomical_angles
+from ..plants.gait_actuators import GaitDevice
 from ..plants.gait_subject import GROUPS, step_angle
-from ..plants.gait_tree import q_of_theta
+from ..plants.kernel_cache import HoldsKernels
 from ..plants.planar import MujocoTree, TreeRenderer
 from ..subjects import Subject
 from ..tasks.gait import GaitTask, make_gait_task
@@ -27,6 +26,7 @@ from ..validation import check_bool, check_choice, check_number
 from ._checks import check_interval, check_timing_and_reward, resolve_subject
 from .actuators import Actuator, EnvDescription
 from .base import PlantEnv, PlantVectorEnv
+from .gait_kernels import INFO_WIDTH, SIGNAL_ROWS, TERMINATION_CODES, gait_env_kernels, info_views
 
 DEFAULT_SUBJECT = "kirsch2016/gait"
 ACTUATIONS = ("hybrid", "fes", "motor")
@@ -37,9 +37,6 @@ DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.01, "motor_power": 0
 MEASURED = ("q1", "phi_h", "phi_k", "phi_a", "q1_dot", "phi_h_dot", "phi_k_dot", "phi_a_dot", "step_phase",
             "heel_z", "toe_z")
 FULL_EXTRA = tuple(f"fatigue_{g}" for g in GROUPS) + tuple(f"fatigue_stance_{g}" for g in GROUPS)
-SIGNAL_ROWS = {"fes_torque": 3, "motor_torque": 3, "passive_torque": 3, "ground_force": 4, "fes_energy_J": 2,
-               "motor_energy_J": 3}
-"""Per-step signals of :class:`~fes_gym.plants.gait.StepSignals` the info reports, and their rows."""
 OBS_BOUND = 50.0  # observation box; angular rates beyond it terminate
 # Anatomical ranges (rad) an orthosis keeps its joints in (info "joint_limit_steps" counts the steps
 # ending outside; the passive walls, not a stop, hold the joints): hip -35..100 deg, knee -10..140
@@ -145,18 +142,25 @@ class GaitConfig:
         return tau
 
 
-class GaitCore:
-    """``N`` gait episodes as columns: the plant batch plus time, step count, inputs and signals."""
+class GaitCore(HoldsKernels):
+    """``N`` gait episodes as columns: the plant batch plus time, step count, inputs and signals;
+    reward, termination, observation and info come from the compiled kernels of
+    :mod:`.gait_kernels` (plain Python on the ``numpy`` backend)."""
 
     def __init__(self, cfg: GaitConfig, n: int, backend: str) -> None:
         self.cfg, self.n = cfg, n
         self.plant = GaitPlantBatch(n, cfg.device, cfg.dt, cfg.substeps, cfg.fatigue, backend, cfg.physics)
+        self.after_step, self.terminate, self.observe, self.write_info = gait_env_kernels(backend)
         acts = cfg.actuators()
         self.low = np.array([a.low for a in acts])[:, None]
         self.span = np.array([a.high - a.low for a in acts])[:, None]
         self.motor_rows = [i for i, a in enumerate(acts) if a.kind == "motor"]
         self.stim_rows = [i for i, a in enumerate(acts) if a.kind == "stimulation"]
         self.tau_d = cfg.disturbance_grid()
+        task = cfg.task_obj
+        self.weights = np.array([cfg.weights[key] for key in REWARD_TERMS])
+        self.limits = np.array(cfg.joint_limits, dtype=float)
+        self.task_args = (cfg.dt, task.step_time_s, task.knee_flexion_peak_rad)
         self.k = np.zeros(n, dtype=np.int64)       # control steps since reset
         self.k_step = np.zeros(n, dtype=np.int64)  # control steps since the current gait step began
         self.steps_done = np.zeros(n, dtype=np.int64)
@@ -164,8 +168,20 @@ class GaitCore:
         self.alpha = np.zeros(n)
         self.theta0, self.thetaf = np.zeros((4, n)), np.zeros((4, n))
         self.tau_w, self.current, self.u = np.zeros(n), np.zeros((3, n)), np.zeros((N_GROUPS, n))
-        self.signals = {key: np.zeros((rows, n)) for key, rows in SIGNAL_ROWS.items()}
+        self.signals = np.zeros((sum(rows for _, rows in SIGNAL_ROWS), n))
         self.ids = np.full(n, "", dtype=object)
+        self.reasons = np.array([""] + [self._reason_text(c) for c in TERMINATION_CODES[1:]], dtype=object)
+        n_obs = len(MEASURED) + (len(FULL_EXTRA) if cfg.observe == "full" else 0)
+        self._obs = np.zeros((n, n_obs), dtype=np.float32)
+
+    def _reason_text(self, code: str) -> str:
+        cfg = self.cfg
+        lo, hi = cfg.safe_stance_angle
+        return {"not finite": "state not finite (the simulation turned unstable)",
+                "sunk": f"foot more than {cfg.max_penetration:g} m into the ground",
+                "fell": f"fall: the stance leg left safe_stance_angle ({lo:g}, {hi:g}) rad",
+                "missed": f"step not completed: an angle ended more than "
+                          f"{cfg.task_obj.terminal_tolerance_rad:g} rad from qf"}[code]
 
     def load(self, j: int, plant: GaitSubjectPlant, x0: np.ndarray, mu: np.ndarray, mu_stance: np.ndarray) -> None:
         theta0, thetaf = plant.poses  # type: ignore[attr-defined]
@@ -175,121 +191,58 @@ class GaitCore:
         self.k[j] = self.k_step[j] = self.steps_done[j] = self.limit_hits[j] = 0
         self.tau_w[j], self.current[:, j], self.u[:, j] = 0.0, 0.0, 0.0
         self.ids[j] = plant.subject.id
-        for value in self.signals.values():
-            value[:, j] = 0.0
+        self.signals[:, j] = 0.0
 
     def step(self, A: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        cfg, w = self.cfg, self.cfg.weights
+        cfg, n = self.cfg, self.n
         phys = self.low + (A.T + 1.0) * (0.5 * self.span)
         tau_w = phys[0]
-        current = phys[self.motor_rows] if self.motor_rows else np.zeros((3, self.n))
-        u = phys[self.stim_rows] if self.stim_rows else np.zeros((N_GROUPS, self.n))
+        current = phys[self.motor_rows] if self.motor_rows else np.zeros((3, n))
+        u = phys[self.stim_rows] if self.stim_rows else np.zeros((N_GROUPS, n))
         self.tau_w = np.where(active, tau_w, self.tau_w)
         self.current = np.where(active, current, self.current)
         self.u = np.where(active, u, self.u)
         s = self.plant.step(active, tau_w, current, u, self.tau_d[self.k])
-        sig = {"fes_torque": s.fes_torque, "motor_torque": s.motor_torque, "passive_torque": s.passive_torque,
-               "ground_force": s.ground_force, "fes_energy_J": s.fes_energy_J, "motor_energy_J": s.motor_energy_J}
-        self.signals = {key: np.where(active, value, self.signals[key]) for key, value in sig.items()}
-        self.k = np.where(active, self.k + 1, self.k)
-        self.k_step = np.where(active, self.k_step + 1, self.k_step)
+        new = np.concatenate([s.fes_torque, s.motor_torque, s.passive_torque, s.ground_force, s.fes_energy_J,
+                              s.motor_energy_J])
+        self.signals = np.where(active, new, self.signals)
+        self.k += active
+        self.k_step += active
 
-        theta = self.plant.theta
-        residual = self.residual(theta)
+        reward, at_end, reached = np.empty(n), np.empty(n, dtype=bool), np.empty(n, dtype=bool)
+        dt, step_time, peak = self.task_args
+        self.after_step(self.plant.theta, self.thetaf, self.alpha, self.k_step, active, u, tau_w, s.motor_energy_J,
+                        self.plant.mu, dt, step_time, peak, cfg.task_obj.terminal_tolerance_rad,
+                        cfg.steps_per_gait_step, self.weights, cfg.device.walker_max, reward, at_end, reached)
         truncated = self.k >= cfg.n_steps
-        at_end = active & (self.k_step >= cfg.steps_per_gait_step)
-        reached = np.all(np.abs(residual) <= cfg.task_obj.terminal_tolerance_rad, axis=0)
-        self.steps_done = np.where(at_end & reached, self.steps_done + 1, self.steps_done)
+        self.steps_done += at_end & reached
         missed = at_end & ~reached & ~truncated
-        reward = -(w["tracking"] * (self.error(theta) ** 2).sum(axis=0)
-                   + w["stimulation"] * (u ** 2).mean(axis=0)
-                   + w["motor_power"] * s.motor_energy_J.sum(axis=0) / cfg.dt
-                   + w["walker"] * (tau_w / max(cfg.device.walker_max, 1.0)) ** 2
-                   + w["fatigue"] * (1.0 - self.plant.mu).mean(axis=0)
-                   + np.where(at_end, w["terminal"] * (residual ** 2).sum(axis=0), 0.0))
         for j in np.flatnonzero(at_end & reached & ~truncated).tolist():  # the next step, legs swapped
             self.plant.swap_legs(j)
             self.plant.set_state(j, self.theta0[:, j], np.zeros(4))
             self.k_step[j] = 0
-        theta, theta_dot = self.plant.theta, self.plant.theta_dot
-        finite = np.all(np.isfinite(theta), axis=0) & np.all(np.isfinite(theta_dot), axis=0) & ~s.unstable
+        code = np.empty(n, dtype=np.int64)
         lo, hi = cfg.safe_stance_angle
-        fell = ~((theta[0] >= lo) & (theta[0] <= hi))
-        sunk = ~(s.max_penetration_m <= cfg.max_penetration)
-        self.limit_hits = np.where(active, self.limit_hits + self.outside_limits(theta), self.limit_hits)
-        reasons = [(~finite, "state not finite (MuJoCo found the simulation unstable)"),
-                   (sunk, f"foot more than {cfg.max_penetration:g} m into the ground"),
-                   (fell, f"fall: the stance leg left safe_stance_angle ({lo:g}, {hi:g}) rad"),
-                   (missed, f"step not completed: an angle ended more than "
-                            f"{cfg.task_obj.terminal_tolerance_rad:g} rad from qf")]
-        terminated = np.zeros(self.n, dtype=bool)
-        reason = np.full(self.n, "", dtype=object)
-        for mask, text in reasons:
-            new = active & mask & ~terminated
-            reason[new] = text
-            terminated |= new
-        reward = np.where(np.isfinite(reward), reward, -1e6)
-        return reward, terminated, truncated & active, reason
-
-    # --- signals ---------------------------------------------------------------------------------
-    def outside_limits(self, theta: np.ndarray) -> np.ndarray:
-        """Whether an anatomical angle lies outside ``joint_limits`` (N,)."""
-        phi = np.stack([theta[0] + theta[1], -theta[2], theta[3]])
-        lows, highs = np.array(self.cfg.joint_limits).T
-        return ~np.all((phi >= lows[:, None]) & (phi <= highs[:, None]), axis=0)
-
-    def residual(self, theta: np.ndarray) -> np.ndarray:
-        """``q - qf`` (4, N), absolute angles (rad)."""
-        return q_of_theta(theta.T).T - q_of_theta(self.thetaf.T).T
-
-    def reference(self) -> np.ndarray:
-        return self.cfg.task_obj.reference(self.cfg.task_obj.phase(self.k_step * self.cfg.dt), self.alpha)
-
-    def error(self, theta: np.ndarray) -> np.ndarray:
-        """Reference minus ``[q1, phi_h, phi_k, phi_a]`` (4, N), rad."""
-        phi = [theta[0] + theta[1], -theta[2], theta[3]]  # anatomical angles (gait_muscles)
-        return self.reference() - np.stack([theta[0], *phi])
+        self.terminate(self.plant.theta, self.plant.theta_dot, s.max_penetration_m, s.unstable, missed, active, lo, hi,
+                       cfg.max_penetration, self.limits, self.limit_hits, code)
+        return reward, code > 0, truncated & active, self.reasons[code]
 
     def observation(self) -> np.ndarray:
-        theta, theta_dot = self.plant.theta, self.plant.theta_dot
-        phi, phid = anatomical_angles(theta, theta_dot)
-        pos = self.plant.points()
-        cols = [theta[0], *phi, theta_dot[0], *phid, self.cfg.task_obj.phase(self.k_step * self.cfg.dt),
-                pos[0, 1], pos[1, 1]]
-        if self.cfg.observe == "full":
-            cols += [*self.plant.mu, *self.plant.mu_stance]
-        obs = np.stack(cols, axis=1)
-        return np.clip(np.nan_to_num(obs, nan=0.0), -OBS_BOUND, OBS_BOUND).astype(np.float32)
+        dt, step_time, _ = self.task_args
+        p = self.plant
+        self.observe(p.theta, p.theta_dot, self.k_step, dt, step_time, p._geometry, p.mu, p.mu_stance,
+                     self.cfg.observe == "full", OBS_BOUND, self._obs)
+        return self._obs.copy()
 
     def info(self) -> dict[str, np.ndarray]:
-        cfg = self.cfg
-        theta, theta_dot = self.plant.theta, self.plant.theta_dot
-        phi, phid = anatomical_angles(theta, theta_dot)
-        pos = self.plant.points()
-        sig = self.signals
-        phid_arr = np.stack(phid)
-        dev = cfg.device
-        motor_power = np.abs(sig["motor_torque"] * phid_arr) / dev.efficiency
-        I_t, I_s, R_s = self.plant.stimulation_calibration
-        ref = self.reference()
-        return {
-            "time": self.k * cfg.dt, "steps_completed": self.steps_done.copy(),
-            "swing_leg": (self.steps_done % 2).astype(np.int64), "joint_limit_steps": self.limit_hits.copy(),
-            "q": q_of_theta(theta.T), "q_dot": np.cumsum(theta_dot.T, axis=1),
-            "joint_angle": np.stack(phi, axis=1), "joint_velocity": phid_arr.T,
-            "reference": ref.T, "error": self.error(theta).T,
-            "terminal_residual": self.residual(theta).T,
-            "stimulation": self.u.T.copy(), "fatigue": self.plant.mu.T.copy(),
-            "fatigue_stance": self.plant.mu_stance.T.copy(),
-            "fes_torque": sig["fes_torque"].T.copy(), "motor_current": self.current.T.copy(),
-            "motor_torque": sig["motor_torque"].T.copy(), "passive_torque": sig["passive_torque"].T.copy(),
-            "walker_moment": self.tau_w.copy(), "motor_power_W": motor_power.T,
-            **{key: fes_power_W(self.u, I_t, I_s, R_s, dev.f_s, dev.w_p, conv).T
-               for key, conv in (("fes_power_W", "zero_at_rest"), ("fes_power_floor_W", "threshold_floor"))},
-            "fes_energy_J": sig["fes_energy_J"].T.copy(), "motor_energy_J": sig["motor_energy_J"].T.copy(),
-            "ground_force": sig["ground_force"].T.copy(), "heel_xz": pos[0].T.copy(), "toe_xz": pos[1].T.copy(),
-            "subject": self.ids.copy(),
-        }
+        p, dev = self.plant, self.cfg.device
+        dt, step_time, peak = self.task_args
+        buffer = np.empty((self.n, INFO_WIDTH))
+        self.write_info(p.theta, p.theta_dot, self.thetaf, self.alpha, self.k, self.k_step, self.u, p.mu,
+                        p.mu_stance, self.signals, self.current, self.tau_w, p.stimulation_calibration, p._geometry,
+                        dt, step_time, peak, dev.efficiency, dev.f_s, dev.w_p, buffer)
+        return {"steps_completed": self.steps_done.copy(), "swing_leg": (self.steps_done % 2).astype(np.int64),
+                "joint_limit_steps": self.limit_hits.copy(), **info_views(buffer), "subject": self.ids.copy()}
 
 
 class GaitEnv(PlantEnv):

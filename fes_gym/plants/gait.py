@@ -27,8 +27,8 @@ import numpy as np
 
 from ..physiology import steady_fatigue
 from ..subjects import Subject
-from .gait_actuators import FES_POWER_CONVENTIONS, GaitDevice, fes_power_W
 from ..validation import check_choice
+from .gait_actuators import FES_POWER_CONVENTIONS, GaitDevice, fes_power_W
 from .gait_kernels import GEOMETRY, SIGNALS, foot_points, gait_force_kernel, gait_step_kernel
 from .gait_muscles import GaitMuscles
 from .gait_subject import GROUPS
