@@ -25,7 +25,7 @@ from ..tasks.gait import GaitTask, make_gait_task
 from ..validation import check_bool, check_choice, check_number
 from ._checks import check_interval, check_timing_and_reward, resolve_subject
 from .actuators import Actuator, EnvDescription
-from .base import PlantEnv, PlantVectorEnv
+from .base import PlantEnv, PlantVectorEnv, check_action_array
 from .gait_kernels import INFO_WIDTH, SIGNAL_ROWS, TERMINATION_CODES, gait_env_kernels, info_views
 
 DEFAULT_SUBJECT = "kirsch2016/gait"
@@ -150,17 +150,18 @@ class GaitCore(HoldsKernels):
     def __init__(self, cfg: GaitConfig, n: int, backend: str) -> None:
         self.cfg, self.n = cfg, n
         self.plant = GaitPlantBatch(n, cfg.device, cfg.dt, cfg.substeps, cfg.fatigue, backend, cfg.physics)
-        self.after_step, self.terminate, self.observe, self.write_info = gait_env_kernels(backend)
+        self.before_step, self.after_step, self.terminate, self.observe, self.write_info = gait_env_kernels(backend)
         acts = cfg.actuators()
-        self.low = np.array([a.low for a in acts])[:, None]
-        self.span = np.array([a.high - a.low for a in acts])[:, None]
-        self.motor_rows = [i for i, a in enumerate(acts) if a.kind == "motor"]
-        self.stim_rows = [i for i, a in enumerate(acts) if a.kind == "stimulation"]
+        self.low = np.array([a.low for a in acts])
+        self.span = np.array([a.high - a.low for a in acts])
+        self.motor_rows = np.array([i for i, a in enumerate(acts) if a.kind == "motor"], dtype=np.int64)
+        self.stim_rows = np.array([i for i, a in enumerate(acts) if a.kind == "stimulation"], dtype=np.int64)
         self.tau_d = cfg.disturbance_grid()
         task = cfg.task_obj
         self.weights = np.array([cfg.weights[key] for key in REWARD_TERMS])
         self.limits = np.array(cfg.joint_limits, dtype=float)
         self.task_args = (cfg.dt, task.step_time_s, task.knee_flexion_peak_rad)
+        self.n_steps, self.steps_per_gait_step = cfg.n_steps, cfg.steps_per_gait_step
         self.k = np.zeros(n, dtype=np.int64)       # control steps since reset
         self.k_step = np.zeros(n, dtype=np.int64)  # control steps since the current gait step began
         self.steps_done = np.zeros(n, dtype=np.int64)
@@ -195,37 +196,28 @@ class GaitCore(HoldsKernels):
 
     def step(self, A: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         cfg, n = self.cfg, self.n
-        phys = self.low + (A.T + 1.0) * (0.5 * self.span)
-        tau_w = phys[0]
-        current = phys[self.motor_rows] if self.motor_rows else np.zeros((3, n))
-        u = phys[self.stim_rows] if self.stim_rows else np.zeros((N_GROUPS, n))
-        self.tau_w = np.where(active, tau_w, self.tau_w)
-        self.current = np.where(active, current, self.current)
-        self.u = np.where(active, u, self.u)
+        tau_w, current, u = np.empty(n), np.empty((3, n)), np.empty((N_GROUPS, n))
+        self.before_step(np.ascontiguousarray(A, dtype=float), active, self.low, self.span, self.motor_rows,
+                         self.stim_rows, tau_w, current, u, self.tau_w, self.current, self.u)
         s = self.plant.step(active, tau_w, current, u, self.tau_d[self.k])
-        new = np.concatenate([s.fes_torque, s.motor_torque, s.passive_torque, s.ground_force, s.fes_energy_J,
-                              s.motor_energy_J])
-        self.signals = np.where(active, new, self.signals)
-        self.k += active
-        self.k_step += active
-
-        reward, at_end, reached = np.empty(n), np.empty(n, dtype=bool), np.empty(n, dtype=bool)
+        reward, truncated = np.empty(n), np.empty(n, dtype=bool)
+        missed, swap = np.empty(n, dtype=bool), np.empty(n, dtype=bool)
         dt, step_time, peak = self.task_args
-        self.after_step(self.plant.theta, self.thetaf, self.alpha, self.k_step, active, u, tau_w, s.motor_energy_J,
-                        self.plant.mu, dt, step_time, peak, cfg.task_obj.terminal_tolerance_rad,
-                        cfg.steps_per_gait_step, self.weights, cfg.device.walker_max, reward, at_end, reached)
-        truncated = self.k >= cfg.n_steps
-        self.steps_done += at_end & reached
-        missed = at_end & ~reached & ~truncated
-        for j in np.flatnonzero(at_end & reached & ~truncated).tolist():  # the next step, legs swapped
-            self.plant.swap_legs(j)
-            self.plant.set_state(j, self.theta0[:, j], np.zeros(4))
-            self.k_step[j] = 0
+        self.after_step(self.plant.theta, self.thetaf, self.alpha, self.k, self.k_step, self.steps_done, active, u,
+                        tau_w, s.fes_torque, s.motor_torque, s.passive_torque, s.ground_force, s.fes_energy_J,
+                        s.motor_energy_J, self.signals, self.plant.mu, dt, step_time, peak,
+                        cfg.task_obj.terminal_tolerance_rad, self.steps_per_gait_step, self.n_steps, self.weights,
+                        cfg.device.walker_max, reward, truncated, missed, swap)
+        if swap.any():
+            for j in np.flatnonzero(swap).tolist():  # the next step, legs swapped
+                self.plant.swap_legs(j)
+                self.plant.set_state(j, self.theta0[:, j], np.zeros(4))
+                self.k_step[j] = 0
         code = np.empty(n, dtype=np.int64)
         lo, hi = cfg.safe_stance_angle
         self.terminate(self.plant.theta, self.plant.theta_dot, s.max_penetration_m, s.unstable, missed, active, lo, hi,
                        cfg.max_penetration, self.limits, self.limit_hits, code)
-        return reward, code > 0, truncated & active, self.reasons[code]
+        return reward, code > 0, truncated, self.reasons[code]
 
     def observation(self) -> np.ndarray:
         dt, step_time, _ = self.task_args
@@ -234,15 +226,24 @@ class GaitCore(HoldsKernels):
                      self.cfg.observe == "full", OBS_BOUND, self._obs)
         return self._obs.copy()
 
-    def info(self) -> dict[str, np.ndarray]:
+    def info(self, row: int | None = None) -> dict[str, Any]:
+        """Every column's info entries (arrays with a leading column axis), or column ``row``'s."""
         p, dev = self.plant, self.cfg.device
         dt, step_time, peak = self.task_args
         buffer = np.empty((self.n, INFO_WIDTH))
         self.write_info(p.theta, p.theta_dot, self.thetaf, self.alpha, self.k, self.k_step, self.u, p.mu,
                         p.mu_stance, self.signals, self.current, self.tau_w, p.stimulation_calibration, p._geometry,
                         dt, step_time, peak, dev.efficiency, dev.f_s, dev.w_p, buffer)
-        return {"steps_completed": self.steps_done.copy(), "swing_leg": (self.steps_done % 2).astype(np.int64),
-                "joint_limit_steps": self.limit_hits.copy(), **info_views(buffer), "subject": self.ids.copy()}
+        floats = info_views(buffer, row)
+        if row is None:
+            counts = {"steps_completed": self.steps_done.copy(), "swing_leg": (self.steps_done % 2).astype(np.int64),
+                      "joint_limit_steps": self.limit_hits.copy()}
+            subject = self.ids.copy()
+        else:
+            done = int(self.steps_done[row])
+            counts = {"steps_completed": done, "swing_leg": done % 2, "joint_limit_steps": int(self.limit_hits[row])}
+            subject = self.ids[row]
+        return {"time": floats.pop("time"), **counts, **floats, "subject": subject}
 
 
 class GaitEnv(PlantEnv):
@@ -304,6 +305,7 @@ class GaitEnv(PlantEnv):
         high = np.full(len(self.observation_names), OBS_BOUND, dtype=np.float32)
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)
         self._core = GaitCore(cfg, 1, self.backend)
+        self._active = np.ones(1, dtype=bool)
         self._renderer: TreeRenderer | None = None
         self._render_sim: MujocoTree | None = None
         self._render_plant: GaitSubjectPlant | None = None
@@ -340,8 +342,11 @@ class GaitEnv(PlantEnv):
     def _start(self, x0: np.ndarray) -> None:
         self._core.load(0, self._plant, x0[:8], x0[8:8 + N_GROUPS], x0[8 + N_GROUPS:])
 
-    def _step(self, action: list[float]) -> tuple:
-        reward, terminated, truncated, reason = self._core.step(np.array([action]), np.ones(1, dtype=bool))
+    def _check_action(self, action: Any) -> np.ndarray:
+        return check_action_array(action, self.n_act)
+
+    def _step(self, action: np.ndarray) -> tuple:
+        reward, terminated, truncated, reason = self._core.step(action[None, :], self._active)
         info = self._info()
         if terminated[0]:
             info["termination_reason"] = reason[0]
@@ -351,8 +356,7 @@ class GaitEnv(PlantEnv):
         return self._core.observation()[0]
 
     def _info(self) -> dict[str, Any]:
-        return {key: value[0].item() if isinstance(value[0], np.generic) else value[0]
-                for key, value in self._core.info().items()}
+        return self._core.info(0)
 
     def render(self) -> np.ndarray | None:
         if not self._check_render():

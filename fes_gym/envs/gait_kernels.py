@@ -73,12 +73,45 @@ def make_env_kernels(compile: Callable, power: Callable[..., float]) -> tuple[Ca
         """``[q1, phi_h, phi_k, phi_a]``."""
         out[0], out[1], out[2], out[3] = theta[0, j], theta[0, j] + theta[1, j], -theta[2, j], theta[3, j]
 
-    def after_step(theta, thetaf, alpha, k_step, active, u, tau_w, motor_e, mu, dt, step_time, peak, tol,
-                   steps_per_gait_step, w, walker_max, reward, at_end, reached):
-        """Reward, whether a gait step ended (``at_end``) and within ``tol`` of ``qf`` (``reached``)."""
+    def before_step(A, active, low, span, motor_rows, stim_rows, tau_w, current, u, held_tau_w, held_current,
+                    held_u):
+        """The physical inputs of normalized actions ``A (N, n_act)`` (``low + (a + 1) span / 2``;
+        no motor or no FES rows: zero), and the held ones of the ``active`` columns."""
+        n = A.shape[0]
+        for j in range(n):
+            tau_w[j] = low[0] + (A[j, 0] + 1.0) * (0.5 * span[0])
+            for i in range(current.shape[0]):
+                r = motor_rows[i] if motor_rows.shape[0] else -1
+                current[i, j] = low[r] + (A[j, r] + 1.0) * (0.5 * span[r]) if r >= 0 else 0.0
+            for g in range(u.shape[0]):
+                r = stim_rows[g] if stim_rows.shape[0] else -1
+                u[g, j] = low[r] + (A[j, r] + 1.0) * (0.5 * span[r]) if r >= 0 else 0.0
+            if active[j]:
+                held_tau_w[j] = tau_w[j]
+                for i in range(current.shape[0]):
+                    held_current[i, j] = current[i, j]
+                for g in range(u.shape[0]):
+                    held_u[g, j] = u[g, j]
+
+    def after_step(theta, thetaf, alpha, k, k_step, steps_done, active, u, tau_w, fes_torque, motor_torque,
+                   passive_torque, ground_force, fes_e, motor_e, signals, mu, dt, step_time, peak, tol,
+                   steps_per_gait_step, n_steps, w, walker_max, reward, truncated, missed, swap):
+        """After the plant's step: the held signals and step counts of the active columns, the
+        reward, and whether the episode is truncated, a gait step ended short of ``qf`` within
+        ``tol`` (``missed``) or reached it with steps to go (``swap``: the legs trade places)."""
         n, n_g = theta.shape[1], u.shape[0]
         ref, ang, res = np.empty(4), np.empty(4), np.empty(4)
         for j in range(n):
+            if active[j]:
+                for i in range(3):
+                    signals[i, j], signals[3 + i, j], signals[6 + i, j] = (fes_torque[i, j], motor_torque[i, j],
+                                                                           passive_torque[i, j])
+                    signals[15 + i, j] = motor_e[i, j]
+                for i in range(4):
+                    signals[9 + i, j] = ground_force[i, j]
+                signals[13, j], signals[14, j] = fes_e[0, j], fes_e[1, j]
+                k[j] += 1
+                k_step[j] += 1
             reference(phase(k_step[j], dt, step_time), alpha[j], peak, ref)
             angles(theta, j, ang)
             residual(theta, thetaf, j, res)
@@ -96,7 +129,11 @@ def make_env_kernels(compile: Callable, power: Callable[..., float]) -> tuple[Ca
             r = -(w[0] * track + w[1] * stim / n_g + w[2] * power_W + w[3] * (tau_w[j] / max(walker_max, 1.0)) ** 2
                   + w[4] * fat / n_g + (w[5] * term if end else 0.0))
             reward[j] = r if math.isfinite(r) else -1e6
-            at_end[j], reached[j] = end, ok
+            done = k[j] >= n_steps
+            truncated[j] = done and active[j]
+            steps_done[j] += 1 if end and ok else 0
+            missed[j] = end and not ok and not done
+            swap[j] = end and ok and not done
 
     def terminate(theta, thetad, pen_max, unstable, missed, active, lo, hi, max_pen, limits, limit_hits, code):
         """Termination code per column (:data:`TERMINATION_CODES`) and the joint-limit count."""
@@ -189,23 +226,25 @@ def make_env_kernels(compile: Callable, power: Callable[..., float]) -> tuple[Ca
             for i in range(5):
                 o[FE + i] = sig[13 + i, j]  # fes_energy_J, then motor_energy_J
 
-    return tuple(compile(f) for f in (after_step, terminate, observe, info))
+    return tuple(compile(f) for f in (before_step, after_step, terminate, observe, info))
 
 
 @kernel_factory
 def gait_env_kernels(backend: str = "numba") -> tuple[Callable[..., None], ...]:
-    """``(after_step, terminate, observe, info)``: numba-compiled or plain Python (``"numpy"``)."""
+    """``(before_step, after_step, terminate, observe, info)``: numba-compiled or plain Python (``"numpy"``)."""
     if backend == "numba":
         from ..plants._jit import njit
         return make_env_kernels(njit, njit(pulse_power_W))
     return make_env_kernels(_identity, pulse_power_W)
 
 
-def info_views(buffer: np.ndarray) -> dict[str, Any]:
-    """The :data:`INFO_FLOATS` entries as views of the rows of ``buffer`` (width-one entries 1-D)."""
-    out, c = {}, 0
-    for name, width in INFO_FLOATS:
-        out[name] = buffer[:, c] if width == 1 else buffer[:, c:c + width]
-        c += width
-    return out
+def info_views(buffer: np.ndarray, row: int | None = None) -> dict[str, Any]:
+    """The :data:`INFO_FLOATS` entries as views of ``buffer``'s rows (width-one entries 1-D), or of
+    its row ``row`` (width-one entries as floats)."""
+    if row is None:
+        return {name: buffer[:, c] if width == 1 else buffer[:, c:c + width] for name, c, width in _SLICES}
+    r = buffer[row]
+    return {name: float(r[c]) if width == 1 else r[c:c + width] for name, c, width in _SLICES}
 
+
+_SLICES = tuple((name, INFO_OFFSET[name], width) for name, width in INFO_FLOATS)
