@@ -46,27 +46,24 @@ def _numpy_solve(a: np.ndarray, rhs: np.ndarray, low: np.ndarray, x: np.ndarray)
     x[:] = np.linalg.solve(a, rhs)
 
 
-def make_force_kernel(ops: Any, compile: Callable, solve: Callable[..., None] = _numpy_solve) -> Callable[..., None]:
-    """The force kernel on backend ``ops``; ``solve(a, rhs, scratch, x)`` writes ``a^-1 rhs`` into ``x``."""
+def make_force_kernel(ops: Any, compile: Callable, solve: Callable[..., None] = _numpy_solve
+                      ) -> tuple[Callable[..., None], Callable[..., None]]:
+    """``(forces, forces_into)`` on backend ``ops``: ``forces_into`` takes its scratch from the
+    caller (a compiled loop), ``forces`` allocates it; ``solve(a, rhs, scratch, x)`` writes
+    ``a^-1 rhs`` into ``x``."""
     gain = make_torque_functions(MUSCLE_FORM, ops, compile).gain
     passive = make_passive_moment(ops, compile)
     joint_of = np.array(GROUP_JOINT, dtype=np.int64)
     sign_of = np.array(GROUP_SIGN)
     half_pi = 0.5 * math.pi
 
-    def forces(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h,
-               mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e):
+    def forces_into(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h,
+                    mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e, work, mat):
+        """:func:`forces` on scratch the caller holds (``work`` :data:`FORCE_WORK` numbers, ``mat`` ``(4, 4, 4)``)."""
         n = theta.shape[1]
-        phi = np.empty(3)
-        phid = np.empty(3)
-        T = np.empty(3)
-        Jy = np.empty((2, 4))
-        Jx = np.empty((2, 4))
-        pz = np.empty(2)
-        vx = np.empty(2)
-        vz = np.empty(2)
-        Mj, low = np.empty((4, 4)), np.empty((4, 4))
-        g0, g1, r, x0, x1, y = np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4)
+        phi, phid, T, pz, vx, vz = work[0:3], work[3:6], work[6:9], work[9:11], work[11:13], work[13:15]
+        g0, g1, r, x0, x1, y = work[15:19], work[19:23], work[23:27], work[27:31], work[31:35], work[35:39]
+        Jy, Jx, Mj, low = mat[0, 0:2], mat[1, 0:2], mat[2], mat[3]
         for j in range(n):
             q1 = theta[0, j]
             q2 = q1 + theta[1, j]
@@ -163,7 +160,19 @@ def make_force_kernel(ops: Any, compile: Callable, solve: Callable[..., None] = 
                     mu[g, j] = mu_inf[g, j] + (mu[g, j] - mu_inf[g, j]) * decay[g, j]
                     mu_stance[g, j] = 1.0 + (mu_stance[g, j] - 1.0) * decay_stance[g, j]
 
-    return compile(forces)
+    forces_into = compile(forces_into)
+
+    def forces(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h,
+               mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e):
+        forces_into(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h, mu_inf,
+                    decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e, np.empty(FORCE_WORK),
+                    np.empty((4, 4, 4)))
+
+    return compile(forces), forces_into
+
+
+FORCE_WORK = 39
+"""Scratch numbers :func:`make_force_kernel`'s ``forces_into`` uses."""
 
 
 def foot_points(theta: np.ndarray, geo: np.ndarray) -> np.ndarray:
@@ -196,6 +205,7 @@ def make_step_kernel(forces: Callable[..., None], mass_and_bias: Callable[..., N
         ws = (np.zeros((6, n_seg)), np.zeros((2, nq)), np.zeros((nq, nq)), np.zeros(nq), np.zeros((nq, nq)),
               np.zeros(nq))
         q, qd, qdd = np.empty(nq), np.empty(nq), np.empty(nq)
+        work, mat = np.empty(FORCE_WORK), np.empty((4, 4, 4))
         n_g = u.shape[0]
         mu_inf, decay, decay_stance = np.ones((n_g, n)), np.ones((n_g, n)), np.ones((n_g, n))
         for j in range(n):
@@ -220,7 +230,7 @@ def make_step_kernel(forces: Callable[..., None], mass_and_bias: Callable[..., N
                     for b in range(nq):
                         M[a, b, j] = ws[2][a, b]
             forces(theta, thetad, M, bias, run, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h, mu_inf,
-                   decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e)
+                   decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e, work, mat)
             for j in range(n):
                 if not run[j]:
                     continue
@@ -248,15 +258,21 @@ def gait_step_kernel() -> Callable[..., None]:
     """The compiled control step (numba only: without it MuJoCo steps the plant)."""
     from ._jit import njit
     from .planar.kernels import mass_and_bias, solve_spd
-    return make_step_kernel(gait_force_kernel("numba"), mass_and_bias, solve_spd, njit(steady_fatigue),
+    return make_step_kernel(make_kernels("numba")[1], mass_and_bias, solve_spd, njit(steady_fatigue),
                             njit(pulse_power_W), njit)
 
 
 @kernel_factory
-def gait_force_kernel(backend: str = "numba") -> Callable[..., None]:
-    """The force kernel: numba-compiled (``"numba"``) or plain Python on ``math`` (``"numpy"``)."""
+def make_kernels(backend: str = "numba") -> tuple[Callable[..., None], Callable[..., None]]:
+    """``(forces, forces_into)`` of :func:`make_force_kernel`: numba-compiled (``"numba"``) or plain
+    Python on ``math`` (``"numpy"``)."""
     if backend == "numba":
         from ._jit import NUMBA_OPS, njit
         from .planar.kernels import solve_spd
         return make_force_kernel(NUMBA_OPS, njit, solve_spd)
     return make_force_kernel(MATH, _identity)
+
+
+def gait_force_kernel(backend: str = "numba") -> Callable[..., None]:
+    """The force kernel (one MuJoCo step's generalized force of every column)."""
+    return make_kernels(backend)[0]
