@@ -1,5 +1,6 @@
-"""fes_gym/Gait-v0 beyond the generic suites: a real MuJoCo frame where the state says, the info
-signals and their units, the energy conventions through the metrics, the walk's bookkeeping."""
+"""fes_gym/Gait-v0 beyond the generic suites: a real MuJoCo frame where the state says, the compiled
+physics against MuJoCo's, the info signals and their units, the energy conventions through the
+metrics, the walk's bookkeeping."""
 
 from __future__ import annotations
 
@@ -7,8 +8,69 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
+from fes_gym.errors import ConfigError
 from fes_gym.evaluation.gait_metrics import GAIT_METRICS
 from fes_gym.evaluation.metric_common import MetricParams
+from fes_gym.plants.gait_actuators import fes_power_W, motor_power_W
+from fes_gym.plants.gait_tree import q_of_theta
+
+
+def _gait_step_episode(physics: str, subject: str) -> list[tuple]:
+    env = gym.make("fes_gym/Gait-v0", physics=physics, subject=subject)
+    env.reset(seed=0)
+    rng = np.random.default_rng(5)
+    out = []
+    while True:
+        obs, reward, terminated, truncated, info = env.step(rng.uniform(-0.3, 0.3, 10))
+        out.append((obs, reward, info))
+        if terminated or truncated:
+            return out
+
+
+@pytest.mark.parametrize("subject", ["kirsch2016/gait", "kirsch2016/gait-APknee"])
+def test_compiled_physics_agrees_with_mujoco_over_a_gait_step(subject):
+    """The same semi-implicit Euler steps with M and C qd + G of the same segment table (the compiled
+    kernels equal MuJoCo's to about 1e-10): a whole gait_step episode, feet on the ground at first,
+    agrees to 1e-9 rad (measured about 1e-13)."""
+    compiled, mujoco = _gait_step_episode("compiled", subject), _gait_step_episode("mujoco", subject)
+    assert len(compiled) == len(mujoco) == 75
+    assert max(info["ground_force"][[1, 3]].max() for _, _, info in compiled[:5]) > 10.0  # contact, N
+    for (obs_c, r_c, info_c), (obs_m, r_m, info_m) in zip(compiled, mujoco):
+        np.testing.assert_allclose(info_c["q"], info_m["q"], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(info_c["q_dot"], info_m["q_dot"], rtol=0, atol=1e-7)
+        np.testing.assert_allclose(info_c["ground_force"], info_m["ground_force"], rtol=1e-6, atol=1e-6)
+        np.testing.assert_allclose(info_c["fatigue"], info_m["fatigue"], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(info_c["fes_energy_J"], info_m["fes_energy_J"], rtol=1e-12)
+        np.testing.assert_allclose(obs_c, obs_m, rtol=0, atol=1e-6)  # float32
+        assert r_c == pytest.approx(r_m, rel=1e-9)
+    with pytest.raises(ConfigError, match="physics must be one of"):
+        gym.make("fes_gym/Gait-v0", physics="bullet")
+
+
+def test_compiled_info_and_observation_follow_the_state_and_the_task():
+    env = gym.make("fes_gym/Gait-v0")
+    env.reset(seed=0)
+    rng = np.random.default_rng(2)
+    for _ in range(20):
+        obs, _, _, _, info = env.step(rng.uniform(-0.5, 0.5, 10))
+    core = env.unwrapped._core
+    plant, task, dev = core.plant, core.cfg.task_obj, core.cfg.device
+    theta, theta_dot = plant.theta[:, 0], plant.theta_dot[:, 0]
+    np.testing.assert_allclose(info["q"], q_of_theta(theta), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(info["joint_angle"], [theta[0] + theta[1], -theta[2], theta[3]], atol=1e-15)
+    ref = task.reference(task.phase(20 * 0.01), core.alpha[0])
+    np.testing.assert_allclose(info["reference"], ref, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(info["error"], ref - np.r_[theta[0], info["joint_angle"]], atol=1e-14)
+    points = plant.points()[:, :, 0]
+    np.testing.assert_allclose(info["heel_xz"], points[0], atol=1e-15)
+    np.testing.assert_allclose(info["toe_xz"], points[1], atol=1e-15)
+    np.testing.assert_allclose(obs[[9, 10]], points[:, 1], atol=1e-7)
+    np.testing.assert_allclose(info["motor_power_W"], motor_power_W(dev.K_m, dev.efficiency, info["motor_current"],
+                                                                     info["joint_velocity"]), rtol=1e-12)
+    I_t, I_s, R_s = plant.stimulation_calibration[:, 0]
+    np.testing.assert_allclose(info["fes_power_W"], fes_power_W(info["stimulation"], I_t, I_s, R_s, dev.f_s, dev.w_p,
+                                                                 "zero_at_rest"), rtol=1e-12)
+    assert info["time"] == pytest.approx(0.2) and isinstance(info["steps_completed"], int)
 
 
 def test_render_draws_a_mujoco_frame_with_the_legs_where_the_state_says():
