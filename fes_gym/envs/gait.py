@@ -250,11 +250,17 @@ class GaitEnv(PlantEnv):
     """Hybrid FES + motor gait: one step of a four-link swing leg with a walker (seed 000 ch. 7).
 
     The stance ankle is pinned and the stance knee locked; the HAT is a point mass at the hip; the
-    swing thigh, shank and foot move in MuJoCo under the walker moment, hip/knee/ankle motors
+    swing thigh, shank and foot move under the walker moment, hip/knee/ankle motors
     (``K_m = 6`` N m/A, ``|i| <= 9`` A) and six stimulated muscle groups with their own fatigue,
     passive joint moments and a spring-damper-friction ground at the heel and toe
     (``shared/spec/gait.md``). ``actuation``: ``"hybrid"`` (all), ``"fes"`` (walker + FES) or
     ``"motor"`` (walker + motors).
+
+    ``physics``: ``"compiled"`` (default: fast) runs each control step (forces, ``substeps``
+    semi-implicit Euler steps, fatigue) in one numba kernel on the planar core's compiled rigid-body
+    dynamics; ``"mujoco"`` steps MuJoCo (the tested reference: both agree to rounding). On the
+    ``numpy`` backend (numba missing) MuJoCo steps the plant whatever ``physics`` says. Frames are
+    MuJoCo's either way.
 
     ## Action Space
     ``Box(-1, 1, (n,))``: the walker moment (``a walker_max`` N m), then with motors the hip, knee
@@ -282,13 +288,16 @@ class GaitEnv(PlantEnv):
     ``heel_xz``/``toe_xz``, ``steps_completed``, ``swing_leg``, ``joint_limit_steps``.
 
     ## Episode End
-    Terminated when the state is not finite (or MuJoCo finds it unstable), a foot sinks more than
-    ``max_penetration`` into the ground, the stance leg leaves ``safe_stance_angle``, or (walking) a
+    Terminated when the state is not finite (or its accelerations are, or exceed 1e10: MuJoCo's
+    instability test, in both physics), a foot sinks more than ``max_penetration`` into the ground, the stance leg leaves ``safe_stance_angle``, or (walking) a
     step ends farther than the task's tolerance from ``qf``; truncated when the task's duration
     elapses. Leaving ``joint_limits`` ends nothing: ``info["joint_limit_steps"]`` counts it.
 
     ## Version History
     * v0: initial release.
+    * v0, ``physics`` option: the compiled control step (default) beside MuJoCo; both now evaluate
+      the ground law's implicit damping with ``M`` and ``C qd + G`` at each MuJoCo step's start
+      (trajectories differ from the first release's after the first contact step).
     """
 
     plant_name = "gait"
