@@ -55,7 +55,7 @@ def test_compiled_info_and_observation_follow_the_state_and_the_task():
         obs, _, _, _, info = env.step(rng.uniform(-0.5, 0.5, 10))
     core = env.unwrapped._core
     plant, task, dev = core.plant, core.cfg.task_obj, core.cfg.device
-    theta, theta_dot = plant.theta[:, 0], plant.theta_dot[:, 0]
+    theta = plant.theta[:, 0]
     np.testing.assert_allclose(info["q"], q_of_theta(theta), rtol=0, atol=1e-15)
     np.testing.assert_allclose(info["joint_angle"], [theta[0] + theta[1], -theta[2], theta[3]], atol=1e-15)
     ref = task.reference(task.phase(20 * 0.01), core.alpha[0])

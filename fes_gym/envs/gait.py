@@ -235,6 +235,7 @@ class GaitCore(HoldsKernels):
                         p.mu_stance, self.signals, self.current, self.tau_w, p.stimulation_calibration, p._geometry,
                         dt, step_time, peak, dev.efficiency, dev.f_s, dev.w_p, buffer)
         floats = info_views(buffer, row)
+        counts: dict[str, Any]
         if row is None:
             counts = {"steps_completed": self.steps_done.copy(), "swing_leg": (self.steps_done % 2).astype(np.int64),
                       "joint_limit_steps": self.limit_hits.copy()}
