@@ -45,6 +45,8 @@ def test_compiled_physics_agrees_with_mujoco_over_a_gait_step(subject):
         assert r_c == pytest.approx(r_m, rel=1e-9)
     with pytest.raises(ConfigError, match="physics must be one of"):
         gym.make("fes_gym/Gait-v0", physics="bullet")
+    assert gym.make("fes_gym/Gait-v0").unwrapped._core.plant.physics == "compiled"
+    assert gym.make("fes_gym/Gait-v0", backend="numpy").unwrapped._core.plant.physics == "mujoco"  # no numba
 
 
 def test_compiled_info_and_observation_follow_the_state_and_the_task():
