@@ -15,18 +15,18 @@ import numpy as np
 from gymnasium import spaces
 
 from ..errors import ConfigError
-from ..plants.gait import N_GROUPS, GaitPlantBatch, GaitSubjectPlant, initial_fatigue
-from ..plants.gait_actuators import GaitDevice, fes_power_W
-from ..plants.gait_muscles import anatomical_angles
+from ..plants.gait import N_GROUPS, PHYSICS, GaitPlantBatch, GaitSubjectPlant, initial_fatigue
+from ..plants.gait_actuators import GaitDevice
 from ..plants.gait_subject import GROUPS, step_angle
-from ..plants.gait_tree import q_of_theta
+from ..plants.kernel_cache import HoldsKernels
 from ..plants.planar import MujocoTree, TreeRenderer
 from ..subjects import Subject
 from ..tasks.gait import GaitTask, make_gait_task
 from ..validation import check_bool, check_choice, check_number
 from ._checks import check_interval, check_timing_and_reward, resolve_subject
 from .actuators import Actuator, EnvDescription
-from .base import PlantEnv, PlantVectorEnv
+from .base import PlantEnv, PlantVectorEnv, check_action_array
+from .gait_kernels import INFO_WIDTH, SIGNAL_ROWS, TERMINATION_CODES, gait_env_kernels, info_views
 
 DEFAULT_SUBJECT = "kirsch2016/gait"
 ACTUATIONS = ("hybrid", "fes", "motor")
@@ -37,9 +37,6 @@ DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.01, "motor_power": 0
 MEASURED = ("q1", "phi_h", "phi_k", "phi_a", "q1_dot", "phi_h_dot", "phi_k_dot", "phi_a_dot", "step_phase",
             "heel_z", "toe_z")
 FULL_EXTRA = tuple(f"fatigue_{g}" for g in GROUPS) + tuple(f"fatigue_stance_{g}" for g in GROUPS)
-SIGNAL_ROWS = {"fes_torque": 3, "motor_torque": 3, "passive_torque": 3, "ground_force": 4, "fes_energy_J": 2,
-               "motor_energy_J": 3}
-"""Per-step signals of :class:`~fes_gym.plants.gait.StepSignals` the info reports, and their rows."""
 OBS_BOUND = 50.0  # observation box; angular rates beyond it terminate
 # Anatomical ranges (rad) an orthosis keeps its joints in (info "joint_limit_steps" counts the steps
 # ending outside; the passive walls, not a stop, hold the joints): hip -35..100 deg, knee -10..140
@@ -72,6 +69,7 @@ class GaitConfig:
     safe_stance_angle: tuple[float, float] = (-1.2, 1.2)
     joint_limits: tuple[tuple[float, float], ...] = DEFAULT_JOINT_LIMITS
     max_penetration: float = 0.05
+    physics: str = "compiled"
 
     task_obj: GaitTask = field(init=False)
     weights: dict = field(init=False)
@@ -105,6 +103,7 @@ class GaitConfig:
         self.joint_limits = tuple(check_interval(lim, f"joint_limits[{name!r}]", "rad")
                                   for name, lim in zip(JOINT_NAMES, self.joint_limits))
         self.max_penetration = check_number(self.max_penetration, "max_penetration", 0.0, low_open=True, unit="m")
+        self.physics = check_choice(self.physics, "physics", PHYSICS)
 
     @classmethod
     def from_kwargs(cls, kwargs: Mapping[str, Any]) -> GaitConfig:
@@ -143,18 +142,26 @@ class GaitConfig:
         return tau
 
 
-class GaitCore:
-    """``N`` gait episodes as columns: the plant batch plus time, step count, inputs and signals."""
+class GaitCore(HoldsKernels):
+    """``N`` gait episodes as columns: the plant batch plus time, step count, inputs and signals;
+    reward, termination, observation and info come from the compiled kernels of
+    :mod:`.gait_kernels` (plain Python on the ``numpy`` backend)."""
 
     def __init__(self, cfg: GaitConfig, n: int, backend: str) -> None:
         self.cfg, self.n = cfg, n
-        self.plant = GaitPlantBatch(n, cfg.device, cfg.dt, cfg.substeps, cfg.fatigue, backend)
+        self.plant = GaitPlantBatch(n, cfg.device, cfg.dt, cfg.substeps, cfg.fatigue, backend, cfg.physics)
+        self.before_step, self.after_step, self.terminate, self.observe, self.write_info = gait_env_kernels(backend)
         acts = cfg.actuators()
-        self.low = np.array([a.low for a in acts])[:, None]
-        self.span = np.array([a.high - a.low for a in acts])[:, None]
-        self.motor_rows = [i for i, a in enumerate(acts) if a.kind == "motor"]
-        self.stim_rows = [i for i, a in enumerate(acts) if a.kind == "stimulation"]
+        self.low = np.array([a.low for a in acts])
+        self.span = np.array([a.high - a.low for a in acts])
+        self.motor_rows = np.array([i for i, a in enumerate(acts) if a.kind == "motor"], dtype=np.int64)
+        self.stim_rows = np.array([i for i, a in enumerate(acts) if a.kind == "stimulation"], dtype=np.int64)
         self.tau_d = cfg.disturbance_grid()
+        task = cfg.task_obj
+        self.weights = np.array([cfg.weights[key] for key in REWARD_TERMS])
+        self.limits = np.array(cfg.joint_limits, dtype=float)
+        self.task_args = (cfg.dt, task.step_time_s, task.knee_flexion_peak_rad)
+        self.n_steps, self.steps_per_gait_step = cfg.n_steps, cfg.steps_per_gait_step
         self.k = np.zeros(n, dtype=np.int64)       # control steps since reset
         self.k_step = np.zeros(n, dtype=np.int64)  # control steps since the current gait step began
         self.steps_done = np.zeros(n, dtype=np.int64)
@@ -162,8 +169,20 @@ class GaitCore:
         self.alpha = np.zeros(n)
         self.theta0, self.thetaf = np.zeros((4, n)), np.zeros((4, n))
         self.tau_w, self.current, self.u = np.zeros(n), np.zeros((3, n)), np.zeros((N_GROUPS, n))
-        self.signals = {key: np.zeros((rows, n)) for key, rows in SIGNAL_ROWS.items()}
+        self.signals = np.zeros((sum(rows for _, rows in SIGNAL_ROWS), n))
         self.ids = np.full(n, "", dtype=object)
+        self.reasons = np.array([""] + [self._reason_text(c) for c in TERMINATION_CODES[1:]], dtype=object)
+        n_obs = len(MEASURED) + (len(FULL_EXTRA) if cfg.observe == "full" else 0)
+        self._obs = np.zeros((n, n_obs), dtype=np.float32)
+
+    def _reason_text(self, code: str) -> str:
+        cfg = self.cfg
+        lo, hi = cfg.safe_stance_angle
+        return {"not finite": "state not finite (the simulation turned unstable)",
+                "sunk": f"foot more than {cfg.max_penetration:g} m into the ground",
+                "fell": f"fall: the stance leg left safe_stance_angle ({lo:g}, {hi:g}) rad",
+                "missed": f"step not completed: an angle ended more than "
+                          f"{cfg.task_obj.terminal_tolerance_rad:g} rad from qf"}[code]
 
     def load(self, j: int, plant: GaitSubjectPlant, x0: np.ndarray, mu: np.ndarray, mu_stance: np.ndarray) -> None:
         theta0, thetaf = plant.poses  # type: ignore[attr-defined]
@@ -173,132 +192,76 @@ class GaitCore:
         self.k[j] = self.k_step[j] = self.steps_done[j] = self.limit_hits[j] = 0
         self.tau_w[j], self.current[:, j], self.u[:, j] = 0.0, 0.0, 0.0
         self.ids[j] = plant.subject.id
-        for value in self.signals.values():
-            value[:, j] = 0.0
+        self.signals[:, j] = 0.0
 
     def step(self, A: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        cfg, w = self.cfg, self.cfg.weights
-        phys = self.low + (A.T + 1.0) * (0.5 * self.span)
-        tau_w = phys[0]
-        current = phys[self.motor_rows] if self.motor_rows else np.zeros((3, self.n))
-        u = phys[self.stim_rows] if self.stim_rows else np.zeros((N_GROUPS, self.n))
-        self.tau_w = np.where(active, tau_w, self.tau_w)
-        self.current = np.where(active, current, self.current)
-        self.u = np.where(active, u, self.u)
+        cfg, n = self.cfg, self.n
+        tau_w, current, u = np.empty(n), np.empty((3, n)), np.empty((N_GROUPS, n))
+        self.before_step(np.ascontiguousarray(A, dtype=float), active, self.low, self.span, self.motor_rows,
+                         self.stim_rows, tau_w, current, u, self.tau_w, self.current, self.u)
         s = self.plant.step(active, tau_w, current, u, self.tau_d[self.k])
-        sig = {"fes_torque": s.fes_torque, "motor_torque": s.motor_torque, "passive_torque": s.passive_torque,
-               "ground_force": s.ground_force, "fes_energy_J": s.fes_energy_J, "motor_energy_J": s.motor_energy_J}
-        self.signals = {key: np.where(active, value, self.signals[key]) for key, value in sig.items()}
-        self.k = np.where(active, self.k + 1, self.k)
-        self.k_step = np.where(active, self.k_step + 1, self.k_step)
-
-        theta = self.plant.theta
-        residual = self.residual(theta)
-        truncated = self.k >= cfg.n_steps
-        at_end = active & (self.k_step >= cfg.steps_per_gait_step)
-        reached = np.all(np.abs(residual) <= cfg.task_obj.terminal_tolerance_rad, axis=0)
-        self.steps_done = np.where(at_end & reached, self.steps_done + 1, self.steps_done)
-        missed = at_end & ~reached & ~truncated
-        reward = -(w["tracking"] * (self.error(theta) ** 2).sum(axis=0)
-                   + w["stimulation"] * (u ** 2).mean(axis=0)
-                   + w["motor_power"] * s.motor_energy_J.sum(axis=0) / cfg.dt
-                   + w["walker"] * (tau_w / max(cfg.device.walker_max, 1.0)) ** 2
-                   + w["fatigue"] * (1.0 - self.plant.mu).mean(axis=0)
-                   + np.where(at_end, w["terminal"] * (residual ** 2).sum(axis=0), 0.0))
-        for j in np.flatnonzero(at_end & reached & ~truncated).tolist():  # the next step, legs swapped
-            self.plant.swap_legs(j)
-            self.plant.set_state(j, self.theta0[:, j], np.zeros(4))
-            self.k_step[j] = 0
-        theta, theta_dot = self.plant.theta, self.plant.theta_dot
-        finite = np.all(np.isfinite(theta), axis=0) & np.all(np.isfinite(theta_dot), axis=0) & ~s.unstable
+        reward, truncated = np.empty(n), np.empty(n, dtype=bool)
+        missed, swap = np.empty(n, dtype=bool), np.empty(n, dtype=bool)
+        dt, step_time, peak = self.task_args
+        self.after_step(self.plant.theta, self.thetaf, self.alpha, self.k, self.k_step, self.steps_done, active, u,
+                        tau_w, s.fes_torque, s.motor_torque, s.passive_torque, s.ground_force, s.fes_energy_J,
+                        s.motor_energy_J, self.signals, self.plant.mu, dt, step_time, peak,
+                        cfg.task_obj.terminal_tolerance_rad, self.steps_per_gait_step, self.n_steps, self.weights,
+                        cfg.device.walker_max, reward, truncated, missed, swap)
+        if swap.any():
+            for j in np.flatnonzero(swap).tolist():  # the next step, legs swapped
+                self.plant.swap_legs(j)
+                self.plant.set_state(j, self.theta0[:, j], np.zeros(4))
+                self.k_step[j] = 0
+        code = np.empty(n, dtype=np.int64)
         lo, hi = cfg.safe_stance_angle
-        fell = ~((theta[0] >= lo) & (theta[0] <= hi))
-        sunk = ~(s.max_penetration_m <= cfg.max_penetration)
-        self.limit_hits = np.where(active, self.limit_hits + self.outside_limits(theta), self.limit_hits)
-        reasons = [(~finite, "state not finite (MuJoCo found the simulation unstable)"),
-                   (sunk, f"foot more than {cfg.max_penetration:g} m into the ground"),
-                   (fell, f"fall: the stance leg left safe_stance_angle ({lo:g}, {hi:g}) rad"),
-                   (missed, f"step not completed: an angle ended more than "
-                            f"{cfg.task_obj.terminal_tolerance_rad:g} rad from qf")]
-        terminated = np.zeros(self.n, dtype=bool)
-        reason = np.full(self.n, "", dtype=object)
-        for mask, text in reasons:
-            new = active & mask & ~terminated
-            reason[new] = text
-            terminated |= new
-        reward = np.where(np.isfinite(reward), reward, -1e6)
-        return reward, terminated, truncated & active, reason
-
-    # --- signals ---------------------------------------------------------------------------------
-    def outside_limits(self, theta: np.ndarray) -> np.ndarray:
-        """Whether an anatomical angle lies outside ``joint_limits`` (N,)."""
-        phi = np.stack([theta[0] + theta[1], -theta[2], theta[3]])
-        lows, highs = np.array(self.cfg.joint_limits).T
-        return ~np.all((phi >= lows[:, None]) & (phi <= highs[:, None]), axis=0)
-
-    def residual(self, theta: np.ndarray) -> np.ndarray:
-        """``q - qf`` (4, N), absolute angles (rad)."""
-        return q_of_theta(theta.T).T - q_of_theta(self.thetaf.T).T
-
-    def reference(self) -> np.ndarray:
-        return self.cfg.task_obj.reference(self.cfg.task_obj.phase(self.k_step * self.cfg.dt), self.alpha)
-
-    def error(self, theta: np.ndarray) -> np.ndarray:
-        """Reference minus ``[q1, phi_h, phi_k, phi_a]`` (4, N), rad."""
-        phi = [theta[0] + theta[1], -theta[2], theta[3]]  # anatomical angles (gait_muscles)
-        return self.reference() - np.stack([theta[0], *phi])
+        self.terminate(self.plant.theta, self.plant.theta_dot, s.max_penetration_m, s.unstable, missed, active, lo, hi,
+                       cfg.max_penetration, self.limits, self.limit_hits, code)
+        return reward, code > 0, truncated, self.reasons[code]
 
     def observation(self) -> np.ndarray:
-        theta, theta_dot = self.plant.theta, self.plant.theta_dot
-        phi, phid = anatomical_angles(theta, theta_dot)
-        pos = self.plant.points()
-        cols = [theta[0], *phi, theta_dot[0], *phid, self.cfg.task_obj.phase(self.k_step * self.cfg.dt),
-                pos[0, 1], pos[1, 1]]
-        if self.cfg.observe == "full":
-            cols += [*self.plant.mu, *self.plant.mu_stance]
-        obs = np.stack(cols, axis=1)
-        return np.clip(np.nan_to_num(obs, nan=0.0), -OBS_BOUND, OBS_BOUND).astype(np.float32)
+        dt, step_time, _ = self.task_args
+        p = self.plant
+        self.observe(p.theta, p.theta_dot, self.k_step, dt, step_time, p._geometry, p.mu, p.mu_stance,
+                     self.cfg.observe == "full", OBS_BOUND, self._obs)
+        return self._obs.copy()
 
-    def info(self) -> dict[str, np.ndarray]:
-        cfg = self.cfg
-        theta, theta_dot = self.plant.theta, self.plant.theta_dot
-        phi, phid = anatomical_angles(theta, theta_dot)
-        pos = self.plant.points()
-        sig = self.signals
-        phid_arr = np.stack(phid)
-        dev = cfg.device
-        motor_power = np.abs(sig["motor_torque"] * phid_arr) / dev.efficiency
-        I_t, I_s, R_s = self.plant.stimulation_calibration
-        ref = self.reference()
-        return {
-            "time": self.k * cfg.dt, "steps_completed": self.steps_done.copy(),
-            "swing_leg": (self.steps_done % 2).astype(np.int64), "joint_limit_steps": self.limit_hits.copy(),
-            "q": q_of_theta(theta.T), "q_dot": np.cumsum(theta_dot.T, axis=1),
-            "joint_angle": np.stack(phi, axis=1), "joint_velocity": phid_arr.T,
-            "reference": ref.T, "error": self.error(theta).T,
-            "terminal_residual": self.residual(theta).T,
-            "stimulation": self.u.T.copy(), "fatigue": self.plant.mu.T.copy(),
-            "fatigue_stance": self.plant.mu_stance.T.copy(),
-            "fes_torque": sig["fes_torque"].T.copy(), "motor_current": self.current.T.copy(),
-            "motor_torque": sig["motor_torque"].T.copy(), "passive_torque": sig["passive_torque"].T.copy(),
-            "walker_moment": self.tau_w.copy(), "motor_power_W": motor_power.T,
-            **{key: fes_power_W(self.u, I_t, I_s, R_s, dev.f_s, dev.w_p, conv).T
-               for key, conv in (("fes_power_W", "zero_at_rest"), ("fes_power_floor_W", "threshold_floor"))},
-            "fes_energy_J": sig["fes_energy_J"].T.copy(), "motor_energy_J": sig["motor_energy_J"].T.copy(),
-            "ground_force": sig["ground_force"].T.copy(), "heel_xz": pos[0].T.copy(), "toe_xz": pos[1].T.copy(),
-            "subject": self.ids.copy(),
-        }
+    def info(self, row: int | None = None) -> dict[str, Any]:
+        """Every column's info entries (arrays with a leading column axis), or column ``row``'s."""
+        p, dev = self.plant, self.cfg.device
+        dt, step_time, peak = self.task_args
+        buffer = np.empty((self.n, INFO_WIDTH))
+        self.write_info(p.theta, p.theta_dot, self.thetaf, self.alpha, self.k, self.k_step, self.u, p.mu,
+                        p.mu_stance, self.signals, self.current, self.tau_w, p.stimulation_calibration, p._geometry,
+                        dt, step_time, peak, dev.efficiency, dev.f_s, dev.w_p, buffer)
+        floats = info_views(buffer, row)
+        counts: dict[str, Any]
+        if row is None:
+            counts = {"steps_completed": self.steps_done.copy(), "swing_leg": (self.steps_done % 2).astype(np.int64),
+                      "joint_limit_steps": self.limit_hits.copy()}
+            subject = self.ids.copy()
+        else:
+            done = int(self.steps_done[row])
+            counts = {"steps_completed": done, "swing_leg": done % 2, "joint_limit_steps": int(self.limit_hits[row])}
+            subject = self.ids[row]
+        return {"time": floats.pop("time"), **counts, **floats, "subject": subject}
 
 
 class GaitEnv(PlantEnv):
     """Hybrid FES + motor gait: one step of a four-link swing leg with a walker (seed 000 ch. 7).
 
     The stance ankle is pinned and the stance knee locked; the HAT is a point mass at the hip; the
-    swing thigh, shank and foot move in MuJoCo under the walker moment, hip/knee/ankle motors
+    swing thigh, shank and foot move under the walker moment, hip/knee/ankle motors
     (``K_m = 6`` N m/A, ``|i| <= 9`` A) and six stimulated muscle groups with their own fatigue,
     passive joint moments and a spring-damper-friction ground at the heel and toe
     (``shared/spec/gait.md``). ``actuation``: ``"hybrid"`` (all), ``"fes"`` (walker + FES) or
     ``"motor"`` (walker + motors).
+
+    ``physics``: ``"compiled"`` (default: fast) runs each control step (forces, ``substeps``
+    semi-implicit Euler steps, fatigue) in one numba kernel on the planar core's compiled rigid-body
+    dynamics; ``"mujoco"`` steps MuJoCo (the tested reference: both agree to rounding). On the
+    ``numpy`` backend (numba missing) MuJoCo steps the plant whatever ``physics`` says. Frames are
+    MuJoCo's either way.
 
     ## Action Space
     ``Box(-1, 1, (n,))``: the walker moment (``a walker_max`` N m), then with motors the hip, knee
@@ -326,13 +289,16 @@ class GaitEnv(PlantEnv):
     ``heel_xz``/``toe_xz``, ``steps_completed``, ``swing_leg``, ``joint_limit_steps``.
 
     ## Episode End
-    Terminated when the state is not finite (or MuJoCo finds it unstable), a foot sinks more than
-    ``max_penetration`` into the ground, the stance leg leaves ``safe_stance_angle``, or (walking) a
+    Terminated when the state is not finite (or its accelerations are, or exceed 1e10: MuJoCo's
+    instability test, in both physics), a foot sinks more than ``max_penetration`` into the ground, the stance leg leaves ``safe_stance_angle``, or (walking) a
     step ends farther than the task's tolerance from ``qf``; truncated when the task's duration
     elapses. Leaving ``joint_limits`` ends nothing: ``info["joint_limit_steps"]`` counts it.
 
     ## Version History
     * v0: initial release.
+    * v0, ``physics`` option: the compiled control step (default) beside MuJoCo; both now evaluate
+      the ground law's implicit damping with ``M`` and ``C qd + G`` at each MuJoCo step's start
+      (trajectories differ from the first release's after the first contact step).
     """
 
     plant_name = "gait"
@@ -349,6 +315,7 @@ class GaitEnv(PlantEnv):
         high = np.full(len(self.observation_names), OBS_BOUND, dtype=np.float32)
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)
         self._core = GaitCore(cfg, 1, self.backend)
+        self._active = np.ones(1, dtype=bool)
         self._renderer: TreeRenderer | None = None
         self._render_sim: MujocoTree | None = None
         self._render_plant: GaitSubjectPlant | None = None
@@ -385,8 +352,11 @@ class GaitEnv(PlantEnv):
     def _start(self, x0: np.ndarray) -> None:
         self._core.load(0, self._plant, x0[:8], x0[8:8 + N_GROUPS], x0[8 + N_GROUPS:])
 
-    def _step(self, action: list[float]) -> tuple:
-        reward, terminated, truncated, reason = self._core.step(np.array([action]), np.ones(1, dtype=bool))
+    def _check_action(self, action: Any) -> np.ndarray:
+        return check_action_array(action, self.n_act)
+
+    def _step(self, action: np.ndarray) -> tuple:
+        reward, terminated, truncated, reason = self._core.step(action[None, :], self._active)
         info = self._info()
         if terminated[0]:
             info["termination_reason"] = reason[0]
@@ -396,20 +366,19 @@ class GaitEnv(PlantEnv):
         return self._core.observation()[0]
 
     def _info(self) -> dict[str, Any]:
-        return {key: value[0].item() if isinstance(value[0], np.generic) else value[0]
-                for key, value in self._core.info().items()}
+        return self._core.info(0)
 
     def render(self) -> np.ndarray | None:
         if not self._check_render():
             return None
-        sim, plant = self._core.plant.sims[0], self._core.plant.plants[0]
-        assert sim is not None and plant is not None
+        plant = self._core.plant.plants[0]
+        assert plant is not None
         if self._render_plant is not plant:  # a copy of the model to draw: drawing leaves the plant alone
             self.close()
             self._render_sim, self._render_plant = plant.simulator(), plant
             self._renderer = TreeRenderer(self._render_sim.model, 480, 480)
         assert self._render_sim is not None and self._renderer is not None
-        self._render_sim.set_state(sim.data.qpos, sim.data.qvel)
+        self._render_sim.set_state(self._core.plant.theta[:, 0], self._core.plant.theta_dot[:, 0])
         return self._renderer.render(self._render_sim.data)
 
     def close(self) -> None:

@@ -1,6 +1,6 @@
-"""The gait plant's per-MuJoCo-step force kernel, compiled with numba (or run as Python on the
-``numpy`` backend), one loop over the columns so that a batch of one is bit for bit a column of a
-batch of many.
+"""The gait plant's force kernel (one MuJoCo step's generalized force), compiled with numba (or run
+as Python on the ``numpy`` backend), and its compiled control step (:func:`gait_step_kernel`); one
+loop over the columns so that a batch of one is bit for bit a column of a batch of many.
 
 For each column it evaluates, from the hinge angles and rates, the joint moments of
 :mod:`.gait_muscles` (compiled from the same source), the heel and toe positions, velocities and
@@ -22,8 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from ..physiology import make_torque_functions
+from ..physiology import make_torque_functions, steady_fatigue
 from ..physiology.backend import MATH
+from .gait_actuators import pulse_power_W
 from .gait_muscles import make_passive_moment
 from .gait_subject import GROUP_JOINT, GROUP_SIGN, MUSCLE_FORM
 from .kernel_cache import kernel_factory
@@ -40,24 +41,29 @@ def _identity(f: Callable) -> Callable:
     return f
 
 
-def make_force_kernel(ops: Any, compile: Callable) -> Callable[..., None]:
+def _numpy_solve(a: np.ndarray, rhs: np.ndarray, low: np.ndarray, x: np.ndarray) -> None:
+    """:func:`.planar.kernels.solve_spd`'s contract on LAPACK, for the ``numpy`` backend (no numba)."""
+    x[:] = np.linalg.solve(a, rhs)
+
+
+def make_force_kernel(ops: Any, compile: Callable, solve: Callable[..., None] = _numpy_solve
+                      ) -> tuple[Callable[..., None], Callable[..., None]]:
+    """``(forces, forces_into)`` on backend ``ops``: ``forces_into`` takes its scratch from the
+    caller (a compiled loop), ``forces`` allocates it; ``solve(a, rhs, scratch, x)`` writes
+    ``a^-1 rhs`` into ``x``."""
     gain = make_torque_functions(MUSCLE_FORM, ops, compile).gain
     passive = make_passive_moment(ops, compile)
     joint_of = np.array(GROUP_JOINT, dtype=np.int64)
     sign_of = np.array(GROUP_SIGN)
     half_pi = 0.5 * math.pi
 
-    def forces(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h,
-               mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e):
+    def forces_into(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h,
+                    mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e, work, mat):
+        """:func:`forces` on scratch the caller holds (``work`` :data:`FORCE_WORK` numbers, ``mat`` ``(4, 4, 4)``)."""
         n = theta.shape[1]
-        phi = np.empty(3)
-        phid = np.empty(3)
-        T = np.empty(3)
-        Jy = np.empty((2, 4))
-        Jx = np.empty((2, 4))
-        pz = np.empty(2)
-        vx = np.empty(2)
-        vz = np.empty(2)
+        phi, phid, T, pz, vx, vz = work[0:3], work[3:6], work[6:9], work[9:11], work[11:13], work[13:15]
+        g0, g1, r, x0, x1, y = work[15:19], work[19:23], work[23:27], work[27:31], work[31:35], work[35:39]
+        Jy, Jx, Mj, low = mat[0, 0:2], mat[1, 0:2], mat[2], mat[3]
         for j in range(n):
             q1 = theta[0, j]
             q2 = q1 + theta[1, j]
@@ -104,22 +110,21 @@ def make_force_kernel(ops: Any, compile: Callable) -> Callable[..., None]:
             s1 = -mu_g * (1.0 if vx[1] > 0.0 else (-1.0 if vx[1] < 0.0 else 0.0))
             if pen > 0.0:
                 k_g, v_g = ground[0, j], ground[1, j]
-                # force directions G = J_y^T + s J_x^T, X = M^-1 G, A = J_y X, a0 = J_y M^-1 (Q - b)
-                G = np.empty((4, 2))
-                r = np.empty((4, 1))
+                # force directions g = J_y^T + s J_x^T, x = M^-1 g, A = J_y x, a0 = J_y M^-1 (Q - b)
                 for i in range(4):
-                    G[i, 0] = Jy[0, i] + s0 * Jx[0, i]
-                    G[i, 1] = Jy[1, i] + s1 * Jx[1, i]
-                r[0, 0], r[1, 0], r[2, 0], r[3, 0] = Q0 - bias[0, j], Q1 - bias[1, j], Q2 - bias[2, j], Q3 - bias[3, j]
-                Mj = np.ascontiguousarray(M[:, :, j])
-                X = np.linalg.solve(Mj, G)
-                Y = np.linalg.solve(Mj, r)
-                a0 = Jy[0, 0] * Y[0, 0] + Jy[0, 1] * Y[1, 0] + Jy[0, 2] * Y[2, 0] + Jy[0, 3] * Y[3, 0]
-                a1 = Jy[1, 0] * Y[0, 0] + Jy[1, 1] * Y[1, 0] + Jy[1, 2] * Y[2, 0] + Jy[1, 3] * Y[3, 0]
-                A00 = Jy[0, 0] * X[0, 0] + Jy[0, 1] * X[1, 0] + Jy[0, 2] * X[2, 0] + Jy[0, 3] * X[3, 0]
-                A01 = Jy[0, 0] * X[0, 1] + Jy[0, 1] * X[1, 1] + Jy[0, 2] * X[2, 1] + Jy[0, 3] * X[3, 1]
-                A10 = Jy[1, 0] * X[0, 0] + Jy[1, 1] * X[1, 0] + Jy[1, 2] * X[2, 0] + Jy[1, 3] * X[3, 0]
-                A11 = Jy[1, 0] * X[0, 1] + Jy[1, 1] * X[1, 1] + Jy[1, 2] * X[2, 1] + Jy[1, 3] * X[3, 1]
+                    g0[i] = Jy[0, i] + s0 * Jx[0, i]
+                    g1[i] = Jy[1, i] + s1 * Jx[1, i]
+                    Mj[i, 0], Mj[i, 1], Mj[i, 2], Mj[i, 3] = M[i, 0, j], M[i, 1, j], M[i, 2, j], M[i, 3, j]
+                r[0], r[1], r[2], r[3] = Q0 - bias[0, j], Q1 - bias[1, j], Q2 - bias[2, j], Q3 - bias[3, j]
+                solve(Mj, g0, low, x0)
+                solve(Mj, g1, low, x1)
+                solve(Mj, r, low, y)
+                a0 = Jy[0, 0] * y[0] + Jy[0, 1] * y[1] + Jy[0, 2] * y[2] + Jy[0, 3] * y[3]
+                a1 = Jy[1, 0] * y[0] + Jy[1, 1] * y[1] + Jy[1, 2] * y[2] + Jy[1, 3] * y[3]
+                A00 = Jy[0, 0] * x0[0] + Jy[0, 1] * x0[1] + Jy[0, 2] * x0[2] + Jy[0, 3] * x0[3]
+                A01 = Jy[0, 0] * x1[0] + Jy[0, 1] * x1[1] + Jy[0, 2] * x1[2] + Jy[0, 3] * x1[3]
+                A10 = Jy[1, 0] * x0[0] + Jy[1, 1] * x0[1] + Jy[1, 2] * x0[2] + Jy[1, 3] * x0[3]
+                A11 = Jy[1, 0] * x1[0] + Jy[1, 1] * x1[1] + Jy[1, 2] * x1[2] + Jy[1, 3] * x1[3]
                 d0, d1 = max(-pz[0], 0.0), max(-pz[1], 0.0)
                 c0, c1 = k_g * d0 / v_g, k_g * d1 / v_g
                 b0 = k_g * d0 - c0 * (vz[0] + h * a0)
@@ -155,7 +160,19 @@ def make_force_kernel(ops: Any, compile: Callable) -> Callable[..., None]:
                     mu[g, j] = mu_inf[g, j] + (mu[g, j] - mu_inf[g, j]) * decay[g, j]
                     mu_stance[g, j] = 1.0 + (mu_stance[g, j] - 1.0) * decay_stance[g, j]
 
-    return compile(forces)
+    forces_into = compile(forces_into)
+
+    def forces(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h,
+               mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e):
+        forces_into(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h, mu_inf,
+                    decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e, np.empty(FORCE_WORK),
+                    np.empty((4, 4, 4)))
+
+    return compile(forces), forces_into
+
+
+FORCE_WORK = 39
+"""Scratch numbers :func:`make_force_kernel`'s ``forces_into`` uses."""
 
 
 def foot_points(theta: np.ndarray, geo: np.ndarray) -> np.ndarray:
@@ -167,10 +184,95 @@ def foot_points(theta: np.ndarray, geo: np.ndarray) -> np.ndarray:
     return np.stack([np.stack([ax + s * np.sin(q4), az - s * np.cos(q4)]) for s in (-geo[4], geo[3])])
 
 
+MAX_ACCELERATION = 1e10
+"""Bigger (or non-finite) accelerations count as unstable, MuJoCo's ``mjMAXVAL`` test (``mjWARN_BADQACC``)."""
+
+
+def make_step_kernel(forces: Callable[..., None], mass_and_bias: Callable[..., None],
+                     solve_spd: Callable[..., None], steady: Callable[..., float], power: Callable[..., float],
+                     compile: Callable) -> Callable[..., None]:
+    """The whole control step in one call: the stimulation's energy (``fes_e``, both conventions of
+    :func:`.gait_actuators.fes_power_W`) and the fatigue targets and decay factors of the held
+    stimulation, then ``substeps`` steps of MuJoCo's semi-implicit Euler (``qd += h qdd``, then
+    ``q += h qd``), each evaluating ``M`` and ``C qd + G`` at its start from the column's segment
+    table, the forces of :func:`make_force_kernel` from them, and ``qdd = M^-1 (qfrc - C qd - G)``.
+    A column whose accelerations turn unstable stops where it is and is flagged in ``bad``."""
+
+    def control_step(substeps, tables, gravity, theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d,
+                     P, C, geo, ground, h, fat, stim, f_s, w_p, dt, mu_stance, fatigue, efficiency, qfrc, sig,
+                     motor_e, fes_e, pen_max, bad):
+        n, nq, n_seg = theta.shape[1], theta.shape[0], tables.shape[1]
+        ws = (np.zeros((6, n_seg)), np.zeros((2, nq)), np.zeros((nq, nq)), np.zeros(nq), np.zeros((nq, nq)),
+              np.zeros(nq))
+        q, qd, qdd = np.empty(nq), np.empty(nq), np.empty(nq)
+        work, mat = np.empty(FORCE_WORK), np.empty((4, 4, 4))
+        n_g = u.shape[0]
+        mu_inf, decay, decay_stance = np.ones((n_g, n)), np.ones((n_g, n)), np.ones((n_g, n))
+        for j in range(n):
+            e_rest, e_floor = 0.0, 0.0
+            for g in range(n_g):
+                a, T_f, T_r = u[g, j], fat[g, 0, j], fat[g, 1, j]
+                mu_inf[g, j] = steady(a, T_f, T_r, fat[g, 2, j])
+                decay[g, j] = math.exp(-(a / T_f + (1.0 - a) / T_r) * h)
+                decay_stance[g, j] = math.exp(-h / T_r)
+                p = power(a, stim[0, j], stim[1, j], stim[2, j], f_s, w_p)
+                e_floor += p
+                e_rest += p if a > 0.0 else 0.0
+            fes_e[0, j], fes_e[1, j] = dt * e_rest, dt * e_floor
+        run = active.copy()
+        for _ in range(substeps):
+            for j in range(n):
+                for a in range(nq):
+                    q[a], qd[a] = theta[a, j], thetad[a, j]
+                mass_and_bias(tables[j], False, gravity[j], q, qd, ws)
+                for a in range(nq):
+                    bias[a, j] = ws[3][a]
+                    for b in range(nq):
+                        M[a, b, j] = ws[2][a, b]
+            forces(theta, thetad, M, bias, run, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h, mu_inf,
+                   decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e, work, mat)
+            for j in range(n):
+                if not run[j]:
+                    continue
+                pen_max[j] = max(pen_max[j], sig[10, j])
+                for a in range(nq):
+                    qd[a] = qfrc[a, j] - bias[a, j]
+                    for b in range(nq):
+                        ws[2][a, b] = M[a, b, j]
+                solve_spd(ws[2], qd, ws[4], qdd)
+                ok = True
+                for a in range(nq):
+                    ok = ok and abs(qdd[a]) < MAX_ACCELERATION  # False for NaN too
+                if not ok:
+                    bad[j], run[j] = True, False
+                    continue
+                for a in range(nq):
+                    thetad[a, j] += h * qdd[a]
+                    theta[a, j] += h * thetad[a, j]
+
+    return compile(control_step)
+
+
 @kernel_factory
-def gait_force_kernel(backend: str = "numba") -> Callable[..., None]:
-    """The force kernel: numba-compiled (``"numba"``) or plain Python on ``math`` (``"numpy"``)."""
+def gait_step_kernel() -> Callable[..., None]:
+    """The compiled control step (numba only: without it MuJoCo steps the plant)."""
+    from ._jit import njit
+    from .planar.kernels import mass_and_bias, solve_spd
+    return make_step_kernel(make_kernels("numba")[1], mass_and_bias, solve_spd, njit(steady_fatigue),
+                            njit(pulse_power_W), njit)
+
+
+@kernel_factory
+def make_kernels(backend: str = "numba") -> tuple[Callable[..., None], Callable[..., None]]:
+    """``(forces, forces_into)`` of :func:`make_force_kernel`: numba-compiled (``"numba"``) or plain
+    Python on ``math`` (``"numpy"``)."""
     if backend == "numba":
         from ._jit import NUMBA_OPS, njit
-        return make_force_kernel(NUMBA_OPS, njit)
+        from .planar.kernels import solve_spd
+        return make_force_kernel(NUMBA_OPS, njit, solve_spd)
     return make_force_kernel(MATH, _identity)
+
+
+def gait_force_kernel(backend: str = "numba") -> Callable[..., None]:
+    """The force kernel (one MuJoCo step's generalized force of every column)."""
+    return make_kernels(backend)[0]
