@@ -90,11 +90,17 @@ def care_terminal_weight(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndar
 
 @dataclass(frozen=True)
 class Target:
-    """Desired state and input of (4.17)/(6.11) and the terminal weight ``P`` computed there."""
+    """Desired state and input of (4.17)/(6.11) and the terminal weight ``P`` computed there.
+
+    ``cost_offset`` is a cost that the text's target would add to ``J`` and this one leaves out
+    (the offset-free fatigue target, :meth:`baselines.nmpc.KneeMPC.target`): the stopping test of
+    :class:`GradientProjectionSolver` measures changes relative to ``J + cost_offset``.
+    """
 
     x_des: np.ndarray
     u_des: np.ndarray
     P: np.ndarray
+    cost_offset: float = 0.0
 
 
 @dataclass
@@ -310,7 +316,8 @@ class GradientProjectionSolver:
         params: numeric model parameters ``p`` of ``f``.
         u_lb, u_ub: the input box ``U`` of (4.7).
         max_iterations: the iteration limit ``N`` of step 2f (suboptimal, real-time solutions).
-        tolerance: step 2f stops once ``|J(j+1) - J(j)| <= tolerance * max(J(j), 1)``.
+        tolerance: step 2f stops once ``|J(j+1) - J(j)| <= tolerance * max(J(j) + c, 1)`` with ``c``
+            the target's ``cost_offset`` (0 unless the target says otherwise).
         step_init: initial centre ``alpha`` of the line-search interval.
         step_min, step_max: the interval is not shrunk below / grown above these.
         interval_factor: trial steps ``alpha (1 - k), alpha, alpha (1 + k)`` (GRAMPC: 0.85).
@@ -372,7 +379,7 @@ class GradientProjectionSolver:
         U = np.clip(np.asarray(U0, dtype=np.float64).reshape(pb.nu, pb.N), self.u_lb[:, None], self.u_ub[:, None])
         z = np.concatenate([U.ravel(order="F"), x0, target.x_des, target.u_des, target.P.ravel(order="F"),
                             self._fixed, [self.step]])
-        converged, cost, j = False, math.nan, 0
+        converged, cost, j, offset = False, math.nan, 0, target.cost_offset
         while j < self.max_iterations:
             out = self._iterate(z).full().ravel()
             j += 1
@@ -380,7 +387,7 @@ class GradientProjectionSolver:
             z[:n_u] = out[:n_u]
             z[-1] = out[n_u + 2]
             # Step 2f; a step of zero (no trial decreased J) is not convergence but a shrunk interval.
-            if stationary or (step > 0 and abs(before - cost) <= self.tolerance * max(before, 1.0)):
+            if stationary or (step > 0 and abs(before - cost) <= self.tolerance * max(before + offset, 1.0)):
                 converged = True
                 break
         self.step = float(z[-1])

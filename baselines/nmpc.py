@@ -289,6 +289,8 @@ class KneeMPC(Policy):
             U0 = np.repeat(target.u_des[:, None], self._problem.N, axis=1)
         else:
             U0 = self._problem.shift(self.last_solution.U)
+            if self.offset_free and self.last_target is not None:
+                U0 = U0 + (target.u_des - self.last_target.u_des)[:, None]
         sol: Solution = self._solver.solve(x0, target, U0)
         self.last_state, self.last_target, self.last_solution = x0, target, sol
         if self.hybrid:
@@ -344,7 +346,13 @@ class KneeMPC(Policy):
         if not self.offset_free:
             return self._targets[key]
         x_des, u_des = self._desired(theta_ref, tau_d, mu)
-        return Target(np.array(x_des), np.array(u_des), self._targets[key].P)
+        P = self._targets[key].P
+        # mu_des = mu drops the cost the text's rested target (mu_des = 1) charges for the fatigue
+        # already there, ~(Q_mu T + P_mu) (1 - mu)^2; the stopping test keeps it in its scale, so
+        # that it stops at the plain controller's absolute precision (benchmarks/README.md).
+        fatigue_cost = 0.0 if self.form == "fes" else (
+            (self.Q[3, 3] * self.horizon + P[3, 3]) * (1.0 - x_des[3]) ** 2)
+        return Target(np.array(x_des), np.array(u_des), P, cost_offset=fatigue_cost)
 
     def _desired(self, theta: float, tau_d: float = 0.0, mu: float = 1.0) -> tuple[list[float], list[float]]:
         """``(x_des, u_des)`` holding ``theta`` against ``tau_d`` at fatigue ``mu`` (fatigue forms).
