@@ -64,9 +64,13 @@ the DCA's exact-model offset of several degrees on ch. 6's step is that mismatch
 the fatigue weight; offset-free, the DCA keeps its rested stimulation split and the motor makes up
 the torque the fatigued muscle lacks, and ``mu_des`` is the current estimate
 (:meth:`KneeMPC._desired`). The terminal weight ``P`` stays the one of the reference's first
-target. In the ch. 4 form, whose model holds ``mu = 1``, the torque estimate also takes up the
-fatigue of a fatiguing plant. With the exact model and the plant's own integration scheme the
-torque estimate stays at zero.
+target. Since that target no longer charges the fatigue already there, its cost is far smaller
+than the text's, and the stopping test (step 2f, relative to ``max(J, 1)``) would become a much
+stricter absolute one; the target carries the dropped cost as ``cost_offset`` so that the test keeps
+the text's scale, and the shifted warm start moves with the target's ``u_des``. In the ch. 4
+form, whose model holds ``mu = 1``, the torque estimate also takes up the fatigue of a fatiguing
+plant. With the exact model and the plant's own integration scheme the torque estimate stays at
+zero.
 """
 
 from __future__ import annotations

@@ -125,6 +125,22 @@ def test_offset_free_dca_with_a_mismatched_model_tracks_like_the_exact_one():
     assert np.abs(offset_free["current"]).max() <= offset_free["policy"]._i_max
 
 
+def test_offset_free_dca_stops_its_iterations_at_the_plain_dca_s_precision():
+    # Offset-free, the target's mu_des is the fatigue estimate: its cost is ~100x below the text's
+    # and, relative to max(J, 1), the stopping test would ask for 3-10x the plain DCA's absolute
+    # precision (2.7 against 1.7 iterations per step); the target's cost_offset keeps the text's scale.
+    kwargs = {"env_kwargs": {"duration": 9.0}}
+    plain = run_episode(HYBRID, "kirsch2016/SCI", "ch6_step", "dca", **kwargs)
+    offset_free = run_episode(HYBRID, "kirsch2016/SCI", "ch6_step", "dca", offset_free=True, **kwargs)
+    window = slice(600, None)  # 6-9 s: settled after the step at 2 s
+    its_plain, its_free = (np.mean(r["policy"].stats["iterations"][window]) for r in (plain, offset_free))
+    assert np.median(offset_free["policy"].stats["cost"][window]) < 0.1 < np.median(plain["policy"].stats["cost"][window])
+    assert its_free <= its_plain + 0.1
+    # ... and tracks as closely as with the stricter test (0.147 against 0.153 deg; plain ~2 deg).
+    assert ss_rmse_deg(offset_free, (6.0, 9.0)) < 0.16
+    assert ss_rmse_deg(plain, (6.0, 9.0)) > 1.0
+
+
 def test_offset_free_switching_stsmc_with_a_mismatched_model():
     """P1 model on the P2 plant, ch. 5 sinusoid (issue 11: at most 2 deg; plain 6.03 deg)."""
     from test_switching_stsmc import rmse
