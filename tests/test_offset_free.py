@@ -136,7 +136,7 @@ def test_offset_free_dca_stops_its_iterations_at_the_plain_dca_s_precision():
     its_plain, its_free = (np.mean(r["policy"].stats["iterations"][window]) for r in (plain, offset_free))
     assert np.median(offset_free["policy"].stats["cost"][window]) < 0.1 < np.median(plain["policy"].stats["cost"][window])
     assert its_free <= its_plain + 0.1
-    # ... and tracks as closely as with the stricter test (0.147 against 0.153 deg; plain ~2 deg).
+    # ... and tracks as closely as with the stricter test (0.1475 against 0.1525 deg; plain ~2 deg).
     assert ss_rmse_deg(offset_free, (6.0, 9.0)) < 0.16
     assert ss_rmse_deg(plain, (6.0, 9.0)) > 1.0
 
