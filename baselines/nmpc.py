@@ -64,9 +64,13 @@ the DCA's exact-model offset of several degrees on ch. 6's step is that mismatch
 the fatigue weight; offset-free, the DCA keeps its rested stimulation split and the motor makes up
 the torque the fatigued muscle lacks, and ``mu_des`` is the current estimate
 (:meth:`KneeMPC._desired`). The terminal weight ``P`` stays the one of the reference's first
-target. In the ch. 4 form, whose model holds ``mu = 1``, the torque estimate also takes up the
-fatigue of a fatiguing plant. With the exact model and the plant's own integration scheme the
-torque estimate stays at zero.
+target. Since that target no longer charges the fatigue already there, its cost is far smaller
+than the text's, and the stopping test (step 2f, relative to ``max(J, 1)``) would become a much
+stricter absolute one; the target carries the dropped cost as ``cost_offset`` so that the test keeps
+the text's scale, and the shifted warm start moves with the target's ``u_des``. In the ch. 4
+form, whose model holds ``mu = 1``, the torque estimate also takes up the fatigue of a fatiguing
+plant. With the exact model and the plant's own integration scheme the torque estimate stays at
+zero.
 """
 
 from __future__ import annotations
@@ -289,6 +293,8 @@ class KneeMPC(Policy):
             U0 = np.repeat(target.u_des[:, None], self._problem.N, axis=1)
         else:
             U0 = self._problem.shift(self.last_solution.U)
+            if self.offset_free and self.last_target is not None:
+                U0 = U0 + (target.u_des - self.last_target.u_des)[:, None]
         sol: Solution = self._solver.solve(x0, target, U0)
         self.last_state, self.last_target, self.last_solution = x0, target, sol
         if self.hybrid:
@@ -344,7 +350,13 @@ class KneeMPC(Policy):
         if not self.offset_free:
             return self._targets[key]
         x_des, u_des = self._desired(theta_ref, tau_d, mu)
-        return Target(np.array(x_des), np.array(u_des), self._targets[key].P)
+        P = self._targets[key].P
+        # mu_des = mu drops the cost the text's rested target (mu_des = 1) charges for the fatigue
+        # already there, ~(Q_mu T + P_mu) (1 - mu)^2; the stopping test keeps it in its scale, so
+        # that it stops at the plain controller's absolute precision (benchmarks/README.md).
+        fatigue_cost = 0.0 if self.form == "fes" else (
+            (self.Q[3, 3] * self.horizon + P[3, 3]) * (1.0 - x_des[3]) ** 2)
+        return Target(np.array(x_des), np.array(u_des), P, cost_offset=fatigue_cost)
 
     def _desired(self, theta: float, tau_d: float = 0.0, mu: float = 1.0) -> tuple[list[float], list[float]]:
         """``(x_des, u_des)`` holding ``theta`` against ``tau_d`` at fatigue ``mu`` (fatigue forms).
