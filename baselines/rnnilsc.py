@@ -19,6 +19,23 @@ eqs. 5.13-5.15, with the error ``e = y_d - y`` of the anatomical flexion angle):
   model of the subject (the known motor gain ``v_g`` of ch. 4). The hip has motors only.
   ``iota`` may be one value or one per iteration (ch. 4 Fig. 21: 0.3 -> 0.2 -> 0.1 between sets).
 
+Robustification of the iteration update (options; not in ch. 4). Eq. 4.34 learns ``sigma_hat``
+per sample with no forgetting, no filter and no bound; ch. 4's convergence proof (eqs. 4.43-4.46,
+4.55) assumes the update is exact and ``sigma`` state-independent, which a sampled, fatiguing plant
+violates, and the unfiltered update then grows high-frequency content from iteration to iteration.
+Three standard ILC remedies are offered, applied to ``sigma_hat`` and, as a forgetting of the old
+output in the NN's target, to ``f2_hat``:
+
+* ``forgetting`` ``a``: ``sigma_hat_k = (1 - a) sigma_hat_{k-1} - b_q gamma s_k`` (leakage: the
+  error then converges to a bounded neighbourhood, not to zero);
+* ``q_cutoff_hz``: the new ``sigma_hat_k`` passed through a zero-phase (forward-backward)
+  2nd-order Butterworth low-pass over the trial time, the Q-filter of ``u_{k+1} = Q(u_k + L e_k)``
+  (``0``: no filter);
+* ``sigma_bound``: ``sigma_hat`` projected onto ``[-bound, bound]`` (rad/s^2) after each update,
+  the saturated learning of ch. 4's reference [88] (Xu, Tan, Lee 2004): if the true ``sigma``
+  lies inside the bound, the projection does not increase ``|sigma - sigma_hat|``, so eq. 4.44
+  becomes an inequality and eq. 4.55 still holds (``inf``: no bound).
+
 Legs are controlled separately on the shared trajectory (M20 sec. 5.5): each leg's controller
 commands half the lumped joint's torque with its own FES gain estimate.
 """
@@ -29,8 +46,10 @@ from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar
 
 import numpy as np
+from scipy.signal import butter, filtfilt
 
 from fes_gym.envs.actuators import EnvDescription
+from fes_gym.errors import ConfigError
 from fes_gym.plants.planar import SymbolicTree
 from fes_gym.plants.sit_to_stand import body_tree, hinge_from_anatomical
 from fes_gym.validation import check_int, check_number, check_numbers
@@ -85,6 +104,10 @@ class RNNILSC(Policy):
         omega_rate: learning rate of ``R`` (eq. 4.33).
         beta: the singularity guard of ``psi`` (eq. 4.20), N m.
         s_smooth: width of the smooth sign (rad/s).
+        forgetting: leakage ``a`` in ``[0, 1)`` of ``sigma_hat`` and of the NN's target per iteration.
+        q_cutoff_hz: cut-off of the zero-phase low-pass Q-filter on ``sigma_hat`` across trial time
+            (Hz, ``0``: none; below the Nyquist frequency of the env's control step).
+        sigma_bound: projection bound of ``sigma_hat`` (rad/s^2, ``inf``: none).
         seed: NN initialization.
     """
 
@@ -95,7 +118,8 @@ class RNNILSC(Policy):
                  alpha2: float = 0.5, alpha3: float = 60.0, beta1: float = 10.0, beta2: float = 5.0,
                  b_q_gamma: float = 10.0, xi_gamma: float = 2.0, nn_hidden: int = 10, nn_rate: float = 0.2,
                  nn_epochs: int = 60, omega0: float = 30.0, omega_rate: float = 0.02, beta: float = 5.0,
-                 s_smooth: float = 0.05, seed: int = 0) -> None:
+                 s_smooth: float = 0.05, forgetting: float = 0.0, q_cutoff_hz: float = 0.0,
+                 sigma_bound: float = float("inf"), seed: int = 0) -> None:
         iotas = check_numbers(iota, "iota", (0, 1))
         if not np.all((iotas >= 0.0) & (iotas <= 1.0)):
             raise ValueError(f"iota must be in [0, 1] (FES share; varsigma = 1 - iota), got {iota!r}")
@@ -113,6 +137,10 @@ class RNNILSC(Policy):
         self.omega_rate = check_number(omega_rate, "omega_rate", 0.0)
         self.beta = check_number(beta, "beta", 0.0, low_open=True, unit="N m")
         self.s_smooth = check_number(s_smooth, "s_smooth", 0.0, low_open=True, unit="rad/s")
+        self.forgetting = check_number(forgetting, "forgetting", 0.0, 1.0, high_open=True)
+        self.q_cutoff_hz = check_number(q_cutoff_hz, "q_cutoff_hz", 0.0, unit="Hz")
+        self.sigma_bound = check_number(sigma_bound, "sigma_bound", 0.0, low_open=True, unit="rad/s^2") \
+            if sigma_bound != float("inf") else float("inf")
         self.seed = check_int(seed, "seed", 0)
 
     # --- episode ---------------------------------------------------------------------------------
@@ -134,6 +162,11 @@ class RNNILSC(Policy):
         ref = task.reference(t)  # (2, steps + 1), one trial
         self._ref_d = np.gradient(ref, self.dt, axis=1)
         self._ref_dd = np.gradient(self._ref_d, self.dt, axis=1)
+        nyquist_hz = 0.5 / self.dt
+        if self.q_cutoff_hz >= nyquist_hz:
+            raise ConfigError(f"q_cutoff_hz must be below the control step's Nyquist frequency {nyquist_hz:g} Hz "
+                              f"(or 0: no filter), got {self.q_cutoff_hz!r}")
+        self._q_filter = butter(2, self.q_cutoff_hz / nyquist_hz) if self.q_cutoff_hz > 0.0 else None
         rng = np.random.default_rng(self.seed)
         shape = (2, 2, self.trial_steps + 1)  # leg, joint, trial step
         self.sigma = np.zeros(shape)
@@ -160,12 +193,17 @@ class RNNILSC(Policy):
         if not self._s:
             return
         S, X, K = np.array(self._s), np.array(self._X), np.array(self._k)
+        keep = 1.0 - self.forgetting
+        self.sigma *= keep
         for leg in range(2):
             for j in range(2):
                 self.sigma[leg, j, K] -= self.b_q_gamma * S[:, leg, j]  # f_1 = 1
                 net = self.nets[leg][j]
-                target = net(X) - self.xi_gamma * S[:, leg, j]
+                target = keep * net(X) - self.xi_gamma * S[:, leg, j]
                 net.fit(X, target, self.nn_rate, self.nn_epochs)
+        if self._q_filter is not None:
+            self.sigma = filtfilt(*self._q_filter, self.sigma, axis=-1)
+        np.clip(self.sigma, -self.sigma_bound, self.sigma_bound, out=self.sigma)
         self._X, self._s, self._k = [], [], []
         self.v[:] = 0.0
 
