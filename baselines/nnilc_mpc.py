@@ -60,12 +60,17 @@ class NNILCMPC(RNNILSC):
         max_iterations: gradient-projection iterations per control step (real-time, suboptimal).
         input_weight: the small weight on ``(u_F - a_des)^2`` the solver's positive-definite ``R``
             needs (relative to the activation error).
+
+    The top level's robust iteration update (``forgetting``, ``q_cutoff_hz``) is off unless given:
+    ch. 5's law as measured in docs/sit_to_stand.md.
     """
 
     name = "nnilc_mpc"
 
     def __init__(self, horizon_s: float = 0.5, w: float = 1.0, eps: float = 0.05, max_iterations: int = 3,
                  input_weight: float = 1e-3, iota: float | Sequence[float] = 0.0, **top_level: Any) -> None:
+        top_level.setdefault("forgetting", 0.0)
+        top_level.setdefault("q_cutoff_hz", 0.0)
         super().__init__(iota=iota, **top_level)
         self.horizon_s = check_number(horizon_s, "horizon_s", 0.0, 5.0, low_open=True, unit="s")
         self.w = check_number(w, "w", 0.0, low_open=True)

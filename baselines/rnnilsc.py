@@ -19,12 +19,12 @@ eqs. 5.13-5.15, with the error ``e = y_d - y`` of the anatomical flexion angle):
   model of the subject (the known motor gain ``v_g`` of ch. 4). The hip has motors only.
   ``iota`` may be one value or one per iteration (ch. 4 Fig. 21: 0.3 -> 0.2 -> 0.1 between sets).
 
-Robustification of the iteration update (options; not in ch. 4). Eq. 4.34 learns ``sigma_hat``
-per sample with no forgetting, no filter and no bound; ch. 4's convergence proof (eqs. 4.43-4.46,
-4.55) assumes the update is exact and ``sigma`` state-independent, which a sampled, fatiguing plant
-violates, and the unfiltered update then grows high-frequency content from iteration to iteration.
-Three standard ILC remedies are offered, applied to ``sigma_hat`` and, as a forgetting of the old
-output in the NN's target, to ``f2_hat``:
+Robustification of the iteration update (not in ch. 4, which has none). Eq. 4.34 learns
+``sigma_hat`` per sample with no forgetting, no filter and no bound; ch. 4's convergence argument
+(eqs. 4.43-4.46, 4.55) needs ``sigma`` state-independent and the update exact, which a sampled,
+fatiguing plant does not give. Three standard ILC remedies are offered, applied to ``sigma_hat``
+and, as a forgetting of the old output in the NN's target, to ``f2_hat``; the first two are on by
+default (``forgetting=0.05``, ``q_cutoff_hz=2``: the measured trade-off in docs/sit_to_stand.md):
 
 * ``forgetting`` ``a``: ``sigma_hat_k = (1 - a) sigma_hat_{k-1} - b_q gamma s_k`` (leakage: the
   error then converges to a bounded neighbourhood, not to zero);
@@ -104,9 +104,10 @@ class RNNILSC(Policy):
         omega_rate: learning rate of ``R`` (eq. 4.33).
         beta: the singularity guard of ``psi`` (eq. 4.20), N m.
         s_smooth: width of the smooth sign (rad/s).
-        forgetting: leakage ``a`` in ``[0, 1)`` of ``sigma_hat`` and of the NN's target per iteration.
+        forgetting: leakage ``a`` in ``[0, 1)`` of ``sigma_hat`` and of the NN's target per iteration
+            (default 0.05; ``0``: eq. 4.34 as written).
         q_cutoff_hz: cut-off of the zero-phase low-pass Q-filter on ``sigma_hat`` across trial time
-            (Hz, ``0``: none; below the Nyquist frequency of the env's control step).
+            (Hz, default 2; ``0``: none; below the Nyquist frequency of the env's control step).
         sigma_bound: projection bound of ``sigma_hat`` (rad/s^2, ``inf``: none).
         seed: NN initialization.
     """
@@ -118,7 +119,7 @@ class RNNILSC(Policy):
                  alpha2: float = 0.5, alpha3: float = 60.0, beta1: float = 10.0, beta2: float = 5.0,
                  b_q_gamma: float = 10.0, xi_gamma: float = 2.0, nn_hidden: int = 10, nn_rate: float = 0.2,
                  nn_epochs: int = 60, omega0: float = 30.0, omega_rate: float = 0.02, beta: float = 5.0,
-                 s_smooth: float = 0.05, forgetting: float = 0.0, q_cutoff_hz: float = 0.0,
+                 s_smooth: float = 0.05, forgetting: float = 0.05, q_cutoff_hz: float = 2.0,
                  sigma_bound: float = float("inf"), seed: int = 0) -> None:
         iotas = check_numbers(iota, "iota", (0, 1))
         if not np.all((iotas >= 0.0) & (iotas <= 1.0)):

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from baselines import make_policy
+from fes_gym.errors import ConfigError
 from fes_gym.evaluation.metric_common import MetricParams
 from fes_gym.evaluation.runner import run_episode
 from fes_gym.evaluation.sit_to_stand_metrics import hip_rmse_per_trial_deg, knee_rmse_per_trial_deg
@@ -63,3 +64,44 @@ def test_four_iterations_at_0_1_improve_knee_and_hip_by_half():
     for per_trial in (knee_rmse_per_trial_deg(traj, MetricParams()), hip_rmse_per_trial_deg(traj, MetricParams())):
         assert len(per_trial) == 4
         assert per_trial[-1] <= 0.5 * per_trial[0], per_trial
+
+
+def test_robust_update_options_are_checked():
+    for field, bad in (("forgetting", 1.0), ("forgetting", -0.1), ("q_cutoff_hz", -1.0), ("sigma_bound", 0.0),
+                       ("sigma_bound", "a")):
+        with pytest.raises(ConfigError, match=field):
+            make_policy("rnnilsc", **{field: bad})
+    env = gym.make("fes_gym/SitToStand-v0", task=SHORT)
+    with pytest.raises(ConfigError, match="q_cutoff_hz"):
+        run_episode(env, make_policy("rnnilsc", q_cutoff_hz=1e6), seed=0)
+
+
+def _learned_sigma(**opts) -> np.ndarray:
+    """``sigma_hat`` after the first iteration update of a 2-trial short protocol."""
+    env = gym.make("fes_gym/SitToStand-v0", task={**SHORT, "iterations": 2})
+    policy = make_policy("rnnilsc", **opts)
+    run_episode(env, policy, seed=0)
+    return policy.sigma.copy()
+
+
+def test_projection_bounds_and_q_filter_smooths_the_learned_term():
+    free = _learned_sigma()
+    bound = 0.5 * np.abs(free).max()
+    projected = _learned_sigma(sigma_bound=bound)
+    assert np.abs(projected).max() <= bound and np.abs(free).max() > bound
+    filtered = _learned_sigma(q_cutoff_hz=1.0)
+    roughness = [np.abs(np.diff(x, n=2, axis=-1)).sum() for x in (free, filtered)]
+    assert roughness[1] < 0.5 * roughness[0], roughness
+
+
+@pytest.mark.slow
+def test_ratio_switched_between_sets_completes_and_learns_again_within_each_set():
+    """Issue 14 / ch. 4 Fig. 21: iota 0.3 -> 0.2 -> 0.1 between sets of 4 trials, 12 trials of 20 s,
+    with the default robust update: no termination, and each set ends below its first trial."""
+    task = {"iterations": 12, "trial_s": 20.0, "start_s": 0.0, "rise_s": 10.0, "ss_window": (11.0, 20.0)}
+    traj = _run("fes_gym/SitToStand-v0", task, iota=[0.3] * 4 + [0.2] * 4 + [0.1] * 4)
+    assert not traj["terminated"]
+    knee = knee_rmse_per_trial_deg(traj, MetricParams())
+    assert len(knee) == 12
+    for first in (0, 8):  # the first set and the set after the 0.2 -> 0.1 switch
+        assert knee[first + 3] < 0.75 * knee[first], knee
