@@ -1,7 +1,7 @@
 """RNNILSC (seed 002 ch. 4) on the sit-to-stand envs: allocation, learning between iterations.
 
-The acceptance run (4 iterations of ``sts_a``) takes about 15 s: ``pytest -m slow
-tests/test_sit_to_stand_rnnilsc.py``.
+The acceptance runs (4 iterations of ``sts_a``, about 15 s; 12 trials with the ratio switched
+between sets, about 50 s) are slow: ``pytest -m slow tests/test_sit_to_stand_rnnilsc.py``.
 """
 
 from __future__ import annotations
