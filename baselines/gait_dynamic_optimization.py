@@ -39,7 +39,7 @@ from fes_gym.plants.gait_subject import GROUPS
 from fes_gym.plants.gait_tree import HEEL, TOE, gait_tree
 from fes_gym.plants.planar import SymbolicTree
 from fes_gym.subjects import Subject
-from fes_gym.validation import check_choice, check_int
+from fes_gym.validation import check_choice, check_int, check_number
 
 CASES = ("fes", "motor", "hybrid")
 STEP_TIME_S = 0.75
@@ -48,8 +48,8 @@ KNEE_GUESS_RAD = 0.6
 POINTS = (HEEL, TOE)
 FORCE_SCALE_N = 1000.0
 """Scale of the ground-force variables (N; the body weighs ~900 N)."""
-RELAXATION = (1e-2, 1e-3)
-"""Complementarity relaxations ``eps`` (scaled force times m or m/s) solved in turn; the last is kept."""
+PUSH_OFF_S = 0.1
+"""How long the rear toe pushes off (s) before the swing foot leaves the ground (assumed)."""
 
 
 @dataclass
@@ -66,6 +66,7 @@ class StepSolution:
     iterations: int
     solve_s: float
     ground_N: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+    planted: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), bool))
     energy_J: dict[str, float] = field(default_factory=dict)
 
     @property
@@ -128,7 +129,8 @@ class StepProblem:
     :data:`FORCE_SCALE_N` at the heel and toe. The ground is rigid: per point and node ``z >= 0``,
     ``F_z >= 0``, ``|F_x| <= mu F_z`` and the relaxed complementarities ``F_z z <= eps`` and
     ``|F_z x_dot| <= eps`` (no force off the ground, no slip under load), ``eps`` a parameter
-    driven to :data:`RELAXATION_FINAL` by :class:`StepOptimizer`."""
+    a parameter; or, on a contact schedule, ``z = 0`` and ``x_dot = 0`` where a point is planted and
+    no force where it is not (:meth:`solve`)."""
 
     def __init__(self, model: GaitModel, case: str, n_intervals: int, max_iter: int = 500,
                  print_level: int = 0) -> None:
@@ -137,8 +139,8 @@ class StepProblem:
         h = STEP_TIME_S / n
         self.scale = input_scale(model)
         nx, nu, nf = model.nx, model.nu, 2 * len(POINTS)
-        X, Us, Fs = ca.MX.sym("X", nx, n + 1), ca.MX.sym("U", nu, n + 1), ca.MX.sym("F", nf, n + 1)
-        mu0, eps = ca.MX.sym("mu0", len(GROUPS)), ca.MX.sym("eps")
+        X, Us, Fs = ca.SX.sym("X", nx, n + 1), ca.SX.sym("U", nu, n + 1), ca.SX.sym("F", nf, n + 1)
+        mu0 = ca.SX.sym("mu0", len(GROUPS))
         U = ca.repmat(ca.DM(self.scale), 1, n + 1) * Us
         F = contact_rhs(model).map(n + 1)(X, U, FORCE_SCALE_N * Fs)
         defects = X[:, 1:] - X[:, :-1] - 0.5 * h * (F[:, 1:] + F[:, :-1])
@@ -151,36 +153,51 @@ class StepProblem:
         mu_g = model.subject.values["mu_ground"]
         x0 = ca.vertcat(ca.DM(model.theta0), ca.DM.zeros(4), mu0)
         eq = [ca.vec(defects), X[:, 0] - x0, X[:4, n] - ca.DM(model.thetaf)]
-        ineq = [ca.vec(z), ca.vec(fx - mu_g * fz), ca.vec(-fx - mu_g * fz),
-                ca.vec(fz * z) - eps, ca.vec(fz * vx) - eps, ca.vec(-fz * vx) - eps]
-        n_eq = sum(e.numel() for e in eq)
-        n_ineq = sum(e.numel() for e in ineq)
-        n_z = z.numel()
-        self.lbg = np.concatenate([np.zeros(n_eq), np.zeros(n_z), np.full(n_ineq - n_z, -np.inf)])
-        self.ubg = np.concatenate([np.zeros(n_eq), np.full(n_z, np.inf), np.zeros(n_ineq - n_z)])
+        ineq = [ca.vec(z), ca.vec(vx), ca.vec(fx - mu_g * fz), ca.vec(-fx - mu_g * fz)]
+        self._n_eq, self._n_pts = sum(e.numel() for e in eq), z.numel()
+        self._n_rest = sum(e.numel() for e in ineq) - 2 * self._n_pts
         lo, hi = _scaled_bounds(self.case)
         x_lo, x_hi = np.full((n + 1, nx), -np.inf), np.full((n + 1, nx), np.inf)
         x_lo[:, 8:], x_hi[:, 8:] = 0.0, 1.0
-        f_lo, f_hi = np.full((n + 1, nf), -np.inf), np.full((n + 1, nf), np.inf)
-        f_lo[:, 1::2] = 0.0
-        self.lbw = np.concatenate([x_lo.ravel(), np.tile(lo, n + 1), f_lo.ravel()])
-        self.ubw = np.concatenate([x_hi.ravel(), np.tile(hi, n + 1), f_hi.ravel()])
+        self._w_lo = np.concatenate([x_lo.ravel(), np.tile(lo, n + 1)])
+        self._w_hi = np.concatenate([x_hi.ravel(), np.tile(hi, n + 1)])
         self._sizes = (nx * (n + 1), nu * (n + 1))
         w = ca.vertcat(ca.vec(X), ca.vec(Us), ca.vec(Fs))
         self.solver = ca.nlpsol("step", "ipopt",
-                                {"x": w, "p": ca.vertcat(mu0, eps), "f": cost, "g": ca.vertcat(*eq, *ineq)},
+                                {"x": w, "p": mu0, "f": cost, "g": ca.vertcat(*eq, *ineq)},
                                 {"print_time": False,
                                  "ipopt": {"max_iter": max_iter, "print_level": print_level, "tol": 1e-6,
                                            "acceptable_tol": 1e-4, "acceptable_iter": 5,
                                            "mu_strategy": "adaptive", "sb": "yes"}})
 
-    def solve(self, mu0: np.ndarray, eps: float, x_guess: np.ndarray, us_guess: np.ndarray,
-              fs_guess: np.ndarray) -> tuple[StepSolution, np.ndarray]:
-        """The solution and its scaled ground forces ``(n + 1, 4)``."""
+    def _bounds(self, planted: np.ndarray) -> tuple[np.ndarray, ...]:
+        """``(lbw, ubw, lbg, ubg)`` on the contact schedule ``planted (n + 1, 2)``: a planted point
+        stays where it is, a free one carries no force and stays above the ground."""
+        n, npt = self.n, len(POINTS)
+        f_lo, f_hi = np.full((n + 1, 2 * npt), -np.inf), np.full((n + 1, 2 * npt), np.inf)
+        f_lo[:, 1::2] = 0.0
+        z_lo, z_hi = np.zeros((n + 1, npt)), np.full((n + 1, npt), np.inf)
+        v_lo, v_hi = np.full((n + 1, npt), -np.inf), np.full((n + 1, npt), np.inf)
+        free = np.repeat(~planted, 2, axis=1)
+        f_lo[free], f_hi[free] = 0.0, 0.0
+        z_hi[planted], v_lo[planted], v_hi[planted] = 0.0, 0.0, 0.0
+        for a in (z_lo, v_lo):  # the first and last nodes' poses are fixed: no redundant constraints
+            a[[0, n]] = -np.inf
+        for a in (z_hi, v_hi):
+            a[[0, n]] = np.inf
+        lbg = np.concatenate([np.zeros(self._n_eq), z_lo.ravel(), v_lo.ravel(), np.full(self._n_rest, -np.inf)])
+        ubg = np.concatenate([np.zeros(self._n_eq), z_hi.ravel(), v_hi.ravel(), np.zeros(self._n_rest)])
+        return (np.concatenate([self._w_lo, f_lo.ravel()]), np.concatenate([self._w_hi, f_hi.ravel()]), lbg, ubg)
+
+    def solve(self, mu0: np.ndarray, planted: np.ndarray, x_guess: np.ndarray, us_guess: np.ndarray,
+              fs_guess: np.ndarray) -> StepSolution:
+        """The step from fatigue ``mu0`` on the contact schedule ``planted``, from the guesses."""
         n, nx, nu = self.n, self.model.nx, self.model.nu
         w0 = np.concatenate([x_guess.ravel(), us_guess.ravel(), fs_guess.ravel()])
+        lbw, ubw, lbg, ubg = self._bounds(planted)
+        w0 = np.clip(w0, lbw, ubw)
         t0 = time.perf_counter()
-        res = self.solver(x0=w0, p=np.r_[mu0, eps], lbx=self.lbw, ubx=self.ubw, lbg=self.lbg, ubg=self.ubg)
+        res = self.solver(x0=w0, p=mu0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg)
         solve_s = time.perf_counter() - t0
         st = self.solver.stats()
         w = np.array(res["x"]).ravel()
@@ -188,9 +205,9 @@ class StepProblem:
         x, us, fs = w[:a].reshape(n + 1, nx), w[a:a + b].reshape(n + 1, nu), w[a + b:].reshape(n + 1, -1)
         sol = StepSolution(self.case, np.linspace(0.0, STEP_TIME_S, n + 1), x, us * self.scale,
                            float(res["f"]), bool(st["success"]), str(st["return_status"]),
-                           int(st["iter_count"]), solve_s, ground_N=fs * FORCE_SCALE_N)
+                           int(st["iter_count"]), solve_s, ground_N=fs * FORCE_SCALE_N, planted=planted)
         sol.energy_J = step_energy(self.model, sol)
-        return sol, fs
+        return sol
 
 
 def step_energy(model: GaitModel, sol: StepSolution) -> dict[str, float]:
@@ -208,34 +225,35 @@ def step_energy(model: GaitModel, sol: StepSolution) -> dict[str, float]:
     return out
 
 
-class StepOptimizer:
-    """Solves steps of one subject and case: on the rigid ground with each relaxation of
-    :data:`RELAXATION` in turn, from :func:`initial_guess` or from a warm start (module docstring)."""
+def contact_schedule(n: int, push_off_s: float) -> np.ndarray:
+    """``planted (n + 1, 2)`` (heel, toe): the heel lifts at once, the toe pushes off until
+    ``push_off_s`` (a flat planted foot cannot follow the hip forward: the knee is straight at q0)."""
+    t = np.linspace(0.0, STEP_TIME_S, n + 1)
+    return np.stack([t <= 0.0, t <= push_off_s], axis=1)
 
-    def __init__(self, subject: Subject, case: str, n_intervals: int = 50, max_iter: int = 500,
-                 print_level: int = 0) -> None:
+
+class StepOptimizer:
+    """Solves steps of one subject and case (module docstring), the first from :func:`initial_guess`,
+    later ones warm-started from the previous step."""
+
+    def __init__(self, subject: Subject, case: str, n_intervals: int = 50, push_off_s: float = PUSH_OFF_S,
+                 max_iter: int = 500, print_level: int = 0) -> None:
         self.model = gait_model(subject, ground=False)
         self.problem = StepProblem(self.model, case, n_intervals, max_iter, print_level)
+        self.planted = contact_schedule(self.problem.n,
+                                        check_number(push_off_s, "push_off_s", 0.0, STEP_TIME_S, unit="s"))
 
     def solve(self, mu0: np.ndarray, warm: StepSolution | None = None) -> StepSolution:
-        """One step from fatigue ``mu0``; ``warm`` (an earlier solution) solves only the last relaxation."""
+        """One step from fatigue ``mu0``; ``warm``: an earlier solution to start from."""
         mu0, prob, n = np.asarray(mu0, float), self.problem, self.problem.n
         if warm is None:
             x, us = initial_guess(self.model, n, mu0), np.zeros((n + 1, self.model.nu))
             fs = np.zeros((n + 1, 2 * len(POINTS)))
-            fs[: n // 10 + 1, 1::2] = 0.3  # the rear foot carries part of the weight at first
-            relaxations = RELAXATION
+            fs[self.planted[:, 1], 3] = 0.3  # the toe carries part of the weight at first
         else:
             x, us, fs = warm.x.copy(), warm.u / prob.scale, warm.ground_N / FORCE_SCALE_N
             x[:, 8:] = np.clip(x[:, 8:] - x[0, 8:] + mu0, 0.0, 1.0)
-            relaxations = RELAXATION[-1:]
-        total_s, total_it = 0.0, 0
-        for eps in relaxations:
-            sol, fs = prob.solve(mu0, eps, x, us, fs)
-            total_s, total_it = total_s + sol.solve_s, total_it + sol.iterations
-            x, us = sol.x, sol.u / prob.scale
-        sol.solve_s, sol.iterations = total_s, total_it
-        return sol
+        return prob.solve(mu0, self.planted, x, us, fs)
 
 
 def stance_recovery(mu: np.ndarray, model: GaitModel) -> np.ndarray:
