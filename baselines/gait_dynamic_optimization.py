@@ -233,13 +233,17 @@ def contact_schedule(n: int, push_off_s: float) -> np.ndarray:
 
 
 class StepOptimizer:
-    """Solves steps of one subject and case (module docstring), the first from :func:`initial_guess`,
-    later ones warm-started from the previous step."""
+    """Solves steps of one subject and case (module docstring). A step with no warm start begins
+    from :func:`initial_guess`; for the FES-only and hybrid cases that guess first goes through the
+    motor-only problem, whose solution is the warm start (those cases do not converge from the
+    interpolation). Later steps warm-start from the previous step."""
 
     def __init__(self, subject: Subject, case: str, n_intervals: int = 50, push_off_s: float = PUSH_OFF_S,
                  max_iter: int = 500, print_level: int = 0) -> None:
         self.model = gait_model(subject, ground=False)
         self.problem = StepProblem(self.model, case, n_intervals, max_iter, print_level)
+        self.cold = (self.problem if case == "motor"
+                     else StepProblem(self.model, "motor", n_intervals, max_iter, print_level))
         self.planted = contact_schedule(self.problem.n,
                                         check_number(push_off_s, "push_off_s", 0.0, STEP_TIME_S, unit="s"))
 
@@ -250,6 +254,11 @@ class StepOptimizer:
             x, us = initial_guess(self.model, n, mu0), np.zeros((n + 1, self.model.nu))
             fs = np.zeros((n + 1, 2 * len(POINTS)))
             fs[self.planted[:, 1], 3] = 0.3  # the toe carries part of the weight at first
+            if self.cold is not prob:
+                warm = self.cold.solve(mu0, self.planted, x, us, fs)
+                sol = self.solve(mu0, warm)
+                sol.solve_s, sol.iterations = sol.solve_s + warm.solve_s, sol.iterations + warm.iterations
+                return sol
         else:
             x, us, fs = warm.x.copy(), warm.u / prob.scale, warm.ground_N / FORCE_SCALE_N
             x[:, 8:] = np.clip(x[:, 8:] - x[0, 8:] + mu0, 0.0, 1.0)
