@@ -9,11 +9,18 @@ Simulink and fmincon with an unreported ``R``; here ``R = diag(1/200^2, 1/9^2 I_
 11.1, assumed), which makes ``u^T R u`` the squared norm of the inputs scaled to their bounds: the
 decision variables are those scaled inputs (O(1)), so IPOPT sees a well-scaled problem.
 
-Transcription: direct collocation, trapezoidal, ``n_intervals`` intervals, inputs piecewise linear
-between nodes. The ground (the smoothed law of :mod:`fes_gym.plants.gait_contact`) is stiff: the
-solve starts on a softened ground (stiffness times ``k_scale``, damping speed ``v_max``) from a
-quintic interpolation ``q0 -> qf`` with the knee flexed at mid-swing, then re-solves with the warm
-start on each stiffer ground of :data:`GROUND_CONTINUATION` up to the subject's own.
+Transcription: direct collocation, trapezoidal, ``n_intervals`` intervals (50: 15 ms), inputs
+piecewise linear between the nodes. The ground is rigid, not the plant's spring-damper law of
+:mod:`fes_gym.plants.gait_contact` (that stiff law, with k = 89 kN/m and its 0.03 m/s damping speed,
+kept IPOPT from converging in 3000 iterations): the heel and toe forces are decision variables
+(scaled by :data:`FORCE_SCALE_N`) on a fixed contact schedule (:func:`contact_schedule`). At ``q0``
+the body leans back over the stance ankle with ~357 N m of gravity about it, more than the walker's
+200 N m, so the rear foot must push: its toe stays planted (``z = 0``, ``x_dot = 0``, ``F_z >= 0``,
+``|F_x| <= mu F_z``) for ``push_off_s`` (0.1 s, assumed), the heel lifts at once (with the knee
+straight at ``q0`` a flat planted foot cannot follow the hip forward), and afterwards both points
+carry no force and stay above the ground. The first step starts from a quintic interpolation
+``q0 -> qf`` with the knee flexed at mid-swing; the FES-only and hybrid cases go through the
+motor-only solution first (:class:`StepOptimizer`).
 
 A walk (:func:`optimize_walk`) solves step ``k`` from step ``k - 1``'s fatigue: the leg that just
 swung spends the next step in stance recovering (``mu <- 1 - (1 - mu) exp(-tf / T_r)``, the exact
