@@ -280,7 +280,7 @@ def stance_recovery(mu: np.ndarray, model: GaitModel) -> np.ndarray:
 
 def optimize_walk(optimizer: StepOptimizer, steps: int, callback: Any = None) -> list[StepSolution]:
     """``steps`` optimized steps, legs alternating, fatigue carried over (module docstring); each step
-    warm-starts from the previous one."""
+    warm-starts from the last converged one."""
     legs = [np.ones(len(GROUPS)), np.ones(len(GROUPS))]  # the swing leg's set first
     out: list[StepSolution] = []
     warm = None
@@ -290,5 +290,5 @@ def optimize_walk(optimizer: StepOptimizer, steps: int, callback: Any = None) ->
         if callback is not None:
             callback(k, sol)
         legs = [stance_recovery(legs[1], optimizer.model), sol.mu_end.copy()]
-        warm = sol if sol.success else None
+        warm = sol if sol.success else warm
     return out
