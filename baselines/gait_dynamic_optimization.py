@@ -185,7 +185,8 @@ class StepProblem:
         f_lo[:, 1::2] = 0.0
         z_lo, z_hi = np.zeros((n + 1, npt)), np.full((n + 1, npt), np.inf)
         v_lo, v_hi = np.full((n + 1, npt), -np.inf), np.full((n + 1, npt), np.inf)
-        free = np.repeat(~planted, 2, axis=1)
+        loaded = planted & np.vstack([planted[1:], np.zeros((1, npt), bool)])
+        free = np.repeat(~loaded, 2, axis=1)
         f_lo[free], f_hi[free] = 0.0, 0.0
         z_hi[planted], v_lo[planted], v_hi[planted] = 0.0, 0.0, 0.0
         for a in (z_lo, v_lo):  # the first and last nodes' poses are fixed: no redundant constraints
@@ -233,10 +234,12 @@ def step_energy(model: GaitModel, sol: StepSolution) -> dict[str, float]:
 
 
 def contact_schedule(n: int, push_off_s: float) -> np.ndarray:
-    """``planted (n + 1, 2)`` (heel, toe): the heel lifts at once, the toe pushes off until
-    ``push_off_s`` (a flat planted foot cannot follow the hip forward: the knee is straight at q0)."""
+    """``planted (n + 1, 2)`` (heel, toe): the heel lifts at once and carries nothing, the toe stays
+    put until ``push_off_s`` (a flat planted foot cannot follow the hip forward: the knee is straight
+    at q0). A point carries force only at nodes followed by a planted node: the trapezoid spreads a
+    node's force over the next interval, where a lifted point would take it as an unphysical kick."""
     t = np.linspace(0.0, STEP_TIME_S, n + 1)
-    return np.stack([t <= 0.0, t <= push_off_s], axis=1)
+    return np.stack([np.zeros(n + 1, bool), t <= push_off_s], axis=1)
 
 
 class StepOptimizer:

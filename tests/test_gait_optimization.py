@@ -48,7 +48,8 @@ def _check_solution(opt: StepOptimizer, sol, case: str) -> None:
     np.testing.assert_allclose(kin[:, :2][planted], 0.0, atol=1e-6)  # planted ones on it, not sliding
     np.testing.assert_allclose(kin[:, 2:][planted], 0.0, atol=1e-6)
     fz = sol.ground_N[:, 1::2]
-    assert np.all(fz[~planted] == 0.0) and np.all(fz >= -1e-6)
+    loaded = planted & np.vstack([planted[1:], np.zeros((1, 2), bool)])
+    assert np.all(fz[~loaded] == 0.0) and np.all(fz >= -1e-6)
     assert np.all(np.abs(sol.ground_N[:, 0::2]) <= model.subject.values["mu_ground"] * fz + 1e-6)
     e = sol.energy_J
     assert e["fes_threshold_floor"] >= e["fes_zero_at_rest"] >= 0.0 and e["motor"] >= 0.0
@@ -79,7 +80,7 @@ def test_stance_recovery_is_eq_7_5_at_rest():
 
 def test_contact_schedule_and_bad_input():
     planted = contact_schedule(75, 0.1)
-    assert planted.shape == (76, 2) and planted[0].all() and not planted[1:, 0].any()
+    assert planted.shape == (76, 2) and not planted[:, 0].any() and planted[0, 1]
     assert planted[:, 1].sum() == 11  # t = 0, 0.01, ..., 0.10 s
     with pytest.raises(ConfigError, match="case"):
         StepOptimizer(load_subject(APKNEE), "walker", n_intervals=5)
