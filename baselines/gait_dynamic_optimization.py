@@ -40,7 +40,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from fes_gym.plants.gait_actuators import FES_POWER_CONVENTIONS, fes_power_W, motor_power_W
+from fes_gym.plants.gait_actuators import FES_POWER_CONVENTIONS, GaitDevice, fes_power_W, motor_power_W
 from fes_gym.plants.gait_model import GaitModel, gait_model
 from fes_gym.plants.gait_subject import GROUPS
 from fes_gym.plants.gait_tree import HEEL, TOE, gait_tree
@@ -249,8 +249,8 @@ class StepOptimizer:
     interpolation). Later steps warm-start from the previous step."""
 
     def __init__(self, subject: Subject, case: str, n_intervals: int = 50, push_off_s: float = PUSH_OFF_S,
-                 max_iter: int = 500, print_level: int = 0) -> None:
-        self.model = gait_model(subject, ground=False)
+                 max_iter: int = 500, print_level: int = 0, device: GaitDevice | None = None) -> None:
+        self.model = gait_model(subject, device, ground=False)
         self.problem = StepProblem(self.model, case, n_intervals, max_iter, print_level)
         self.cold = (self.problem if case == "motor"
                      else StepProblem(self.model, "motor", n_intervals, max_iter, print_level))
