@@ -1,10 +1,11 @@
 """Per-step optimal control of the gait (baselines/gait_dynamic_optimization.py, seed 000 eqs.
 7.6-7.8): fatigue recovers in stance as eq. 7.5 at u = 0 says; the contact schedule; bad input.
 
-The solves are slow and, on the kick-free contact schedule, do not converge yet (REPRODUCTION.md,
+The solves are slow. With K16's 200 N m walker they do not converge on the kick-free contact schedule (REPRODUCTION.md,
 Kirsch ch. 7): they are strict xfails that check a converged solution against its constraints (the
 terminal pose, the bounds, the collocated dynamics with the ground forces it uses, the schedule) and
-turn into failures the day a solve converges, so that the marks get removed.
+turn into failures the day a solve converges, so that the marks get removed; with an 800 N m walker the
+motor-only step converges and is checked the same way.
 ``pytest -m slow tests/test_gait_optimization.py``."""
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from baselines.gait_dynamic_optimization import (
 )
 from fes_gym.errors import ConfigError
 from fes_gym.physiology import fatigue_rate
+from fes_gym.plants.gait_actuators import GaitDevice
 from fes_gym.plants.gait_subject import GROUPS
 from fes_gym.subjects import load_subject
 
@@ -107,3 +109,12 @@ def test_stimulated_cases_converge_and_fatigue(case):
     assert np.all(sols[0].mu_end <= 1.0) and np.any(sols[0].mu_end < 0.999)  # stimulation fatigues
     if case == "hybrid":
         assert sols[0].energy_J["motor"] < 0.8 * motor.energy_J["motor"]  # FES takes over part of the work
+
+
+@pytest.mark.slow
+def test_motor_only_step_converges_with_a_stronger_walker():
+    # the kick-free step is infeasible at K16's 200 N m (REPRODUCTION.md ch. 7); at 800 N m it is not
+    opt = StepOptimizer(load_subject(APKNEE), "motor", device=GaitDevice(walker_max=800.0))
+    sol = opt.solve(np.ones(len(GROUPS)))
+    _check_solution(opt, sol, "motor")
+    np.testing.assert_allclose(sol.mu_end, 1.0, atol=1e-9)
