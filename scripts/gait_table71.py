@@ -2,7 +2,7 @@
 optimized steps for FES-only, motor-only and hybrid actuation, each step from the previous step's
 fatigue with the legs alternating (``baselines/gait_dynamic_optimization.py``).
 
-    PYTHONPATH=. python scripts/gait_table71.py --steps 100 --subject kirsch2016/gait-APknee --out results/gait71
+    PYTHONPATH=. python scripts/gait_table71.py --steps 100 --subject kirsch2016/gait-APknee --walker-max 800 --out results/gait71
 
 Writes ``<case>_steps.json`` (per step: status, iterations, solve time, energies, final fatigue) and
 ``<case>_first.npz`` / ``<case>_last.npz`` (nodes, states, inputs, ground forces) under ``--out``, and
@@ -22,6 +22,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from baselines.gait_dynamic_optimization import CASES, StepOptimizer, StepSolution, optimize_walk  # noqa: E402
+from fes_gym.plants.gait_actuators import GaitDevice  # noqa: E402
 from fes_gym.subjects import load_subject  # noqa: E402
 
 K16_TABLE_71_J = {"fes": (6.85e-4, 7.35e-4), "motor": (41.7, 41.7), "hybrid": (21.3, 21.4)}
@@ -39,6 +40,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--cases", nargs="+", choices=CASES, default=list(CASES))
     parser.add_argument("--intervals", type=int, default=50)
     parser.add_argument("--out", type=Path, default=Path("results/gait71"))
+    parser.add_argument("--walker-max", type=float, default=GaitDevice().walker_max,
+                        help="walker moment bound (N m); K16's 200 cannot start the step (REPRODUCTION.md)")
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     subject = load_subject(args.subject)
@@ -51,10 +54,10 @@ def main(argv: list[str] | None = None) -> None:
                   f"E = {sol.energy_J}", flush=True)
             (args.out / f"{case}_steps.json").write_text(json.dumps(rows, indent=1))
 
-        sols = optimize_walk(StepOptimizer(subject, case, args.intervals), args.steps, report)
+        sols = optimize_walk(StepOptimizer(subject, case, args.intervals, device=GaitDevice(walker_max=args.walker_max)), args.steps, report)
         for tag, sol in (("first", sols[0]), ("last", sols[-1])):
             np.savez(args.out / f"{case}_{tag}.npz", t=sol.t, x=sol.x, u=sol.u, ground_N=sol.ground_N)
-    print(f"\nsubject {args.subject}, {args.steps} steps, {args.intervals} intervals")
+    print(f"\nsubject {args.subject}, {args.steps} steps, {args.intervals} intervals, walker {args.walker_max} N m")
     print("case    converged  median solve s  first/last E [J] (u=0 free)  (floor at I_t)     K16 first/last")
     for case in args.cases:
         rows = json.loads((args.out / f"{case}_steps.json").read_text())
