@@ -41,7 +41,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--intervals", type=int, default=50)
     parser.add_argument("--out", type=Path, default=Path("results/gait71"))
     parser.add_argument("--walker-max", type=float, default=GaitDevice().walker_max,
-                        help="walker moment bound (N m); K16's 200 cannot start the step (REPRODUCTION.md)")
+                        help="walker moment bound (N m); K16's 200 cannot start the step (GAIT.md)")
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     subject = load_subject(args.subject)

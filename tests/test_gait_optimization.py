@@ -1,7 +1,7 @@
 """Per-step optimal control of the gait (baselines/gait_dynamic_optimization.py, seed 000 eqs.
 7.6-7.8): fatigue recovers in stance as eq. 7.5 at u = 0 says; the contact schedule; bad input.
 
-The solves are slow. With K16's 200 N m walker they do not converge on the kick-free contact schedule (REPRODUCTION.md,
+The solves are slow. With K16's 200 N m walker they do not converge on the kick-free contact schedule (GAIT.md,
 Kirsch ch. 7): they are strict xfails that check a converged solution against its constraints (the
 terminal pose, the bounds, the collocated dynamics with the ground forces it uses, the schedule) and
 turn into failures the day a solve converges, so that the marks get removed; with an 800 N m walker the
@@ -64,7 +64,7 @@ def _check_solution(opt: StepOptimizer, sol, case: str) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="no converged step on the kick-free schedule (REPRODUCTION.md ch. 7)")
+@pytest.mark.xfail(strict=True, reason="no converged step on the kick-free schedule (GAIT.md)")
 def test_motor_only_step_converges_on_a_coarse_grid():
     opt = StepOptimizer(load_subject(APKNEE), "motor", n_intervals=25)
     sol = opt.solve(np.ones(len(GROUPS)))
@@ -95,7 +95,7 @@ def test_contact_schedule_and_bad_input():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="no converged step on the kick-free schedule (REPRODUCTION.md ch. 7)")
+@pytest.mark.xfail(strict=True, reason="no converged step on the kick-free schedule (GAIT.md)")
 @pytest.mark.parametrize("case", ["fes", "hybrid"])
 def test_stimulated_cases_converge_and_fatigue(case):
     subject = load_subject(APKNEE)
@@ -113,7 +113,7 @@ def test_stimulated_cases_converge_and_fatigue(case):
 
 @pytest.mark.slow
 def test_motor_only_step_converges_with_a_stronger_walker():
-    # the kick-free step is infeasible at K16's 200 N m (REPRODUCTION.md ch. 7); at 800 N m it is not
+    # the kick-free step is infeasible at K16's 200 N m (GAIT.md); at 800 N m it is not
     opt = StepOptimizer(load_subject(APKNEE), "motor", device=GaitDevice(walker_max=800.0))
     sol = opt.solve(np.ones(len(GROUPS)))
     _check_solution(opt, sol, "motor")
