@@ -22,7 +22,7 @@ from ..physiology import fatigue_after
 from ..plants.planar import MujocoTree, TreeRenderer
 from ..plants.walker import WalkerModel, walker_model, walker_tree
 from ..plants.walker_actuation import gaussian_gain
-from ..plants.walker_gait import start_state
+from ..plants.walker_gait import start_state, virtual_constraint
 from ..subjects import Subject
 from ..tasks.walker import WalkerTask, make_walker_task
 from ..validation import check_bool, check_choice, check_number, check_numbers
@@ -144,6 +144,7 @@ class WalkerPlant:
         assert set(self.torso_list) <= {0.0, 1.0}
         self.torso_chain = [i for i, r in enumerate(self.torso_list) if r == 1.0]
         self.n_groups = len(groups)
+        self.constraint = virtual_constraint(subject)
 
 
 class WalkerCore:
@@ -231,7 +232,7 @@ class WalkerCore:
         qd_now = data.qvel.tolist()
         fes_power = stim_sq = 0.0
         for u in self.u:
-            fes_power += _fes_power(u)
+            fes_power += fes_channel_power_W(u)
             stim_sq += u * u
         motor_power = 0.0
         for j, s in enumerate(plant.signs):
@@ -303,7 +304,7 @@ class WalkerCore:
 
     def info(self) -> dict[str, Any]:
         sim = self.sim
-        assert sim is not None
+        assert sim is not None and self.plant is not None
         return {
             "time": self.k * self.cfg.dt, "steps": self.n_impacts, "impact": self.impact_now,
             "stance_leg": self.stance_leg, "q": sim.data.qpos.copy(), "qd": sim.data.qvel.copy(),
@@ -318,10 +319,11 @@ class WalkerCore:
             "last_impact_pre_hip_speed_mps": self.last_pre_hip, "last_impact_post_hip_speed_mps": self.last_post_hip,
             "last_impact_step_length_m": self.last_step_length,
             "last_impact_energy_loss_J": self.last_energy_loss,
+            "output_rad": np.array(self.plant.constraint.output_floats(sim.data.qpos.tolist())),
         }
 
 
-def _fes_power(u: float) -> float:
+def fes_channel_power_W(u: float) -> float:
     """Electrical power (W) of one stimulation channel at normalized stimulation ``u`` (spec sec. 10)."""
     if u <= 0.0:
         return 0.0
@@ -361,7 +363,8 @@ class WalkerEnv(PlantEnv):
     ## Info
     ``steps`` (impacts so far), ``impact`` (this control step), ``last_impact_*`` (pre/post joint
     rates, the ground impulse ``(F_T, F_N)`` N s, pre/post hip speed, step length, kinetic energy
-    lost), fatigue and stimulation per group, FES and motor torques per joint, FES and motor power
+    lost), ``output_rad`` (the designed gait's virtual-constraint outputs ``y = q_a - h_d(theta)`` at
+    the state, :mod:`fes_gym.plants.walker_gait`), fatigue and stimulation per group, FES and motor torques per joint, FES and motor power
     and energy (spec gait.md sec. 8.1, 10), hip position and speed, torso angle.
 
     ## Arguments

@@ -1,15 +1,24 @@
-"""Metrics of the walkers (seed 002 ch. 2-3; spec gait.md A.5): steps, speed, impacts, energy.
+"""Metrics of the walkers (seed 002 ch. 2-3; spec gait.md A.5): steps, speed, impacts, outputs,
+FES/motor switches, energy by actuator.
 
 On top of :mod:`.metric_common`: ``info["steps"]`` counts impacts, ``info["hip_x_m"]`` is the hip's
 forward position in the world, ``info["impact"]`` marks the control steps with an impact and the
-``last_impact_*`` keys hold that impact's values.
+``last_impact_*`` keys hold that impact's values; ``info["output_rad"]`` holds the designed gait's
+virtual-constraint outputs at each state.
+
+A step (an iteration of the ILC, seed 002 ch. 3) runs from the sample after an impact's sample
+(the post-impact state, where the next step begins) to that of the next impact: the impact sample
+starts a step. The mode of a hip at a sample is FES while any of its groups is stimulated and
+motor while only its motor drives it (the fatigue-switched controllers' two modes; a sample with
+neither keeps the previous mode), read from ``stimulation`` and ``motor_current_A``.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .metric_common import GENERIC_METRICS, MetricFn, MetricParams, Trajectory, step_samples, time_step
+from ..envs.walker import MOTOR_EFFICIENCY, fes_channel_power_W
+from .metric_common import GENERIC_METRICS, MetricFn, MetricParams, Trajectory, rms, step_samples, time_step
 
 
 def steps(traj: Trajectory, params: MetricParams) -> float | None:
@@ -68,18 +77,84 @@ def motor_energy_J(traj: Trajectory, params: MetricParams) -> float | None:
     return float(step_samples(traj, "motor_energy_J")[-1])
 
 
+def output_rms_rad(traj: Trajectory, params: MetricParams) -> float | None:
+    """RMS of the virtual-constraint outputs (rad) over every step sample and output."""
+    return rms(step_samples(traj, "output_rad"))
+
+
+def _step_bounds(traj: Trajectory) -> list[tuple[int, int]]:
+    """``(start, end)`` step-sample indices of each completed step (``end`` excluded: the impact)."""
+    starts = [0, *np.flatnonzero(step_samples(traj, "impact").astype(bool)).tolist()]
+    return [(a, b) for a, b in zip(starts, starts[1:]) if b > a]
+
+
+def output_rms_per_step_rad(traj: Trajectory, params: MetricParams) -> list[float]:
+    """Output RMS (rad) of each completed step, in order (seed 002 Fig. 9's RMS per iteration)."""
+    y = step_samples(traj, "output_rad")
+    return [float(np.sqrt(np.mean(np.square(y[a:b])))) for a, b in _step_bounds(traj)]
+
+
+def step_lengths_m(traj: Trajectory, params: MetricParams) -> list[float]:
+    """Length (m) of each step, in order of the impacts."""
+    return _impact_rows(traj, "last_impact_step_length_m").tolist()
+
+
+def step_times_s(traj: Trajectory, params: MetricParams) -> list[float]:
+    """Duration (s) of each completed step (between the samples of its impacts), the first counted
+    from the reset."""
+    return np.diff(np.concatenate([[0.0], _impact_rows(traj, "time")])).tolist()
+
+
+def _hip_modes(traj: Trajectory) -> np.ndarray:
+    """Per step sample and hip: 1 FES, 0 motor (see the module docstring)."""
+    stim = step_samples(traj, "stimulation")
+    current = step_samples(traj, "motor_current_A")
+    n_j = current.shape[1]
+    stimulated = np.abs(stim.reshape(len(stim), n_j, -1)).max(axis=2) > 0.0
+    motor_only = ~stimulated & (current != 0.0)
+    mode = np.ones((len(stim), n_j))
+    for k in range(len(stim)):
+        prev = mode[k - 1] if k else np.ones(n_j)
+        mode[k] = np.where(stimulated[k], 1.0, np.where(motor_only[k], 0.0, prev))
+    return mode
+
+
+def switch_times_s(traj: Trajectory, params: MetricParams) -> list[float]:
+    """Instants (s) at which a hip switches between FES and motor: the start of the first control
+    step applied in the new mode (a hip starts in FES)."""
+    mode = _hip_modes(traj)
+    changed = np.diff(np.vstack([np.ones((1, mode.shape[1])), mode]), axis=0) != 0.0
+    t = step_samples(traj, "time") - time_step(traj)
+    return [float(t[k]) for k in np.flatnonzero(changed.any(axis=1))]
+
+
+def fes_energy_by_group_J(traj: Trajectory, params: MetricParams) -> list[float]:
+    """Stimulator energy (J) of each FES group, in the env's group order (sums to ``fes_energy_J``)."""
+    power = np.vectorize(fes_channel_power_W, otypes=[float])(step_samples(traj, "stimulation"))
+    return (time_step(traj) * power.sum(axis=0)).tolist()
+
+
+def motor_energy_by_joint_J(traj: Trajectory, params: MetricParams) -> list[float]:
+    """Motor electrical energy (J) of each actuated joint, ``|tau omega| / 0.8`` at the step's end
+    state as the env bills it (sums to ``motor_energy_J``)."""
+    tau = step_samples(traj, "motor_torque_Nm")
+    omega = step_samples(traj, "qd")[:, -tau.shape[1]:]
+    return (time_step(traj) * np.abs(tau * omega).sum(axis=0) / MOTOR_EFFICIENCY).tolist()
+
+
 def min_fatigue(traj: Trajectory, params: MetricParams) -> float | None:
     """Lowest fatigue state of any FES group over the episode."""
     return float(np.min(step_samples(traj, "fatigue")))
 
 
 WALKER_METRICS: dict[str, MetricFn] = {f.__name__: f for f in (
-    steps, distance_m, speed_mps, step_length_m, step_time_s, pre_impact_hip_speed_mps,
-    impact_energy_loss_J, fes_energy_J, motor_energy_J, min_fatigue, *GENERIC_METRICS,
+    steps, distance_m, speed_mps, step_length_m, step_time_s, step_lengths_m, step_times_s,
+    pre_impact_hip_speed_mps, impact_energy_loss_J, output_rms_rad, output_rms_per_step_rad, switch_times_s,
+    fes_energy_J, motor_energy_J, fes_energy_by_group_J, motor_energy_by_joint_J, min_fatigue, *GENERIC_METRICS,
 )}
 """Every walker metric by name, in report order."""
 
 WALKER_HEADLINE_METRICS: tuple[str, ...] = (
-    "steps", "speed_mps", "step_length_m", "fes_energy_J", "motor_energy_J", "min_fatigue",
+    "steps", "speed_mps", "step_length_m", "output_rms_rad", "fes_energy_J", "motor_energy_J", "min_fatigue",
 )
 """The walker metrics of the summary table unless a config chooses others."""

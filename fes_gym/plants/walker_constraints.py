@@ -17,6 +17,7 @@ optimizes it). The time derivatives the controllers need follow from the chain r
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from math import comb
 from typing import Any
 
@@ -82,6 +83,30 @@ class VirtualConstraint:
         """``y = h0(q) - h_d(theta(q))`` (eq. 2.11)."""
         w = self.w(q)
         return [self._h0(q, i) - bezier(self.alpha, i, w) for i in range(self.n_outputs)]
+
+    @cached_property
+    def _float_rows(self) -> tuple[list[int], list[list[float]]]:
+        """Per output: its coordinate (``selection`` rows are unit rows) and ``alpha_ik C(M, k)``."""
+        M = self.alpha.shape[1] - 1
+        cols = [int(np.flatnonzero(row)[0]) for row in self.selection]
+        assert all(float(self.selection[i, j]) == 1.0 for i, j in enumerate(cols))
+        return cols, [[float(a) * comb(M, k) for k, a in enumerate(row)] for row in self.alpha]
+
+    def output_floats(self, q: list[float]) -> list[float]:
+        """:meth:`output` on a list of floats, the Bezier terms precomputed (the env reports it every
+        control step)."""
+        cols, rows = self._float_rows
+        w = sum(float(c) * q[j] for j, c in enumerate(self.phase) if c != 0.0)
+        w = (w - self.theta_start) / (self.theta_end - self.theta_start)
+        v = 1.0 - w
+        out = []
+        for j, row in zip(cols, rows):
+            M, b, wk = len(row) - 1, 0.0, 1.0
+            for k, a in enumerate(row):
+                b += a * wk * v ** (M - k)
+                wk *= w
+            out.append(q[j] - b)
+        return out
 
     def output_rate(self, q: Any, qd: Any) -> list[Any]:
         """``y' = J(q) q'``."""
