@@ -85,26 +85,33 @@ class VirtualConstraint:
         return [self._h0(q, i) - bezier(self.alpha, i, w) for i in range(self.n_outputs)]
 
     @cached_property
-    def _float_rows(self) -> tuple[list[int], list[list[float]]]:
-        """Per output: its coordinate (``selection`` rows are unit rows) and ``alpha_ik C(M, k)``."""
+    def _power_rows(self) -> tuple[list[int], list[list[float]], float, float]:
+        """Per output its coordinate (``selection`` rows are unit rows) and ``b_i`` in the power
+        basis of ``w``, highest power first (for Horner); ``theta`` -> ``w`` as scale and offset."""
         M = self.alpha.shape[1] - 1
         cols = [int(np.flatnonzero(row)[0]) for row in self.selection]
         assert all(float(self.selection[i, j]) == 1.0 for i, j in enumerate(cols))
-        return cols, [[float(a) * comb(M, k) for k, a in enumerate(row)] for row in self.alpha]
+        # basis[k, M - p]: coefficient of w^p in C(M, k) w^k (1 - w)^(M - k)
+        basis = np.zeros((M + 1, M + 1))
+        for k in range(M + 1):
+            for j in range(M - k + 1):
+                basis[k, M - k - j] = comb(M, k) * comb(M - k, j) * (-1.0) ** j
+        span = self.theta_end - self.theta_start
+        return cols, (self.alpha @ basis).tolist(), 1.0 / span, -self.theta_start / span
 
     def output_floats(self, q: list[float]) -> list[float]:
-        """:meth:`output` on a list of floats, the Bezier terms precomputed (the env reports it every
-        control step)."""
-        cols, rows = self._float_rows
-        w = sum(float(c) * q[j] for j, c in enumerate(self.phase) if c != 0.0)
-        w = (w - self.theta_start) / (self.theta_end - self.theta_start)
-        v = 1.0 - w
+        """:meth:`output` on a list of floats by Horner's rule in the power basis (the env reports it
+        every control step; equal to :meth:`output` to rounding)."""
+        cols, rows, scale, offset = self._power_rows
+        w = offset
+        for j, c in enumerate(self.phase):
+            if c != 0.0:
+                w += float(c) * q[j] * scale
         out = []
         for j, row in zip(cols, rows):
-            M, b, wk = len(row) - 1, 0.0, 1.0
-            for k, a in enumerate(row):
-                b += a * wk * v ** (M - k)
-                wk *= w
+            b = 0.0
+            for a in row:
+                b = b * w + a
             out.append(q[j] - b)
         return out
 
