@@ -17,6 +17,7 @@ optimizes it). The time derivatives the controllers need follow from the chain r
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from math import comb
 from typing import Any
 
@@ -82,6 +83,37 @@ class VirtualConstraint:
         """``y = h0(q) - h_d(theta(q))`` (eq. 2.11)."""
         w = self.w(q)
         return [self._h0(q, i) - bezier(self.alpha, i, w) for i in range(self.n_outputs)]
+
+    @cached_property
+    def _power_rows(self) -> tuple[list[int], list[list[float]], float, float]:
+        """Per output its coordinate (``selection`` rows are unit rows) and ``b_i`` in the power
+        basis of ``w``, highest power first (for Horner); ``theta`` -> ``w`` as scale and offset."""
+        M = self.alpha.shape[1] - 1
+        cols = [int(np.flatnonzero(row)[0]) for row in self.selection]
+        assert all(float(self.selection[i, j]) == 1.0 for i, j in enumerate(cols))
+        # basis[k, M - p]: coefficient of w^p in C(M, k) w^k (1 - w)^(M - k)
+        basis = np.zeros((M + 1, M + 1))
+        for k in range(M + 1):
+            for j in range(M - k + 1):
+                basis[k, M - k - j] = comb(M, k) * comb(M - k, j) * (-1.0) ** j
+        span = self.theta_end - self.theta_start
+        return cols, (self.alpha @ basis).tolist(), 1.0 / span, -self.theta_start / span
+
+    def output_floats(self, q: list[float]) -> list[float]:
+        """:meth:`output` on a list of floats by Horner's rule in the power basis (the env reports it
+        every control step; equal to :meth:`output` to rounding)."""
+        cols, rows, scale, offset = self._power_rows
+        w = offset
+        for j, c in enumerate(self.phase):
+            if c != 0.0:
+                w += float(c) * q[j] * scale
+        out = []
+        for j, row in zip(cols, rows):
+            b = 0.0
+            for a in row:
+                b = b * w + a
+            out.append(q[j] - b)
+        return out
 
     def output_rate(self, q: Any, qd: Any) -> list[Any]:
         """``y' = J(q) q'``."""
