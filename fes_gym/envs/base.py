@@ -223,6 +223,14 @@ class PlantEnv(gym.Env, HoldsKernels):
     def _info(self) -> dict[str, Any]:
         raise NotImplementedError
 
+    def _transition(self, reward: Any, terminated: Any, truncated: Any, reason: Any) -> tuple:
+        """The Gymnasium step tuple of one step's outcome (a plant's ``_step`` ends with this):
+        the observation and info after it, with ``termination_reason`` on termination."""
+        info = self._info()
+        if terminated:
+            info["termination_reason"] = reason
+        return self._observation(), float(reward), bool(terminated), bool(truncated), info
+
 
 class PlantVectorEnv(VectorEnv, HoldsKernels):
     """Native vector-env template; see the module docstring for the hooks a plant provides.

@@ -357,10 +357,7 @@ class GaitEnv(PlantEnv):
 
     def _step(self, action: np.ndarray) -> tuple:
         reward, terminated, truncated, reason = self._core.step(action[None, :], self._active)
-        info = self._info()
-        if terminated[0]:
-            info["termination_reason"] = reason[0]
-        return self._observation(), float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
+        return self._transition(reward[0], terminated[0], truncated[0], reason[0])
 
     def _observation(self) -> np.ndarray:
         return self._core.observation()[0]

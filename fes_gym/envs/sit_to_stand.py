@@ -437,10 +437,7 @@ class SitToStandEnv(PlantEnv):
 
     def _step(self, action: list[float]) -> tuple:
         reward, terminated, truncated, reason = self._core.step(np.array([action]), self._core.all_active)
-        info = self._info()
-        if terminated[0]:
-            info["termination_reason"] = reason[0]
-        return self._observation(), float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
+        return self._transition(reward[0], terminated[0], truncated[0], reason[0])
 
     def _observation(self) -> np.ndarray:
         return self._core.observation()[0]

@@ -449,11 +449,7 @@ class WalkerEnv(PlantEnv):
         return check_action_array(action, self.n_act)
 
     def _step(self, action: np.ndarray) -> tuple:
-        reward, terminated, truncated, reason = self._core.step(action)
-        info = self._info()
-        if terminated:
-            info["termination_reason"] = reason
-        return self._observation(), reward, terminated, truncated, info
+        return self._transition(*self._core.step(action))
 
     def _observation(self) -> np.ndarray:
         return self._core.observation(self.config.observe == "full")
