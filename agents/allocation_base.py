@@ -21,6 +21,7 @@ from typing import Any, Protocol, SupportsFloat, cast
 import gymnasium as gym
 import numpy as np
 
+from baselines.base import Policy
 from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.registry import load_entry, plant_of_env
@@ -123,3 +124,43 @@ def make_allocator(config: Any, description: EnvDescription, num_envs: int = 1, 
 def make_allocation_wrapper(env: gym.Env, config: Any, model: Any = None) -> gym.Wrapper:
     """The single-env allocation wrapper of ``env``'s plant."""
     return _checked(config, _description(env).env_id).wrapper_class(env, config, model)
+
+
+class FixedShareBase(Policy):
+    """A plant's allocation mode with a constant FES share instead of a learned one: the
+    baseline beside the learned allocation. A leaf sets ``allocator_class`` and, in its
+    ``__init__``, the checked ``share`` (one value or one per share group, in [0, 1]), its
+    allocation ``config`` and ``_limits = {}``."""
+
+    model_based = True  # the allocator's muscle and outer law come from the model given at reset
+    allocator: Any = None  # built at reset, with the model given there
+    allocator_class: Any
+    share: Any
+    config: Any
+    _limits: dict[str, int]
+
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
+        super().reset(description, model)
+        self.allocator = self.allocator_class(self.config, description, 1, model)
+        self._fresh = True
+        self._limits = {}
+
+    def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
+        if self.allocator is None:
+            raise RuntimeError("call reset() before act()")
+        batch = np.asarray(obs, dtype=np.float32)[None]
+        if self._fresh:
+            self.allocator.start(batch, info)
+            self._fresh = False
+        else:
+            self.allocator.update(batch, info)
+        env_action, diag = self.allocator.command(np.atleast_1d(2.0 * self.share - 1.0)[None])
+        limit = diag["allocation_limit"][0]
+        if limit:
+            self._limits[limit] = self._limits.get(limit, 0) + 1
+        return env_action[0]
+
+    @property
+    def stats(self) -> dict[str, Any]:
+        """The number of steps each allocation limit bound."""
+        return {"allocation_limit_steps": dict(self._limits)}

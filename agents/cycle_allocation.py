@@ -88,7 +88,6 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from baselines.base import Policy
 from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.estimation import DelayLine, MuscleObserver
@@ -112,7 +111,7 @@ from fes_gym.plants.cycle import (
 from fes_gym.subjects import load_subject
 from fes_gym.validation import check_choice, check_int, check_keys, check_number
 
-from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationKind, AllocationWrapperBase
+from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationKind, AllocationWrapperBase, FixedShareBase
 
 CADENCE_LAWS = ("pi", "inverse_dynamics")
 SHARE_MODES = ("single", "per_group")
@@ -542,7 +541,7 @@ CYCLE_ALLOCATION = AllocationKind(CycleAllocationConfig, CycleTorqueAllocator, C
 """The cycle's allocation mode (its registry record's ``allocator``)."""
 
 
-class FixedShareAllocation(Policy):
+class FixedShareAllocation(FixedShareBase):
     """The cycling allocation with a constant FES share: a baseline beside the learned allocation.
 
     ``share=0`` never stimulates: the cadence loop drives the crank with the motor alone (a
@@ -557,7 +556,7 @@ class FixedShareAllocation(Policy):
     name = "fixed_share_allocation"
     plants = ("cycle",)
     motors = (1,)
-    model_based = True  # uses the model given at reset
+    allocator_class = CycleTorqueAllocator
 
     def __init__(self, share: Any = 0.0, allocation: Mapping[str, Any] | None = None) -> None:
         self.config = CycleAllocationConfig.from_mapping(allocation)
@@ -566,31 +565,5 @@ class FixedShareAllocation(Policy):
             raise ConfigError(f"share must be {self.config.n_shares} value(s) in [0, 1] for shares="
                               f"{self.config.shares!r}, got {share!r}")
         self.share = s
-        self.allocator: CycleTorqueAllocator | None = None
-        self._limits: dict[str, int] = {}
-
-    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
-        super().reset(description, model)
-        self.allocator = CycleTorqueAllocator(self.config, description, 1, model)
-        self._fresh = True
         self._limits = {}
 
-    def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
-        if self.allocator is None:
-            raise RuntimeError("call reset() before act()")
-        obs = np.asarray(obs, dtype=np.float32)[None]
-        if self._fresh:
-            self.allocator.start(obs, info)
-            self._fresh = False
-        else:
-            self.allocator.update(obs, info)
-        env_action, diag = self.allocator.command((2.0 * self.share - 1.0)[None])
-        limit = diag["allocation_limit"][0]
-        if limit:
-            self._limits[limit] = self._limits.get(limit, 0) + 1
-        return env_action[0]
-
-    @property
-    def stats(self) -> dict[str, Any]:
-        """The number of steps each allocation limit bound."""
-        return {"allocation_limit_steps": dict(self._limits)}

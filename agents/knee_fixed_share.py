@@ -11,19 +11,16 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-import numpy as np
-
-from baselines.base import Policy
-from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.validation import check_number
 
 from .allocation import AllocationConfig, TorqueAllocator
+from .allocation_base import FixedShareBase
 
 PREFIX = "share"
 
 
-class KneeFixedShareAllocation(Policy):
+class KneeFixedShareAllocation(FixedShareBase):
     """Constant FES share ``share`` in [0, 1] of the outer law's torque demand (0: motor only).
 
     Args:
@@ -34,39 +31,12 @@ class KneeFixedShareAllocation(Policy):
     name = "knee_fixed_share"
     plants = ("knee",)
     motors = (1,)
-    model_based = True  # the allocator's muscle and outer law come from the model given at reset
+    allocator_class = TorqueAllocator
 
     def __init__(self, share: float = 0.0, allocation: Mapping[str, Any] | None = None) -> None:
         self.share = check_number(share, "share", 0.0, 1.0)
         self.config = AllocationConfig.from_mapping(allocation)
-        self.allocator: TorqueAllocator | None = None
-        self._limits: dict[str, int] = {}
-
-    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
-        super().reset(description, model)
-        self.allocator = TorqueAllocator(self.config, description, 1, model)
-        self._fresh = True
         self._limits = {}
-
-    def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
-        if self.allocator is None:
-            raise RuntimeError("call reset() before act()")
-        batch = np.asarray(obs, dtype=np.float32)[None]
-        if self._fresh:
-            self.allocator.start(batch, info)
-            self._fresh = False
-        else:
-            self.allocator.update(batch, info)
-        env_action, diag = self.allocator.command(np.array([[2.0 * self.share - 1.0]]))
-        limit = diag["allocation_limit"][0]
-        if limit:
-            self._limits[limit] = self._limits.get(limit, 0) + 1
-        return env_action[0]
-
-    @property
-    def stats(self) -> dict[str, Any]:
-        """The number of steps each allocation limit bound."""
-        return {"allocation_limit_steps": dict(self._limits)}
 
 
 def load(arg: str, **config: Any) -> KneeFixedShareAllocation:
