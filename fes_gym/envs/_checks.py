@@ -16,6 +16,16 @@ from ..validation import check_choice, check_int, check_keys, check_number
 MAX_SUBSTEPS = 100
 
 
+def check_env_kwargs(kwargs: Mapping[str, Any], allowed: list[str], env: str,
+                     also: tuple[str, ...] = ("render_mode", "backend")) -> None:
+    """Refuse a keyword argument of the ``env`` env outside ``allowed`` (its config fields),
+    naming it and listing those plus ``also`` (the template's own keywords)."""
+    unknown = sorted(set(kwargs) - set(allowed))
+    if unknown:
+        raise ConfigError(f"unknown keyword argument(s) {unknown} for the {env} env; "
+                          f"allowed: {allowed + list(also)}")
+
+
 def check_timing_and_reward(duration: Any, dt: Any, dt_max: float, substeps: Any, observe: Any,
                             reward_weights: Mapping[str, Any], terms: tuple[str, ...],
                             defaults: Mapping[str, float]) -> tuple[float | None, float, int, dict[str, float]]:

@@ -15,7 +15,14 @@ from ..subjects import Subject
 from ..tasks.cycle import CycleTask, make_cycle_task
 from ..units import RAD_S_PER_RPM
 from ..validation import check_bool, check_number
-from ._checks import check_interval, check_rk4_step, check_timing_and_reward, resolve_subject, subjects_to_check
+from ._checks import (
+    check_env_kwargs,
+    check_interval,
+    check_rk4_step,
+    check_timing_and_reward,
+    resolve_subject,
+    subjects_to_check,
+)
 
 REWARD_TERMS = ("cadence", "stimulation", "motor_power", "fatigue", "rider_power", "interaction_torque")
 DEFAULT_REWARD_WEIGHTS = {"cadence": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1,
@@ -132,10 +139,7 @@ class CycleConfig:
     @classmethod
     def from_kwargs(cls, split: bool, kwargs: Mapping[str, Any]) -> CycleConfig:
         allowed = [f.name for f in fields(cls) if f.init and f.name != "split"]
-        unknown = sorted(set(kwargs) - set(allowed))
-        if unknown:
-            raise ConfigError(f"unknown keyword argument(s) {unknown} for the {'split-crank ' if split else ''}"
-                              f"cycle env; allowed: {allowed + ['render_mode']}")
+        check_env_kwargs(kwargs, allowed, f"{'split-crank ' if split else ''}cycle", ("render_mode",))
         return cls(split=split, **kwargs)
 
     # --- per-episode pieces ----------------------------------------------------------------

@@ -23,7 +23,7 @@ from ..plants.planar import MujocoTree, TreeRenderer
 from ..subjects import Subject
 from ..tasks.gait import GaitTask, make_gait_task
 from ..validation import check_bool, check_choice, check_number
-from ._checks import check_interval, check_timing_and_reward, resolve_subject
+from ._checks import check_env_kwargs, check_interval, check_timing_and_reward, resolve_subject
 from .actuators import Actuator, EnvDescription
 from .base import PlantEnv, PlantVectorEnv, check_action_array
 from .gait_kernels import INFO_WIDTH, SIGNAL_ROWS, TERMINATION_CODES, gait_env_kernels, info_views
@@ -107,11 +107,7 @@ class GaitConfig:
 
     @classmethod
     def from_kwargs(cls, kwargs: Mapping[str, Any]) -> GaitConfig:
-        allowed = [f.name for f in fields(cls) if f.init]
-        unknown = sorted(set(kwargs) - set(allowed))
-        if unknown:
-            raise ConfigError(f"unknown keyword argument(s) {unknown} for the gait env; "
-                              f"allowed: {allowed + ['render_mode', 'backend']}")
+        check_env_kwargs(kwargs, [f.name for f in fields(cls) if f.init], "gait")
         return cls(**kwargs)
 
     @property

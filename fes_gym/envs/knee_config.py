@@ -15,7 +15,14 @@ from ..plants.knee import DEFAULT_K_M, HALF_PI, THETA_EQ, KneePlant, make_knee_r
 from ..subjects import Subject
 from ..tasks import AddedLoad, Impulse, Task, make_task
 from ..validation import check_bool, check_number
-from ._checks import check_interval, check_rk4_step, check_timing_and_reward, resolve_subject, subjects_to_check
+from ._checks import (
+    check_env_kwargs,
+    check_interval,
+    check_rk4_step,
+    check_timing_and_reward,
+    resolve_subject,
+    subjects_to_check,
+)
 
 REWARD_TERMS = ("tracking", "stimulation", "motor_power", "fatigue")
 DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.05, "motor_power": 0.002, "fatigue": 0.1}
@@ -117,10 +124,7 @@ class KneeConfig:
         allowed = [f.name for f in fields(cls) if f.init and f.name != "hybrid"]
         if not hybrid:
             allowed = [a for a in allowed if a not in ("i_max", "K_m", "motor_resistance")]
-        unknown = sorted(set(kwargs) - set(allowed))
-        if unknown:
-            raise ConfigError(f"unknown keyword argument(s) {unknown} for the knee "
-                              f"{'hybrid' if hybrid else 'FES'} env; allowed: {allowed + ['render_mode']}")
+        check_env_kwargs(kwargs, allowed, f"knee {'hybrid' if hybrid else 'FES'}", ("render_mode",))
         return cls(hybrid=hybrid, **kwargs)
 
     # --- per-episode pieces ----------------------------------------------------------------

@@ -34,7 +34,7 @@ from ..plants.sit_to_stand_forces import I
 from ..subjects import Subject
 from ..tasks.sit_to_stand import DEFAULT_TASK, SitToStandTask, make_task
 from ..validation import check_bool, check_choice, check_number
-from ._checks import check_interval, check_timing_and_reward, resolve_subject, subjects_to_check
+from ._checks import check_env_kwargs, check_interval, check_timing_and_reward, resolve_subject, subjects_to_check
 from .actuators import Actuator, EnvDescription
 from .base import PlantEnv, PlantVectorEnv
 from .sit_to_stand_report import (
@@ -141,11 +141,7 @@ class SitToStandConfig:
 
     @classmethod
     def from_kwargs(cls, kwargs: Mapping[str, Any]) -> SitToStandConfig:
-        allowed = [f.name for f in fields(cls) if f.init]
-        unknown = sorted(set(kwargs) - set(allowed))
-        if unknown:
-            raise ConfigError(f"unknown keyword argument(s) {unknown} for the sit-to-stand env; "
-                              f"allowed: {allowed + ['render_mode', 'backend']}")
+        check_env_kwargs(kwargs, [f.name for f in fields(cls) if f.init], "sit-to-stand")
         return cls(**kwargs)
 
     @property

@@ -26,7 +26,7 @@ from ..plants.walker_gait import start_state, virtual_constraint
 from ..subjects import Subject
 from ..tasks.walker import WalkerTask, make_walker_task
 from ..validation import check_bool, check_choice, check_number, check_numbers
-from ._checks import check_interval, check_timing_and_reward, resolve_subject
+from ._checks import check_env_kwargs, check_interval, check_timing_and_reward, resolve_subject
 from .actuators import Actuator, EnvDescription
 from .base import PlantEnv, PlantVectorEnv
 
@@ -90,11 +90,7 @@ class WalkerConfig:
 
     @classmethod
     def from_kwargs(cls, kwargs: Mapping[str, Any]) -> WalkerConfig:
-        allowed = [f.name for f in fields(cls) if f.init]
-        unknown = sorted(set(kwargs) - set(allowed))
-        if unknown:
-            raise ConfigError(f"unknown keyword argument(s) {unknown} for the walker env; "
-                              f"allowed: {allowed + ['render_mode', 'backend']}")
+        check_env_kwargs(kwargs, [f.name for f in fields(cls) if f.init], "walker")
         return cls(**kwargs)
 
     def disturbance_grid(self, n_steps: int) -> np.ndarray:

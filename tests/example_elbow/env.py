@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from fes_gym.envs._checks import check_interval, check_timing_and_reward, resolve_subject
+from fes_gym.envs._checks import check_env_kwargs, check_interval, check_timing_and_reward, resolve_subject
 from fes_gym.envs.actuators import Actuator, EnvDescription
 from fes_gym.envs.base import PlantEnv, PlantVectorEnv
 from fes_gym.errors import ConfigError
@@ -78,11 +78,7 @@ class ElbowConfig:
 
     @classmethod
     def from_kwargs(cls, kwargs: Mapping[str, Any]) -> ElbowConfig:
-        allowed = [f.name for f in fields(cls) if f.init]
-        unknown = sorted(set(kwargs) - set(allowed))
-        if unknown:
-            raise ConfigError(f"unknown keyword argument(s) {unknown} for the elbow env; "
-                              f"allowed: {allowed + ['render_mode', 'backend']}")
+        check_env_kwargs(kwargs, [f.name for f in fields(cls) if f.init], "elbow")
         return cls(**kwargs)
 
     def time_grid(self) -> np.ndarray:
