@@ -9,7 +9,7 @@ as true).
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping, Sequence
 from numbers import Integral, Real
 from typing import Any
 
@@ -22,7 +22,8 @@ def _is_bool(value: Any) -> bool:
     return isinstance(value, (bool, np.bool_))
 
 
-def _range_text(low: float | None, high: float | None, low_open: bool, high_open: bool) -> str:
+def range_text(low: float | None, high: float | None, low_open: bool, high_open: bool) -> str:
+    """An interval as error messages write it, e.g. ``[0, 1)`` or ``(-inf, 2]``."""
     lo = "(-inf" if low is None else f"{'(' if low_open else '['}{low:g}"
     hi = "inf)" if high is None else f"{high:g}{')' if high_open else ']'}"
     return f"{lo}, {hi}"
@@ -35,7 +36,7 @@ def check_number(value: Any, name: str, low: float | None = None, high: float | 
     ``low``/``high`` are inclusive unless ``low_open``/``high_open``; ``None`` leaves a side open.
     ``unit`` is only for the message.
     """
-    rng = _range_text(low, high, low_open, high_open)
+    rng = range_text(low, high, low_open, high_open)
     where = f"{name} must be a number in {rng}{' ' + unit if unit else ''}"
     if _is_bool(value) or not isinstance(value, Real):
         raise ConfigError(f"{where}, got {value!r} ({type(value).__name__})")
@@ -61,7 +62,7 @@ def check_int(value: Any, name: str, low: int | None = None, high: int | None = 
 
 def _int_form(name: str, low: int | None, high: int | None) -> str:
     # written only on failure: check_int guards hot paths (the planar core's step)
-    return f"{name} must be an integer in {_range_text(low, high, False, False)}"
+    return f"{name} must be an integer in {range_text(low, high, False, False)}"
 
 
 def check_numbers(value: Any, name: str, ndims: tuple[int, ...] = (0, 1)) -> np.ndarray:
@@ -120,3 +121,14 @@ def check_keys(mapping: Any, name: str, allowed: Iterable[str]) -> dict[str, Any
     if unknown:
         raise ConfigError(f"{name}: unknown key(s) {unknown}; allowed: {allowed}")
     return dict(mapping)
+
+
+def check_parameter_names(values: Mapping[str, Any], names: Sequence[str], where: str, what: str) -> None:
+    """A subject's parameters are exactly ``names``: ``ConfigError`` naming the unknown ones (and
+    what they are unknown for, e.g. ``"plant 'sit_to_stand'"``) or the missing ones."""
+    unknown = sorted(set(values) - set(names))
+    if unknown:
+        raise ConfigError(f"{where}: unknown parameter(s) {unknown} for {what}; allowed: {list(names)}")
+    missing = [k for k in names if k not in values]
+    if missing:
+        raise ConfigError(f"{where}: missing parameter(s) {missing}")

@@ -16,6 +16,8 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+from ..validation import check_parameter_names, range_text
+
 MUSCLE_FORMS = ("quadratic_capped",)
 """Quadriceps family of spec sec. 6.2: K16's quadratic torque-angle with the eccentric cap ``c4``."""
 
@@ -94,12 +96,6 @@ RANGES: dict[str, _Range] = {
 assert set(RANGES) == set(NAMES)
 
 
-def _range_text(lo: float | None, hi: float | None, lo_in: bool, hi_in: bool) -> str:
-    left = "(-inf" if lo is None else ("[" if lo_in else "(") + f"{lo:g}"
-    right = "inf)" if hi is None else f"{hi:g}" + ("]" if hi_in else ")")
-    return f"{left}, {right}"
-
-
 def validate_sit_to_stand_parameters(values: Mapping[str, Any], muscle_form: str, where: str) -> dict[str, float]:
     """Check names, types, ranges and couplings; return the values as floats in :data:`NAMES` order.
 
@@ -108,12 +104,7 @@ def validate_sit_to_stand_parameters(values: Mapping[str, Any], muscle_form: str
     if muscle_form not in MUSCLE_FORMS:
         raise ValueError(f"{where}: field 'muscle_form' must be one of {MUSCLE_FORMS} for plant "
                          f"'sit_to_stand', got {muscle_form!r}")
-    unknown = sorted(set(values) - set(NAMES))
-    if unknown:
-        raise ValueError(f"{where}: unknown parameter(s) {unknown} for plant 'sit_to_stand'; allowed: {list(NAMES)}")
-    missing = [k for k in NAMES if k not in values]
-    if missing:
-        raise ValueError(f"{where}: missing parameter(s) {missing}")
+    check_parameter_names(values, NAMES, where, "plant 'sit_to_stand'")
     out: dict[str, float] = {}
     for name in NAMES:
         v = values[name]
@@ -123,7 +114,7 @@ def validate_sit_to_stand_parameters(values: Mapping[str, Any], muscle_form: str
         v = float(v)
         if (lo is not None and not (v >= lo if lo_in else v > lo)) or (hi is not None and not (v <= hi if hi_in else v < hi)):
             raise ValueError(f"{where}: parameter '{name}' = {v!r} is outside the allowed range "
-                             f"{_range_text(lo, hi, lo_in, hi_in)}")
+                             f"{range_text(lo, hi, not lo_in, not hi_in)}")
         out[name] = v
     for com, link in (("com_shank", "L_shank"), ("com_thigh", "L_thigh"), ("com_hat", "L_hat")):
         if not out[com] <= out[link]:

@@ -20,7 +20,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from ..errors import ConfigError
-from ..validation import check_number
+from ..validation import check_number, check_parameter_names
 
 WALKER_LINKS = (3, 5)
 MUSCLE_COEFFICIENTS = ("c1", "c2", "c3", "c4", "c5")
@@ -76,12 +76,7 @@ def validate_walker_subject(values: Mapping[str, Any], muscle_form: str, where: 
     if isinstance(n, bool) or n not in WALKER_LINKS:
         raise ConfigError(f"{where}: parameter 'n_links' must be one of {WALKER_LINKS}, got {n!r}")
     names = walker_parameters(int(n))
-    unknown = sorted(set(values) - set(names))
-    if unknown:
-        raise ConfigError(f"{where}: unknown parameter(s) {unknown} for a {n}-link walker; allowed: {list(names)}")
-    missing = [k for k in names if k not in values]
-    if missing:
-        raise ConfigError(f"{where}: missing parameter(s) {missing}")
+    check_parameter_names(values, names, where, f"a {n}-link walker")
     out = {"n_links": float(n)}
     for name in names[1:]:
         lo, hi, lo_open = next((r for suffix, r in _RANGES.items() if name.endswith(suffix)), (None, None, False))

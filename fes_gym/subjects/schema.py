@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ..registry import PLANTS, load_entry
+from ..validation import check_parameter_names, range_text
 
 # Parameters of the knee plant (seed 000, ch. 2/4/6; ch. 5 for the gaussian muscle form).
 KNEE_COMMON = (
@@ -78,12 +79,6 @@ _GAUSSIAN_RANGES = {
 }
 
 
-def _range_text(lo: float | None, hi: float | None, lo_in: bool, hi_in: bool) -> str:
-    left = "(-inf" if lo is None else ("[" if lo_in else "(") + f"{lo:g}"
-    right = "inf)" if hi is None else f"{hi:g}" + ("]" if hi_in else ")")
-    return f"{left}, {right}"
-
-
 def _check_range(where: str, name: str, value: float, rng: tuple) -> None:
     lo, hi, lo_in, hi_in = rng
     ok = True
@@ -93,17 +88,12 @@ def _check_range(where: str, name: str, value: float, rng: tuple) -> None:
         ok &= value <= hi if hi_in else value < hi
     if not ok:
         raise ValueError(f"{where}: parameter '{name}' = {value!r} is outside the allowed range "
-                         f"{_range_text(*rng)}")
+                         f"{range_text(lo, hi, not lo_in, not hi_in)}")
 
 
 def _numbers(values: Mapping[str, Any], required: tuple[str, ...], where: str, what: str) -> dict[str, float]:
     """Exactly the ``required`` names, each a finite number; floats in canonical order."""
-    unknown = sorted(set(values) - set(required))
-    if unknown:
-        raise ValueError(f"{where}: unknown parameter(s) {unknown} for {what}; allowed: {list(required)}")
-    missing = [k for k in required if k not in values]
-    if missing:
-        raise ValueError(f"{where}: missing parameter(s) {missing}")
+    check_parameter_names(values, required, where, what)
     out: dict[str, float] = {}
     for name in required:
         v = values[name]
