@@ -217,3 +217,22 @@ def test_compiled_kernels_match_the_casadi_twin(make):
                                        atol=1e-12)
             np.testing.assert_allclose(
                 vel[k], np.array(sym.site_velocity(site.name)(q, qd)).ravel(), atol=1e-11)
+
+
+@pytest.mark.parametrize("make", [swing_leg, three_link])
+def test_compiled_rk4_steps_as_mujocos_rk4(make):
+    from fes_gym.plants.planar import kernels
+
+    tree = make()
+    h = 0.005
+    sim = MujocoTree(tree, timestep_s=h)
+    table, ws, scratch = kernels.tree_table(tree), kernels.workspace(tree), np.empty((7, tree.nq))
+    rng = np.random.default_rng(5)
+    q, qd = rng.uniform(-1, 1, tree.nq), rng.uniform(-2, 2, tree.nq)
+    sim.set_state(q, qd)
+    for _ in range(50):
+        tau = rng.uniform(-20, 20, tree.nq)
+        sim.step(tau)
+        kernels.rk4(table, False, tree.gravity_mps2, q, qd, tau, h, ws, scratch)
+        np.testing.assert_allclose(q, sim.data.qpos, rtol=0, atol=1e-11)
+        np.testing.assert_allclose(qd, sim.data.qvel, rtol=0, atol=1e-9)

@@ -191,3 +191,26 @@ def forward_dynamics(table, floating, gravity, q, qd, tau, ws, qdd):  # noqa: AN
     for a in range(q.shape[0]):
         rhs[a] = tau[a] - ws[3][a]
     solve_spd(ws[2], rhs, ws[4], qdd)
+
+
+@njit
+def rk4(table, floating, gravity, q, qd, tau, h, ws, s):  # noqa: ANN001, ANN201
+    """One RK4 step of ``(q, qd)`` in place under ``tau`` held over it, MuJoCo's tableau (its
+    ``mj_RungeKutta`` with ``qfrc_applied`` constant); ``s`` is ``(7, nq)`` scratch (start state,
+    stage state, stage acceleration, weighted sums of the rates)."""
+    n = q.shape[0]
+    for i in range(n):
+        s[0, i], s[1, i], s[2, i], s[3, i] = q[i], qd[i], q[i], qd[i]
+        s[5, i], s[6, i] = 0.0, 0.0
+    for stage in range(4):
+        forward_dynamics(table, floating, gravity, s[2], s[3], tau, ws, s[4])
+        w = 1.0 if stage == 0 or stage == 3 else 2.0
+        c = 0.5 * h if stage < 2 else h
+        for i in range(n):
+            s[5, i] += w * s[3, i]
+            s[6, i] += w * s[4, i]
+            s[2, i] = s[0, i] + c * s[3, i]  # the next stage's state (unused after the last)
+            s[3, i] = s[1, i] + c * s[4, i]
+    for i in range(n):
+        q[i] = s[0, i] + h / 6.0 * s[5, i]
+        qd[i] = s[1, i] + h / 6.0 * s[6, i]
