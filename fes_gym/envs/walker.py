@@ -1,10 +1,10 @@
 """Environments of the planar walkers: ``fes_gym/Walker-v0`` (three links; seed 002 ch. 2-3).
 
-One :class:`WalkerCore` steps one walker (MuJoCo swing phase through the planar core, the impact
-map and the leg exchange of :mod:`fes_gym.plants.walker`, the FES groups and motors of
-:mod:`fes_gym.plants.walker_actuation`) and computes its reward, termination, observation and
-info; the single env holds one, the native vector env one per sub-environment, so both run the
-same code bit for bit.
+One :class:`WalkerBatch` steps a batch of walkers (the swing phase of
+:mod:`fes_gym.plants.walker_kernels` on the planar core's compiled dynamics or on MuJoCo, the
+impact map and the leg exchange of :mod:`fes_gym.plants.walker`) and computes their reward,
+termination, observation and info; the single env holds a batch of one, the native vector env one
+row per sub-environment, so both run the same code bit for bit.
 """
 
 from __future__ import annotations
@@ -13,22 +13,22 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
 
-import mujoco
 import numpy as np
 from gymnasium import spaces
 
 from ..errors import ConfigError
-from ..physiology import fatigue_after
+from ..plants.kernel_cache import HoldsKernels, kernel_factory
 from ..plants.planar import MujocoTree, TreeRenderer
-from ..plants.walker import WalkerModel, walker_model, walker_tree
-from ..plants.walker_actuation import gaussian_gain
+from ..plants.planar.kernels import site_table, tree_table, workspace
+from ..plants.walker import WalkerLayout, WalkerModel, walker_model, walker_tree
 from ..plants.walker_gait import start_state, virtual_constraint
+from ..plants.walker_kernels import swing_functions, walker_step_kernel
 from ..subjects import Subject
 from ..tasks.walker import WalkerTask, make_walker_task
 from ..validation import check_bool, check_choice, check_number, check_numbers
 from ._checks import check_env_kwargs, check_interval, check_timing_and_reward, resolve_subject
 from .actuators import Actuator, EnvDescription
-from .base import PlantEnv, PlantVectorEnv
+from .base import PlantEnv, PlantVectorEnv, check_action_array
 
 DEFAULT_SUBJECT = "grizzle2001/walker3"
 REWARD_TERMS = ("speed", "stimulation", "motor_power", "fatigue")
@@ -39,6 +39,11 @@ MAX_RATE = 50.0  # rad/s: observation bound of the joint rates
 FES_FREQUENCY_HZ, FES_PULSE_WIDTH_S = 24.0, 150e-6
 FES_THRESHOLD_A, FES_SATURATION_A, SKIN_RESISTANCE_OHM = 0.1, 0.3, 1000.0
 MOTOR_EFFICIENCY = 0.8  # spec gait.md sec. 8.1 (K16 L1955)
+PHYSICS = ("compiled", "mujoco")
+"""What integrates the swing phase: the planar core's numba dynamics inside one compiled control
+step (the default on the numba backend: no Python call per substep), or MuJoCo, one ``mj_step``
+call per substep (the reference the compiled step is tested against; the numba-free path). Both
+hold the force over a substep and use RK4, with the same force, fatigue and impact code."""
 
 
 @dataclass
@@ -62,6 +67,7 @@ class WalkerConfig:
     safe_hip_height: tuple[float, float] = (0.5, 1.5)
     safe_torso_angle: tuple[float, float] = (-1.2, 1.2)
     min_step_length: float = 0.15
+    physics: str | None = None  # None: "compiled" on the numba backend, else "mujoco"
 
     task_obj: WalkerTask = field(init=False)
     weights: dict = field(init=False)
@@ -85,6 +91,8 @@ class WalkerConfig:
         self.safe_hip_height = check_interval(self.safe_hip_height, "safe_hip_height", "leg lengths")
         self.safe_torso_angle = check_interval(self.safe_torso_angle, "safe_torso_angle", "rad")
         self.min_step_length = check_number(self.min_step_length, "min_step_length", 0.0, 1.0, unit="leg lengths")
+        if self.physics is not None:
+            self.physics = check_choice(self.physics, "physics", PHYSICS)
         if self.fixed_subject is not None:
             check_links(self.fixed_subject, self.links)
 
@@ -110,212 +118,398 @@ def check_links(subject: Subject, links: int) -> None:
 
 
 class WalkerPlant:
-    """One subject's walker: its casadi twin, MuJoCo tree and per-group muscle data."""
+    """One subject's walker: its casadi twin, segment tables and per-group muscle data."""
 
     def __init__(self, subject: Subject) -> None:
         self.subject = subject
         self.model: WalkerModel = walker_model(subject)
         lay = self.model.layout
         self.layout = lay
+        tree = self.model.tree
         v = subject.values
         # per group (flexor, extensor per actuated joint): c = (unused, c1..c5)
-        self.coefficients = [tuple([0.0] + [v[f"{kind}_{side}_c{i}"] for i in range(1, 6)])
-                             for kind in lay.joint_kind for side in ("flexor", "extensor")]
-        self.T_f, self.T_r, self.mu_min = v["T_f"], v["T_r"], v["mu_min"]
-        self.leg_length_m = sum(s.length_m for s in self.model.tree.segments if s.name.startswith("stance_"))
+        self.coefficients = np.array([[0.0] + [v[f"{kind}_{side}_c{i}"] for i in range(1, 6)]
+                                      for kind in lay.joint_kind for side in ("flexor", "extensor")])
+        self.fatigue_constants = np.array([v["T_f"], v["T_r"], v["mu_min"]])
+        self.leg_length_m = sum(s.length_m for s in tree.segments if s.name.startswith("stance_"))
+        self.table, self.site_table = tree_table(tree), site_table(tree)
+        self.gravity_mps2 = tree.gravity_mps2
         n = lay.nq
         # absolute torso angle = torso_row . q (the hinge angles add along the chain)
-        names = [s.joint for s in self.model.tree.segments if s.joint is not None]
-        torso = [s.name for s in self.model.tree.segments].index("torso")
+        torso = [s.name for s in tree.segments].index("torso")
         angles = self.model.symbolic.absolute_angles
         self.torso_row = np.array([float(angles(e)[torso]) - float(angles(np.zeros(n))[torso]) for e in np.eye(n)])
+        assert set(self.torso_row.tolist()) <= {0.0, 1.0}
         # at an impact the stance and swing groups of each joint kind swap (they follow the legs)
         groups = lay.groups
         partner = {g: g.replace("stance_", "swing_") if g.startswith("stance_") else g.replace("swing_", "stance_")
                    for g in groups}
-        self.swap = [groups.index(partner[g]) for g in groups]
-        assert len(names) == n
-        self.signs = [float(v) for v in lay.anatomical_sign]
-        self.torso_list = self.torso_row.tolist()
-        assert set(self.torso_list) <= {0.0, 1.0}
-        self.torso_chain = [i for i, r in enumerate(self.torso_list) if r == 1.0]
+        self.swap = np.array([groups.index(partner[g]) for g in groups])
+        self.signs = lay.anatomical_sign
         self.n_groups = len(groups)
+        site_names = [s.name for s in tree.sites]
+        self.hip_site, self.foot_site = site_names.index("hip"), site_names.index("swing_foot")
         self.constraint = virtual_constraint(subject)
+        self.start_state = start_state(subject)
 
 
-class WalkerCore:
-    """One walker's episode: state, step, reward, termination, observation, info."""
+@kernel_factory
+def bookkeeping_kernels(backend: str) -> tuple[Callable[..., None], Callable[..., int]]:
+    """``(inputs, account)`` over a batch (rows: sub-envs), numba-compiled or plain Python.
 
-    def __init__(self, cfg: WalkerConfig) -> None:
-        self.cfg = cfg
+    ``inputs(A, active, i_max, K_m, tau_d, K, U, CUR, MOTOR, MOMENT, impact_now, failed, start)``:
+    for the ``active`` rows the stimulation ``(a + 1) / 2``, motor currents ``a i_max`` and torques
+    ``K_m i`` of the normalized actions ``A``, the torso moment of the step, and the step's flags
+    cleared. ``account(active, stepped, dt, efficiency, n_steps, Q, QD, U, MOTOR, MU, signs,
+    torso_row, pos, vel, hip_site, leg_length, limits, weights, full, K, power, energy, hip, torso,
+    reward, code, failed, terminated, truncated, obs)``: the torso angle, the hip (x, z, vx) from
+    the sites ``pos``/``vel``, the clipped observation, and with ``stepped`` the FES and motor power
+    and energy, the step count, the reward, the termination code (0: none, 1: hip height, 2: torso
+    angle) and the flags (an inadmissible impact, ``failed``, terminates too; inactive rows neither
+    terminate nor truncate) of :class:`WalkerEnv`'s docstring; returns how many rows terminated.
+    """
+    if backend == "numba":
+        from ..plants._jit import njit as compile
+    else:
+        compile = _identity
+    channel_power = compile(fes_channel_power_W)
+
+    def inputs(A, active, i_max, K_m, tau_d, K, U, CUR, MOTOR, MOMENT, impact_now, failed, start):
+        ng, nj = U.shape[1], CUR.shape[1]
+        for j in range(A.shape[0]):
+            if active[j]:
+                impact_now[j], failed[j], start[j] = False, False, 0
+                for g in range(ng):
+                    U[j, g] = 0.5 * (A[j, g] + 1.0)
+                for a in range(nj):
+                    CUR[j, a] = A[j, ng + a] * i_max
+                    MOTOR[j, a] = K_m * CUR[j, a]
+                MOMENT[j] = tau_d[K[j]]
+
+    def account(active, stepped, dt, efficiency, n_steps, Q, QD, U, MOTOR, MU, signs, torso_row, pos, vel,
+                hip_site, leg_length, limits, weights, full, K, power, energy, hip, torso, reward, code, failed,
+                terminated, truncated, obs):
+        nq, ng, n_terminated = Q.shape[1], U.shape[1], 0
+        for j in range(Q.shape[0]):
+            terminated[j], truncated[j] = False, False
+            if not active[j]:
+                continue
+            t = 0.0
+            for i in range(nq):  # the absolute angle sums the hinges from the root (zero_rad = 0)
+                if torso_row[i] != 0.0:
+                    t += Q[j, i]
+            torso[j] = t
+            hip[j, 0], hip[j, 1], hip[j, 2] = pos[j, hip_site, 0], pos[j, hip_site, 1], vel[j, hip_site, 0]
+            for i in range(nq):
+                obs[j, i] = min(max(Q[j, i], -MAX_RATE), MAX_RATE)
+                obs[j, nq + i] = min(max(QD[j, i], -MAX_RATE), MAX_RATE)
+            if full:
+                for g in range(ng):
+                    obs[j, 2 * nq + g] = min(max(MU[j, g], -MAX_RATE), MAX_RATE)
+            if not stepped:
+                continue
+            fes_power, stim_sq, motor_power, mu_sum = 0.0, 0.0, 0.0, 0.0
+            for g in range(ng):
+                fes_power += channel_power(U[j, g])
+                stim_sq += U[j, g] * U[j, g]
+                mu_sum += MU[j, g]
+            for a in range(nq - 1):
+                motor_power += abs(MOTOR[j, a] * signs[a] * QD[j, a + 1])
+            power[j, 0], power[j, 1] = fes_power, motor_power / efficiency
+            energy[j, 0] += power[j, 0] * dt
+            energy[j, 1] += power[j, 1] * dt
+            K[j] += 1
+            height = hip[j, 1] / leg_length[j]
+            code[j] = 0
+            if not limits[0] <= height <= limits[1]:
+                code[j] = 1
+            elif not limits[2] <= t <= limits[3]:
+                code[j] = 2
+            reward[j] = (weights[0] * hip[j, 2] - weights[1] * stim_sq - weights[2] * power[j, 1]
+                         - weights[3] * (1.0 - mu_sum / ng))
+            terminated[j] = failed[j] or code[j] > 0
+            truncated[j] = K[j] >= n_steps and not terminated[j]
+            n_terminated += terminated[j]
+        return n_terminated
+
+    return compile(inputs), compile(account)
+
+
+def _identity(f: Callable) -> Callable:
+    return f
+
+
+class WalkerBatch(HoldsKernels):
+    """``N`` walkers' episodes (rows: sub-envs, each with its own subject): state, step, reward,
+    termination, observation and info. The single env holds a batch of one, the native vector env
+    one row per sub-env, so both run the same code bit for bit.
+
+    ``physics`` (:data:`PHYSICS`) integrates the swing phase: ``"compiled"`` runs every row's control
+    step in one numba call (:func:`~fes_gym.plants.walker_kernels.walker_step_kernel`), ``"mujoco"``
+    steps one MuJoCo model per row and substep. Both evaluate the same force and fatigue functions
+    (:func:`~fes_gym.plants.walker_kernels.swing_functions`) and the same impact code
+    (:meth:`_impact`, the casadi twin's impact map at the state interpolated to the ground crossing).
+    """
+
+    def __init__(self, cfg: WalkerConfig, n: int, backend: str, physics: str) -> None:
+        self.cfg, self.n, self.physics = cfg, n, physics
         self.n_steps = int(round(cfg.task_obj.duration / cfg.dt))
         self.tau_d = cfg.disturbance_grid(self.n_steps)
-        self.plant: WalkerPlant | None = None
-        self.sim: MujocoTree | None = None
+        self.h = cfg.dt / cfg.substeps
+        self.forces, self.fatigue_step = swing_functions(backend)
+        self.step_kernel = walker_step_kernel() if physics == "compiled" else None
+        self.inputs, self.account = bookkeeping_kernels(backend)
+        lay = WalkerLayout(cfg.links)
+        nq, ng, nj = lay.nq, len(lay.groups), lay.nq - 1
+        self.plants: list[WalkerPlant | None] = [None] * n
+        self.sims: list[MujocoTree | None] = [None] * n
+        self.TABLE = np.zeros((n, 0, 0))  # sized on the first load (the segment count of the layout)
+        self.SITES = np.zeros((n, 0, 3))
+        self.ws: tuple[np.ndarray, ...] = ()
+        self.GRAVITY, self.COEF, self.FAT = np.zeros(n), np.zeros((n, ng, 6)), np.ones((n, 3))
+        self.min_step, self.leg_length = np.zeros(n), np.ones(n)
+        self.signs, self.torso_row = lay.anatomical_sign, np.zeros(nq)
+        self.hip_site = self.foot_site = 0
+        self.Q, self.QD, self.MU = np.zeros((n, nq)), np.zeros((n, nq)), np.ones((n, ng))
+        self.U, self.CUR, self.MOTOR, self.FES = np.zeros((n, ng)), np.zeros((n, nj)), np.zeros((n, nj)), np.zeros((n, nj))
+        self.MOMENT, self.qfrc = np.zeros(n), np.zeros((n, nq))
+        self.K, self.n_impacts, self.stance_leg = np.zeros(n, np.int64), np.zeros(n, np.int64), np.zeros(n, np.int64)
+        self.stance_x, self.foot_z, self.torso = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.hip, self.power, self.energy = np.zeros((n, 3)), np.zeros((n, 2)), np.zeros((n, 2))
+        self.reward, self.code = np.zeros(n), np.zeros(n, np.int64)
+        self.impact_now, self.failed = np.zeros(n, bool), np.zeros(n, bool)
+        self.terminated, self.truncated = np.zeros(n, bool), np.zeros(n, bool)
+        self.pre, self.start, self.stop = np.zeros((n, 2, nq)), np.zeros(n, np.int64), np.zeros(n, np.int64)
+        self.pos, self.vel = np.zeros((n, 0, 2)), np.zeros((n, 0, 2))
+        self.site_names: list[str] = []
+        self.scratch = np.zeros((7, nq))
+        self.last_q, self.last_qd, self.last_post_qd = np.zeros((n, nq)), np.zeros((n, nq)), np.zeros((n, nq))
+        self.last_impulse, self.last_scalars = np.zeros((n, 2)), np.zeros((n, 4))
+        """``last_scalars``: pre- and post-impact hip speed, step length, kinetic energy lost."""
+        self.full = cfg.observe == "full"
+        self.obs = np.zeros((n, 2 * nq + (ng if self.full else 0)))
+        self.limits = np.array([*cfg.safe_hip_height, *cfg.safe_torso_angle])
+        self.weights = np.array([cfg.weights[k] for k in REWARD_TERMS])
+        self.reasons = [""] * n
+        self._impacted: list[int] = []  # rows with an impact in this step
+        self._one = [np.arange(n) == j for j in range(n)]
 
-    def load(self, plant: WalkerPlant, x0: np.ndarray, mu0: np.ndarray) -> None:
+    def load(self, j: int, plant: WalkerPlant, x0: np.ndarray, mu0: np.ndarray) -> None:
+        """Start row ``j``: subject ``plant``, state ``x0 = [q, qd]`` and fatigue ``mu0``."""
         cfg = self.cfg
-        if plant is not self.plant:
-            self.plant = plant
-            self.sim = MujocoTree(plant.model.tree, timestep_s=cfg.dt / cfg.substeps)
-            self.min_step_m = cfg.min_step_length * plant.leg_length_m
-            self.site_index = {name: mujoco.mj_name2id(self.sim.model, mujoco.mjtObj.mjOBJ_SITE, name)
-                               for name in ("hip", "swing_foot")}
-        lay = plant.layout
-        n, ng, nj = lay.nq, len(lay.groups), lay.nq - 1
-        assert self.sim is not None
-        self.sim.set_state(x0[:n], x0[n:])
-        self.mu = [float(m) for m in mu0]
-        self.k, self.n_impacts, self.stance_leg, self.stance_x = 0, 0, 0, 0.0
-        self.u, self.current = [0.0] * ng, [0.0] * nj
-        self.fes_torque, self.motor_torque = [0.0] * nj, [0.0] * nj
-        self.fes_power, self.motor_power, self.fes_energy, self.motor_energy = 0.0, 0.0, 0.0, 0.0
-        self.impact_now = False
-        self.last_pre_q, self.last_pre_qd, self.last_post_qd = np.zeros(n), np.zeros(n), np.zeros(n)
-        self.last_impulse = np.zeros(2)
-        self.last_pre_hip, self.last_post_hip, self.last_step_length, self.last_energy_loss = 0.0, 0.0, 0.0, 0.0
-        self.foot_z = float(self.sim.site_xz("swing_foot")[1])
-        self.reason = ""
-        self._measure()
+        if plant is not self.plants[j]:
+            self.plants[j], self.sims[j] = plant, None
+            if self.TABLE.shape[1:] != plant.table.shape:
+                self.TABLE = np.zeros((self.n,) + plant.table.shape)
+                self.SITES = np.zeros((self.n,) + plant.site_table.shape)
+                self.pos, self.vel = np.zeros((self.n, len(plant.site_table), 2)), np.zeros((self.n, len(plant.site_table), 2))
+                self.ws = workspace(plant.model.tree)
+                self.site_names = [site.name for site in plant.model.tree.sites]
+            self.TABLE[j], self.SITES[j], self.GRAVITY[j] = plant.table, plant.site_table, plant.gravity_mps2
+            self.COEF[j], self.FAT[j] = plant.coefficients, plant.fatigue_constants
+            self.min_step[j] = cfg.min_step_length * plant.leg_length_m
+            self.leg_length[j] = plant.leg_length_m
+            self.torso_row, self.hip_site, self.foot_site = plant.torso_row, plant.hip_site, plant.foot_site
+        nq = plant.layout.nq
+        self.Q[j], self.QD[j], self.MU[j] = x0[:nq], x0[nq:], mu0
+        for a in (self.U, self.CUR, self.MOTOR, self.FES, self.power, self.energy, self.last_q, self.last_qd,
+                  self.last_post_qd, self.last_impulse, self.last_scalars):
+            a[j] = 0.0
+        self.K[j] = self.n_impacts[j] = self.stance_leg[j] = 0
+        self.stance_x[j], self.impact_now[j], self.reasons[j] = 0.0, False, ""
+        self._sites(self._one[j])
+        self.foot_z[j] = self.pos[j, self.foot_site, 1]
+        self._account(self._one[j], False)
 
     # --- dynamics ---------------------------------------------------------------------------------
-    def _joint_torques(self, q: list[float], qd: list[float]) -> list[float]:
-        """Generalized forces of the FES groups and motors at ``(q, qd)``; the FES torque per joint
-        (anatomical sign) is kept for the info."""
-        plant = self.plant
+    def step(self, A: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Advance the ``active`` rows by one control step under normalized actions ``A (N, n_act)``;
+        ``(reward, terminated, truncated)`` (inactive rows: not terminated nor truncated), the
+        reasons of the terminated rows in :attr:`reasons`."""
+        cfg = self.cfg
+        failed = self.failed
+        self.inputs(A, active, cfg.i_max, cfg.K_m, self.tau_d, self.K, self.U, self.CUR, self.MOTOR, self.MOMENT,
+                    self.impact_now, failed, self.start)
+        self._impacted.clear()
+        if self.step_kernel is not None:
+            self._step_compiled(active)
+        else:
+            self._step_mujoco(active)
+        if cfg.fatigue:  # the groups follow the legs once fatigue has advanced over the step
+            for j in self._impacted:
+                if not failed[j]:
+                    self._swap_groups(j)
+        if self._account(active, True):
+            for j in np.flatnonzero(self.terminated & ~failed).tolist():
+                if self.code[j] == 1:
+                    height = self.hip[j, 1] / self.leg_length[j]
+                    self.reasons[j] = f"fall: hip height {height:.3f} leg lengths left safe_hip_height"
+                else:
+                    self.reasons[j] = f"fall: torso angle {self.torso[j]:.3f} rad left safe_torso_angle"
+        return self.reward.copy(), self.terminated.copy(), self.truncated.copy()
+
+    def _step_compiled(self, active: np.ndarray) -> None:
+        cfg, failed = self.cfg, self.failed
+        run = active
+        while self._run_kernel(run, cfg.fatigue):
+            hits = np.flatnonzero(run & (self.stop >= 0)).tolist()
+            run = np.zeros(self.n, bool)
+            for j in hits:
+                if self._impact(j, float(self.pos[j, self.foot_site, 1])):
+                    self.start[j] = self.stop[j] + 1
+                else:
+                    failed[j], self.start[j] = True, cfg.substeps  # only the fatigue step is left
+                run[j] = True
+
+    def _run_kernel(self, run: np.ndarray, fatigue: bool) -> int:
+        """The compiled swing phase of the ``run`` rows from their ``start``; how many stopped at an impact."""
+        assert self.step_kernel is not None
+        cfg = self.cfg
+        return self.step_kernel(self.start, cfg.substeps, self.h, cfg.dt, fatigue, self.Q, self.QD, self.MU, self.U,
+                                self.MOTOR, self.MOMENT, self.signs, self.torso_row, self.COEF, self.FAT, self.TABLE,
+                                self.GRAVITY, self.SITES, self.foot_site, self.min_step, self.foot_z, run, self.qfrc,
+                                self.FES, self.pre, self.stop, self.pos, self.vel, self.ws, self.scratch)
+
+    def _step_mujoco(self, active: np.ndarray) -> None:
+        cfg, failed = self.cfg, self.failed
+        Q, QD = self.Q, self.QD
+        for j in np.flatnonzero(active).tolist():
+            sim = self._sim(j)
+            data = sim.data
+            for _ in range(cfg.substeps):
+                self.pre[j, 0], self.pre[j, 1] = Q[j], QD[j]
+                self.forces(j, Q, QD, self.MU, self.U, self.MOTOR, self.MOMENT, self.signs, self.torso_row, self.COEF,
+                            self.qfrc, self.FES)
+                sim.step(self.qfrc[j])
+                Q[j], QD[j] = data.qpos, data.qvel
+                x, _, z = data.site_xpos[self.foot_site].tolist()
+                if self.foot_z[j] > 0.0 >= z and x > self.min_step[j]:
+                    if not self._impact(j, z):
+                        failed[j] = True
+                        break
+                    sim.set_state(Q[j], QD[j])
+                else:
+                    self.foot_z[j] = z
+            if cfg.fatigue:
+                self.fatigue_step(j, cfg.dt, self.MU, self.U, self.FAT)
+        self._sites(active)
+
+    def _sim(self, j: int) -> MujocoTree:
+        sim = self.sims[j]
+        if sim is None:
+            plant = self.plants[j]
+            assert plant is not None
+            sim = self.sims[j] = MujocoTree(plant.model.tree, timestep_s=self.h)
+        sim.set_state(self.Q[j], self.QD[j])
+        return sim
+
+    def _sites(self, rows: np.ndarray) -> None:
+        """The sites' positions and velocities at the ``rows``' state (MuJoCo's, or the kernels')."""
+        if self.step_kernel is not None:
+            self.start[:] = self.cfg.substeps  # no substep left: the kernel only evaluates the sites
+            self._run_kernel(rows, False)
+            return
+        for j in np.flatnonzero(rows).tolist():
+            sim = self._sim(j)
+            self.pos[j] = sim.data.site_xpos[:, [0, 2]]
+            for k, site in enumerate(self.site_names):
+                self.vel[j, k] = sim.site_velocity_xz(site)
+
+    def _impact(self, j: int, z: float) -> bool:
+        """Apply row ``j``'s impact at the swing foot's ground crossing (height ``z`` at the end of the
+        substep that started at ``pre[j]``; the state there interpolated linearly); False if
+        inadmissible (the state then stays at the substep's end)."""
+        plant = self.plants[j]
         assert plant is not None
-        gain, coeff, u, mu, motor = gaussian_gain, plant.coefficients, self.u, self.mu, self.motor_torque
-        qfrc = [0.0] * len(q)
-        for j, s in enumerate(plant.signs):
-            th, thd = s * q[j + 1], s * qd[j + 1]
-            f, e = 2 * j, 2 * j + 1
-            fes = gain(th, -thd, coeff[f]) * mu[f] * u[f] - gain(th, thd, coeff[e]) * mu[e] * u[e]
-            self.fes_torque[j] = fes
-            qfrc[j + 1] = s * (fes + motor[j])
-        return qfrc
-
-    def step(self, action: np.ndarray) -> tuple[float, bool, bool, str]:
-        cfg, plant, sim = self.cfg, self.plant, self.sim
-        assert plant is not None and sim is not None
-        data, foot = sim.data, self.site_index["swing_foot"]
-        a = action.tolist()
-        ng = plant.n_groups
-        self.u = [0.5 * (v + 1.0) for v in a[:ng]]
-        self.current = [v * cfg.i_max for v in a[ng:]]
-        self.motor_torque = [cfg.K_m * i for i in self.current]
-        moment = float(self.tau_d[self.k])
-        self.impact_now = False
-        terminated = False
-        mu_start = self.mu
-        for _ in range(cfg.substeps):
-            q, qd = data.qpos.tolist(), data.qvel.tolist()
-            qfrc = self._joint_torques(q, qd)
-            if moment != 0.0:
-                qfrc = [f + moment * r for f, r in zip(qfrc, plant.torso_list)]
-            sim.step(np.array(qfrc))
-            x, _, z = data.site_xpos[foot].tolist()
-            if self.foot_z > 0.0 >= z and x > self.min_step_m:
-                if not self._impact(np.array(q), np.array(qd), self.foot_z / (self.foot_z - z)):
-                    terminated = True
-                    break
-                z = float(data.site_xpos[foot][2])
-            self.foot_z = z
-        if cfg.fatigue:  # exact over the step with u held (eq. 2.8); the torques used mu at its start
-            T_f, T_r, mu_min, dt = plant.T_f, plant.T_r, plant.mu_min, cfg.dt
-            mu = [fatigue_after(dt, m, u, T_f, T_r, mu_min) for m, u in zip(mu_start, self.u)]
-            self.mu = [mu[g] for g in plant.swap] if self.impact_now and not terminated else mu
-        self.k += 1
-        qd_now = data.qvel.tolist()
-        fes_power = stim_sq = 0.0
-        for u in self.u:
-            fes_power += fes_channel_power_W(u)
-            stim_sq += u * u
-        motor_power = 0.0
-        for j, s in enumerate(plant.signs):
-            motor_power += abs(self.motor_torque[j] * s * qd_now[j + 1])
-        self.fes_power, self.motor_power = fes_power, motor_power / MOTOR_EFFICIENCY
-        self.fes_energy += self.fes_power * cfg.dt
-        self.motor_energy += self.motor_power * cfg.dt
-        self._measure()
-        if not terminated:
-            lo, hi = cfg.safe_hip_height
-            height = self.hip_z / plant.leg_length_m
-            if not lo <= height <= hi:
-                terminated, self.reason = True, f"fall: hip height {height:.3f} leg lengths left safe_hip_height"
-            elif not cfg.safe_torso_angle[0] <= self.torso <= cfg.safe_torso_angle[1]:
-                terminated, self.reason = True, f"fall: torso angle {self.torso:.3f} rad left safe_torso_angle"
-        w = cfg.weights
-        reward = (w["speed"] * self.hip_speed - w["stimulation"] * stim_sq
-                  - w["motor_power"] * self.motor_power - w["fatigue"] * (1.0 - sum(self.mu) / len(self.mu)))
-        return reward, terminated, self.k >= self.n_steps and not terminated, self.reason if terminated else ""
-
-    def _measure(self) -> None:
-        """The hip, swing foot and torso of the current state (for the termination, reward and info)."""
-        plant, sim = self.plant, self.sim
-        assert plant is not None and sim is not None
-        data = sim.data
-        self.hip_x, _, self.hip_z = data.site_xpos[self.site_index["hip"]].tolist()
-        self.hip_speed = float(sim.site_velocity_xz("hip")[0])
-        q = data.qpos.tolist()
-        self.torso = 0.0
-        for i in plant.torso_chain:  # the absolute angle sums the hinges from the root (zero_rad = 0)
-            self.torso += q[i]
-
-    def _impact(self, q0: np.ndarray, qd0: np.ndarray, s: float) -> bool:
-        """Apply the impact at the swing foot's ground crossing, a fraction ``s`` into the substep
-        that started at ``(q0, qd0)`` (the state there interpolated linearly); False if inadmissible."""
-        plant, sim = self.plant, self.sim
-        assert plant is not None and sim is not None
         model = plant.model
-        q = q0 + s * (sim.data.qpos - q0)
-        qd = qd0 + s * (sim.data.qvel - qd0)
+        s = self.foot_z[j] / (self.foot_z[j] - z)
+        q0, qd0 = self.pre[j, 0].copy(), self.pre[j, 1].copy()
+        q = q0 + s * (self.Q[j] - q0)
+        qd = qd0 + s * (self.QD[j] - qd0)
         imp = model.impact(q, qd)
         foot_x = float(model.swing_foot(q)[0])
         sym = model.symbolic
-        self.last_pre_q, self.last_pre_qd, self.last_post_qd, self.last_impulse = q, qd, imp.qd, imp.impulse_Ns
-        self.last_pre_hip = float(model.hip_velocity(q, qd)[0])
-        self.last_post_hip = float(model.hip_velocity(imp.q, imp.qd)[0])
-        self.last_step_length = foot_x
-        self.last_energy_loss = float(sym.kinetic_energy(q, qd)) - float(sym.kinetic_energy(imp.q, imp.qd))
-        self.impact_now = True
-        self.n_impacts += 1
+        self.last_q[j], self.last_qd[j], self.last_post_qd[j], self.last_impulse[j] = q, qd, imp.qd, imp.impulse_Ns
+        self.last_scalars[j] = (float(model.hip_velocity(q, qd)[0]), float(model.hip_velocity(imp.q, imp.qd)[0]),
+                                foot_x, float(sym.kinetic_energy(q, qd)) - float(sym.kinetic_energy(imp.q, imp.qd)))
+        self.impact_now[j] = True
+        self._impacted.append(j)
+        self.n_impacts[j] += 1
         if not imp.admissible:
             F_T, F_N = imp.impulse_Ns.tolist()
-            self.reason = (f"inadmissible impact: F_N = {F_N:.3g} N s, |F_T| = {abs(F_T):.3g} N s "
-                           f"(mu = {model.friction_coefficient:g})")
+            self.reasons[j] = (f"inadmissible impact: F_N = {F_N:.3g} N s, |F_T| = {abs(F_T):.3g} N s "
+                               f"(mu = {model.friction_coefficient:g})")
             return False
-        sim.set_state(imp.q, imp.qd)
-        self.stance_x += foot_x
-        self.stance_leg = 1 - self.stance_leg
+        self.Q[j], self.QD[j] = imp.q, imp.qd
+        self.foot_z[j] = float(model.swing_foot(imp.q)[1])
+        self.stance_x[j] += foot_x
+        self.stance_leg[j] = 1 - self.stance_leg[j]
         if not self.cfg.fatigue:
-            self.mu = [self.mu[g] for g in plant.swap]
+            self._swap_groups(j)
         return True
 
+    def _swap_groups(self, j: int) -> None:
+        """Row ``j``'s stance and swing groups exchange their fatigue (they follow the legs)."""
+        plant = self.plants[j]
+        assert plant is not None
+        self.MU[j] = self.MU[j][plant.swap]
+
+    def _account(self, rows: np.ndarray, stepped: bool) -> int:
+        return self.account(rows, stepped, self.cfg.dt, MOTOR_EFFICIENCY, self.n_steps, self.Q, self.QD, self.U,
+                            self.MOTOR, self.MU, self.signs, self.torso_row, self.pos, self.vel, self.hip_site,
+                            self.leg_length, self.limits, self.weights, self.full, self.K, self.power, self.energy,
+                            self.hip, self.torso, self.reward, self.code, self.failed, self.terminated,
+                            self.truncated, self.obs)
+
     # --- outputs ----------------------------------------------------------------------------------
-    def observation(self, full: bool) -> np.ndarray:
-        assert self.sim is not None
-        data = self.sim.data
-        values = data.qpos.tolist() + data.qvel.tolist() + (self.mu if full else [])
-        return np.array([min(max(v, -MAX_RATE), MAX_RATE) for v in values], dtype=np.float32)
+    def observation(self) -> np.ndarray:
+        return self.obs.astype(np.float32)
+
+    def info_row(self, j: int) -> dict[str, Any]:
+        """The single env's info of row ``j``."""
+        plant = self.plants[j]
+        assert plant is not None
+        q = self.Q[j].copy()
+        hip_x, hip_z, hip_v = self.hip[j].tolist()
+        pre_hip, post_hip, step, loss = self.last_scalars[j].tolist()
+        fes_power, motor_power = self.power[j].tolist()
+        fes_energy, motor_energy = self.energy[j].tolist()
+        return {
+            "time": int(self.K[j]) * self.cfg.dt, "steps": int(self.n_impacts[j]), "impact": bool(self.impact_now[j]),
+            "stance_leg": int(self.stance_leg[j]), "q": q, "qd": self.QD[j].copy(),
+            "hip_x_m": float(self.stance_x[j]) + hip_x, "hip_height_m": hip_z, "hip_velocity_mps": hip_v,
+            "swing_foot_height_m": float(self.foot_z[j]), "torso_angle_rad": float(self.torso[j]),
+            "stimulation": self.U[j].copy(), "fatigue": self.MU[j].copy(), "fes_torque_Nm": self.FES[j].copy(),
+            "motor_current_A": self.CUR[j].copy(), "motor_torque_Nm": self.MOTOR[j].copy(),
+            "fes_power_W": fes_power, "motor_power_W": motor_power,
+            "fes_energy_J": fes_energy, "motor_energy_J": motor_energy,
+            "last_impact_pre_q": self.last_q[j].copy(), "last_impact_pre_qd": self.last_qd[j].copy(),
+            "last_impact_post_qd": self.last_post_qd[j].copy(), "last_impact_impulse_Ns": self.last_impulse[j].copy(),
+            "last_impact_pre_hip_speed_mps": pre_hip, "last_impact_post_hip_speed_mps": post_hip,
+            "last_impact_step_length_m": step, "last_impact_energy_loss_J": loss,
+            "output_rad": np.array(plant.constraint.output_floats(q.tolist())),
+        }
 
     def info(self) -> dict[str, Any]:
-        sim = self.sim
-        assert sim is not None and self.plant is not None
+        """The vector env's info: :meth:`info_row`'s keys, one row per sub-env."""
+        c = self.cfg
+        outputs = [p.constraint.output_floats(q) for p, q in zip(self.plants, self.Q.tolist())]  # type: ignore[union-attr]
         return {
-            "time": self.k * self.cfg.dt, "steps": self.n_impacts, "impact": self.impact_now,
-            "stance_leg": self.stance_leg, "q": sim.data.qpos.copy(), "qd": sim.data.qvel.copy(),
-            "hip_x_m": self.stance_x + self.hip_x, "hip_height_m": self.hip_z, "hip_velocity_mps": self.hip_speed,
-            "swing_foot_height_m": self.foot_z, "torso_angle_rad": self.torso,
-            "stimulation": np.array(self.u), "fatigue": np.array(self.mu), "fes_torque_Nm": np.array(self.fes_torque),
-            "motor_current_A": np.array(self.current), "motor_torque_Nm": np.array(self.motor_torque),
-            "fes_power_W": self.fes_power, "motor_power_W": self.motor_power,
-            "fes_energy_J": self.fes_energy, "motor_energy_J": self.motor_energy,
-            "last_impact_pre_q": self.last_pre_q.copy(), "last_impact_pre_qd": self.last_pre_qd.copy(), "last_impact_post_qd": self.last_post_qd.copy(),
-            "last_impact_impulse_Ns": self.last_impulse.copy(),
-            "last_impact_pre_hip_speed_mps": self.last_pre_hip, "last_impact_post_hip_speed_mps": self.last_post_hip,
-            "last_impact_step_length_m": self.last_step_length,
-            "last_impact_energy_loss_J": self.last_energy_loss,
-            "output_rad": np.array(self.plant.constraint.output_floats(sim.data.qpos.tolist())),
+            "time": self.K * c.dt, "steps": self.n_impacts.copy(), "impact": self.impact_now.copy(),
+            "stance_leg": self.stance_leg.copy(), "q": self.Q.copy(), "qd": self.QD.copy(),
+            "hip_x_m": self.stance_x + self.hip[:, 0], "hip_height_m": self.hip[:, 1].copy(),
+            "hip_velocity_mps": self.hip[:, 2].copy(), "swing_foot_height_m": self.foot_z.copy(),
+            "torso_angle_rad": self.torso.copy(), "stimulation": self.U.copy(), "fatigue": self.MU.copy(),
+            "fes_torque_Nm": self.FES.copy(), "motor_current_A": self.CUR.copy(), "motor_torque_Nm": self.MOTOR.copy(),
+            "fes_power_W": self.power[:, 0].copy(), "motor_power_W": self.power[:, 1].copy(),
+            "fes_energy_J": self.energy[:, 0].copy(), "motor_energy_J": self.energy[:, 1].copy(),
+            "last_impact_pre_q": self.last_q.copy(), "last_impact_pre_qd": self.last_qd.copy(),
+            "last_impact_post_qd": self.last_post_qd.copy(), "last_impact_impulse_Ns": self.last_impulse.copy(),
+            "last_impact_pre_hip_speed_mps": self.last_scalars[:, 0].copy(),
+            "last_impact_post_hip_speed_mps": self.last_scalars[:, 1].copy(),
+            "last_impact_step_length_m": self.last_scalars[:, 2].copy(),
+            "last_impact_energy_loss_J": self.last_scalars[:, 3].copy(),
+            "output_rad": np.array(outputs),
         }
 
 
@@ -365,8 +559,8 @@ class WalkerEnv(PlantEnv):
 
     ## Arguments
     ``subject`` (default ``grizzle2001/walker3``), ``task`` (``walk``, ``walk_stsmc``, ``walk_ilc``),
-    ``dt`` (s, default 0.01) and ``substeps`` (MuJoCo RK4 steps per control step, default 1; the
-    FES torques are recomputed each substep; the impact is placed at the swing foot's ground
+    ``dt`` (s, default 0.01) and ``substeps`` (RK4 steps per control step, default 1; the
+    FES torques are recomputed each substep and held over it; the impact is placed at the swing foot's ground
     crossing by linear interpolation of the state within the substep, and the rest of that
     substep is not integrated again; fatigue advances exactly over each control step with the
     stimulation held, the torques using its value at the step's start), ``K_m`` (6 N m/A) and
@@ -376,12 +570,23 @@ class WalkerEnv(PlantEnv):
     each other; that contact is ignored, as seed 002's angle-defined step end does),
     ``disturbance`` (torso moment ``t -> N m``), ``fatigue``, ``initial_fatigue``,
     ``initial_angle_noise`` (uniform on every angle, rad). The RK4 stability check of the ODE
-    plants is not made (MuJoCo integrates; the walker's modes are slow, about 5 rad/s).
+    plants is not made (the walker's modes are slow, about 5 rad/s).
     The episode starts at the start of a step of the designed gait (:mod:`fes_gym.plants.walker_gait`).
-    ``backend`` is accepted for the common interface; MuJoCo does the dynamics on either.
+    ``physics`` (:data:`PHYSICS`): ``"compiled"`` (the default on the numba backend) runs each
+    control step's swing phase (forces, RK4 substeps of the planar core's compiled rigid-body
+    dynamics, the guard test, fatigue) in one numba call, since MuJoCo would cost a Python call
+    per substep; ``"mujoco"`` (the default on the ``numpy`` backend, which has no compiled
+    dynamics) steps MuJoCo, the reference the compiled step is tested against. Both use the same
+    force, fatigue and impact code and agree to rounding (``tests/test_walker_physics.py``); the
+    impact map is applied in Python (once per walking step) in both.
+    Frames are drawn by MuJoCo either way.
 
     ## Version History
-    * v0: initial release.
+    * v0: initial release. ``physics`` added with ``"compiled"`` the default on the numba backend
+      (before: MuJoCo stepped the swing phase, a Python call per substep; the compiled step is one
+      numba call per control step, which makes the env faster); trajectories differ from the
+      MuJoCo ones by rounding only. The swing foot's height after an impact now comes from the casadi twin in
+      both physics (before: MuJoCo's site).
     """
 
     plant_name = "biped"
@@ -391,9 +596,12 @@ class WalkerEnv(PlantEnv):
         cfg = self.config
         self.links = cfg.links
         self._init_template(render_mode, backend, {"links": cfg.links})
+        if cfg.physics is None:
+            cfg.physics = "compiled" if self.backend == "numba" else "mujoco"
+        elif cfg.physics == "compiled" and self.backend != "numba":
+            raise ConfigError("physics='compiled' needs backend='numba' (the planar core's rigid-body kernels are "
+                              "numba); use physics='mujoco' with the numpy backend")
         self._set_render_fps(cfg.dt)
-        from ..plants.walker import WalkerLayout
-
         lay = WalkerLayout(cfg.links)
         self.layout = lay
         self.actuators = tuple(Actuator(g, "stimulation", "1", 0.0, 1.0) for g in lay.groups) + tuple(
@@ -404,7 +612,8 @@ class WalkerEnv(PlantEnv):
         self.action_space = spaces.Box(-1.0, 1.0, (self.n_act,), dtype=np.float32)
         high = np.full(len(self.observation_names), MAX_RATE, dtype=np.float32)
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)
-        self._core = WalkerCore(cfg)
+        self._core = WalkerBatch(cfg, 1, self.backend, cfg.physics)
+        self._all = np.ones(1, bool)
         self._renderer: TreeRenderer | None = None
         self._display: MujocoTree | None = None
 
@@ -426,7 +635,7 @@ class WalkerEnv(PlantEnv):
         mu = np.broadcast_to(np.asarray(fat, dtype=float), (ng,)).copy() if np.ndim(fat) == 0 else np.asarray(fat, float)
         if mu.shape != (ng,) or not np.all((mu > 0.0) & (mu <= 1.0)):
             raise ConfigError(f"reset option 'fatigue' must be a number or {ng} numbers in (0, 1], got {fat!r}")
-        x = start_state(self._plant.subject)
+        x = self._plant.start_state.copy()
         if cfg.initial_angle_noise > 0:
             x[:n] += self.np_random.uniform(-cfg.initial_angle_noise, cfg.initial_angle_noise, n)
         if "state" in options:
@@ -437,21 +646,23 @@ class WalkerEnv(PlantEnv):
         return x, mu
 
     def _start(self, x0: tuple[np.ndarray, np.ndarray]) -> None:
-        self._core.load(self._plant, *x0)
+        self._core.load(0, self._plant, *x0)
 
     def _check_action(self, action: Any) -> Any:
-        from .base import check_action_array
-
         return check_action_array(action, self.n_act)
 
     def _step(self, action: np.ndarray) -> tuple:
-        return self._transition(*self._core.step(action))
+        core = self._core
+        reward, terminated, truncated = core.step(action[None], self._all)
+        return self._transition(reward[0], terminated[0], truncated[0], core.reasons[0])
 
     def _observation(self) -> np.ndarray:
-        return self._core.observation(self.config.observe == "full")
+        return self._core.obs[0].astype(np.float32)
 
     def _info(self) -> dict[str, Any]:
-        return {**self._core.info(), "subject": self._plant.subject.id}
+        info = self._core.info_row(0)
+        info["subject"] = self._plant.subject.id
+        return info
 
     def render(self) -> np.ndarray | None:
         if not self._check_render():
@@ -462,8 +673,8 @@ class WalkerEnv(PlantEnv):
                 self._renderer.close()
             self._renderer = TreeRenderer(self._display.model, 320, 320)
         core = self._core
-        assert core.sim is not None and self._renderer is not None
-        q = np.concatenate([[core.stance_x, 0.0], core.sim.data.qpos])
+        assert self._renderer is not None
+        q = np.concatenate([[core.stance_x[0], 0.0], core.Q[0]])
         self._display.set_state(q, np.zeros(len(q)))
         return np.ascontiguousarray(self._renderer.render(self._display.data))
 
@@ -474,32 +685,30 @@ class WalkerEnv(PlantEnv):
 
 
 class WalkerVectorEnv(PlantVectorEnv):
-    """Native vector env of :class:`WalkerEnv`: one :class:`WalkerCore` per sub-environment."""
+    """Native vector env of :class:`WalkerEnv`: one :class:`WalkerBatch` row per sub-environment
+    (with ``physics="compiled"`` one numba call steps them all)."""
 
     env_class = WalkerEnv
 
     def __init__(self, num_envs: int = 1, backend: str | None = None, **kwargs: Any) -> None:
         super().__init__(num_envs, backend, **kwargs)
         self.links = self.config.links
-        self._cores = [WalkerCore(self.config) for _ in range(self.num_envs)]
+        self._core = WalkerBatch(self.config, self.num_envs, self.backend, self.config.physics)
 
     def _load(self, j: int, x0: tuple[np.ndarray, np.ndarray]) -> None:
-        self._cores[j].load(self.template.plant, *x0)
+        self._core.load(j, self.template.plant, *x0)
 
     def _step_batch(self, actions: np.ndarray, pending: np.ndarray) -> tuple:
-        n = self.num_envs
-        reward, term, trunc = np.zeros(n), np.zeros(n, bool), np.zeros(n, bool)
-        reason = np.full(n, "", dtype=object)
-        for j in np.flatnonzero(~pending).tolist():
-            reward[j], term[j], trunc[j], reason[j] = self._cores[j].step(actions[j])
+        reward, term, trunc = self._core.step(actions, ~pending)
+        reason = np.full(self.num_envs, "", dtype=object)
+        for j in np.flatnonzero(term).tolist():
+            reason[j] = self._core.reasons[j]
         return reward, term, trunc, reason
 
     def _observation(self) -> np.ndarray:
-        full = self.config.observe == "full"
-        return np.stack([c.observation(full) for c in self._cores])
+        return self._core.observation()
 
     def _info(self) -> dict[str, Any]:
-        infos = [c.info() for c in self._cores]
-        out = {k: np.array([i[k] for i in infos]) for k in infos[0]}
+        out = self._core.info()
         out["subject"] = self._ids.copy()
         return out

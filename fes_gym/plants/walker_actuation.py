@@ -32,10 +32,6 @@ def _gaussian(ops: Ops) -> TorqueFunctions:
     return make_torque_functions("gaussian", ops)
 
 
-gaussian_gain = _gaussian(MATH).gain
-"""``psi_l(th) psi_v(v)`` on floats, ``v`` the group's lengthening rate (the hot path of the env)."""
-
-
 def group_gain(th: Any, thd: Any, c: Any, side: int, ops: Ops = MATH) -> Any:
     """``psi_l psi_v`` of one group (N m per unit ``mu u``); ``c = (unused, c1, ..., c5)``,
     ``side`` :data:`FLEXOR` or :data:`EXTENSOR`."""
