@@ -25,7 +25,7 @@ RECORD = register_plant(PlantRecord(
                            "(CCW, 0 = vertical), then relative joint angles; anatomical flexion = sign * hinge",
                  "torque": "N m", "stimulation": "normalized [0, 1] per FES group", "motor": "current (A)",
                  "impulse": "N s on the swing foot (tangential, normal)"},
-    # MuJoCo yardstick; the native vector env steps one MuJoCo model per sub-env in a loop (each
-    # may be another subject), so it is held to the sync vector env's speed, not a multiple of it
+    # MuJoCo yardstick; the vector goal (the sync vector env's speed) dates from when the native
+    # vector env stepped one MuJoCo model per sub-env in a loop (physics="mujoco" still does)
     speed_goals=SpeedGoals(baseline="Hopper-v5", single=2.0, native_envs=64, vector=1.0),
 ))
