@@ -292,7 +292,6 @@ class WalkerBatch(HoldsKernels):
         self.weights = np.array([cfg.weights[k] for k in REWARD_TERMS])
         self.reasons = [""] * n
         self._impacted: list[int] = []  # rows with an impact in this step
-        self._one = [np.arange(n) == j for j in range(n)]
 
     def load(self, j: int, plant: WalkerPlant, x0: np.ndarray, mu0: np.ndarray) -> None:
         """Start row ``j``: subject ``plant``, state ``x0 = [q, qd]`` and fatigue ``mu0``."""
@@ -317,9 +316,10 @@ class WalkerBatch(HoldsKernels):
             a[j] = 0.0
         self.K[j] = self.n_impacts[j] = self.stance_leg[j] = 0
         self.stance_x[j], self.impact_now[j], self.reasons[j] = 0.0, False, ""
-        self._sites(self._one[j])
+        row = np.arange(self.n) == j
+        self._sites(row)
         self.foot_z[j] = self.pos[j, self.foot_site, 1]
-        self._account(self._one[j], False)
+        self._account(row, False)
 
     # --- dynamics ---------------------------------------------------------------------------------
     def step(self, A: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
