@@ -19,7 +19,6 @@ from gymnasium import spaces
 from ..errors import ConfigError
 from ..plants.kernel_cache import HoldsKernels, kernel_factory
 from ..plants.planar import MujocoTree, TreeRenderer
-from ..plants.planar.kernels import site_table, tree_table, workspace
 from ..plants.walker import WalkerLayout, WalkerModel, walker_model, walker_tree
 from ..plants.walker_gait import start_state, virtual_constraint
 from ..plants.walker_kernels import swing_functions, walker_step_kernel
@@ -118,7 +117,7 @@ def check_links(subject: Subject, links: int) -> None:
 
 
 class WalkerPlant:
-    """One subject's walker: its casadi twin, segment tables and per-group muscle data."""
+    """One subject's walker: its casadi twin, per-group muscle data and layout maps."""
 
     def __init__(self, subject: Subject) -> None:
         self.subject = subject
@@ -132,7 +131,6 @@ class WalkerPlant:
                                       for kind in lay.joint_kind for side in ("flexor", "extensor")])
         self.fatigue_constants = np.array([v["T_f"], v["T_r"], v["mu_min"]])
         self.leg_length_m = sum(s.length_m for s in tree.segments if s.name.startswith("stance_"))
-        self.table, self.site_table = tree_table(tree), site_table(tree)
         self.gravity_mps2 = tree.gravity_mps2
         n = lay.nq
         # absolute torso angle = torso_row . q (the hinge angles add along the chain)
@@ -298,13 +296,20 @@ class WalkerBatch(HoldsKernels):
         cfg = self.cfg
         if plant is not self.plants[j]:
             self.plants[j], self.sims[j] = plant, None
-            if self.TABLE.shape[1:] != plant.table.shape:
-                self.TABLE = np.zeros((self.n,) + plant.table.shape)
-                self.SITES = np.zeros((self.n,) + plant.site_table.shape)
-                self.pos, self.vel = np.zeros((self.n, len(plant.site_table), 2)), np.zeros((self.n, len(plant.site_table), 2))
-                self.ws = workspace(plant.model.tree)
-                self.site_names = [site.name for site in plant.model.tree.sites]
-            self.TABLE[j], self.SITES[j], self.GRAVITY[j] = plant.table, plant.site_table, plant.gravity_mps2
+            tree = plant.model.tree
+            if not self.site_names:
+                self.site_names = [site.name for site in tree.sites]
+                self.pos, self.vel = np.zeros((self.n, len(tree.sites), 2)), np.zeros((self.n, len(tree.sites), 2))
+            if self.step_kernel is not None:  # the compiled dynamics read the tree as tables
+                from ..plants.planar.kernels import site_table, tree_table, workspace
+
+                table = tree_table(tree)
+                if self.TABLE.shape[1:] != table.shape:
+                    self.TABLE = np.zeros((self.n,) + table.shape)
+                    self.SITES = np.zeros((self.n, len(tree.sites), 3))
+                    self.ws = workspace(tree)
+                self.TABLE[j], self.SITES[j] = table, site_table(tree)
+            self.GRAVITY[j] = plant.gravity_mps2
             self.COEF[j], self.FAT[j] = plant.coefficients, plant.fatigue_constants
             self.min_step[j] = cfg.min_step_length * plant.leg_length_m
             self.leg_length[j] = plant.leg_length_m
