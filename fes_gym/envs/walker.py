@@ -250,7 +250,7 @@ class WalkerBatch(HoldsKernels):
     """
 
     def __init__(self, cfg: WalkerConfig, n: int, backend: str, physics: str) -> None:
-        self.cfg, self.n, self.physics = cfg, n, physics
+        self.cfg, self.n = cfg, n
         self.n_steps = int(round(cfg.task_obj.duration / cfg.dt))
         self.tau_d = cfg.disturbance_grid(self.n_steps)
         self.h = cfg.dt / cfg.substeps
