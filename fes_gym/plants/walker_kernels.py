@@ -1,4 +1,5 @@
-"""The walkers' swing phase as kernels over a batch (rows: sub-envs), for ``physics="compiled"``.
+"""The walkers' swing phase as kernels over a batch (rows: sub-envs): the forces and fatigue of
+both physics, and the compiled control step of ``physics="compiled"``.
 
 :func:`make_swing_functions` writes the per-row arithmetic once, on a backend (numba or plain
 ``math``): the generalized force of the FES groups, motors and torso moment
