@@ -160,7 +160,7 @@ class RNNILSC(Policy):
         self.dt = float(description.dt)
         self.trial_steps = max(int(round(task.trial_s / self.dt)), 1)
         t = np.arange(self.trial_steps + 1) * self.dt
-        ref = task.reference(t)  # (2, steps + 1), one trial
+        ref = task.trial_reference(t)  # (2, steps + 1), one trial, ending standing
         self._ref_d = np.gradient(ref, self.dt, axis=1)
         self._ref_dd = np.gradient(self._ref_d, self.dt, axis=1)
         nyquist_hz = 0.5 / self.dt

@@ -100,8 +100,14 @@ class SitToStandTask:
         return np.clip((np.asarray(t_trial, dtype=float) - self.start_s) / self.rise_s, 0.0, 1.0)
 
     def reference(self, times: np.ndarray) -> np.ndarray:
-        """Knee and hip flexion references ``(2, len(times))`` (rad) at episode times ``times``."""
-        w = self.phase(np.mod(times, self.trial_s))
+        """Knee and hip flexion references ``(2, len(times))`` (rad) at episode times ``times``
+        (a trial boundary is the next trial's start: seated)."""
+        return self.trial_reference(np.mod(times, self.trial_s))
+
+    def trial_reference(self, t_trial: np.ndarray) -> np.ndarray:
+        """Knee and hip flexion references ``(2, len(t_trial))`` (rad) at times ``t_trial`` within a
+        trial (s, ``0`` to ``trial_s``: the end of a trial is standing)."""
+        w = self.phase(t_trial)
         if self.profile == "bezier":
             return np.stack([bezier(self.bezier_knee, w), bezier(self.bezier_hip, w)])
         b = w * w * (3.0 - 2.0 * w)
