@@ -194,6 +194,9 @@ class SitToStandBatch(HoldsKernels):
         self.ref = task.reference(self.times)  # (2, steps + 1)
         self.D = cfg.disturbance_grid(self.times)
         self.trial_steps = max(int(round(task.trial_s / cfg.dt)), 1)
+        if len(self.times) > 1 and (len(self.times) - 1) % self.trial_steps == 0:
+            # the episode's last sample ends its trial (trial_time = trial_s), not the next one's start
+            self.ref[:, -1] = task.trial_reference(np.array([task.trial_s]))[:, 0]
         self.k = np.zeros(n, dtype=np.int64)
         self.U = np.zeros((6, n))
         self.scale = np.zeros((6, n))  # physical command per unit action (stimulation: see _commands)
