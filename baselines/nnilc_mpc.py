@@ -62,7 +62,8 @@ class NNILCMPC(RNNILSC):
             needs (relative to the activation error).
 
     The top level's robust iteration update (``forgetting``, ``q_cutoff_hz``) is off unless given:
-    ch. 5's law as measured in docs/sit_to_stand.md.
+    ch. 5's law as measured in docs/sit_to_stand.md. Its sliding surface is the top level's
+    (``lambda1 = 30``: the standing knee's stiffness, see :mod:`baselines.rnnilsc`).
     """
 
     name = "nnilc_mpc"

@@ -24,13 +24,15 @@ Robustification of the iteration update (not in ch. 4, which has none). Eq. 4.34
 (eqs. 4.43-4.46, 4.55) needs ``sigma`` state-independent and the update exact, which a sampled,
 fatiguing plant does not give. Three standard ILC remedies are offered, applied to ``sigma_hat``
 and, as a forgetting of the old output in the NN's target, to ``f2_hat``; the first two are on by
-default (``forgetting=0.05``, ``q_cutoff_hz=2``: the measured trade-off in docs/sit_to_stand.md):
+default (``forgetting=0.05``, ``q_cutoff_hz=0.5``: the measured trade-off in docs/sit_to_stand.md):
 
 * ``forgetting`` ``a``: ``sigma_hat_k = (1 - a) sigma_hat_{k-1} - b_q gamma s_k`` (leakage: the
   error then converges to a bounded neighbourhood, not to zero);
 * ``q_cutoff_hz``: the new ``sigma_hat_k`` passed through a zero-phase (forward-backward)
   2nd-order Butterworth low-pass over the trial time, the Q-filter of ``u_{k+1} = Q(u_k + L e_k)``
-  (``0``: no filter);
+  (``0``: no filter). 0.5 Hz: the rise (10 s) is learned below it, while at 2 Hz the learned term
+  grew a ~0.5 Hz oscillation of the standing phase from trial to trial (the iteration update does
+  not contract there) that ended 12-trial protocols;
 * ``sigma_bound``: ``sigma_hat`` projected onto ``[-bound, bound]`` (rad/s^2) after each update,
   the saturated learning of ch. 4's reference [88] (Xu, Tan, Lee 2004): if the true ``sigma``
   lies inside the bound, the projection does not increase ``|sigma - sigma_hat|``, so eq. 4.44
@@ -38,6 +40,16 @@ default (``forgetting=0.05``, ``q_cutoff_hz=2``: the measured trade-off in docs/
 
 Legs are controlled separately on the shared trajectory (M20 sec. 5.5): each leg's controller
 commands half the lumped joint's torque with its own FES gain estimate.
+
+Gain of the sliding surface. The torque per unit virtual acceleration is ``1 / b`` with ``b =
+(M^-1)_jj`` of the whole chain, ankle included: that is the right gain at the loop's crossover
+(the orthosis-held shank yields above its ~36 rad/s corner), but near standing a knee torque then
+mostly turns the light shank, ``b`` grows ~14x from sitting to standing, and the knee's static
+stiffness per leg is ``(alpha3 + beta1 / beta2) lambda1 / (2 b)``. The straight leg's gravity
+stiffness (thighs and HAT about the knee, ~200 N m/rad per leg) needs ``lambda1 >= 22``; the
+default 30 gives ~280 N m/rad per leg. With ``lambda1 = 10`` the standing knee was unstable
+without a passive hyperextension stop (S2 fell into hyperextension, S3 could not finish its
+first rise); with ``b`` of the ankle-locked chain instead the sampled loop chattered.
 """
 
 from __future__ import annotations
@@ -94,7 +106,8 @@ class RNNILSC(Policy):
         iota: FES share of the knee's virtual input, one value or one per iteration (``0.1``: M20
             Tables 1-2); the motor share is ``1 - iota`` (eq. 4.22). Without FES (motor-only env)
             iota is 0, without knee motors (FES-only knee) it is 1.
-        lambda1, lambda2: sliding-variable weights (1/s, 1).
+        lambda1, lambda2: sliding-variable weights (1/s, 1); ``lambda1`` sets the standing knee's
+            stiffness (see above).
         alpha2, alpha3: robust and linear gains of ``F`` (rad/s^2, 1/s).
         beta1, beta2: gains of the integral term ``v``.
         b_q_gamma: learning gain of ``sigma_hat`` per iteration (``b_q gamma``, 1/s^2 per unit s).
@@ -107,7 +120,7 @@ class RNNILSC(Policy):
         forgetting: leakage ``a`` in ``[0, 1)`` of ``sigma_hat`` and of the NN's target per iteration
             (default 0.05; ``0``: eq. 4.34 as written).
         q_cutoff_hz: cut-off of the zero-phase low-pass Q-filter on ``sigma_hat`` across trial time
-            (Hz, default 2; ``0``: none; below the Nyquist frequency of the env's control step).
+            (Hz, default 0.5; ``0``: none; below the Nyquist frequency of the env's control step).
         sigma_bound: projection bound of ``sigma_hat`` (rad/s^2, ``inf``: none).
         seed: NN initialization.
     """
@@ -115,11 +128,11 @@ class RNNILSC(Policy):
     name = "rnnilsc"
     plants: ClassVar[tuple[str, ...]] = ("sit_to_stand",)
 
-    def __init__(self, iota: float | Sequence[float] = 0.1, lambda1: float = 10.0, lambda2: float = 1.0,
+    def __init__(self, iota: float | Sequence[float] = 0.1, lambda1: float = 30.0, lambda2: float = 1.0,
                  alpha2: float = 0.5, alpha3: float = 60.0, beta1: float = 10.0, beta2: float = 5.0,
                  b_q_gamma: float = 10.0, xi_gamma: float = 2.0, nn_hidden: int = 10, nn_rate: float = 0.2,
                  nn_epochs: int = 60, omega0: float = 30.0, omega_rate: float = 0.02, beta: float = 5.0,
-                 s_smooth: float = 0.05, forgetting: float = 0.05, q_cutoff_hz: float = 2.0,
+                 s_smooth: float = 0.05, forgetting: float = 0.05, q_cutoff_hz: float = 0.5,
                  sigma_bound: float = float("inf"), seed: int = 0) -> None:
         iotas = check_numbers(iota, "iota", (0, 1))
         if not np.all((iotas >= 0.0) & (iotas <= 1.0)):

@@ -85,9 +85,9 @@ def _learned_sigma(**opts) -> np.ndarray:
 
 
 def test_projection_bounds_and_q_filter_smooths_the_learned_term():
-    free = _learned_sigma()
+    free = _learned_sigma(q_cutoff_hz=0.0)
     bound = 0.5 * np.abs(free).max()
-    projected = _learned_sigma(sigma_bound=bound)
+    projected = _learned_sigma(q_cutoff_hz=0.0, sigma_bound=bound)
     assert np.abs(projected).max() <= bound and np.abs(free).max() > bound
     filtered = _learned_sigma(q_cutoff_hz=1.0)
     roughness = [np.abs(np.diff(x, n=2, axis=-1)).sum() for x in (free, filtered)]
