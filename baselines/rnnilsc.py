@@ -14,7 +14,9 @@ eqs. 5.13-5.15, with the error ``e = y_d - y`` of the anatomical flexion angle):
 * allocation with fixed ratios (eqs. 4.19-4.23): the knee's FES share ``iota`` and motor share
   ``varsigma = 1 - iota``; ``u_F = iota U / (b psi)`` with ``psi = Omega_hat + |Omega_hat| + beta``
   (eq. 4.20: never singular), ``Omega_hat = R^T phi(X)`` the FES torque per unit stimulation
-  learned online by ``R' = phi(X) u_F s`` (eq. 4.33); ``|u_F| <= 1`` (eq. 4.23) by saturation.
+  learned online by ``R' = phi(X) u_F s`` (eq. 4.33), with ``Omega_hat`` projected onto
+  ``omega_bounds`` before each use (the nearest ``R`` along ``phi(X)``; default ``[0, inf)``: a
+  muscle only pulls); ``|u_F| <= 1`` (eq. 4.23) by saturation.
   The motor takes ``varsigma U / b`` (eq. 4.21) with ``b = (M^{-1})_jj`` of the policy's own twin
   model of the subject (the known motor gain ``v_g`` of ch. 4). The hip has motors only.
   ``iota`` may be one value or one per iteration (ch. 4 Fig. 21: 0.3 -> 0.2 -> 0.1 between sets).
@@ -64,7 +66,7 @@ from fes_gym.envs.actuators import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.plants.planar import SymbolicTree
 from fes_gym.plants.sit_to_stand import body_tree, hinge_from_anatomical
-from fes_gym.validation import check_int, check_number, check_numbers
+from fes_gym.validation import check_int, check_number, check_numbers, check_window
 
 from .base import Policy
 
@@ -115,6 +117,9 @@ class RNNILSC(Policy):
         nn_hidden, nn_rate, nn_epochs: hidden neurons, gradient step and epochs of the NN update.
         omega0: initial FES torque per unit stimulation of one leg's quadriceps (N m).
         omega_rate: learning rate of ``R`` (eq. 4.33).
+        omega_bounds: ``(low, high)`` interval of ``Omega_hat`` (N m, ``high`` may be ``inf``) onto which
+            ``R`` is projected at the current regressor; if the true gain lies in it, the projection does
+            not increase ``|R - R_hat|`` (the standard parameter projection of adaptive control).
         beta: the singularity guard of ``psi`` (eq. 4.20), N m.
         s_smooth: width of the smooth sign (rad/s).
         forgetting: leakage ``a`` in ``[0, 1)`` of ``sigma_hat`` and of the NN's target per iteration
@@ -133,7 +138,8 @@ class RNNILSC(Policy):
                  b_q_gamma: float = 10.0, xi_gamma: float = 2.0, nn_hidden: int = 10, nn_rate: float = 0.2,
                  nn_epochs: int = 60, omega0: float = 30.0, omega_rate: float = 0.02, beta: float = 5.0,
                  s_smooth: float = 0.05, forgetting: float = 0.05, q_cutoff_hz: float = 0.5,
-                 sigma_bound: float = float("inf"), seed: int = 0) -> None:
+                 sigma_bound: float = float("inf"), seed: int = 0,
+                 omega_bounds: tuple[float, float] = (0.0, float("inf"))) -> None:
         iotas = check_numbers(iota, "iota", (0, 1))
         if not np.all((iotas >= 0.0) & (iotas <= 1.0)):
             raise ValueError(f"iota must be in [0, 1] (FES share; varsigma = 1 - iota), got {iota!r}")
@@ -156,6 +162,7 @@ class RNNILSC(Policy):
         self.sigma_bound = check_number(sigma_bound, "sigma_bound", 0.0, low_open=True, unit="rad/s^2") \
             if sigma_bound != float("inf") else float("inf")
         self.seed = check_int(seed, "seed", 0)
+        self.omega_bounds = check_window(omega_bounds, "omega_bounds", unit="N m")
 
     # --- episode ---------------------------------------------------------------------------------
     def reset(self, description: EnvDescription, model: Any | None = None) -> None:
@@ -262,7 +269,7 @@ class RNNILSC(Policy):
         """Allocate one leg's knee torque ``knee`` (N m, flexion positive) between its quadriceps and
         its knee motor with the fixed ratio ``iota`` (eqs. 4.19-4.23), writing ``action``."""
         if self.has_fes:
-            omega = float(self.R[leg] @ X)
+            omega = self._projected_gain(leg, X)
             psi = omega + abs(omega) + self.beta
             u_f = float(np.clip(iota * (-knee) / psi, 0.0, 1.0))  # the quadriceps extend the knee
             self.R[leg] += self.omega_rate * self.dt * X * u_f * s  # eq. 4.33
@@ -270,6 +277,17 @@ class RNNILSC(Policy):
         if self.has_knee_motor:
             tau_max = self.action_map.high[self._index[f"knee_motor_{side}"]]
             action[self._index[f"knee_motor_{side}"]] = np.clip((1.0 - iota) * knee / tau_max, -1.0, 1.0)
+
+    def _projected_gain(self, leg: int, X: np.ndarray) -> float:
+        """``Omega_hat = R^T X`` after projecting ``R`` onto ``{R : low <= R^T X <= high}`` (the nearest
+        point, a step along ``X``)."""
+        omega = float(self.R[leg] @ X)
+        low, high = self.omega_bounds
+        if omega < low or omega > high:
+            target = min(max(omega, low), high)
+            self.R[leg] += (target - omega) * X / float(X @ X)
+            omega = target
+        return omega
 
     @property
     def stats(self) -> dict[str, Any]:

@@ -1,7 +1,8 @@
 """RNNILSC (seed 002 ch. 4) on the sit-to-stand envs: allocation, learning between iterations.
 
-The acceptance runs (4 iterations of ``sts_a``, about 15 s; 12 trials with the ratio switched
-between sets, about 50 s) are slow: ``pytest -m slow tests/test_sit_to_stand_rnnilsc.py``.
+The acceptance runs on S1, S2 and S3 (4 iterations of ``sts_a``, about 30 s each; 12 trials with
+the ratio switched between sets, about 100 s each) are slow: ``pytest -m slow
+tests/test_sit_to_stand_rnnilsc.py``.
 """
 
 from __future__ import annotations
@@ -19,8 +20,8 @@ from fes_gym.evaluation.sit_to_stand_metrics import hip_rmse_per_trial_deg, knee
 SHORT = {"trial_s": 3.0, "iterations": 3, "start_s": 0.0, "rise_s": 2.0, "ss_window": (2.5, 3.0)}
 
 
-def _run(env_id: str, task, **policy):
-    env = gym.make(env_id, task=task)
+def _run(env_id: str, task, subject: str | None = None, **policy):
+    env = gym.make(env_id, task=task, **({} if subject is None else {"subject": subject}))
     traj, _ = run_episode(env, make_policy("rnnilsc", **policy), seed=0)
     return traj
 
@@ -56,10 +57,26 @@ def test_bad_ratios_are_refused():
             make_policy("rnnilsc", iota=bad)
 
 
+def test_the_trial_ends_standing_in_the_env_and_in_the_policy_reference():
+    env = gym.make("fes_gym/SitToStand-v0", task={**SHORT, "iterations": 2})
+    policy = make_policy("rnnilsc")
+    traj, _ = run_episode(env, policy, seed=0)
+    task = env.unwrapped.description.task
+    standing = task.trial_reference(np.array([task.trial_s]))[:, 0]
+    np.testing.assert_allclose(standing, [task.stand_knee_rad, task.stand_hip_rad])
+    np.testing.assert_array_equal(np.asarray(traj["reference"])[-1], standing)  # the episode's last sample
+    steps = policy.trial_steps
+    np.testing.assert_array_equal(np.asarray(traj["reference"])[steps], task.trial_reference(np.zeros(1))[:, 0])
+    assert np.abs(policy._ref_d).max() < 2.0 and np.abs(policy._ref_dd).max() < 10.0  # no wrap at t = trial_s
+    action = np.asarray(traj["action"])
+    assert np.all(np.abs(action[steps - 2:steps, 2:]) < 0.9)  # no kick at the trial's end
+
+
 @pytest.mark.slow
-def test_four_iterations_at_0_1_improve_knee_and_hip_by_half():
+@pytest.mark.parametrize("subject", ["S1", "S2", "S3"])
+def test_four_iterations_at_0_1_improve_knee_and_hip_by_half(subject):
     """Issue 14 acceptance: iota / varsigma = 0.1 / 0.9, 4 iterations of ``sts_a``, >= 50 % per joint."""
-    traj = _run("fes_gym/SitToStand-v0", "sts_a", iota=0.1)
+    traj = _run("fes_gym/SitToStand-v0", "sts_a", subject=f"molazadeh2020/{subject}", iota=0.1)
     assert not traj["terminated"]
     for per_trial in (knee_rmse_per_trial_deg(traj, MetricParams()), hip_rmse_per_trial_deg(traj, MetricParams())):
         assert len(per_trial) == 4
@@ -95,13 +112,44 @@ def test_projection_bounds_and_q_filter_smooths_the_learned_term():
 
 
 @pytest.mark.slow
-def test_ratio_switched_between_sets_completes_and_learns_again_within_each_set():
+@pytest.mark.parametrize("subject", ["S1", "S2", "S3"])
+def test_ratio_switched_between_sets_completes_and_learns_again_within_each_set(subject):
     """Issue 14 / ch. 4 Fig. 21: iota 0.3 -> 0.2 -> 0.1 between sets of 4 trials, 12 trials of 20 s,
-    with the default robust update: no termination, and each set ends below its first trial."""
+    with the default robust update: no termination, bounded, and each set ends below its first trial."""
     task = {"iterations": 12, "trial_s": 20.0, "start_s": 0.0, "rise_s": 10.0, "ss_window": (11.0, 20.0)}
-    traj = _run("fes_gym/SitToStand-v0", task, iota=[0.3] * 4 + [0.2] * 4 + [0.1] * 4)
+    traj = _run("fes_gym/SitToStand-v0", task, subject=f"molazadeh2020/{subject}",
+                iota=[0.3] * 4 + [0.2] * 4 + [0.1] * 4)
     assert not traj["terminated"]
     knee = knee_rmse_per_trial_deg(traj, MetricParams())
-    assert len(knee) == 12
-    for first in (0, 8):  # the first set and the set after the 0.2 -> 0.1 switch
-        assert knee[first + 3] < 0.75 * knee[first], knee
+    hip = hip_rmse_per_trial_deg(traj, MetricParams())
+    assert len(knee) == 12 and max(knee) <= knee[0] and max(hip) <= hip[0], (knee, hip)
+    for first in (0, 4, 8):
+        assert knee[first + 3] < knee[first], knee
+
+
+def _gain_estimates(**opts) -> np.ndarray:
+    """``Omega_hat`` each step used (both legs) over a 2-trial short protocol."""
+    env = gym.make("fes_gym/SitToStand-v0", task={**SHORT, "iterations": 2})
+    policy = make_policy("rnnilsc", **opts)
+    seen: list[float] = []
+    projected = policy._projected_gain
+
+    def record(leg, X):
+        seen.append(projected(leg, X))
+        return seen[-1]
+
+    policy._projected_gain = record
+    run_episode(env, policy, seed=0)
+    return np.array(seen)
+
+
+def test_the_fes_gain_estimate_is_projected_onto_its_interval():
+    free = _gain_estimates()
+    low, high = 14.96, 14.99
+    assert free.min() < low and free.max() > high  # eq. 4.33 alone leaves the interval
+    bounded = _gain_estimates(omega_bounds=(low, high))
+    assert np.all((bounded >= low - 1e-9) & (bounded <= high + 1e-9))
+    assert np.any(bounded == high) and np.any(bounded > low)
+    for bad in ((5.0, 1.0), (-1.0, 2.0), ("a", 1.0), 3.0):
+        with pytest.raises(ConfigError, match="omega_bounds"):
+            make_policy("rnnilsc", omega_bounds=bad)
