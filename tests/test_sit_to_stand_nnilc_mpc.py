@@ -1,6 +1,7 @@
 """NNILC with the MPC allocation (seed 002 ch. 5) on the sit-to-stand envs.
 
-The 4-iteration run of ``sts_a`` takes about 20 s: ``pytest -m slow tests/test_sit_to_stand_nnilc_mpc.py``.
+The 4-iteration runs of ``sts_a`` on S1, S2 and S3 take about 40 s each: ``pytest -m slow
+tests/test_sit_to_stand_nnilc_mpc.py``.
 """
 
 from __future__ import annotations
@@ -56,8 +57,9 @@ def test_bad_settings_are_refused():
 
 
 @pytest.mark.slow
-def test_four_iterations_reduce_the_tracking_error():
-    env = gym.make("fes_gym/SitToStand-v0", task="sts_a")
+@pytest.mark.parametrize("subject", ["S1", "S2", "S3"])
+def test_four_iterations_reduce_the_tracking_error(subject):
+    env = gym.make("fes_gym/SitToStand-v0", task="sts_a", subject=f"molazadeh2020/{subject}")
     traj, _ = run_episode(env, make_policy("nnilc_mpc"), seed=0)
     assert not traj["terminated"]
     knee, hip = knee_rmse_per_trial_deg(traj, MetricParams()), hip_rmse_per_trial_deg(traj, MetricParams())
