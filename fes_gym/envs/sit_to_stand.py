@@ -386,8 +386,8 @@ class SitToStandEnv(PlantEnv):
       MuJoCo's RK4, one call per substep, as before, and the default on the numpy backend). Both integrate the same held forces with RK4 and agree to rounding,
       so trajectories changed only in the last bits (the golden cases were re-recorded).
       The last sample of an episode that ends a trial reports that trial's standing reference (it
-      reported the seated start of a next trial; only ``info["reference"]`` and ``error`` of that
-      one sample changed).
+      reported the seated start of a next trial): the reference and error of that one sample, in
+      the observation and info, and the last step's tracking reward changed.
     """
 
     plant_name = "sit_to_stand"
