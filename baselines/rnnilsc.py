@@ -32,9 +32,8 @@ default (``forgetting=0.05``, ``q_cutoff_hz=0.5``: the measured trade-off in doc
   error then converges to a bounded neighbourhood, not to zero);
 * ``q_cutoff_hz``: the new ``sigma_hat_k`` passed through a zero-phase (forward-backward)
   2nd-order Butterworth low-pass over the trial time, the Q-filter of ``u_{k+1} = Q(u_k + L e_k)``
-  (``0``: no filter). 0.5 Hz: the rise (10 s) is learned below it, while at 2 Hz the learned term
-  grew a ~0.5 Hz oscillation of the standing phase from trial to trial (the iteration update does
-  not contract there) that ended 12-trial protocols;
+  (``0``: no filter). 0.5 Hz: the rise (10 s) is learned below it; a 2 Hz filter passes a
+  standing-phase oscillation near 0.5 Hz at which the iteration update does not contract;
 * ``sigma_bound``: ``sigma_hat`` projected onto ``[-bound, bound]`` (rad/s^2) after each update,
   the saturated learning of ch. 4's reference [88] (Xu, Tan, Lee 2004): if the true ``sigma``
   lies inside the bound, the projection does not increase ``|sigma - sigma_hat|``, so eq. 4.44
@@ -49,9 +48,9 @@ Gain of the sliding surface. The torque per unit virtual acceleration is ``1 / b
 mostly turns the light shank, ``b`` grows ~14x from sitting to standing, and the knee's static
 stiffness per leg is ``(alpha3 + beta1 / beta2) lambda1 / (2 b)``. The straight leg's gravity
 stiffness (thighs and HAT about the knee, ~200 N m/rad per leg) needs ``lambda1 >= 22``; the
-default 30 gives ~280 N m/rad per leg. With ``lambda1 = 10`` the standing knee was unstable
-without a passive hyperextension stop (S2 fell into hyperextension, S3 could not finish its
-first rise); with ``b`` of the ankle-locked chain instead the sampled loop chattered.
+default 30 gives ~280 N m/rad per leg; below it the standing knee is statically unstable unless
+a passive hyperextension stop holds it. ``b`` of the ankle-locked chain instead would be right at
+low frequency but makes the sampled loop chatter (docs/sit_to_stand.md has the measurements).
 """
 
 from __future__ import annotations
