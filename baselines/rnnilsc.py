@@ -14,7 +14,9 @@ eqs. 5.13-5.15, with the error ``e = y_d - y`` of the anatomical flexion angle):
 * allocation with fixed ratios (eqs. 4.19-4.23): the knee's FES share ``iota`` and motor share
   ``varsigma = 1 - iota``; ``u_F = iota U / (b psi)`` with ``psi = Omega_hat + |Omega_hat| + beta``
   (eq. 4.20: never singular), ``Omega_hat = R^T phi(X)`` the FES torque per unit stimulation
-  learned online by ``R' = phi(X) u_F s`` (eq. 4.33); ``|u_F| <= 1`` (eq. 4.23) by saturation.
+  learned online by ``R' = phi(X) u_F s`` (eq. 4.33), with ``Omega_hat`` projected onto
+  ``omega_bounds`` before each use (the nearest ``R`` along ``phi(X)``; default ``[0, inf)``: a
+  muscle only pulls); ``|u_F| <= 1`` (eq. 4.23) by saturation.
   The motor takes ``varsigma U / b`` (eq. 4.21) with ``b = (M^{-1})_jj`` of the policy's own twin
   model of the subject (the known motor gain ``v_g`` of ch. 4). The hip has motors only.
   ``iota`` may be one value or one per iteration (ch. 4 Fig. 21: 0.3 -> 0.2 -> 0.1 between sets).
@@ -24,13 +26,14 @@ Robustification of the iteration update (not in ch. 4, which has none). Eq. 4.34
 (eqs. 4.43-4.46, 4.55) needs ``sigma`` state-independent and the update exact, which a sampled,
 fatiguing plant does not give. Three standard ILC remedies are offered, applied to ``sigma_hat``
 and, as a forgetting of the old output in the NN's target, to ``f2_hat``; the first two are on by
-default (``forgetting=0.05``, ``q_cutoff_hz=2``: the measured trade-off in docs/sit_to_stand.md):
+default (``forgetting=0.05``, ``q_cutoff_hz=0.5``: the measured trade-off in docs/sit_to_stand.md):
 
 * ``forgetting`` ``a``: ``sigma_hat_k = (1 - a) sigma_hat_{k-1} - b_q gamma s_k`` (leakage: the
   error then converges to a bounded neighbourhood, not to zero);
 * ``q_cutoff_hz``: the new ``sigma_hat_k`` passed through a zero-phase (forward-backward)
   2nd-order Butterworth low-pass over the trial time, the Q-filter of ``u_{k+1} = Q(u_k + L e_k)``
-  (``0``: no filter);
+  (``0``: no filter). 0.5 Hz: the rise (10 s) is learned below it; a 2 Hz filter passes a
+  standing-phase oscillation near 0.5 Hz at which the iteration update does not contract;
 * ``sigma_bound``: ``sigma_hat`` projected onto ``[-bound, bound]`` (rad/s^2) after each update,
   the saturated learning of ch. 4's reference [88] (Xu, Tan, Lee 2004): if the true ``sigma``
   lies inside the bound, the projection does not increase ``|sigma - sigma_hat|``, so eq. 4.44
@@ -38,6 +41,16 @@ default (``forgetting=0.05``, ``q_cutoff_hz=2``: the measured trade-off in docs/
 
 Legs are controlled separately on the shared trajectory (M20 sec. 5.5): each leg's controller
 commands half the lumped joint's torque with its own FES gain estimate.
+
+Gain of the sliding surface. The torque per unit virtual acceleration is ``1 / b`` with ``b =
+(M^-1)_jj`` of the whole chain, ankle included: that is the right gain at the loop's crossover
+(the orthosis-held shank yields above its ~36 rad/s corner), but near standing a knee torque then
+mostly turns the light shank, ``b`` grows ~14x from sitting to standing, and the knee's static
+stiffness per leg is ``(alpha3 + beta1 / beta2) lambda1 / (2 b)``. The straight leg's gravity
+stiffness (thighs and HAT about the knee, ~200 N m/rad per leg) needs ``lambda1 >= 22``; the
+default 30 gives ~280 N m/rad per leg; below it the standing knee is statically unstable unless
+a passive hyperextension stop holds it. ``b`` of the ankle-locked chain instead would be right at
+low frequency but makes the sampled loop chatter (docs/sit_to_stand.md has the measurements).
 """
 
 from __future__ import annotations
@@ -52,7 +65,7 @@ from fes_gym.envs.actuators import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.plants.planar import SymbolicTree
 from fes_gym.plants.sit_to_stand import body_tree, hinge_from_anatomical
-from fes_gym.validation import check_int, check_number, check_numbers
+from fes_gym.validation import check_int, check_number, check_numbers, check_window
 
 from .base import Policy
 
@@ -94,7 +107,8 @@ class RNNILSC(Policy):
         iota: FES share of the knee's virtual input, one value or one per iteration (``0.1``: M20
             Tables 1-2); the motor share is ``1 - iota`` (eq. 4.22). Without FES (motor-only env)
             iota is 0, without knee motors (FES-only knee) it is 1.
-        lambda1, lambda2: sliding-variable weights (1/s, 1).
+        lambda1, lambda2: sliding-variable weights (1/s, 1); ``lambda1`` sets the standing knee's
+            stiffness (see above).
         alpha2, alpha3: robust and linear gains of ``F`` (rad/s^2, 1/s).
         beta1, beta2: gains of the integral term ``v``.
         b_q_gamma: learning gain of ``sigma_hat`` per iteration (``b_q gamma``, 1/s^2 per unit s).
@@ -102,12 +116,15 @@ class RNNILSC(Policy):
         nn_hidden, nn_rate, nn_epochs: hidden neurons, gradient step and epochs of the NN update.
         omega0: initial FES torque per unit stimulation of one leg's quadriceps (N m).
         omega_rate: learning rate of ``R`` (eq. 4.33).
+        omega_bounds: ``(low, high)`` interval of ``Omega_hat`` (N m, ``high`` may be ``inf``) onto which
+            ``R`` is projected at the current regressor; if the true gain lies in it, the projection does
+            not increase ``|R - R_hat|`` (the standard parameter projection of adaptive control).
         beta: the singularity guard of ``psi`` (eq. 4.20), N m.
         s_smooth: width of the smooth sign (rad/s).
         forgetting: leakage ``a`` in ``[0, 1)`` of ``sigma_hat`` and of the NN's target per iteration
             (default 0.05; ``0``: eq. 4.34 as written).
         q_cutoff_hz: cut-off of the zero-phase low-pass Q-filter on ``sigma_hat`` across trial time
-            (Hz, default 2; ``0``: none; below the Nyquist frequency of the env's control step).
+            (Hz, default 0.5; ``0``: none; below the Nyquist frequency of the env's control step).
         sigma_bound: projection bound of ``sigma_hat`` (rad/s^2, ``inf``: none).
         seed: NN initialization.
     """
@@ -115,12 +132,13 @@ class RNNILSC(Policy):
     name = "rnnilsc"
     plants: ClassVar[tuple[str, ...]] = ("sit_to_stand",)
 
-    def __init__(self, iota: float | Sequence[float] = 0.1, lambda1: float = 10.0, lambda2: float = 1.0,
+    def __init__(self, iota: float | Sequence[float] = 0.1, lambda1: float = 30.0, lambda2: float = 1.0,
                  alpha2: float = 0.5, alpha3: float = 60.0, beta1: float = 10.0, beta2: float = 5.0,
                  b_q_gamma: float = 10.0, xi_gamma: float = 2.0, nn_hidden: int = 10, nn_rate: float = 0.2,
                  nn_epochs: int = 60, omega0: float = 30.0, omega_rate: float = 0.02, beta: float = 5.0,
-                 s_smooth: float = 0.05, forgetting: float = 0.05, q_cutoff_hz: float = 2.0,
-                 sigma_bound: float = float("inf"), seed: int = 0) -> None:
+                 s_smooth: float = 0.05, forgetting: float = 0.05, q_cutoff_hz: float = 0.5,
+                 sigma_bound: float = float("inf"), seed: int = 0,
+                 omega_bounds: tuple[float, float] = (0.0, float("inf"))) -> None:
         iotas = check_numbers(iota, "iota", (0, 1))
         if not np.all((iotas >= 0.0) & (iotas <= 1.0)):
             raise ValueError(f"iota must be in [0, 1] (FES share; varsigma = 1 - iota), got {iota!r}")
@@ -143,6 +161,7 @@ class RNNILSC(Policy):
         self.sigma_bound = check_number(sigma_bound, "sigma_bound", 0.0, low_open=True, unit="rad/s^2") \
             if sigma_bound != float("inf") else float("inf")
         self.seed = check_int(seed, "seed", 0)
+        self.omega_bounds = check_window(omega_bounds, "omega_bounds", unit="N m")
 
     # --- episode ---------------------------------------------------------------------------------
     def reset(self, description: EnvDescription, model: Any | None = None) -> None:
@@ -160,7 +179,7 @@ class RNNILSC(Policy):
         self.dt = float(description.dt)
         self.trial_steps = max(int(round(task.trial_s / self.dt)), 1)
         t = np.arange(self.trial_steps + 1) * self.dt
-        ref = task.reference(t)  # (2, steps + 1), one trial
+        ref = task.trial_reference(t)  # (2, steps + 1), one trial, ending standing
         self._ref_d = np.gradient(ref, self.dt, axis=1)
         self._ref_dd = np.gradient(self._ref_d, self.dt, axis=1)
         nyquist_hz = 0.5 / self.dt
@@ -249,7 +268,7 @@ class RNNILSC(Policy):
         """Allocate one leg's knee torque ``knee`` (N m, flexion positive) between its quadriceps and
         its knee motor with the fixed ratio ``iota`` (eqs. 4.19-4.23), writing ``action``."""
         if self.has_fes:
-            omega = float(self.R[leg] @ X)
+            omega = self._projected_gain(leg, X)
             psi = omega + abs(omega) + self.beta
             u_f = float(np.clip(iota * (-knee) / psi, 0.0, 1.0))  # the quadriceps extend the knee
             self.R[leg] += self.omega_rate * self.dt * X * u_f * s  # eq. 4.33
@@ -257,6 +276,17 @@ class RNNILSC(Policy):
         if self.has_knee_motor:
             tau_max = self.action_map.high[self._index[f"knee_motor_{side}"]]
             action[self._index[f"knee_motor_{side}"]] = np.clip((1.0 - iota) * knee / tau_max, -1.0, 1.0)
+
+    def _projected_gain(self, leg: int, X: np.ndarray) -> float:
+        """``Omega_hat = R^T X`` after projecting ``R`` onto ``{R : low <= R^T X <= high}`` (the nearest
+        point, a step along ``X``)."""
+        omega = float(self.R[leg] @ X)
+        low, high = self.omega_bounds
+        if omega < low or omega > high:
+            target = min(max(omega, low), high)
+            self.R[leg] += (target - omega) * X / float(X @ X)
+            omega = target
+        return omega
 
     @property
     def stats(self) -> dict[str, Any]:

@@ -194,6 +194,9 @@ class SitToStandBatch(HoldsKernels):
         self.ref = task.reference(self.times)  # (2, steps + 1)
         self.D = cfg.disturbance_grid(self.times)
         self.trial_steps = max(int(round(task.trial_s / cfg.dt)), 1)
+        if len(self.times) > 1 and (len(self.times) - 1) % self.trial_steps == 0:
+            # the episode's last sample ends its trial (trial_time = trial_s), not the next one's start
+            self.ref[:, -1] = task.trial_reference(np.array([task.trial_s]))[:, 0]
         self.k = np.zeros(n, dtype=np.int64)
         self.U = np.zeros((6, n))
         self.scale = np.zeros((6, n))  # physical command per unit action (stimulation: see _commands)
@@ -382,6 +385,9 @@ class SitToStandEnv(PlantEnv):
       planar core's numba rigid-body dynamics inside one compiled control step; ``"mujoco"``:
       MuJoCo's RK4, one call per substep, as before, and the default on the numpy backend). Both integrate the same held forces with RK4 and agree to rounding,
       so trajectories changed only in the last bits (the golden cases were re-recorded).
+      The last sample of an episode that ends a trial reports that trial's standing reference (it
+      reported the seated start of a next trial): the reference and error of that one sample, in
+      the observation and info, and the last step's tracking reward changed.
     """
 
     plant_name = "sit_to_stand"
