@@ -23,6 +23,7 @@ stance foot's ground reaction along the step).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 from typing import Any
 
 import casadi as ca
@@ -101,29 +102,47 @@ def _rate(zeta: Any) -> Any:
     return ca.sqrt(2.0 * ca.fmax(zeta, ZETA_FLOOR))
 
 
+@cache
+def _node_functions(model: WalkerModel, degree: int) -> tuple[ca.Function, ca.Function]:
+    """``(rate, node)``: casadi Functions of ``(theta, zeta, alpha, theta_start, theta_end)``:
+    ``d zeta / d theta``, and that with the actuated torques, the stance reaction and ``q``.
+
+    Built once on SX so that an optimizer's expression graph holds one call per grid node instead
+    of the five-link mass matrix written out at each (the five-link design is otherwise too slow)."""
+    n_out = model.layout.nq - 1
+    alpha = ca.SX.sym("alpha", n_out, degree + 1)
+    th0, th1, th, z = (ca.SX.sym(name) for name in ("theta_start", "theta_end", "theta", "zeta"))
+    P, Q, q, dphi, ddphi = zero_dynamics_terms(model, alpha, th0, th1, th)
+    tau = joint_torques_on_surface(model, q, dphi, ddphi, z, P, Q)
+    thd = _rate(z)
+    reaction = stance_reaction(model, q, dphi * thd, ddphi * thd * thd + dphi * (P * z + Q))
+    args = [th, z, alpha, th0, th1]
+    return (ca.Function("zd_rate", args, [P * z + Q]),
+            ca.Function("zd_node", args, [P * z + Q, tau[1:], reaction, q]))
+
+
 def zero_dynamics_step(model: WalkerModel, alpha: Any, theta_start: Any, theta_end: Any, zeta_start: Any,
                        n_grid: int) -> dict[str, Any]:
     """Integrate ``zeta`` over one step (RK4 on ``n_grid`` phase intervals); the grid values of
-    ``zeta``, the torques and the stance reaction, the step time and the effort integral."""
+    ``zeta``, the torques, the stance reaction and the configuration, the step time and the effort
+    integral."""
+    rate_fn, node_fn = _node_functions(model, int(alpha.shape[1]) - 1)
     h = (theta_end - theta_start) / n_grid
-    zetas, torques, reactions, thetas = [zeta_start], [], [], []
+    zetas, torques, reactions, thetas, configurations = [zeta_start], [], [], [], []
     z = zeta_start
 
     def rate(th, zz):
-        P, Q, *_ = zero_dynamics_terms(model, alpha, theta_start, theta_end, th)
-        return P * zz + Q
+        return rate_fn(th, zz, alpha, theta_start, theta_end)
 
     for k in range(n_grid + 1):
         th = theta_start + k * h
-        P, Q, q, dphi, ddphi = zero_dynamics_terms(model, alpha, theta_start, theta_end, th)
-        tau = joint_torques_on_surface(model, q, dphi, ddphi, z, P, Q)
-        thd = _rate(z)
-        reactions.append(stance_reaction(model, q, dphi * thd, ddphi * thd * thd + dphi * (P * z + Q)))
-        torques.append(tau[1:])
+        k1, tau, reaction, q = node_fn(th, z, alpha, theta_start, theta_end)
+        reactions.append(reaction)
+        torques.append(tau)
         thetas.append(th)
+        configurations.append(q)
         if k == n_grid:
             break
-        k1 = rate(th, z)
         k2 = rate(th + h / 2, z + h / 2 * k1)
         k3 = rate(th + h / 2, z + h / 2 * k2)
         k4 = rate(th + h, z + h * k3)
@@ -134,7 +153,7 @@ def zero_dynamics_step(model: WalkerModel, alpha: Any, theta_start: Any, theta_e
                  for k in range(n_grid))
     time = sum(0.5 * h * (inv_rate[k] + inv_rate[k + 1]) for k in range(n_grid))
     return {"zeta": zetas, "torques": torques, "reactions": reactions, "theta": thetas, "effort": effort,
-            "time": time}
+            "time": time, "configurations": configurations}
 
 
 @dataclass(frozen=True)
