@@ -1,7 +1,8 @@
 """Design the walker gaits by the casadi NLP and store them (fes_gym/plants/walker_data/*_gait.json).
 
 Usage: ``python scripts/design_walker_gait.py [SUBJECT ...]`` (default: the shipped three-link
-subjects). Prints the design report and the zero dynamics' fixed point and eigenvalue.
+subjects and RABBIT, ``chevallereau2003/walker5``). Prints the design report and the zero
+dynamics' fixed point and eigenvalue.
 """
 
 from __future__ import annotations
@@ -19,10 +20,20 @@ from fes_gym.plants.walker_gait import write_gait
 from fes_gym.plants.walker_zero_dynamics import ZeroDynamics, constraint_surface
 from fes_gym.subjects import load_subject
 
+RABBIT = DesignSettings(
+    # RABBIT's experimental gaits (Westervelt et al. 2007, ch. 6-7; spec gait.md A.2): steps of
+    # 0.4-0.5 m, knees flexed, 0.6-0.8 m/s; the speed is asked on average, the step at least 0.4 m
+    average_speed_mps=0.7, min_step_length_m=0.4, hip_speed_mps=0.9,
+    initial_theta_end=0.29, initial_torso_rad=-0.1, initial_knee_rad=0.25, initial_swing_knee_mid_rad=0.7,
+    knee_flexion_rad=(0.1, 1.2), min_clearance_m=0.03,
+    coarse_grid=10, n_grid=40, cost_scale=100.0, max_cpu_time_s=900.0,
+)
+SETTINGS = {"chevallereau2003/walker5": RABBIT, "westervelt2003/walker5": RABBIT}
+
 
 def main(subjects: list[str]) -> None:
-    settings = DesignSettings()
     for sid in subjects:
+        settings = SETTINGS.get(sid, DesignSettings())
         subject = load_subject(sid)
         gait, report = design_gait(subject, settings)
         model = walker_model(subject)
@@ -37,4 +48,4 @@ def main(subjects: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:] or ["grizzle2001/walker3", "winter2009/walker3"])
+    main(sys.argv[1:] or ["grizzle2001/walker3", "winter2009/walker3", "chevallereau2003/walker5", "westervelt2003/walker5"])

@@ -172,9 +172,9 @@ def _solve(model: WalkerModel, settings: DesignSettings, n_grid: int,
         opti.subject_to(opti.bounded(-settings.max_torque_Nm, tau, settings.max_torque_Nm))
     lay = model.layout
     lo, hi = settings.knee_flexion_rad
-    for i, kind in enumerate(lay.joint_kind):
-        if kind == "knee":
-            opti.subject_to(opti.bounded(lo, lay.anatomical_sign[i] * alpha[i, :], hi))
+    for i, joint in enumerate(lay.actuated):
+        if joint.endswith("_knee"):  # on the free columns: alpha[:, 0] is the relabelled alpha[:, M]
+            opti.subject_to(opti.bounded(lo, lay.anatomical_sign[i] * a_free[i, :], hi))
     if settings.min_clearance_m > 0.0:
         for k in range(1, n_grid):
             height = sym.site_position("swing_foot")(step["configurations"][k])[1]
