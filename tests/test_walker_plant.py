@@ -13,15 +13,13 @@ from fes_gym.plants.walker import WalkerLayout, walker_model, walker_tree
 from fes_gym.plants.walker_actuation import EXTENSOR, FLEXOR, group_gain, joint_torque
 from fes_gym.plants.walker_constraints import VirtualConstraint, bezier, bezier_dw
 from fes_gym.plants.walker_subject import validate_walker_subject, walker_parameters
-from fes_gym.subjects import load_subject, load_subject_file
-from fes_gym.subjects.registry import DATA_DIR
+from fes_gym.subjects import load_subject
 
-RABBIT = DATA_DIR.parents[1] / "plants" / "walker_data" / "rabbit_walker5.yaml"
 SUBJECTS = ["grizzle2001/walker3", "winter2009/walker3"]
 
 
 def subject(name: str):
-    return load_subject_file(RABBIT) if name == "rabbit" else load_subject(name)
+    return load_subject("chevallereau2003/walker5" if name == "rabbit" else name)
 
 
 def pre_impact_states(model, rng: np.random.Generator, n: int) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -49,7 +47,7 @@ def _values(name: str) -> dict:
 @pytest.mark.parametrize("name", SUBJECTS + ["rabbit"])
 def test_shipped_subjects_validate_with_a_source_for_every_value(name):
     s = subject(name)
-    assert s.plant == "biped" and list(s.values) == list(walker_parameters(int(s["n_links"])))
+    assert s.plant == ("biped5" if s["n_links"] == 5 else "biped") and list(s.values) == list(walker_parameters(int(s["n_links"])))
     assert all(s.sources.get(k) for k in s.values), [k for k in s.values if not s.sources.get(k)]
 
 

@@ -1,4 +1,5 @@
-"""Environments of the planar walkers: ``fes_gym/Walker-v0`` (three links; seed 002 ch. 2-3).
+"""Environments of the planar walkers: ``fes_gym/Walker-v0`` (three links; seed 002 ch. 2-3) and
+``fes_gym/Walker5-v0`` (five links, RABBIT; ch. 4.4).
 
 One :class:`WalkerCore` steps one walker (MuJoCo swing phase through the planar core, the impact
 map and the leg exchange of :mod:`fes_gym.plants.walker`, the FES groups and motors of
@@ -31,6 +32,8 @@ from .actuators import Actuator, EnvDescription
 from .base import PlantEnv, PlantVectorEnv
 
 DEFAULT_SUBJECT = "grizzle2001/walker3"
+LINK_VARIANTS = {3: ("biped", DEFAULT_SUBJECT), 5: ("biped5", "chevallereau2003/walker5")}
+"""Per link count: the registry plant (:class:`WalkerEnv`, :class:`Walker5Env`) and its default subject."""
 REWARD_TERMS = ("speed", "stimulation", "motor_power", "fatigue")
 DEFAULT_REWARD_WEIGHTS = {"speed": 1.0, "stimulation": 0.05, "motor_power": 0.005, "fatigue": 0.1}
 MAX_RATE = 50.0  # rad/s: observation bound of the joint rates
@@ -45,7 +48,7 @@ MOTOR_EFFICIENCY = 0.8  # spec gait.md sec. 8.1 (K16 L1955)
 class WalkerConfig:
     """Validated env settings (see :class:`WalkerEnv` for their meaning)."""
 
-    subject: Any = DEFAULT_SUBJECT
+    subject: Any = None
     task: Any = "walk"
     duration: float | None = None
     dt: float = 0.01
@@ -69,7 +72,11 @@ class WalkerConfig:
     fixed_subject: Subject | None = field(init=False, default=None)
 
     def __post_init__(self) -> None:
-        self.sampler, self.fixed_subject = resolve_subject(self.subject, "biped", DEFAULT_SUBJECT)
+        self.links = check_choice(self.links, "links", tuple(LINK_VARIANTS))
+        plant, default = LINK_VARIANTS[self.links]
+        if self.subject is None:
+            self.subject = default
+        self.sampler, self.fixed_subject = resolve_subject(self.subject, plant, default)
         self.duration, self.dt, self.substeps, self.weights = check_timing_and_reward(
             self.duration, self.dt, 0.05, self.substeps, self.observe, self.reward_weights, REWARD_TERMS,
             DEFAULT_REWARD_WEIGHTS)
@@ -79,7 +86,6 @@ class WalkerConfig:
         self.fatigue = check_bool(self.fatigue, "fatigue")
         self.initial_fatigue = check_number(self.initial_fatigue, "initial_fatigue", 0.0, 1.0, low_open=True)
         self.initial_angle_noise = check_number(self.initial_angle_noise, "initial_angle_noise", 0.0, 0.3, unit="rad")
-        self.links = check_choice(self.links, "links", (3,))
         self.K_m = check_number(self.K_m, "K_m", 0.0, low_open=True, unit="N m/A")
         self.i_max = check_number(self.i_max, "i_max", 0.0, low_open=True, unit="A")
         self.safe_hip_height = check_interval(self.safe_hip_height, "safe_hip_height", "leg lengths")
@@ -370,7 +376,8 @@ class WalkerEnv(PlantEnv):
     crossing by linear interpolation of the state within the substep, and the rest of that
     substep is not integrated again; fatigue advances exactly over each control step with the
     stimulation held, the torques using its value at the step's start), ``K_m`` (6 N m/A) and
-    ``i_max`` (9 A) of the LPA-17-100-SP hip motors (seed 002 L1339), ``links`` (3),
+    ``i_max`` (9 A) of the LPA-17-100-SP hip motors (seed 002 L1339), ``links`` (3; five links are
+    ``fes_gym/Walker5-v0``, :class:`Walker5Env`),
     ``safe_hip_height``, ``safe_torso_angle``, ``min_step_length`` (0.15: a straight-legged
     point-foot walker passes its swing foot through the ground near mid-step, where the legs pass
     each other; that contact is ignored, as seed 002's angle-defined step end does),
@@ -473,6 +480,27 @@ class WalkerEnv(PlantEnv):
         return state
 
 
+class Walker5Env(WalkerEnv):
+    """``fes_gym/Walker5-v0``: :class:`WalkerEnv` with ``links=5``, the five-link RABBIT
+    (Chevallereau et al. 2003; spec gait.md A.2) of the registry plant ``biped5`` (default subject
+    ``chevallereau2003/walker5``; seed 002 ch. 4.4 walks it 10 steps). Torso, two thighs, two
+    shanks, point feet; coordinates ``[stance_ankle, stance_knee, stance_hip, swing_hip,
+    swing_knee]`` (:class:`~fes_gym.plants.walker.WalkerLayout`); a flexor and an extensor group
+    and a motor at each hip and knee: ``Box(-1, 1, (12,))`` (8 stimulations, 4 currents),
+    observation ``[q (5), qd (5)]`` (``observe="full"`` adds the 8 fatigues). The swing foot
+    clears the ground at mid-step on the designed gait, so ``min_step_length`` only guards the
+    start of a step.
+
+    ## Version History
+    * v0: initial release.
+    """
+
+    plant_name = "biped5"
+
+    def __init__(self, render_mode: str | None = None, backend: str | None = None, **kwargs: Any) -> None:
+        super().__init__(render_mode, backend, **{"links": 5, **kwargs})
+
+
 class WalkerVectorEnv(PlantVectorEnv):
     """Native vector env of :class:`WalkerEnv`: one :class:`WalkerCore` per sub-environment."""
 
@@ -503,3 +531,9 @@ class WalkerVectorEnv(PlantVectorEnv):
         out = {k: np.array([i[k] for i in infos]) for k in infos[0]}
         out["subject"] = self._ids.copy()
         return out
+
+
+class Walker5VectorEnv(WalkerVectorEnv):
+    """Native vector env of :class:`Walker5Env`."""
+
+    env_class = Walker5Env

@@ -3,7 +3,7 @@
 Each file holds the Bezier coefficients of a gait designed by :func:`fes_gym.plants.walker_design.design_gait`
 (``scripts/design_walker_gait.py`` writes it), the settings and the design report, and the
 periodic orbit's post-impact state, where an episode starts. A subject without its own gait file
-(a sampled subject) uses the gait of :data:`DEFAULT_GAIT_SUBJECT`.
+(a sampled subject) uses the gait of the :data:`DEFAULT_GAIT_SUBJECT` with its link count.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from .walker_constraints import VirtualConstraint
 from .walker_zero_dynamics import PHASE, Gait
 
 DATA_DIR = Path(__file__).parent / "walker_data"
-DEFAULT_GAIT_SUBJECT = "grizzle2001/walker3"
+DEFAULT_GAIT_SUBJECT = {3: "grizzle2001/walker3", 5: "chevallereau2003/walker5"}
 
 
 def gait_path(subject_id: str) -> Path:
@@ -33,9 +33,10 @@ def _load(path: Path) -> dict[str, Any]:
 
 
 def gait_record(subject: Subject) -> dict[str, Any]:
-    """The stored design of ``subject`` (or of :data:`DEFAULT_GAIT_SUBJECT` where it has none)."""
+    """The stored design of ``subject`` (or of its link count's :data:`DEFAULT_GAIT_SUBJECT` where
+    it has none)."""
     path = gait_path(subject.id)
-    return _load(path if path.is_file() else gait_path(DEFAULT_GAIT_SUBJECT))
+    return _load(path if path.is_file() else gait_path(DEFAULT_GAIT_SUBJECT[int(subject["n_links"])]))
 
 
 def designed_gait(subject: Subject) -> Gait:

@@ -1,5 +1,5 @@
-"""How walker subjects vary (the record's ``subject_spread``): log-normal factors around the
-three-link subjects.
+"""How walker subjects vary (the records' ``subject_spread``): log-normal factors around the
+three-link subjects (``biped``) and around RABBIT (``biped5``).
 
 Body segments 10 % (adult anthropometry of one height varies by about that), muscle peak torques
 30 % (FES strength varies more between people than anatomy), fatigue and recovery time constants
@@ -23,4 +23,9 @@ def _sigma(name: str) -> tuple[str, float]:
 WALKER_SPREAD = SubjectSpread(
     default={name: _sigma(name) for name in walker_parameters(3)},
     bases=("grizzle2001/walker3", "winter2009/walker3"),
+)
+
+WALKER5_SPREAD = SubjectSpread(
+    default={name: _sigma(name) for name in walker_parameters(5)},
+    bases=("chevallereau2003/walker5", "westervelt2003/walker5"),
 )

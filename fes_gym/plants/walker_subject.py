@@ -97,3 +97,11 @@ def validate_walker_subject(values: Mapping[str, Any], muscle_form: str, where: 
     if moving:
         raise ConfigError(f"{where}: segment(s) {moving} have neither mass nor inertia; every link needs one")
     return out
+
+
+def validate_walker5_subject(values: Mapping[str, Any], muscle_form: str, where: str) -> dict[str, float]:
+    """The five-link plant's (``biped5``) ``subject_schema``: :func:`validate_walker_subject` with
+    ``n_links = 5``."""
+    if values.get("n_links") != 5:
+        raise ConfigError(f"{where}: parameter 'n_links' must be 5 for plant 'biped5', got {values.get('n_links')!r}")
+    return validate_walker_subject(values, muscle_form, where)

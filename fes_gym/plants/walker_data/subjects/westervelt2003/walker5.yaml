@@ -1,27 +1,27 @@
-# Five-link planar walker RABBIT (Chevallereau et al. 2003), the N = 5 walker of spec gait.md A.2.
-id: chevallereau2003/walker5
-plant: biped
+# Five-link planar walker of Westervelt, Grizzle and Koditschek (2003): RABBIT's femurs and tibias with a heavier torso (spec gait.md A.2).
+id: westervelt2003/walker5
+plant: biped5
 muscle_form: gaussian
-description: Five-link biped RABBIT (torso, two femurs, two tibias, point feet) with hip and knee FES groups and a motor per actuated joint (seed 002 ch. 4.4 walks five links).
+description: Five-link biped (torso, two femurs, two tibias, point feet) with the parameters Westervelt, Grizzle and Koditschek (2003) used for RABBIT (20 kg torso, other inertias); hip and knee FES groups and a motor per actuated joint as chevallereau2003/walker5.
 assumptions:
-  - Rotor inertia and gear ratio of RABBIT (3.32e-4 kg m^2, 50) are not modelled; the FES and motor torques act on the joints directly.
-  - Muscle groups as for grizzle2001/walker3 (seed 000 Table 5.1 shape, assumed c1, c2); knee groups likewise assumed.
+  - No rotor inertia or gear ratio; the FES and motor torques act on the joints directly.
+  - Muscle groups, fatigue, friction and gravity as chevallereau2003/walker5 (assumed).
   - Fatigue is the seed 002 Table 5 able-bodied mean (quadriceps), the same for every group; mu_min from seed 000 Table 5.1.
   - No passive joint moments (eq. 2.2 has no numbers in seed 002).
 parameters:
   n_links: {value: 5, unit: '1', source: "seed 002 ch. 4.4 (N = 5 walking simulation)"}
-  torso_mass_kg: {value: 12.0, unit: 'kg', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2)"}
-  torso_length_m: {value: 0.63, unit: 'm', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2)"}
-  torso_com_m: {value: 0.24, unit: 'm', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2): from the hip"}
-  torso_inertia_kgm2: {value: 1.33, unit: 'kg m^2', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2): about the COM"}
-  thigh_mass_kg: {value: 6.8, unit: 'kg', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2): femur"}
-  thigh_length_m: {value: 0.4, unit: 'm', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2): femur"}
-  thigh_com_m: {value: 0.11, unit: 'm', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2): femur COM from the hip"}
-  thigh_inertia_kgm2: {value: 0.47, unit: 'kg m^2', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2): femur about the COM"}
-  shank_mass_kg: {value: 3.2, unit: 'kg', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2): tibia"}
-  shank_length_m: {value: 0.4, unit: 'm', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2): tibia"}
-  shank_com_m: {value: 0.24, unit: 'm', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2): tibia COM from the knee"}
-  shank_inertia_kgm2: {value: 0.2, unit: 'kg m^2', source: "[RAB] RabbitParam.m (Chevallereau et al. 2003; spec gait.md A.2): tibia about the COM"}
+  torso_mass_kg: {value: 20.0, unit: 'kg', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant)"}
+  torso_length_m: {value: 0.625, unit: 'm', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant)"}
+  torso_com_m: {value: 0.2, unit: 'm', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant): from the hip"}
+  torso_inertia_kgm2: {value: 2.22, unit: 'kg m^2', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant): about the COM"}
+  thigh_mass_kg: {value: 6.8, unit: 'kg', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant): femur"}
+  thigh_length_m: {value: 0.4, unit: 'm', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant): femur"}
+  thigh_com_m: {value: 0.163, unit: 'm', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant): femur COM from the hip (c2 = l2 - 0.163 from the knee)"}
+  thigh_inertia_kgm2: {value: 1.08, unit: 'kg m^2', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant): femur about the COM"}
+  shank_mass_kg: {value: 3.2, unit: 'kg', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant): tibia"}
+  shank_length_m: {value: 0.4, unit: 'm', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant): tibia"}
+  shank_com_m: {value: 0.128, unit: 'm', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant): tibia COM from the knee (c1 = l1 - 0.128 from the foot)"}
+  shank_inertia_kgm2: {value: 0.93, unit: 'kg m^2', source: "[RAB] OptimTraj getPhysicalParameters.m (Westervelt-Grizzle-Koditschek 2003; spec gait.md A.2 Westervelt 2003 variant): tibia about the COM"}
   hip_mass_kg: {value: 0.0, unit: 'kg', source: "assumed: RABBIT has no separate hip mass"}
   gravity_mps2: {value: 9.81, unit: 'm/s^2', source: "assumed: standard gravity"}
   friction_coefficient: {value: 0.7, unit: '1', source: "assumed: static friction of the point foot (M20 prints none)"}
