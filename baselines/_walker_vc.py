@@ -47,7 +47,7 @@ def scaled_subject(subject: Subject, mass_scale: float) -> Subject:
 class WalkerVCPolicy(Policy):
     """Base of the virtual-constraint controllers: model, outputs, fatigue estimate, allocation."""
 
-    plants = ("biped",)
+    plants = ("biped", "biped5")
 
     def __init__(self, mu_off: float = 0.5, mu_on: float = 0.9, model_mass_scale: float = 1.0,
                  model_subject: Any = None) -> None:

@@ -21,7 +21,8 @@ EXPECTED = {
     "neuroadaptive_admittance": ("fes_gym/Cycle-v0",),
     "rnnilsc": ("fes_gym/SitToStand-v0", "fes_gym/SitToStandFES-v0", "fes_gym/SitToStandMotor-v0"),
     "nnilc_mpc": ("fes_gym/SitToStand-v0", "fes_gym/SitToStandFES-v0", "fes_gym/SitToStandMotor-v0"),
-    "switching_stsmc_vc": ("fes_gym/Walker-v0",), "switching_ilc_vc": ("fes_gym/Walker-v0",),
+    "switching_stsmc_vc": ("fes_gym/Walker-v0", "fes_gym/Walker5-v0"),
+    "switching_ilc_vc": ("fes_gym/Walker-v0", "fes_gym/Walker5-v0"),
 }
 
 
