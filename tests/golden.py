@@ -36,6 +36,7 @@ SUBJECTS = {
     "fes_gym/SitToStandMotor-v0": ("molazadeh2020/P4",),
     "fes_gym/Gait-v0": ("kirsch2016/gait", "kirsch2016/gait-APknee"),
     "fes_gym/Walker-v0": ("grizzle2001/walker3", "winter2009/walker3"),
+    "fes_gym/Walker5-v0": ("chevallereau2003/walker5", "westervelt2003/walker5"),
 }
 # One paper controller per env: (policy, task, duration s).
 CONTROLLERS = {
@@ -47,6 +48,7 @@ CONTROLLERS = {
     "fes_gym/SitToStandFES-v0": ("rnnilsc", "sts_rise", 1.0),
     "fes_gym/SitToStandMotor-v0": ("rnnilsc", "sts_rise", 1.0),
     "fes_gym/Walker-v0": ("switching_stsmc_vc", "walk", 2.0),
+    "fes_gym/Walker5-v0": ("switching_ilc_vc", "walk", 2.0),
 }
 # Further harness policies (a second paper controller of an env, oracles, baselines):
 # name -> (policy spec, env, task, duration s, seeds), on the env's golden subjects.
@@ -57,7 +59,8 @@ EXTRA_POLICIES = {
     "share:0.2": ("share:0.2", "fes_gym/KneeHybrid-v0", "ch6_step", 3.0, (0,)),
 }
 # Short episodes (s) so that random runs and vector runs cross truncations and autoresets.
-RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1, "gait": 0.5, "sit_to_stand": 0.5, "biped": 0.5}  # 50 steps each
+RANDOM_DURATION = {"knee": 0.5, "cycle": 0.1, "gait": 0.5, "sit_to_stand": 0.5, "biped": 0.5,
+                   "biped5": 0.5}  # 50 steps each
 RANDOM_STEPS, VECTOR_STEPS = 200, 125
 SHIPPED_MODELS = {
     "models/ppo_knee_hybrid_allocation": ("fes_gym/KneeHybrid-v0", "ch6_step", 2.5),
