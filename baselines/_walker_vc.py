@@ -117,7 +117,8 @@ class WalkerVCPolicy(Policy):
                 g = 2 * j if T > 0.0 else 2 * j + 1
                 side = FLEXOR if T > 0.0 else EXTENSOR
                 gain = group_gain(th, thd, self.coefficients[g], side) * max(self.mu_hat[g], 1e-3)
-                stim[g] = min(abs(T) / gain, 1.0)
+                # a velocity factor that underflows to 0 (fast lengthening): full stimulation, the motor takes T
+                stim[g] = min(abs(T) / gain, 1.0) if gain > 0.0 else 1.0
                 rest = T - math.copysign(stim[g] * gain, T)
             current[j] = max(-self.i_max, min(self.i_max, rest / self.K_m))
         return self.action_map.normalized(np.concatenate([stim, current]))

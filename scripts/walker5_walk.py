@@ -16,7 +16,6 @@ Usage: ``python scripts/walker5_walk.py [--duration 7.0] [--dt 0.01] [--subject 
 from __future__ import annotations
 
 import argparse
-import warnings
 
 import gymnasium as gym
 import numpy as np
@@ -39,9 +38,7 @@ def main() -> None:
     for name, scale in RUNS:
         env = gym.make(ENV, subject=args.subject, duration=args.duration, dt=args.dt)
         policy = make_policy(name, model_mass_scale=scale)
-        with warnings.catch_warnings():  # a group whose velocity factor underflows to zero: its share goes to the motor
-            warnings.simplefilter("ignore", RuntimeWarning)
-            traj, extras = run_episode(env, policy, seed=0)
+        traj, extras = run_episode(env, policy, seed=0)
         m = {k: np.nan if v is None else v for k, v in compute_metrics(with_kind(traj, ENV)).items()}
         impact = traj["impact"].astype(bool)
         rms = np.array(m["output_rms_per_step_rad"]) * 1e3

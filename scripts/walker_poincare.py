@@ -4,16 +4,17 @@ Two views of the same limit cycle:
 
 * the hybrid zero dynamics (:class:`fes_gym.plants.walker_zero_dynamics.ZeroDynamics`, ideal
   output control): the fixed point, its eigenvalue and the return map over the pre-impact hip
-  speed ``v_H-`` in [0.5, 1.5] m/s with where it is undefined;
+  speed ``v_H-`` in ``--range`` (default [0.5, 1.5] m/s) with where it is undefined;
 * the full closed loop in the subject's env (``Walker-v0`` or ``Walker5-v0``: MuJoCo,
-  ``switching_stsmc_vc`` or ``--policy`` at the env's 100 Hz): the
+  ``switching_stsmc_vc`` or ``--policy``, at the env's 100 Hz or ``--dt``): the
   pre-impact state ``x-`` after one step as a function of ``x-`` (from a state on the guard: the
   impact map, then a walk to the next impact), its fixed point by Newton iteration on the
-  section, the eigenvalues of its Jacobian (central differences), the same return map, and the
-  walk from ``v_H- = 1.1`` m/s (Fig. 7).
+  section (from the orbit, or after ``--warmup`` steps walked from it), the eigenvalues of its
+  Jacobian (central differences of step ``--eps``), the same return map, and the walk from
+  ``v_H- = 1.1`` m/s (``--from-speed``; Fig. 7).
 
-Usage: ``python scripts/walker_poincare.py [--subject ID] [--steps N] [--policy NAME] [--from-speed V]``
-(RABBIT: ``--subject chevallereau2003/walker5``).
+Usage: ``python scripts/walker_poincare.py [--subject ID] [--steps N] [--policy NAME] [--from-speed V]
+[--range LO HI] [--eps E] [--warmup K] [--dt S]`` (RABBIT: ``--subject chevallereau2003/walker5``).
 """
 
 from __future__ import annotations
@@ -36,10 +37,11 @@ from fes_gym.subjects import load_subject
 class ClosedLoop:
     """One step of env + controller from a pre-impact state on the guard."""
 
-    def __init__(self, subject_id: str, policy: str = "switching_stsmc_vc", **policy_kwargs: Any) -> None:
+    def __init__(self, subject_id: str, policy: str = "switching_stsmc_vc", dt: float = 0.01,
+                 **policy_kwargs: Any) -> None:
         subject = load_subject(subject_id)
         env_id = plant(subject.plant).variants[0].id
-        self.env = gym.make(env_id, subject=subject_id, duration=30.0, fatigue=False)
+        self.env = gym.make(env_id, subject=subject_id, duration=30.0, fatigue=False, dt=dt)
         self.policy = make_policy(policy, **policy_kwargs)
         self.model = walker_model(subject)
         self.n = self.model.layout.nq
@@ -80,6 +82,7 @@ def main() -> None:
     parser.add_argument("--eps", type=float, default=1e-5,
                         help="central-difference step of the closed-loop Jacobian (the controllers' sgn terms "
                              "make the map only piecewise smooth at small steps)")
+    parser.add_argument("--dt", type=float, default=0.01, help="control period of the closed loop (s)")
     parser.add_argument("--warmup", type=int, default=0,
                         help="steps walked from the zero dynamics' fixed point before the Newton iteration starts")
     args = parser.parse_args()
@@ -96,7 +99,7 @@ def main() -> None:
     for v in (lo, 0.7, hi):
         print(f"  at {v} m/s: {zd.step_from(v)}")
 
-    loop = ClosedLoop(args.subject, args.policy)
+    loop = ClosedLoop(args.subject, args.policy, args.dt)
     x = on_guard(zd, v_star)
     if args.warmup:
         x = loop.walk(x, args.warmup)[-1]["x"]
