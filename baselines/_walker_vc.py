@@ -47,7 +47,7 @@ def scaled_subject(subject: Subject, mass_scale: float) -> Subject:
 class WalkerVCPolicy(Policy):
     """Base of the virtual-constraint controllers: model, outputs, fatigue estimate, allocation."""
 
-    plants = ("biped",)
+    plants = ("biped", "biped5")
 
     def __init__(self, mu_off: float = 0.5, mu_on: float = 0.9, model_mass_scale: float = 1.0,
                  model_subject: Any = None) -> None:
@@ -117,7 +117,8 @@ class WalkerVCPolicy(Policy):
                 g = 2 * j if T > 0.0 else 2 * j + 1
                 side = FLEXOR if T > 0.0 else EXTENSOR
                 gain = group_gain(th, thd, self.coefficients[g], side) * max(self.mu_hat[g], 1e-3)
-                stim[g] = min(abs(T) / gain, 1.0)
+                # a velocity factor that underflows to 0 (fast lengthening): full stimulation, the motor takes T
+                stim[g] = min(abs(T) / gain, 1.0) if gain > 0.0 else 1.0
                 rest = T - math.copysign(stim[g] * gain, T)
             current[j] = max(-self.i_max, min(self.i_max, rest / self.K_m))
         return self.action_map.normalized(np.concatenate([stim, current]))
