@@ -22,7 +22,7 @@ from typing import Any
 
 from fes_gym.validation import check_number
 
-from .nmpc import DISTURBANCE_STD, CasadiNMPC, GradientProjectionNMPC
+from .nmpc import DISTURBANCE_STD, GAIN_STD, CasadiNMPC, GradientProjectionNMPC
 
 
 class GradientProjectionDCA(GradientProjectionNMPC):
@@ -33,7 +33,8 @@ class GradientProjectionDCA(GradientProjectionNMPC):
         Q, R: weights on ``[theta, theta_dot, a, mu]`` and ``[tau_m, u]``; defaults (6.11) ff.
         fes_share: FES share of the holding torque in the target inputs (0.5 in 6.11).
         max_iterations, tolerance, step_init: see :class:`~baselines.nmpc.GradientProjectionNMPC`.
-        offset_free, disturbance_std, fatigue_std: the offset-free variant, see :class:`~baselines.nmpc.KneeMPC`.
+        offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std: the offset-free variant
+            and its muscle-gain estimate, see :class:`~baselines.nmpc.KneeMPC`.
     """
 
     name = "dca"
@@ -43,10 +44,12 @@ class GradientProjectionDCA(GradientProjectionNMPC):
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fes_share: float = 0.5,
                  max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05,
                  offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
-                 fatigue_std: float | None = None) -> None:
+                 fatigue_std: float | None = None, gain_estimate: bool = False,
+                 gain_std: float = GAIN_STD) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=True, max_iterations=max_iterations,
                          tolerance=tolerance, step_init=step_init, offset_free=offset_free,
-                         disturbance_std=disturbance_std, fatigue_std=fatigue_std)
+                         disturbance_std=disturbance_std, fatigue_std=fatigue_std, gain_estimate=gain_estimate,
+                         gain_std=gain_std)
         self.fes_share = check_number(fes_share, "fes_share", 0.0, 1.0)
 
 
@@ -56,7 +59,8 @@ class CasadiDCA(CasadiNMPC):
     Args:
         horizon, Q, R, fes_share: see :class:`GradientProjectionDCA`.
         solver, tolerance, max_iterations: see :class:`~baselines.nmpc.CasadiNMPC`.
-        offset_free, disturbance_std, fatigue_std: see :class:`~baselines.nmpc.KneeMPC`.
+        offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std: see
+            :class:`~baselines.nmpc.KneeMPC`.
     """
 
     name = "dca_casadi"
@@ -66,8 +70,10 @@ class CasadiDCA(CasadiNMPC):
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fes_share: float = 0.5,
                  solver: str = "sqpmethod", tolerance: float = 1e-8, max_iterations: int = 100,
                  offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
-                 fatigue_std: float | None = None) -> None:
+                 fatigue_std: float | None = None, gain_estimate: bool = False,
+                 gain_std: float = GAIN_STD) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=True, solver=solver,
                          tolerance=tolerance, max_iterations=max_iterations, offset_free=offset_free,
-                         disturbance_std=disturbance_std, fatigue_std=fatigue_std)
+                         disturbance_std=disturbance_std, fatigue_std=fatigue_std, gain_estimate=gain_estimate,
+                         gain_std=gain_std)
         self.fes_share = check_number(fes_share, "fes_share", 0.0, 1.0)

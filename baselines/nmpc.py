@@ -71,6 +71,16 @@ the text's scale, and the shifted warm start moves with the target's ``u_des``. 
 form, whose model holds ``mu = 1``, the torque estimate also takes up the fatigue of a fatiguing
 plant. With the exact model and the plant's own integration scheme the torque estimate stays at
 zero.
+
+Gain estimate (``gain_estimate=True``, with ``offset_free``; issue 11). At a held angle a muscle
+gain error and a torque offset explain the measured motion equally well, so the torque estimate
+takes up both, and the DCA's rested split, computed with the model's gain, has a stronger plant
+muscle carry more than its share (and fatigue more; POPULATION.md). The EKF then also estimates the
+ratio ``rho`` of the plant's muscle gain to the model's, a constant (``gain_std = 0``) from 1 with
+std ``GAIN_INITIAL_STD``, identified while the muscle is still rested and its activation changes
+(the rise to a new reference, no added excitation); the prediction's muscle torque is ``rho``
+times the model's and the targets divide the FES torque by ``rho`` times the model's gain. With the
+exact model ``rho`` stays at 1.
 """
 
 from __future__ import annotations
@@ -86,8 +96,21 @@ import numpy as np
 from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.estimation import DisturbanceEKF, MuscleObserver
+from fes_gym.physiology import CASADI, make_torque_functions
 from fes_gym.plants import InfeasibleTargetError, KneePlant
-from fes_gym.plants.knee import DEFAULT_K_M, FATIGUE_ON, K_M, MU_MIN, N_PARAMS, T_A, T_F, T_R
+from fes_gym.plants.knee import (
+    DEFAULT_K_M,
+    FATIGUE_ON,
+    HALF_PI,
+    K_M,
+    M0,
+    MU_MIN,
+    N_PARAMS,
+    T_A,
+    T_F,
+    T_R,
+    THETA_EQ,
+)
 from fes_gym.validation import check_bool, check_int, check_number
 
 from ._gradient_projection import (
@@ -111,6 +134,9 @@ ACCELERATION_STD = 0.1  # rad/s per sqrt(s): unmodelled angular acceleration bes
 INITIAL_TORQUE_STD = 10.0  # N m
 MU_TARGET_FLOOR = 0.05  # lowest fatigue estimate an offset-free target is computed for
 FATIGUE_STD = 0.05  # 1 per sqrt(s): lets the measured torque correct a model's fatigue constants
+GAIN_INITIAL_STD = 0.3  # 1: prior spread of the plant's muscle gain over the model's
+GAIN_STD = 0.0  # 1 per sqrt(s): the gain ratio is a constant, identified while it is observable
+GAIN_RATIO_FLOOR = 0.1  # lowest gain ratio a target is computed for
 
 # Default weights: (4.18) for ch. 4, and (6.11) ff. for ch. 6 (the FES-only NMPC of ch. 6.3 uses
 # the same Q and R = 20, the stimulation weight of the DCA).
@@ -120,58 +146,74 @@ CH6_Q, CH6_R_DCA, CH6_R_FES = (200.0, 20.0, 20.0, 50.0), (1.0, 20.0), 20.0
 _PROBLEMS: dict[tuple, HorizonProblem] = {}
 
 
-def prediction_dynamics(model: KneePlant, form: str, disturbance: bool = False) -> ca.Function:
+def prediction_dynamics(model: KneePlant, form: str, disturbance: bool = False, gain: bool = False) -> ca.Function:
     """``f(x, u, p)`` of the prediction model ``form`` from the model's casadi dynamics.
 
-    ``p`` is the knee parameter vector (``N_PARAMS``), followed with ``disturbance`` by the
-    unmodelled torque ``tau_d`` (N m) of the offset-free variants; see the module docstring for
-    the forms.
+    ``p`` is the knee parameter vector (``N_PARAMS``), followed with ``gain`` by the ratio ``rho``
+    of the plant's muscle gain to the model's (the muscle torque is ``rho`` times the model's) and
+    with ``disturbance`` by the unmodelled torque ``tau_d`` (N m) of the offset-free variants,
+    last; see the module docstring for the forms.
     """
-    p = ca.SX.sym("p", N_PARAMS + int(disturbance))
-    tau_d = p[N_PARAMS] if disturbance else 0.0
+    if gain and not disturbance:
+        raise ValueError("a gain-ratio parameter comes with the disturbance torque (disturbance=True)")
+    p = ca.SX.sym("p", N_PARAMS + int(gain) + int(disturbance))
+    tau_d = p[N_PARAMS + int(gain)] if disturbance else 0.0
     if form == "fes":
         x, u = ca.SX.sym("x", 3), ca.SX.sym("u", 1)
-        xdot = model.casadi_rhs(ca.vertcat(x, 1.0), ca.vertcat(u, 0.0), tau_d, p)[:3]
+        x_full, u_full = ca.vertcat(x, 1.0), ca.vertcat(u, 0.0)
     elif form == "fes_fatigue":
         x, u = ca.SX.sym("x", 4), ca.SX.sym("u", 1)
-        xdot = model.casadi_rhs(x, ca.vertcat(u, 0.0), tau_d, p)
+        x_full, u_full = x, ca.vertcat(u, 0.0)
     elif form == "hybrid":
         x, u = ca.SX.sym("x", 4), ca.SX.sym("u", 2)  # u = [tau_m, stimulation] as in (6.7)
-        xdot = model.casadi_rhs(x, ca.vertcat(u[1], u[0] / p[K_M]), tau_d, p)
+        x_full, u_full = x, ca.vertcat(u[1], u[0] / p[K_M])
     else:
         raise ValueError(f"prediction form must be one of {PREDICTION_FORMS}, got {form!r}")
+    if gain:  # the muscle torque the model's gain leaves out, (rho - 1) psi_l psi_v a mu
+        muscle_gain = make_torque_functions(model.form, CASADI).gain(
+            HALF_PI - x_full[0] - p[THETA_EQ], -x_full[1], p[M0:M0 + 6])
+        tau_d = tau_d + (p[N_PARAMS] - 1.0) * muscle_gain * x_full[2] * x_full[3]
+    xdot = model.casadi_rhs(x_full, u_full, tau_d, p)[:x.numel()]
     return ca.Function(f"knee_{form}", [x, u, p], [xdot], ["x", "u", "p"], ["x_dot"])
 
 
 def horizon_problem(model: KneePlant, form: str, Q: np.ndarray, R: np.ndarray, n_steps: int,
-                    h: float, disturbance: bool = False) -> HorizonProblem:
+                    h: float, disturbance: bool = False, gain: bool = False) -> HorizonProblem:
     """The discretized problem for ``form``, shared by every model of the same muscle form.
 
     Model parameters are inputs of the problem's expressions, so the graph (built once, ~0.5 s)
     depends only on the muscle form, the prediction form, the weights, the grid and whether the
-    parameters end with a disturbance torque.
+    parameters end with a disturbance torque (and a gain ratio before it).
     """
-    key = (model.form, form, Q.tobytes(), R.tobytes(), n_steps, h, disturbance)
+    key = (model.form, form, Q.tobytes(), R.tobytes(), n_steps, h, disturbance, gain)
     if key not in _PROBLEMS:
-        _PROBLEMS[key] = HorizonProblem(prediction_dynamics(model, form, disturbance), Q, R, n_steps, h)
+        _PROBLEMS[key] = HorizonProblem(prediction_dynamics(model, form, disturbance, gain), Q, R, n_steps, h)
     return _PROBLEMS[key]
 
 
 def knee_disturbance_ekf(f: ca.Function, dt: float, disturbance_std: float,
-                         fatigue_std: float = 0.0) -> DisturbanceEKF:
+                         fatigue_std: float = 0.0, gain_std: float | None = None) -> DisturbanceEKF:
     """The augmented-state EKF of the knee on the prediction model ``f`` (parameters end with ``tau_d``).
 
     Angle and angular velocity are measured; the activation is integrated open loop from the
     applied stimulation (zero process noise, as the observers of the text), and so is the fatigue
     (if ``f`` has it) unless ``fatigue_std`` (1 per sqrt(s)) lets the measured motion correct it:
     fatigue is observable only through the muscle torque, apart from a torque offset only while
-    the activation varies.
+    the activation varies. With ``gain_std`` (1 per sqrt(s); ``f`` built with ``gain=True``) the
+    gain ratio ``rho`` is estimated too, from 1 with std :data:`GAIN_INITIAL_STD`: while the
+    muscle is still rested (fatigue known) and its activation varies (the rise to a new
+    reference), a muscle torque that scales with the activation tells ``rho`` apart from ``tau_d``.
     """
     nx = f.size1_in(0)
     process = (0.0, ACCELERATION_STD, 0.0) + ((fatigue_std,) if nx == 4 else ())
+    if gain_std is None:
+        walks: float | tuple[float, float] = disturbance_std
+        initial: tuple[float, ...] = (INITIAL_TORQUE_STD,)
+    else:
+        walks, initial = (gain_std, disturbance_std), (GAIN_INITIAL_STD, INITIAL_TORQUE_STD)
     return DisturbanceEKF(f, measured=(0, 1), dt=dt, process_std=process,
-                          disturbance_std=disturbance_std, measurement_std=MEASUREMENT_STD,
-                          initial_std=MEASUREMENT_STD + (0.0,) * (nx - 2) + (INITIAL_TORQUE_STD,),
+                          disturbance_std=walks, measurement_std=MEASUREMENT_STD,
+                          initial_std=MEASUREMENT_STD + (0.0,) * (nx - 2) + initial,
                           substeps=OBSERVER_SUBSTEPS)
 
 
@@ -192,10 +234,15 @@ class KneeMPC(Policy):
             estimator's main tuning knob (used with ``offset_free``).
         fatigue_std: process noise of the estimated fatigue (1 per sqrt(s), used with
             ``offset_free``); only the fatigue forms have a fatigue state (``None``: 0.05 there).
+        gain_estimate: with ``offset_free``, also estimate the ratio of the plant's muscle gain to
+            the model's and use it in the prediction and the target (module docstring, "Gain
+            estimate"); ``False`` (default) leaves the model's gain.
+        gain_std: random-walk intensity of the estimated gain ratio (1 per sqrt(s)); 0 (default)
+            identifies it as a constant.
 
     Subclasses choose the solver (:meth:`_make_solver`). ``stats`` holds per-step ``solve_ms``
     (wall time of :meth:`act`: observer or estimator, target, solve), ``iterations`` and ``cost``,
-    and with ``offset_free`` the estimate ``disturbance_Nm``; the last step's state estimate,
+    and with ``offset_free`` the estimate ``disturbance_Nm`` (and ``gain_ratio``); the last step's state estimate,
     target and solution are kept as ``last_state``, ``last_target`` and ``last_solution``.
     """
 
@@ -210,7 +257,8 @@ class KneeMPC(Policy):
 
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
                  offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
-                 fatigue_std: float | None = None) -> None:
+                 fatigue_std: float | None = None, gain_estimate: bool = False,
+                 gain_std: float = GAIN_STD) -> None:
         self.horizon = check_number(horizon, "horizon", 0.0, low_open=True, unit="s")
         check_bool(fatigue_model, "fatigue_model")
         self.offset_free = check_bool(offset_free, "offset_free")
@@ -222,6 +270,11 @@ class KneeMPC(Policy):
                               "state to estimate; leave it unset or set fatigue_model=True")
         self.fatigue_std = (check_number(fatigue_std, "fatigue_std", 0.0, unit="1/sqrt(s)")
                             if fatigue_std is not None else (FATIGUE_STD if predicts_fatigue else 0.0))
+        self.gain_estimate = check_bool(gain_estimate, "gain_estimate")
+        if self.gain_estimate and not self.offset_free:
+            raise ConfigError("gain_estimate: the gain ratio is a state of the offset-free estimator; "
+                              "set offset_free=True or gain_estimate=False")
+        self.gain_std = check_number(gain_std, "gain_std", 0.0, unit="1/sqrt(s)")
         self.form = "hybrid" if self.hybrid else ("fes_fatigue" if fatigue_model else "fes")
         nx, nu = (3, 1) if self.form == "fes" else ((4, 2) if self.hybrid else (4, 1))
         default_Q, default_R = {"fes": (CH4_Q, CH4_R), "fes_fatigue": (CH6_Q, CH6_R_FES),
@@ -247,13 +300,18 @@ class KneeMPC(Policy):
         super().reset(description, model)
         dt = float(description.dt)
         n_steps = max(1, int(round(self.horizon / dt)))
-        self._problem = horizon_problem(model, self.form, self.Q, self.R, n_steps, dt, self.offset_free)
+        self._problem = horizon_problem(model, self.form, self.Q, self.R, n_steps, dt, self.offset_free,
+                                        self.gain_estimate)
         self._params = model.p.copy()
         if self.form != "fes":
             self._params[FATIGUE_ON] = 1.0
+        self._gain_ratio = 1.0
         if self.offset_free:
-            self._params = np.append(self._params, 0.0)  # the disturbance torque, updated every step
-            self._estimator = knee_disturbance_ekf(self._problem.f, dt, self.disturbance_std, self.fatigue_std)
+            # The estimated parameters, updated every step: gain ratio (from 1) and disturbance torque.
+            self._estimated0 = [1.0, 0.0] if self.gain_estimate else [0.0]
+            self._params = np.append(self._params, self._estimated0)
+            self._estimator = knee_disturbance_ekf(self._problem.f, dt, self.disturbance_std, self.fatigue_std,
+                                                   self.gain_std if self.gain_estimate else None)
         # The observers integrate the same activation/fatigue dynamics as the prediction; the
         # fatigue forms always integrate fatigue, whatever the model instance's flag.
         p = model.p
@@ -276,6 +334,8 @@ class KneeMPC(Policy):
         self._log: dict[str, list] = {"solve_ms": [], "iterations": [], "cost": []}
         if self.offset_free:
             self._log["disturbance_Nm"] = []
+        if self.gain_estimate:
+            self._log["gain_ratio"] = []
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         start = time.perf_counter()
@@ -283,6 +343,8 @@ class KneeMPC(Policy):
         if self.offset_free:
             x0, tau_d = self._estimate(info)
             self._log["disturbance_Nm"].append(tau_d)
+            if self.gain_estimate:
+                self._log["gain_ratio"].append(self._gain_ratio)
             mu_hat = 1.0 if self.form == "fes" else float(x0[3])
             target = self.target(float(info["reference"]), tau_d, mu_hat)
         else:
@@ -323,14 +385,17 @@ class KneeMPC(Policy):
         t = float(info["time"])
         theta, theta_dot = float(info["angle"]), float(info["angular_velocity"])
         ekf = self._estimator
+        n_est = ekf.n_estimated
         if self._last_time is None:  # rested, inactive muscle, as the open-loop observers
-            ekf.reset([theta, theta_dot, 0.0] + ([] if self.form == "fes" else [1.0]))
+            ekf.reset([theta, theta_dot, 0.0] + ([] if self.form == "fes" else [1.0]), self._estimated0)
         elif t > self._last_time:
             stim = float(info["stimulation"])
             u = [self.model.K_m * float(info["motor_current"]), stim] if self.hybrid else [stim]
-            ekf.update(u, (theta, theta_dot), self._params[:-1])
+            ekf.update(u, (theta, theta_dot), self._params[:-n_est])
         self._last_time = t
-        self._params[-1] = ekf.d
+        self._params[-n_est:] = ekf.parameters
+        if self.gain_estimate:
+            self._gain_ratio = max(float(self._params[-2]), GAIN_RATIO_FLOOR)
         self._solver.set_params(self._params)
         return ekf.x, ekf.d
 
@@ -366,14 +431,15 @@ class KneeMPC(Policy):
         as the fatigue needs; the DCA keeps the stimulation of its rested split and has the motor
         make up what the fatigued muscle falls short of (:meth:`_hybrid_hold`). ``mu_des = mu``,
         so the fatigue weight of (6.11) penalizes fatiguing further, not the fatigue already there.
+        With ``gain_estimate`` the muscle gain is the model's times the estimated ratio.
         """
-        model = self.model
+        model, rho = self.model, self._gain_ratio
         mu = min(max(mu, MU_TARGET_FLOOR), 1.0)
         if self.hybrid:
             stim, current = self._hybrid_hold(theta, tau_d, mu)
             return [theta, 0.0, stim, mu], [model.K_m * current, stim]
-        try:
-            stim = model.equilibrium_input(theta, mu=mu, tau_d=tau_d)[0]
+        try:  # u_max = rho: the model's stimulation u needs u / rho <= 1 of the plant
+            stim = model.equilibrium_input(theta, mu=mu, tau_d=tau_d, u_max=rho)[0] / rho
         except InfeasibleTargetError:
             stim = 0.0 if model.holding_torque(theta) - tau_d <= 0 else 1.0
         return [theta, 0.0, stim] + ([] if self.form == "fes" else [mu]), [stim]
@@ -390,7 +456,7 @@ class KneeMPC(Policy):
         stim, current = self._rested_hold(theta, tau_d)
         if mu == 1.0:
             return stim, current
-        deficit_Nm = self.model.fes_gain(theta) * stim * (1.0 - mu)
+        deficit_Nm = self._gain_ratio * self.model.fes_gain(theta) * stim * (1.0 - mu)
         return stim, min(max(current + deficit_Nm / self.model.K_m, -self._i_max), self._i_max)
 
     def _rested_hold(self, theta: float, tau_d: float) -> tuple[float, float]:
@@ -399,9 +465,12 @@ class KneeMPC(Policy):
         tau = model.holding_torque(theta) - tau_d
         # The smallest FES share that keeps the motor within its limit (1e-9: clear of rounding).
         motor_limited = 1.0 - model.K_m * self._i_max / abs(tau) + 1e-9 if tau != 0 else 0.0
+        rho = self._gain_ratio
         for share in (self.fes_share, min(max(motor_limited, 0.0), 1.0), 0.0):
-            try:
-                return model.equilibrium_input(theta, fes_share=share, i_max=self._i_max, tau_d=tau_d)
+            try:  # u_max = rho: see _desired
+                stim, current = model.equilibrium_input(theta, fes_share=share, u_max=rho, i_max=self._i_max,
+                                                        tau_d=tau_d)
+                return stim / rho, current
             except InfeasibleTargetError:
                 continue
         current = float(np.clip(tau / model.K_m, -self._i_max, self._i_max))
@@ -417,8 +486,9 @@ class GradientProjectionNMPC(KneeMPC):
     """NMPC of FES solved by the gradient projection algorithm (seed 000, ch. 4.2, GRAMPC-style).
 
     Args:
-        horizon, Q, R, fatigue_model, offset_free, disturbance_std, fatigue_std: see :class:`KneeMPC`
-            (``fatigue_model=True`` with the default weights is the FES-only NMPC of ch. 6.3).
+        horizon, Q, R, fatigue_model, offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std:
+            see :class:`KneeMPC` (``fatigue_model=True`` with the default weights is the FES-only NMPC
+            of ch. 6.3).
         max_iterations: gradient iterations per control step (the cut-off ``N`` of step 2f).
         tolerance: relative change of the cost that ends the iteration early (step 2f).
         step_init: initial centre of the adaptive line-search interval.
@@ -429,9 +499,11 @@ class GradientProjectionNMPC(KneeMPC):
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
                  max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05,
                  offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
-                 fatigue_std: float | None = None) -> None:
+                 fatigue_std: float | None = None, gain_estimate: bool = False,
+                 gain_std: float = GAIN_STD) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model, offset_free=offset_free,
-                         disturbance_std=disturbance_std, fatigue_std=fatigue_std)
+                         disturbance_std=disturbance_std, fatigue_std=fatigue_std, gain_estimate=gain_estimate,
+                         gain_std=gain_std)
         check_int(max_iterations, "max_iterations", 1)
         check_number(tolerance, "tolerance", 0.0)
         check_number(step_init, "step_init", 0.0, low_open=True)
@@ -447,7 +519,8 @@ class CasadiNMPC(KneeMPC):
     """The same NMPC problem solved by a casadi NLP solver (single shooting, warm-started).
 
     Args:
-        horizon, Q, R, fatigue_model, offset_free, disturbance_std, fatigue_std: see :class:`KneeMPC`.
+        horizon, Q, R, fatigue_model, offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std:
+            see :class:`KneeMPC`.
         solver: ``"sqpmethod"`` (SQP, Gauss-Newton Hessian, ``qrqp``) or ``"ipopt"``.
         tolerance: solver optimality tolerance.
         max_iterations: solver iteration limit per control step.
@@ -458,9 +531,11 @@ class CasadiNMPC(KneeMPC):
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
                  solver: str = "sqpmethod", tolerance: float = 1e-8, max_iterations: int = 100,
                  offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
-                 fatigue_std: float | None = None) -> None:
+                 fatigue_std: float | None = None, gain_estimate: bool = False,
+                 gain_std: float = GAIN_STD) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model, offset_free=offset_free,
-                         disturbance_std=disturbance_std, fatigue_std=fatigue_std)
+                         disturbance_std=disturbance_std, fatigue_std=fatigue_std, gain_estimate=gain_estimate,
+                         gain_std=gain_std)
         if solver not in ShootingNLPSolver.SOLVERS:
             raise ValueError(f"solver must be one of {ShootingNLPSolver.SOLVERS}, got {solver!r}")
         check_int(max_iterations, "max_iterations", 1)
