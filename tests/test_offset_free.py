@@ -20,7 +20,7 @@ from baselines.nmpc import knee_disturbance_ekf, prediction_dynamics
 from fes_gym.errors import ConfigError
 from fes_gym.estimation import DisturbanceEKF, MuscleObserver
 from fes_gym.plants import KneePlant
-from fes_gym.plants.knee import FATIGUE_ON, MU_MIN, T_A, T_F, T_R
+from fes_gym.plants.knee import FATIGUE_ON, M0, MU_MIN, T_A, T_F, T_R
 
 DT = 0.01
 
@@ -141,6 +141,51 @@ def test_offset_free_dca_stops_its_iterations_at_the_plain_dca_s_precision():
     assert ss_rmse_deg(plain, (6.0, 9.0)) > 1.0
 
 
+def test_gain_estimate_identifies_the_muscle_gain_of_a_mismatched_pair():
+    # The SCI model on the SCI-ch5 plant, whose muscle is 1.157 times as strong at 40 deg. The
+    # torque-only EKF puts the whole mismatch into the torque estimate at the held angle, so its
+    # muscle torque (the one the target splits with) stays the model's, 13 % short; the gain ratio,
+    # identified over the rise, brings it within 4 % (rho 1.117 after 4 s).
+    plant, model = KneePlant("kirsch2016/SCI-ch5"), KneePlant("kirsch2016/SCI")
+    true_ratio = plant.fes_gain(math.radians(40.0)) / model.fes_gain(math.radians(40.0))
+    errors = {}
+    for gain_estimate in (False, True):
+        run = run_episode(HYBRID, plant.subject.id, "ch6_step", "dca", model=model, env_kwargs={"duration": 4.0},
+                          offset_free=True, gain_estimate=gain_estimate)
+        pol = run["policy"]
+        theta, a_hat, mu_hat = pol.last_state[0], pol.last_state[2], pol.last_state[3]
+        rho = pol.stats["gain_ratio"][-1] if gain_estimate else 1.0
+        muscle_Nm = plant.fes_gain(float(run["theta"][-2])) * run["a"][-2] * run["mu"][-2]
+        errors[gain_estimate] = rho * model.fes_gain(theta) * a_hat * mu_hat / muscle_Nm - 1.0
+        if gain_estimate:
+            assert rho == pytest.approx(true_ratio, rel=0.05) and rho > 1.08
+    assert errors[False] < -0.1
+    assert abs(errors[True]) < 0.04
+
+
+def test_estimator_identifies_a_gain_ratio_and_a_torque_offset_together():
+    # P1 plant pushed by 4 N m; the same model with its muscle gain (c0..c2 of the quadratic form)
+    # 0.8 times the plant's, so rho = 1.25; stimulated open loop from rest (fatigue known). With a
+    # slowly walking torque (2 N m/sqrt(s)) the swinging activation tells the two apart in 3 s.
+    plant = KneePlant(P1)
+    p = plant.p.copy()
+    p[FATIGUE_ON] = 1.0
+    p_model = p.copy()
+    p_model[M0:M0 + 3] *= 0.8
+    ekf = knee_disturbance_ekf(prediction_dynamics(plant, "hybrid", disturbance=True, gain=True), DT, 2.0,
+                               gain_std=0.0)
+    x = np.array([0.2, 0.0, 0.0, 1.0])
+    ekf.reset([x[0], x[1], 0.0, 1.0], [1.0, 0.0])
+    for k in range(300):
+        u = 0.3 + 0.2 * math.sin(2.0 * k * DT)
+        x = plant.step(x, [u, 0.0], DT, substeps=2, tau_d=4.0)
+        ekf.update([0.0, u], x[:2], p_model)
+    rho, d = ekf.parameters
+    assert rho == pytest.approx(1.25, abs=0.03) and d == pytest.approx(4.0, abs=0.5)
+    with pytest.raises(ValueError, match="d0 needs 2"):
+        ekf.reset([x[0], x[1], 0.0, 1.0], 0.0)
+
+
 def test_offset_free_switching_stsmc_with_a_mismatched_model():
     """P1 model on the P2 plant, ch. 5 sinusoid (issue 11: at most 2 deg; plain 6.03 deg)."""
     from test_switching_stsmc import rmse
@@ -158,7 +203,7 @@ def test_offset_free_switching_stsmc_with_a_mismatched_model():
 
 @pytest.mark.parametrize("env_id, policy, config", [
     (FES, "nmpc", {}), (FES, "nmpc", {"fatigue_model": True}), (FES, "nmpc_casadi", {}),
-    (HYBRID, "dca", {}),  # dca_casadi: the same, at 100 ms per step
+    (HYBRID, "dca", {}), (HYBRID, "dca", {"gain_estimate": True}),  # dca_casadi: the same, at 100 ms per step
 ])
 def test_offset_free_with_the_exact_model_estimates_no_torque_and_reads_no_hidden_state(env_id, policy, config):
     from test_nmpc import SCI, _MeasuredOnly
@@ -172,6 +217,8 @@ def test_offset_free_with_the_exact_model_estimates_no_torque_and_reads_no_hidde
     pol = run["policy"]
     # The filter predicts with the plant's own scheme: no innovation, no torque, exact muscle states.
     assert np.max(np.abs(pol.stats["disturbance_Nm"])) < 1e-6
+    if pol.gain_estimate:
+        assert np.max(np.abs(np.array(pol.stats["gain_ratio"]) - 1.0)) < 1e-6
     assert pol.last_state[2] == pytest.approx(run["a"][-2], abs=1e-6)
     if pol.form != "fes":
         assert pol.last_state[3] == pytest.approx(run["mu"][-2], abs=1e-6)
@@ -185,6 +232,9 @@ def test_offset_free_with_the_exact_model_estimates_no_torque_and_reads_no_hidde
     ("nmpc", {"offset_free": True, "fatigue_std": 0.05}, "fatigue_std"),  # ch. 4 model: no fatigue state
     ("nmpc_casadi", {"offset_free": None}, "offset_free"),
     ("dca", {"offset_free": True, "fatigue_std": -0.1}, "fatigue_std"),
+    ("dca", {"gain_estimate": True}, "gain_estimate"),  # a state of the offset-free estimator only
+    ("dca", {"offset_free": True, "gain_estimate": "yes"}, "gain_estimate"),
+    ("dca_casadi", {"offset_free": True, "gain_estimate": True, "gain_std": -0.1}, "gain_std"),
     ("dca_casadi", {"disturbance_std": "20"}, "disturbance_std"),
     ("switching_stsmc", {"offset_free": "true"}, "offset_free"),
     ("switching_stsmc", {"offset_free": True, "fatigue_std": math.nan}, "fatigue_std"),
