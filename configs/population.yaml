@@ -7,7 +7,8 @@
 #   P1-P3, scripts/make_heldout_subjects.py), with the env's defaults (the plant fatigues, ch. 4's
 #   model does not) and without plant fatigue; the exact model (same) as the reference row;
 # * DCA, nominal kirsch2016/SCI model, ch. 6 step, over heldout/SCI-01..08, and the exact model
-#   (same) for the "within 1 deg of exact, no worse final fatigue" comparison;
+#   (same) for the "within 1 deg of exact, no worse final fatigue" comparison; offset-free with and
+#   without the muscle-gain estimate;
 # * switching STSMC with a P1 model on the P2 plant, ch. 5 sinusoid; NMPC with a P3 model on the P1
 #   plant, ch. 4 step, with the env's defaults (fatigue on) and, as in REPRODUCTION.md's mismatch
 #   section, without fatigue.
@@ -49,7 +50,9 @@ sweeps:
                heldout/SCI-05, heldout/SCI-06, heldout/SCI-07, heldout/SCI-08]
     tasks: ch6_step
     model_subjects: [kirsch2016/SCI, same]
-    policies: [{name: dca, label: DCA}, {name: dca, config: {offset_free: true}, label: DCA offset-free}]
+    # gain_estimate: the offset-free EKF also identifies the muscle-gain ratio (baselines/nmpc.py).
+    policies: [{name: dca, label: DCA}, {name: dca, config: {offset_free: true}, label: DCA offset-free},
+               {name: dca, config: {offset_free: true, gain_estimate: true}, label: DCA offset-free gain}]
 
   - name: switching_p1_model_on_p2
     envs: fes_gym/KneeHybrid-v0
