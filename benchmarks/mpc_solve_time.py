@@ -12,8 +12,9 @@ cost gap is reported.
 
 Then the cost of the offset-free variants' estimator (issue 11: at most 0.5 ms added to the median
 solve time per step): the gradient-projection NMPC and DCA with and without ``offset_free`` on the
-same episodes, alternated ``--overhead-repeats`` times in this process; per variant the median over
-repeats of each episode's median ``solve_ms``, their difference and ratio. With the exact model
+same episodes (the DCA also with ``gain_estimate``), alternated ``--overhead-repeats`` times in this
+process; per variant the median over repeats of each episode's median ``solve_ms``, their
+difference and ratio. With the exact model
 the torque estimate stays at zero, so both variants solve the same problems.
 
     python benchmarks/mpc_solve_time.py [--nmpc-duration 15] [--dca-duration 10] [--overhead-repeats 5]
@@ -36,6 +37,10 @@ import fes_gym  # noqa: F401  (registers the ids)
 from baselines import make_policy
 from baselines._gradient_projection import ShootingNLPSolver
 from fes_gym.plants import KneePlant
+
+# Offset-free variants timed against the plain controller; the DCA also with the muscle-gain estimate.
+OVERHEAD_VARIANTS = {"dca": {"offset-free": {"offset_free": True},
+                             "+gain": {"offset_free": True, "gain_estimate": True}}}
 
 CASES = (  # label, env id, subject, task, env kwargs, steady-state window start (s)
     ("nmpc", "fes_gym/KneeFES-v0", "kirsch2016/P1", "ch4_step", {"fatigue": False}, 10.0),
@@ -135,20 +140,24 @@ def estimator_overhead(nmpc_duration: float, dca_duration: float, repeats: int) 
           f"{'iters plain':>11} {'iters o-f':>9} {'estimator ms':>12}")
     for label, env_id, subject, task, env_kwargs, _ in CASES:
         duration = nmpc_duration if label == "nmpc" else dca_duration
-        medians: dict[bool, list[float]] = {False: [], True: []}
-        iterations: dict[bool, float] = {}
-        estimator: list[float] = []
+        variants = OVERHEAD_VARIANTS.get(label, {"offset-free": {"offset_free": True}})
+        configs = {"plain": {}, **variants}
+        medians: dict[str, list[float]] = {name: [] for name in configs}
+        iterations: dict[str, float] = {}
+        estimator: dict[str, list[float]] = {name: [] for name in variants}
         for _ in range(repeats):
-            for offset_free in (False, True):
-                out = run(label, env_id, subject, task, duration, env_kwargs, offset_free=offset_free)
-                medians[offset_free].append(float(np.median(out["stats"]["solve_ms"])))
-                iterations[offset_free] = float(np.mean(out["stats"]["iterations"]))
-                if offset_free:
-                    estimator.append(float(np.median(out["estimator_ms"])))
-        plain, free = float(np.median(medians[False])), float(np.median(medians[True]))
-        print(f"{label:<8} {plain:9.3f} {free:15.3f} {free - plain:9.3f} {free / plain:6.2f} "
-              f"{iterations[False]:11.2f} {iterations[True]:9.2f} {np.median(estimator):12.3f}")
-
+            for name, config in configs.items():
+                out = run(label, env_id, subject, task, duration, env_kwargs, **config)
+                medians[name].append(float(np.median(out["stats"]["solve_ms"])))
+                iterations[name] = float(np.mean(out["stats"]["iterations"]))
+                if name in variants:
+                    estimator[name].append(float(np.median(out["estimator_ms"])))
+        plain = float(np.median(medians["plain"]))
+        for name in variants:
+            free = float(np.median(medians[name]))
+            row = label if name == "offset-free" else f"{label} {name}"
+            print(f"{row:<8} {plain:9.3f} {free:15.3f} {free - plain:9.3f} {free / plain:6.2f} "
+                  f"{iterations['plain']:11.2f} {iterations[name]:9.2f} {np.median(estimator[name]):12.3f}")
 
 if __name__ == "__main__":
     main()
