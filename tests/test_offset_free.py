@@ -1,8 +1,9 @@
 """Offset-free variants of the model-based knee controllers (issue 11) and their estimator.
 
 The augmented-state EKF (:class:`fes_gym.estimation.DisturbanceEKF`) on a plant with a known
-constant torque offset; offset-free NMPC, DCA and switching STSMC against their plain forms with a
-mismatched model; option validation. The population runs (POPULATION.md) are ``slow``:
+constant torque offset (and a muscle-gain error); offset-free NMPC, DCA (with and without the
+gain estimate) and switching STSMC against their plain forms with a mismatched model; option
+validation. The population runs (POPULATION.md) and the 60 s DCA comparisons are ``slow``:
 
     python -m pytest tests/test_offset_free.py -m slow
 """
@@ -280,7 +281,8 @@ def test_offset_free_switching_stsmc_p1_model_on_p2_full_sinusoid():
 def test_offset_free_dca_on_the_sci_population():
     """DCA with the nominal SCI model on ch6_step over heldout/SCI-01..08 within 1 deg of the
     offset-free DCA with the exact model on each subject, and below the plain exact-model DCA.
-    (The final-fatigue half of issue 11's target is not met: POPULATION.md.)"""
+    (The final-fatigue half of issue 11's target is not met, with or without the gain estimate:
+    POPULATION.md.)"""
     for i in range(1, 9):
         subject = f"heldout/SCI-{i:02d}"
         nominal, exact = (ss_rmse_deg(run_episode(HYBRID, subject, "ch6_step", "dca", model=model,
@@ -289,3 +291,19 @@ def test_offset_free_dca_on_the_sci_population():
         plain_exact = ss_rmse_deg(run_episode(HYBRID, subject, "ch6_step", "dca", model=KneePlant(subject)),
                                   (5.0, 60.0))
         assert abs(nominal - exact) <= 1.0 and nominal < plain_exact, subject
+
+
+@pytest.mark.slow
+def test_gain_estimate_closes_the_final_fatigue_gap_on_the_sci_pair():
+    """Issue 11's DCA comparison on the shipped pair SCI / SCI-ch5 (same activation and fatigue
+    time constants, muscle gains 1.157 apart at 40 deg), each plant with the other's model against
+    its exact model, offset-free: within 1 deg, and the final-fatigue gap (0.022 and 0.019 with the
+    torque estimate alone) below 0.005 with the gain estimate (POPULATION.md)."""
+    for plant, model in (("kirsch2016/SCI", "kirsch2016/SCI-ch5"), ("kirsch2016/SCI-ch5", "kirsch2016/SCI")):
+        runs = {key: run_episode(HYBRID, plant, "ch6_step", "dca", model=KneePlant(m), offset_free=True,
+                                 gain_estimate=gain)
+                for key, m, gain in (("exact", plant, True), ("torque", model, False), ("gain", model, True))}
+        ss = {key: ss_rmse_deg(run, (5.0, 60.0)) for key, run in runs.items()}
+        gap = {key: abs(run["mu"][-1] - runs["exact"]["mu"][-1]) for key, run in runs.items()}
+        assert abs(ss["gain"] - ss["exact"]) <= 1.0, plant
+        assert gap["torque"] > 0.015 and gap["gain"] < 0.005, plant
