@@ -80,7 +80,9 @@ ratio ``rho`` of the plant's muscle gain to the model's, a constant (``gain_std 
 std ``GAIN_INITIAL_STD``, identified while the muscle is still rested and its activation changes
 (the rise to a new reference, no added excitation); the prediction's muscle torque is ``rho``
 times the model's and the targets divide the FES torque by ``rho`` times the model's gain. With the
-exact model ``rho`` stays at 1.
+exact model ``rho`` stays at 1. The information comes from the torque transient when the
+stimulation changes, which is also the activation's: a plant whose activation time constant
+differs from the model's biases ``rho`` (slower looks weaker; POPULATION.md).
 """
 
 from __future__ import annotations
