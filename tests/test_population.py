@@ -76,13 +76,19 @@ def test_population_config_plans_every_controller_on_its_population():
     assert ("nmpc_p3_model_on_p1", "nmpc", "kirsch2016/P1", "kirsch2016/P3") in runs
     # Each controller also as its offset-free variant (issue 11), on the same runs.
     plain = [r for r in p.runs if not r.policy.config.get("offset_free")]
-    offset_free = [r for r in p.runs if r.policy.config.get("offset_free") is True]
+    offset_free = [r for r in p.runs if r.policy.config.get("offset_free") is True
+                   and not r.policy.config.get("gain_estimate")]
     assert len(plain) == len(offset_free) == 54
     def key(r):
         return r.sweep, r.policy.name, r.subject_id, str(r.model_subject_id)
 
     assert sorted(map(key, plain)) == sorted(map(key, offset_free))
-    assert len(p.runs) == 108
+    # ... and the DCA also offset-free with the muscle-gain estimate, on the same runs.
+    gain = [r for r in p.runs if r.policy.config.get("gain_estimate") is True]
+    assert all(r.policy.config.get("offset_free") is True for r in gain)
+    assert sorted(map(key, gain)) == sorted(key(r) for r in plain if r.sweep == "dca_sci_population")
+    assert len(gain) == 16
+    assert len(p.runs) == 124
     for r in p.runs:  # every planned plant integrates (the env refuses an RK4 step beyond its stability limit)
         if r.sweep.startswith("nmpc_p_population"):
             gym.make(r.env_id, subject=r.subject, task=r.task, **r.env_kwargs).close()
