@@ -343,8 +343,13 @@ def _metric_choices(data: Mapping[str, Any], sweeps: Sequence[SweepConfig],
     return metrics, summary
 
 
-def config_from_mapping(data: Mapping[str, Any], where: str = "config") -> ExperimentConfig:
-    """Validate a parsed YAML mapping (see the module docstring for the schema)."""
+def config_from_mapping(data: Mapping[str, Any], where: str = "config", *,
+                        require_sweeps: bool = True) -> ExperimentConfig:
+    """Validate a parsed YAML mapping (see the module docstring for the schema).
+
+    ``require_sweeps=False`` accepts an empty (or missing) ``sweeps`` list: a reproduce config whose
+    numbers all come from its ``paper`` section's analyses.
+    """
     _check_unknown(data, EXPERIMENT_KEYS, where)
     name = data.get("name", "experiment")
     if not isinstance(name, str) or not name or "/" in name:
@@ -358,8 +363,8 @@ def config_from_mapping(data: Mapping[str, Any], where: str = "config") -> Exper
         check_metric_names(data["metrics"], f"{where}.metrics")
     if "summary_metrics" in data:
         check_metric_names(data["summary_metrics"], f"{where}.summary_metrics")
-    raw_sweeps = data.get("sweeps")
-    if not isinstance(raw_sweeps, (list, tuple)) or not raw_sweeps:
+    raw_sweeps = data.get("sweeps", None if require_sweeps else [])
+    if not isinstance(raw_sweeps, (list, tuple)) or (require_sweeps and not raw_sweeps):
         raise ConfigError(f"{where}.sweeps must be a non-empty list of sweeps (keys: {list(SWEEP_KEYS)})")
     sweeps = tuple(_sweep(s, i, defaults) for i, s in enumerate(raw_sweeps))
     metrics, summary = _metric_choices(data, sweeps, where)
