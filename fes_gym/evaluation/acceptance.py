@@ -1,7 +1,9 @@
 """Our values for the rows of a ``paper`` section and the acceptance checks on them.
 
 Values: per subject, the mean over seeds; the headline ("mean") is the mean over subjects of
-those means. A ratio row divides per subject and averages the ratios.
+those means. A ratio row divides per subject and averages the ratios. An analysis row reads the
+run-like record of its analysis (:func:`.reproduce_analyses.analysis_record`); a row with ``index``
+takes that element of a list-valued metric.
 """
 
 from __future__ import annotations
@@ -20,6 +22,8 @@ from .report import format_value
 
 def _row_matches(row: PaperRow, record: Mapping[str, Any]) -> bool:
     spec = record["spec"]
+    if row.analysis is not None or "analysis" in spec:
+        return spec.get("analysis") == row.analysis
     return (spec["sweep"] in row.sweeps and spec["policy"]["label"] == row.policy
             and record.get("model_subject") in row.model_subject_ids)
 
@@ -61,8 +65,18 @@ def row_values(row: PaperRow, records: Sequence[Mapping[str, Any]],
         if not _row_matches(row, rec):
             continue
         values = {**rec.get("metrics", {}), **derived.get(rec["run_id"], {})}
-        out.setdefault(rec["subject"], []).append(values.get(row.key))
+        out.setdefault(rec["subject"], []).append(_element(values.get(row.key), row.index))
     return out
+
+
+def _element(value: Any, index: int | None) -> Any:
+    """``value[index]`` of a list-valued metric (``None`` where the list is shorter or ``value`` is not a
+    list); ``value`` itself without an index."""
+    if index is None:
+        return value
+    if isinstance(value, (list, tuple)) and -len(value) <= index < len(value):
+        return value[index]
+    return None
 
 
 def numbers(values: Sequence[Any]) -> list[float]:

@@ -8,6 +8,8 @@ The ``paper`` section of an experiment config::
       source: seed 000 ch. 4.3, Table 4.1, Fig. 4.2     # where the printed numbers are (required)
       kind: experiment                                  # of the printed numbers: experiment | simulation
       order: 4                                          # optional: position in the report (then by name)
+      opt_in: false                                     # optional: true runs only when named by --only
+      analyses: [{name: poincare, entry: "module:function", args: {...}}]   # optional (.reproduce_analyses)
       summary: what was run and how it maps to the text  # optional
       notes: [explanations that hold for every row]     # optional
       rows:                                             # required, one table row group each
@@ -17,6 +19,8 @@ The ``paper`` section of an experiment config::
           policy: NMPC                                  # policy label in those sweeps
           metric: ss_rmse_deg                           # a harness metric or one of DERIVED_METRICS
           window: [10, 30]                              # optional (ss_rmse_deg only): recompute over it
+          index: 0                                      # optional: element of a list-valued metric
+                                                        # (per step or iteration; 0 first, -1 last)
           model_subject: same                           # optional: 'same' (default), a subject, or a list
           paper: {mean: 1.33, kirsch2016/P1: 0.841}     # optional: a number, or per subject and/or mean
           approx: false                                 # the printed value is read off a figure or prose
@@ -29,9 +33,16 @@ The ``paper`` section of an experiment config::
           ratio: [fes_only, dca]                        # ours = value of row a / value of row b, per subject
           paper: 5.44
           note: ...
+        - quantity: fixed point (m/s)
+          analysis: poincare                            # reads a value of an analysis instead of runs
+          metric: fixed_point_mps                       # one of the values the analysis declares
+          paper: 1.037
+          note: ...
 
-Rows may use any metric of their sweeps' envs (knee or cycle, :mod:`.metrics`); ``window`` only
-recomputes the knee's ``ss_rmse_deg``.
+Rows may use any metric of their sweeps' envs (each env's metric kind, :mod:`.metrics`); ``window``
+only recomputes the knee's ``ss_rmse_deg``. A list-valued metric (per step, per iteration) without
+``index`` is shown as the list; with ``index`` its element is the row's value (none where the list is
+shorter). An analysis row's subject is its analysis's ``args.subject``.
 """
 
 from __future__ import annotations
@@ -45,6 +56,7 @@ from ..errors import ConfigError
 from ..validation import check_keys
 from .metrics import all_metrics, env_metric_kind, metric_table
 from .report import format_value
+from .reproduce_analyses import Analysis, parse_analysis
 
 KINDS = ("experiment", "simulation")
 OPERATORS: dict[str, Callable[[float, float], bool]] = {
@@ -59,9 +71,9 @@ DERIVED_METRICS: dict[str, str] = {
 }
 """Row metrics computed here from a run's stored trajectory (its ``stats__*`` arrays)."""
 
-_SECTION_KEYS = ("title", "source", "kind", "order", "summary", "notes", "rows")
-_ROW_KEYS = ("id", "quantity", "sweeps", "policy", "metric", "window", "model_subject", "paper", "approx",
-             "kind", "ref", "acceptance", "note", "ratio")
+_SECTION_KEYS = ("title", "source", "kind", "order", "opt_in", "summary", "notes", "analyses", "rows")
+_ROW_KEYS = ("id", "quantity", "sweeps", "policy", "metric", "window", "index", "model_subject", "paper", "approx",
+             "kind", "ref", "acceptance", "note", "ratio", "analysis")
 _ACCEPT_KEYS = ("op", "value", "subjects")
 
 @dataclass(frozen=True)
@@ -87,7 +99,8 @@ class PaperRow:
 
     ``model_subject_ids`` are the resolved ids of the models the row reads (``None``: the plant's own);
     a list lets one row cover per-subject models (e.g. each subject's own loaded model).
-    ``paper`` maps ``"mean"`` and/or subject ids to the printed numbers.
+    ``paper`` maps ``"mean"`` and/or subject ids to the printed numbers. An analysis row has
+    ``analysis`` (its name) and, as ``policy``, the analysis's label.
     """
 
     quantity: str
@@ -97,6 +110,7 @@ class PaperRow:
     policy: str | None = None
     metric: str | None = None
     window: tuple[float, float] | None = None
+    index: int | None = None
     model_subject: Any = None
     model_subject_ids: tuple[str | None, ...] = (None,)
     paper: Mapping[str, float] = field(default_factory=dict)
@@ -105,6 +119,7 @@ class PaperRow:
     ref: str = ""
     acceptance: Acceptance | None = None
     ratio: tuple[str, str] | None = None
+    analysis: str | None = None
 
     @property
     def key(self) -> str | None:
@@ -117,8 +132,8 @@ class PaperRow:
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"quantity": self.quantity}
-        for name in ("id", "policy", "metric", "kind"):
-            if getattr(self, name) is not None:
+        for name in ("id", "policy", "metric", "index", "kind", "analysis"):
+            if getattr(self, name) is not None and not (name == "policy" and self.analysis is not None):
                 out[name] = getattr(self, name)
         if self.sweeps:
             out["sweeps"] = list(self.sweeps)
@@ -151,11 +166,17 @@ class PaperSection:
     summary: str = ""
     notes: tuple[str, ...] = ()
     order: int | None = None
+    opt_in: bool = False
+    analyses: tuple[Analysis, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"title": self.title, "source": self.source, "kind": self.kind}
         if self.order is not None:
             out["order"] = self.order
+        if self.opt_in:
+            out["opt_in"] = True
+        if self.analyses:
+            out["analyses"] = [a.to_dict() for a in self.analyses]
         if self.summary:
             out["summary"] = self.summary
         if self.notes:
@@ -235,8 +256,38 @@ class _RowCommon(TypedDict):
     approx: bool
 
 
+def _parse_index(data: Mapping[str, Any], where: str) -> int | None:
+    value = data.get("index")
+    if value is not None and (isinstance(value, bool) or not isinstance(value, int)):
+        raise ConfigError(f"{where}.index must be an integer (0 first, -1 last element), got {value!r}")
+    if value is not None and "window" in data:
+        raise ConfigError(f"{where}: index picks an element of a list-valued metric; window recomputes a "
+                          "scalar one; drop one")
+    return value
+
+
+def _parse_analysis_row(data: Mapping[str, Any], common: _RowCommon, analyses: Mapping[str, Analysis],
+                        where: str) -> PaperRow:
+    clash = sorted({"sweeps", "policy", "window", "model_subject", "ratio"} & set(data))
+    if clash:
+        raise ConfigError(f"{where}: an analysis row reads its analysis, not runs; drop {clash}")
+    name = data["analysis"]
+    if name not in analyses:
+        raise ConfigError(f"{where}.analysis must name an analysis of the section, one of {sorted(analyses)}; "
+                          f"got {name!r}")
+    a = analyses[name]
+    metric = data.get("metric")
+    if metric not in a.outputs:
+        raise ConfigError(f"{where}.metric: analysis {name!r} ({a.entry}) gives {list(a.outputs)}, got {metric!r}")
+    subjects = {a.subject} if a.subject else set()
+    return PaperRow(**common, analysis=name, policy=a.label, metric=metric, index=_parse_index(data, where),
+                    paper=_parse_paper_values(data.get("paper"), f"{where}.paper", subjects),
+                    acceptance=(_parse_acceptance(data["acceptance"], f"{where}.acceptance", subjects)
+                                if "acceptance" in data else None))
+
+
 def _parse_row(data: Any, index: int, sweeps: Mapping[str, Any], ids: Mapping[str, PaperRow],
-               where: str) -> PaperRow:
+               where: str, analyses: Mapping[str, Analysis]) -> PaperRow:
     where = f"{where}.rows[{index}]"
     check_keys(data, where, _ROW_KEYS)
     row_id = data.get("id")
@@ -252,18 +303,21 @@ def _parse_row(data: Any, index: int, sweeps: Mapping[str, Any], ids: Mapping[st
     if not isinstance(approx, bool):
         raise ConfigError(f"{where}.approx must be true or false, got {approx!r}")
     common = _RowCommon(id=row_id, quantity=quantity, note=note, kind=kind, ref=ref, approx=approx)
+    if "analysis" in data:
+        return _parse_analysis_row(data, common, analyses, where)
     if "ratio" in data:
-        clash = sorted({"sweeps", "policy", "metric", "window", "model_subject"} & set(data))
+        clash = sorted({"sweeps", "policy", "metric", "window", "index", "model_subject"} & set(data))
         if clash:
             raise ConfigError(f"{where}: a ratio row takes its runs from the rows it divides; drop {clash}")
         pair = data["ratio"]
         if not (isinstance(pair, (list, tuple)) and len(pair) == 2 and all(p in ids for p in pair)):
             raise ConfigError(f"{where}.ratio must name two earlier rows by id, one of {sorted(ids)}; got {pair!r}")
-        subjects = _row_subjects(ids[pair[0]], sweeps) | _row_subjects(ids[pair[1]], sweeps)
+        subjects = _row_subjects(ids[pair[0]], sweeps, analyses) | _row_subjects(ids[pair[1]], sweeps, analyses)
         return PaperRow(**common, ratio=(pair[0], pair[1]),
                         paper=_parse_paper_values(data.get("paper"), f"{where}.paper", subjects),
                         acceptance=(_parse_acceptance(data["acceptance"], f"{where}.acceptance", subjects)
                                     if "acceptance" in data else None))
+    element = _parse_index(data, where)
     names = data.get("sweeps")
     names = [names] if isinstance(names, str) else names
     if not (isinstance(names, (list, tuple)) and names and all(n in sweeps for n in names)):
@@ -302,7 +356,7 @@ def _parse_row(data: Any, index: int, sweeps: Mapping[str, Any], ids: Mapping[st
             raise ConfigError(f"{where}.model_subject {model!r} names no model subject of sweep {name!r}: {allowed}")
     subjects = set().union(*(_subject_ids(sweeps[n]) for n in names))
     return PaperRow(**common, sweeps=tuple(names), policy=policy, metric=metric, window=window,
-                    model_subject=None if model in (None, "same") else model, model_subject_ids=model_ids,
+                    index=element, model_subject=None if model in (None, "same") else model, model_subject_ids=model_ids,
                     paper=_parse_paper_values(data.get("paper"), f"{where}.paper", subjects),
                     acceptance=(_parse_acceptance(data["acceptance"], f"{where}.acceptance", subjects)
                                 if "acceptance" in data else None))
@@ -319,7 +373,10 @@ def _model_id(value: Any, where: str) -> str | None:
         raise ConfigError(f"{where}: {exc}") from exc
 
 
-def _row_subjects(row: PaperRow, sweeps: Mapping[str, Any]) -> set[str]:
+def _row_subjects(row: PaperRow, sweeps: Mapping[str, Any], analyses: Mapping[str, Analysis]) -> set[str]:
+    if row.analysis is not None:
+        subject = analyses[row.analysis].subject
+        return {subject} if subject else set()
     return set().union(*(_subject_ids(sweeps[n]) for n in row.sweeps)) if row.sweeps else set()
 
 
@@ -328,13 +385,22 @@ def parse_paper_section(data: Any, sweeps: Sequence[Any], where: str = "config")
     where = f"{where}.paper"
     check_keys(data, where, _SECTION_KEYS)
     by_name = {s.name: s for s in sweeps}
+    raw_analyses = data.get("analyses") or []
+    if not isinstance(raw_analyses, (list, tuple)):
+        raise ConfigError(f"{where}.analyses must be a list of analyses (keys: name, entry, args, label)")
+    analyses: dict[str, Analysis] = {}
+    for i, raw in enumerate(raw_analyses):
+        a = parse_analysis(raw, f"{where}.analyses[{i}]")
+        if a.name in analyses:
+            raise ConfigError(f"{where}.analyses[{i}].name {a.name!r} is used by an earlier analysis")
+        analyses[a.name] = a
     raw_rows = data.get("rows")
     if not isinstance(raw_rows, (list, tuple)) or not raw_rows:
         raise ConfigError(f"{where}.rows must be a non-empty list of rows (keys: {list(_ROW_KEYS)})")
     rows: list[PaperRow] = []
     ids: dict[str, PaperRow] = {}
     for i, raw in enumerate(raw_rows):
-        row = _parse_row(raw, i, by_name, ids, where)
+        row = _parse_row(raw, i, by_name, ids, where, analyses)
         rows.append(row)
         if row.id is not None:
             ids[row.id] = row
@@ -344,7 +410,11 @@ def parse_paper_section(data: Any, sweeps: Sequence[Any], where: str = "config")
     order = data.get("order")
     if order is not None and (isinstance(order, bool) or not isinstance(order, int)):
         raise ConfigError(f"{where}.order must be an integer, got {order!r}")
-    return PaperSection(title=_text(data.get("title"), f"{where}.title"), order=order,
+    opt_in = data.get("opt_in", False)
+    if not isinstance(opt_in, bool):
+        raise ConfigError(f"{where}.opt_in must be true or false, got {opt_in!r}")
+    return PaperSection(title=_text(data.get("title"), f"{where}.title"), order=order, opt_in=opt_in,
+                        analyses=tuple(analyses.values()),
                         source=_text(data.get("source"), f"{where}.source"),
                         kind=_kind(data.get("kind"), f"{where}.kind"), rows=tuple(rows),
                         summary=_text(data.get("summary"), f"{where}.summary", required=False),

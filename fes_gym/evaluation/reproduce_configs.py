@@ -1,7 +1,10 @@
 """The reproduce configs: the report's parts (one per dissertation), finding and loading their configs.
 
-The report has one part per dissertation (:data:`PARTS`): the knee configs are the ``*.yaml``
-files of ``configs/reproduce/`` itself, the cycling configs those of ``configs/reproduce/cousin2019/``.
+The report has one part per dissertation and plant (:data:`PARTS`): the knee configs are the
+``*.yaml`` files of ``configs/reproduce/`` itself, the cycling configs those of
+``configs/reproduce/cousin2019/``, the walker and sit-to-stand configs (seed 002) those of
+``configs/reproduce/molazadeh2020/`` and the gait configs (seed 000 ch. 7) those of
+``configs/reproduce/kirsch2016_gait/``.
 Experiment names (file stems) are unique across parts: each names its results folder. Relative
 subject-file paths in a reproduce config (a controller model built for the loaded ch. 4.3 task,
 for example) are resolved against the working directory, else the repository root.
@@ -65,6 +68,31 @@ PARTS: tuple[ReproductionPart, ...] = (
                "experiment); the text's *mean ± std* columns are split into a mean row and a std row. "
                "Cousin's std is over the samples of one trial; ours is the same statistic of one simulated trial, "
                "and the `±` in *ours* is the spread over seeds.")),
+    ReproductionPart(
+        key="molazadeh2020", folder="molazadeh2020",
+        heading="Molazadeh (2020), ch. 2-5, on the fes-gym walker and sit-to-stand plants",
+        intro=("Seed 002 (Molazadeh 2020) simulates the walkers (ch. 2-3) and reports sit-to-stand experiments "
+               "on four people in a hybrid exoskeleton (ch. 4-5: three able-bodied participants and participant 4 "
+               "with a complete SCI). Ours are simulations: the three-link walker of `shared/spec/gait.md` "
+               "Appendix A (`fes_gym/Walker-v0`, WALKER.md) and the sagittal sit-to-stand chain of "
+               "`shared/spec/sit_to_stand.md` (`fes_gym/SitToStand-v0`, docs/sit_to_stand.md) with subjects "
+               "`molazadeh2020/S1`-`S3` (Table 5's fatigue constants on a standard 75 kg, 1.75 m body) and `P4` "
+               "(the SCI participant's stand-in, with seed 000's SCI quadriceps: the person's did not respond).",
+               "Reading the tables: as in the first part. Our sit-to-stand chain lumps both legs (one knee and one "
+               "hip angle, a quadriceps per leg), so a printed per-leg pair (RK/LK, RH/LH) is compared as the "
+               "mean of the two legs, which the notes say is our averaging, not a printed number. Rows of an "
+               "*analysis* (a computation that is not an env episode, such as a Poincare map) name it in the "
+               "policy column.")),
+    ReproductionPart(
+        key="kirsch2016_gait", folder="kirsch2016_gait",
+        heading="Kirsch (2016), ch. 7, on the fes-gym gait plant",
+        intro=("Seed 000 ch. 7 optimizes each step of a hybrid gait (FES of six muscle groups, hip, knee and "
+               "ankle motors, a walker moment on the stance leg) with the fatigue carried from step to step, and "
+               "prints the electrical energy of the first and last of 100 steps (Table 7.1, simulation). Ours: "
+               "`baselines/gait_dynamic_optimization.py` (casadi + IPOPT, trapezoidal collocation) on the "
+               "four-link swing-leg plant of `shared/spec/gait.md`, run as analyses (no env episodes); GAIT.md "
+               "(hand-written) has the formulation and why the walker bound is raised.",
+               "Reading the tables: as in the first part.")),
 )
 """The report's parts, in order (each experiment config belongs to the part of its folder)."""
 
@@ -103,7 +131,8 @@ def load_reproduction(path: str | Path) -> ExperimentConfig:
     if not isinstance(data, Mapping) or "paper" not in data:
         raise ConfigError(f"config {path.name}: a reproduce config needs a 'paper' section (see "
                           "fes_gym.evaluation.paper)")
-    cfg = config_from_mapping(resolve_config_paths(data, repository_root(path)), where=f"config {path.name}")
+    cfg = config_from_mapping(resolve_config_paths(data, repository_root(path)), where=f"config {path.name}",
+                              require_sweeps=False)  # a row without sweeps must read an analysis
     if cfg.name != path.stem:
         raise ConfigError(f"config {path.name}: name must equal the file stem {path.stem!r} (the results folder), "
                           f"got {cfg.name!r}")

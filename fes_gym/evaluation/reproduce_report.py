@@ -83,7 +83,13 @@ def _source_cell(row: PaperRow, section: PaperSection) -> str:
     return f"{kind}, {row.ref}" if row.ref else kind
 
 
+def _list_text(value: Sequence[Any]) -> str:
+    return "[" + ", ".join(_cell(v) for v in value) + "]"
+
+
 def _ours_cell(row: PaperRow, values: Sequence[Any]) -> str:
+    if any(isinstance(v, (list, tuple)) for v in values):  # a list-valued metric shown whole, per seed
+        return "; ".join(_list_text(v) if isinstance(v, (list, tuple)) else _cell(v) for v in values)
     if row.metric in DERIVED_METRICS and len(set(map(str, values))) == 1:
         return _cell(values[0]) if not isinstance(values[0], int) else str(values[0])  # text, or one count
     if row.metric in DERIVED_METRICS and not numbers(values):
@@ -140,7 +146,8 @@ def _row_lines(n: int, row: PaperRow, report: ExperimentReport, by_id: Mapping[s
 
 
 def _setup_lines(cfg: Any) -> list[str]:
-    lines = []
+    lines = [f"- analysis `{a.name}` ({a.label}): `{a.entry}`" + (f" with {dict(a.args)}" if a.args else "")
+             for a in cfg.paper.analyses]
     for sw in cfg.sweeps:
         subjects = ", ".join(s or "env default" for s in sw.subjects)
         tasks = ", ".join(str(t if isinstance(t, str) else (t or {}).get("name", "custom")) for t in sw.tasks)
@@ -160,6 +167,9 @@ def render_experiment(report: ExperimentReport) -> list[str]:
     lines = [f"## {section.title}", "", f"Config `{report.name}`"
              + (f" ({report.config_path.as_posix()})" if report.config_path else "")
              + f"; dissertation source: {section.source} ({section.kind}).", ""]
+    if section.opt_in:
+        lines += [f"Opt-in: `fes-gym reproduce` runs it only when named (`fes-gym reproduce --only {report.name}`); "
+                  "otherwise this section shows its stored results.", ""]
     if section.summary:
         lines += [section.summary, ""]
     lines += ["Runs:"] + _setup_lines(report.config) + [""]
@@ -210,7 +220,8 @@ def _render_part(part: ReproductionPart, reports: Sequence[ExperimentReport], re
         own = [c for name, c in checks if name == r.name]
         acc = f"{sum(1 for c in own if c[1] is True)}/{len(own)}" if own else "–"
         runs = f"{len(r.records)}" + (f" ({len(r.missing)} missing)" if r.missing else "")
-        lines.append(f"| [{r.config.paper.title}](#{_anchor(r.config.paper.title)}) | {r.config.paper.source} | "
+        opt_in = " (opt-in)" if r.config.paper.opt_in else ""
+        lines.append(f"| [{r.config.paper.title}](#{_anchor(r.config.paper.title)}){opt_in} | {r.config.paper.source} | "
                      f"{runs} | {r.wall_s:.1f} | {acc} |")
     lines.append("")
     for r in reports:
