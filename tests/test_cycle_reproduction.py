@@ -49,7 +49,7 @@ def test_the_cousin_configs_are_the_second_part_and_names_are_unique_across_part
     cousin = {name for name, (part, _) in parts.items() if part == "cousin2019"}
     assert cousin == EXPECTED
     assert {f.stem for f in CONFIGS.glob("*.yaml")} == {n for n, (p, _) in parts.items() if p == "kirsch2016"}
-    assert [p.key for p in PARTS] == ["kirsch2016", "cousin2019"]
+    assert [p.key for p in PARTS][:2] == ["kirsch2016", "cousin2019"]  # the MuJoCo plants' parts follow
 
 
 def test_every_cousin_config_validates_and_plans_cycle_runs_with_known_controllers():
@@ -84,6 +84,7 @@ def test_the_committed_report_has_the_cousin_part_with_a_section_for_every_confi
     knee, sep, cousin = text.partition("\n# Cousin (2019), ch. 3-6, on the fes-gym FES cycle\n")
     assert sep, "REPRODUCTION.md has no Cousin part: run `fes-gym reproduce --only cycle_...`"
     assert knee.startswith("# Reproduction of Kirsch (2016)")
+    cousin = cousin.partition("\n# Molazadeh (2020)")[0]  # the parts after it have their own tests
     for name in EXPECTED:
         title = load_reproduction(COUSIN / f"{name}.yaml").paper.title
         assert f"## {title}" in cousin and f"## {title}" not in knee, name
