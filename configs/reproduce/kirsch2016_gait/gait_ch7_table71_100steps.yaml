@@ -151,13 +151,15 @@ paper:
       metric: final_fatigue_min
       note: >
         Fig. 7.8 shows little fatigue over 100 steps (the text: "the muscle fatigue model had little
-        effect"); ours fatigues the hip flexors fastest (T_f = 2.9 s).
+        effect"). Ours is the lowest mu of the six groups of the last step's swing leg; FES-only
+        stimulates more than hybrid (the stimulation ratio row), so it fatigues more.
     - quantity: most fatigued group after the last step (mu)
       analysis: hybrid
       metric: final_fatigue_min
       note: >
         Fig. 7.8 shows little fatigue over 100 steps (the text: "the muscle fatigue model had little
-        effect"); ours fatigues the hip flexors fastest (T_f = 2.9 s).
+        effect"). Ours is the lowest mu of the six groups of the last step's swing leg; FES-only
+        stimulates more than hybrid (the stimulation ratio row), so it fatigues more.
     - quantity: median solve time of a step (s)
       analysis: fes
       metric: median_solve_s

@@ -46,7 +46,7 @@ paper:
         The printed mean is the text's 51.18 %; the per-participant values are our means of the
         right and left knee columns. The issue asks for at least 50 % on the simulated subjects;
         ours learns from a larger first error than the people's (see the notes), which leaves more
-        to improve.
+        to improve. S3 has no value: its episode ends in the first trial (the completion row).
     - quantity: hip RMSE improvement, iteration 1 -> 4 (%)
       sweeps: rnnilsc
       policy: "RNNILSC 0.1/0.9"

@@ -48,8 +48,9 @@ paper:
       note: >
         The mean 71.96 % is read off Fig. 33 (the text prints no mean; the mean of Table 6's eight
         knee improvements is 73.17 %); the per-participant values are our means of the right and
-        left knee of Table 6. Ours learns over the same 4 iterations from the nominal feedback's
-        first error.
+        left knee of Table 6. Ours learns over the same 4 iterations from a larger first error (the
+        next rows), so a similar improvement leaves a larger last error. S3's episode ends in its
+        4th trial (the completion row), so its 4th-iteration error is over a partial trial.
     - quantity: hip RMSE improvement, iteration 1 -> 4 (%)
       sweeps: nnilc_mpc
       policy: NNILC-MPC
@@ -70,7 +71,9 @@ paper:
       ref: Table 6 (right/left mean)
       note: >
         Table 6's right and left knees differ by up to a factor of 7 (23.11 vs 3.32 deg for
-        participant 1), which a lumped chain cannot show; compare the means.
+        participant 1), which a lumped chain cannot show; compare the means. Ours is larger: the
+        controller starts with untrained NNs and no feed-forward on a simulated chain whose subjects
+        do not help with their trunk or arms, where the people's gains were tuned on them.
     - quantity: knee RMSE, iteration 4 (deg)
       sweeps: nnilc_mpc
       policy: NNILC-MPC
@@ -78,7 +81,9 @@ paper:
       index: -1
       paper: {molazadeh2020/S1: 2.915, molazadeh2020/S2: 1.25, molazadeh2020/S3: 3.005, molazadeh2020/P4: 0.955}
       ref: Table 6 (right/left mean)
-      note: As above.
+      note: >
+        As above: the learning removes a similar share (the improvement rows) of a larger first
+        error.
     - quantity: hip RMSE, iteration 1 (deg)
       sweeps: nnilc_mpc
       policy: NNILC-MPC
@@ -106,7 +111,10 @@ paper:
       note: >
         Participant 4's summed vertical force on the handles' back-end sensors, averaged over the
         trial; ours is the virtual arm's push (spec sit_to_stand.md sec. 5.3), a strut that carries
-        what the legs and trunk do not, averaged over the trial, rise and standing.
+        what the legs and trunk do not, averaged over the trial, rise and standing. Ours is about a
+        third of it: the strut pushes while seated and through the early rise (about 180-210 N) and
+        is idle from about 5 s of the 20 s trial on, where a person with a complete SCI keeps
+        leaning on the walker while standing.
     - quantity: mean handle force, iteration 4 (N)
       id: handle_last
       sweeps: nnilc_mpc
@@ -122,7 +130,9 @@ paper:
       ref: Fig. 36 text (15 % lower)
       note: >
         The text's trend (113.92 / 134.18 = 0.849): with learning, less of the body weight goes
-        through the arms. Ours is the same ratio of our virtual arm's mean push.
+        through the arms. Ours barely changes (the ratio of our virtual arm's mean push): the strut
+        pushes only in the first seconds of each trial, seated and at seat-off, where the pose is
+        the reference's more than the learning's; S3's last trial is partial (it ends early).
     - quantity: median allocation solve time (ms)
       sweeps: nnilc_mpc
       policy: NNILC-MPC
