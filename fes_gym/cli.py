@@ -224,9 +224,11 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p, plots=False)
     p.set_defaults(func=cmd_benchmark)
 
-    p = sub.add_parser("reproduce", help="the dissertations' knee and cycling experiments beside their numbers (REPRODUCTION.md)")
+    p = sub.add_parser("reproduce", help="the dissertations' knee, cycling, walker, sit-to-stand and gait experiments beside "
+                       "their numbers (REPRODUCTION.md)")
     p.add_argument("--only", nargs="+", metavar="NAME",
-                   help="experiments to run (config file stems); the report still covers all, from stored runs")
+                   help="experiments to run (config file stems), opt-in ones included; the report still covers "
+                        "all, from stored runs (default: every experiment but the opt-in ones)")
     p.add_argument("--out", help="results folder, where REPRODUCTION.md is written (default: results/reproduce "
                                  "in the working directory; run from the root of a git checkout without --out "
                                  "or --configs, also the checkout's REPRODUCTION.md)")
