@@ -110,6 +110,7 @@ def run_reproduction(out_dir: str | Path | None = None, *, configs: str | Path |
             package, or a checkout run from another folder, is never written).
         log: skip and failure messages (stderr by default).
         executor: where the runs execute (:mod:`.executors`), shared by the experiments; ``None``: here.
+            Analyses always run here, one after the other.
 
     Runs and analyses that raise are recorded as failed (the report says so) rather than stopping
     the others.
