@@ -101,6 +101,10 @@ paper:
       ref: Table 7.1 (last of 100 steps)
       note: >
         Each step starts from the previous step's fatigue (legs alternating, the stance leg recovering).
+        Ours jumps at step 26 from about 19-21 J to about 116-121 J per step, above motor-only, and
+        stays there: each step warm-starts from the previous solution, which after step 25 is a worse
+        local optimum (GAIT.md found the same); restarting such steps from the motor-only solution is
+        not done. The text reports almost no change over the 100 steps.
     - quantity: converged steps
       analysis: hybrid
       metric: converged_steps
