@@ -37,6 +37,9 @@ DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.01, "motor_power": 0
 MEASURED = ("q1", "phi_h", "phi_k", "phi_a", "q1_dot", "phi_h_dot", "phi_k_dot", "phi_a_dot", "step_phase",
             "heel_z", "toe_z")
 FULL_EXTRA = tuple(f"fatigue_{g}" for g in GROUPS) + tuple(f"fatigue_stance_{g}" for g in GROUPS)
+CLUTCH_ACTION = "knee_clutch"
+"""The clutch's action channel (``knee_clutch=True``): physical value ``>= 0.5`` (normalized ``>= 0``) locks."""
+CLUTCH_OBS = "knee_clutch_locked"
 OBS_BOUND = 50.0  # observation box; angular rates beyond it terminate
 # Anatomical ranges (rad) an orthosis keeps its joints in (info "joint_limit_steps" counts the steps
 # ending outside; the passive walls, not a stop, hold the joints): hip -35..100 deg, knee -10..140
@@ -70,6 +73,9 @@ class GaitConfig:
     joint_limits: tuple[tuple[float, float], ...] = DEFAULT_JOINT_LIMITS
     max_penetration: float = 0.05
     physics: str = "compiled"
+    knee_clutch: bool = False
+    clutch_stiffness: float = 2.0e4
+    clutch_damping: float = 50.0
 
     task_obj: GaitTask = field(init=False)
     weights: dict = field(init=False)
@@ -95,7 +101,11 @@ class GaitConfig:
             efficiency=check_number(self.motor_efficiency, "motor_efficiency", 0.0, 1.0, low_open=True),
             walker_max=check_number(self.walker_max, "walker_max", 0.0, unit="N m"),
             f_s=check_number(self.stimulation_frequency, "stimulation_frequency", 0.0, 200.0, low_open=True, unit="Hz"),
-            w_p=check_number(self.pulse_width, "pulse_width", 0.0, 1000.0, low_open=True, unit="us"))
+            w_p=check_number(self.pulse_width, "pulse_width", 0.0, 1000.0, low_open=True, unit="us"),
+            clutch_stiffness=check_number(self.clutch_stiffness, "clutch_stiffness", 0.0, 1.0e6, low_open=True,
+                                          unit="N m/rad"),
+            clutch_damping=check_number(self.clutch_damping, "clutch_damping", 0.0, 500.0, unit="N m s/rad"))
+        self.knee_clutch = check_bool(self.knee_clutch, "knee_clutch")
         self.safe_stance_angle = check_interval(self.safe_stance_angle, "safe_stance_angle", "rad")
         if not isinstance(self.joint_limits, (tuple, list)) or len(self.joint_limits) != 3:
             raise ConfigError(f"joint_limits must be three (low, high) pairs (rad) for {list(JOINT_NAMES)}, "
@@ -126,6 +136,8 @@ class GaitConfig:
             out += [Actuator(f"motor_{j}", "motor", "A", -dev.i_max, dev.i_max) for j in JOINT_NAMES]
         if self.actuation != "motor":
             out += [Actuator(f"stimulation_{g}", "stimulation", "1", 0.0, 1.0) for g in GROUPS]
+        if self.knee_clutch:
+            out.append(Actuator(CLUTCH_ACTION, "clutch", "1", 0.0, 1.0))
         return tuple(out)
 
     def disturbance_grid(self) -> np.ndarray:
@@ -152,6 +164,9 @@ class GaitCore(HoldsKernels):
         self.span = np.array([a.high - a.low for a in acts])
         self.motor_rows = np.array([i for i, a in enumerate(acts) if a.kind == "motor"], dtype=np.int64)
         self.stim_rows = np.array([i for i, a in enumerate(acts) if a.kind == "stimulation"], dtype=np.int64)
+        self.clutch_row = len(acts) - 1 if cfg.knee_clutch else None
+        self.locked = np.zeros(n, dtype=bool)  # the held clutch command
+        self.clutch_torque = np.zeros(n)
         self.tau_d = cfg.disturbance_grid()
         task = cfg.task_obj
         self.weights = np.array([cfg.weights[key] for key in REWARD_TERMS])
@@ -169,7 +184,7 @@ class GaitCore(HoldsKernels):
         self.ids = np.full(n, "", dtype=object)
         self.reasons = np.array([""] + [self._reason_text(c) for c in TERMINATION_CODES[1:]], dtype=object)
         n_obs = len(MEASURED) + (len(FULL_EXTRA) if cfg.observe == "full" else 0)
-        self._obs = np.zeros((n, n_obs), dtype=np.float32)
+        self._obs = np.zeros((n, n_obs + (1 if cfg.knee_clutch else 0)), dtype=np.float32)
 
     def _reason_text(self, code: str) -> str:
         cfg = self.cfg
@@ -187,6 +202,7 @@ class GaitCore(HoldsKernels):
         self.alpha[j] = step_angle(plant.subject.values)
         self.k[j] = self.k_step[j] = self.steps_done[j] = self.limit_hits[j] = 0
         self.tau_w[j], self.current[:, j], self.u[:, j] = 0.0, 0.0, 0.0
+        self.locked[j], self.clutch_torque[j] = False, 0.0
         self.ids[j] = plant.subject.id
         self.signals[:, j] = 0.0
 
@@ -195,7 +211,12 @@ class GaitCore(HoldsKernels):
         tau_w, current, u = np.empty(n), np.empty((3, n)), np.empty((N_GROUPS, n))
         self.before_step(np.ascontiguousarray(A, dtype=float), active, self.low, self.span, self.motor_rows,
                          self.stim_rows, tau_w, current, u, self.tau_w, self.current, self.u)
-        s = self.plant.step(active, tau_w, current, u, self.tau_d[self.k])
+        locked = None
+        if self.clutch_row is not None:
+            locked = np.asarray(A, dtype=float)[:, self.clutch_row] >= 0.0
+            self.locked[active] = locked[active]
+        s = self.plant.step(active, tau_w, current, u, self.tau_d[self.k], locked)
+        self.clutch_torque[active] = s.clutch_torque[active]
         reward, truncated = np.empty(n), np.empty(n, dtype=bool)
         missed, swap = np.empty(n, dtype=bool), np.empty(n, dtype=bool)
         dt, step_time, peak = self.task_args
@@ -218,8 +239,13 @@ class GaitCore(HoldsKernels):
     def observation(self) -> np.ndarray:
         dt, step_time, _ = self.task_args
         p = self.plant
-        self.observe(p.theta, p.theta_dot, self.k_step, dt, step_time, p._geometry, p.mu, p.mu_stance,
-                     self.cfg.observe == "full", OBS_BOUND, self._obs)
+        if self.clutch_row is None:
+            self.observe(p.theta, p.theta_dot, self.k_step, dt, step_time, p._geometry, p.mu, p.mu_stance,
+                         self.cfg.observe == "full", OBS_BOUND, self._obs)
+        else:  # the clutch's held command as the last column
+            self.observe(p.theta, p.theta_dot, self.k_step, dt, step_time, p._geometry, p.mu, p.mu_stance,
+                         self.cfg.observe == "full", OBS_BOUND, self._obs[:, :-1])
+            self._obs[:, -1] = self.locked
         return self._obs.copy()
 
     def info(self, row: int | None = None) -> dict[str, Any]:
@@ -240,6 +266,10 @@ class GaitCore(HoldsKernels):
             done = int(self.steps_done[row])
             counts = {"steps_completed": done, "swing_leg": done % 2, "joint_limit_steps": int(self.limit_hits[row])}
             subject = self.ids[row]
+        if self.clutch_row is not None:
+            clutch = {"knee_clutch_locked": self.locked.astype(np.int64), "clutch_torque": self.clutch_torque.copy(),
+                      "clutch_angle": p.lock_angle.copy()}
+            counts.update(clutch if row is None else {k: v[row].item() for k, v in clutch.items()})
         return {"time": floats.pop("time"), **counts, **floats, "subject": subject}
 
 
@@ -251,7 +281,11 @@ class GaitEnv(PlantEnv):
     (``K_m = 6`` N m/A, ``|i| <= 9`` A) and six stimulated muscle groups with their own fatigue,
     passive joint moments and a spring-damper-friction ground at the heel and toe
     (``shared/spec/gait.md``). ``actuation``: ``"hybrid"`` (all), ``"fes"`` (walker + FES) or
-    ``"motor"`` (walker + motors).
+    ``"motor"`` (walker + motors). ``knee_clutch=True`` (``fes_gym/GaitSEAHO-v0``) adds SEAHO's
+    wrap spring clutch at the swing knee (seed 000 ch. 8 sec. 8.1): locked, it stops knee flexion
+    and lets the knee extend (a stiff one-way ratchet, ``clutch_stiffness`` N m/rad and
+    ``clutch_damping`` N m s/rad, :mod:`fes_gym.plants.gait_actuators`); unlocked, the knee is free
+    with its passive moments. Each step starts with the ratchet at the knee's angle.
 
     ``physics``: ``"compiled"`` (default: fast) runs each control step (forces, ``substeps``
     semi-implicit Euler steps, fatigue) in one numba kernel on the planar core's compiled rigid-body
@@ -262,12 +296,15 @@ class GaitEnv(PlantEnv):
     ## Action Space
     ``Box(-1, 1, (n,))``: the walker moment (``a walker_max`` N m), then with motors the hip, knee
     and ankle currents (``a i_max`` A), then with FES the stimulation of hf, he, kf, ke, af, ae
-    (``(a + 1) / 2``): ``n`` = 10 (hybrid), 7 (fes), 4 (motor).
+    (``(a + 1) / 2``): ``n`` = 10 (hybrid), 7 (fes), 4 (motor); with ``knee_clutch`` one more, last:
+    the clutch command, locked for ``a >= 0`` (so the neutral action 0 locks, as the wrap spring
+    clutch does unless its actuator releases it).
 
     ## Observation Space
     ``[q1, phi_h, phi_k, phi_a]`` (stance angle and anatomical swing-leg angles, rad), their rates,
     the phase of the step (0-1), heel and toe heights (m); ``observe="full"`` adds the twelve
-    fatigue states (swing leg, then stance leg). float32, clipped to +-50.
+    fatigue states (swing leg, then stance leg); with ``knee_clutch`` the clutch's held command
+    last (``knee_clutch_locked``, 1 locked, 0 free). float32, clipped to +-50.
 
     ## Rewards
     ``-(w_tracking |ref - angles|^2 + w_stimulation mean(u^2) + w_motor_power P_motor
@@ -282,7 +319,10 @@ class GaitEnv(PlantEnv):
     ``walker_moment``, ``motor_power_W``, ``fes_power_W`` / ``fes_power_floor_W`` (per channel, idle
     channels free / at the threshold current), ``fes_energy_J`` (both conventions) and
     ``motor_energy_J`` over the step, ``ground_force`` (heel ``F_x, F_z``, toe ``F_x, F_z``, N),
-    ``heel_xz``/``toe_xz``, ``steps_completed``, ``swing_leg``, ``joint_limit_steps``.
+    ``heel_xz``/``toe_xz``, ``steps_completed``, ``swing_leg``, ``joint_limit_steps``; with
+    ``knee_clutch`` also ``knee_clutch_locked`` (0/1), ``clutch_torque`` (its knee moment over the
+    last MuJoCo step, N m, ``<= 0``: against flexion) and ``clutch_angle`` (the ratchet's knee
+    flexion, rad).
 
     ## Episode End
     Terminated when the state is not finite (or its accelerations are, or exceed 1e10: MuJoCo's
@@ -295,6 +335,8 @@ class GaitEnv(PlantEnv):
     * v0, ``physics`` option: the compiled control step (default) beside MuJoCo; both now evaluate
       the ground law's implicit damping with ``M`` and ``C qd + G`` at each MuJoCo step's start
       (trajectories differ from the first release's after the first contact step).
+    * v0, ``knee_clutch`` option and ``fes_gym/GaitSEAHO-v0``: the knee clutch of seed 000 ch. 8
+      (Gait-v0 without it unchanged, bit for bit).
     """
 
     plant_name = "gait"
@@ -306,7 +348,8 @@ class GaitEnv(PlantEnv):
         cfg = self.config
         self.actuators = cfg.actuators()
         self.n_act = len(self.actuators)
-        self.observation_names = MEASURED + (FULL_EXTRA if cfg.observe == "full" else ())
+        self.observation_names = (MEASURED + (FULL_EXTRA if cfg.observe == "full" else ())
+                                  + ((CLUTCH_OBS,) if cfg.knee_clutch else ()))
         self.action_space = spaces.Box(-1.0, 1.0, (self.n_act,), dtype=np.float32)
         high = np.full(len(self.observation_names), OBS_BOUND, dtype=np.float32)
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)

@@ -12,7 +12,8 @@ holding the generalized force that the plant computes at its start from the stat
     qfrc = J_theta^T (T_fes + K_m i - tau_p + tau_dist) + [tau_w, 0, 0, 0] + sum_points J_point^T F_point
 
 (:mod:`.gait_muscles` for the joint moments, :mod:`.gait_contact` for the heel and toe forces, all
-evaluated per column by the compiled kernel of :mod:`.gait_kernels`). The fatigue states of
+evaluated per column by the compiled kernel of :mod:`.gait_kernels`; the knee clutch's moment, where
+locked, joins ``T_k``: :mod:`.gait_actuators`). The fatigue states of
 the swing leg's six groups (eq. 7.5, driven by the stimulation) and of the stance leg's six
 (recovering, ``u = 0``; spec sec. 11.2) advance by the exact solution of eq. 7.5 over each MuJoCo
 step with the stimulation held, so they carry no integration error.
@@ -79,6 +80,7 @@ class StepSignals:
     motor_energy_J: np.ndarray    # (3, N)
     max_penetration_m: np.ndarray  # (N,)
     unstable: np.ndarray          # (N,) MuJoCo reset the state (bad accelerations)
+    clutch_torque: np.ndarray     # (N,) N m on the knee (<= 0: it only resists flexion)
 
 
 class GaitPlantBatch(HoldsKernels):
@@ -105,6 +107,8 @@ class GaitPlantBatch(HoldsKernels):
         self._stim = np.zeros((3, n))     # I_t, I_s, R_s
         self.mu = np.ones((N_GROUPS, n))        # swing leg
         self.mu_stance = np.ones((N_GROUPS, n))  # stance leg (recovering)
+        self.lock_angle = np.zeros(n)  # knee clutch's ratchet angle (knee flexion, rad)
+        self._clutch = np.array([device.clutch_stiffness, device.clutch_damping])
 
     def load(self, j: int, plant: GaitSubjectPlant, theta: np.ndarray, theta_dot: np.ndarray,
              mu: np.ndarray, mu_stance: np.ndarray) -> None:
@@ -126,6 +130,8 @@ class GaitPlantBatch(HoldsKernels):
         self.mu[:, j], self.mu_stance[:, j] = mu, mu_stance
 
     def set_state(self, j: int, theta: np.ndarray, theta_dot: np.ndarray) -> None:
+        """Column ``j`` at the given hinge angles and rates, its knee clutch's ratchet at the knee."""
+        self.lock_angle[j] = -theta[2]
         sim = self.sims[j]
         if sim is None:  # compiled: M and C qd + G are evaluated at each step's start
             self.theta[:, j], self.theta_dot[:, j] = theta, theta_dot
@@ -149,32 +155,33 @@ class GaitPlantBatch(HoldsKernels):
 
     # --- dynamics --------------------------------------------------------------------------------
     def step(self, active: np.ndarray, tau_w: np.ndarray, current_A: np.ndarray, u: np.ndarray,
-             tau_dist: np.ndarray) -> StepSignals:
+             tau_dist: np.ndarray, locked: np.ndarray | None = None) -> StepSignals:
         """Advance the ``active`` columns by one control step with the inputs held: walker moment
         ``(N,)`` N m, motor currents ``(3, N)`` A, stimulation ``(6, N)`` in [0, 1], external hip
-        moment ``(N,)`` N m."""
+        moment ``(N,)`` N m, knee clutch locked ``(N,)`` bool (``None``: free knees)."""
         dev, n = self.device, self.n
         motor_e, fes_e = np.zeros((3, n)), np.zeros((2, n))
         T_motor = np.ascontiguousarray(dev.K_m * current_A)
         qfrc, sig = np.zeros((4, n)), np.zeros((len(SIGNALS), n))
         pen_max = np.zeros(n)
         tau_w, tau_dist, u = (np.ascontiguousarray(x, dtype=float) for x in (tau_w, tau_dist, u))
+        locked = np.zeros(n, dtype=bool) if locked is None else np.ascontiguousarray(locked, dtype=bool)
         if self.step_kernel is not None:
             bad = np.zeros(n, dtype=bool)
             self.step_kernel(self.substeps, self._tables, self._gravity, self.theta, self.theta_dot, self._M,
                              self._bias, active, tau_w, T_motor, u, self.mu, tau_dist, self._passive, self._muscle,
                              self._geometry, self._ground, self.h, self._fatigue_par, self._stim, dev.f_s, dev.w_p,
-                             self.dt, self.mu_stance, self.fatigue, dev.efficiency, qfrc, sig, motor_e, fes_e,
-                             pen_max, bad)
+                             self.dt, self.mu_stance, self.fatigue, dev.efficiency, locked, self.lock_angle,
+                             self._clutch, qfrc, sig, motor_e, fes_e, pen_max, bad)
         else:
             I_t, I_s, R_s = self._stim
             fes_e[:] = self.dt * np.stack([fes_power_W(u, I_t, I_s, R_s, dev.f_s, dev.w_p, c)
                                            for c in FES_POWER_CONVENTIONS]).sum(axis=1)
-            bad = self._step_mujoco(active, tau_w, T_motor, u, tau_dist, qfrc, sig, motor_e, pen_max)
-        return StepSignals(sig[0:3], T_motor, sig[3:6], sig[6:10], fes_e, motor_e, pen_max, bad)
+            bad = self._step_mujoco(active, tau_w, T_motor, u, tau_dist, locked, qfrc, sig, motor_e, pen_max)
+        return StepSignals(sig[0:3], T_motor, sig[3:6], sig[6:10], fes_e, motor_e, pen_max, bad, sig[11])
 
     def _step_mujoco(self, active: np.ndarray, tau_w: np.ndarray, T_motor: np.ndarray, u: np.ndarray,
-                     tau_dist: np.ndarray, qfrc: np.ndarray, sig: np.ndarray, motor_e: np.ndarray,
+                     tau_dist: np.ndarray, locked: np.ndarray, qfrc: np.ndarray, sig: np.ndarray, motor_e: np.ndarray,
                      pen_max: np.ndarray) -> np.ndarray:
         """The control step on MuJoCo (the reference): per step and column, ``mj_step1`` for ``M``
         and ``C qd + G`` at the state, the force kernel, ``mj_step2``. Returns which columns MuJoCo
@@ -192,7 +199,8 @@ class GaitPlantBatch(HoldsKernels):
                 self._gather(j, sim)  # type: ignore[arg-type]
             self.kernel(self.theta, self.theta_dot, self._M, self._bias, active, tau_w, T_motor, u, self.mu,
                         tau_dist, self._passive, self._muscle, self._geometry, self._ground, h, mu_inf, decay,
-                        decay_stance, self.mu_stance, self.fatigue, self.device.efficiency, qfrc, sig, motor_e)
+                        decay_stance, self.mu_stance, self.fatigue, self.device.efficiency, locked, self.lock_angle,
+                        self._clutch, qfrc, sig, motor_e)
             np.maximum(pen_max, sig[10], out=pen_max)
             for j, sim in columns:
                 sim.finish_step(qfrc[:, j])  # type: ignore[union-attr]

@@ -9,6 +9,13 @@
   ``I = I_t + u (I_s - I_t)`` (Parastep: 24 Hz, 150 us; K16 L1955). Two conventions (spec sec. 10):
   ``"zero_at_rest"`` bills nothing for ``u = 0``; ``"threshold_floor"`` bills ``I_t`` even at
   ``u = 0`` (what K16's 6.85e-4 J/step suggests).
+* Knee clutch (``GaitSEAHO-v0``; seed 000 ch. 8 sec. 8.1, Fig. 8.1): SEAHO's wrap spring clutch.
+  Locked, it stops knee flexion but lets the knee extend; unlocked, the knee is free with only its
+  passive moments. Modelled as a one-way ratchet at the lock angle ``phi_lock`` (the knee angle
+  when the clutch locked, then the most extended angle since): the knee moment
+  ``-max(k_c (phi_k - phi_lock) + d_c phi_k_dot, 0)``, a stiff spring-damper that only resists
+  flexion (K16 gives no clutch numbers: ``k_c``, ``d_c`` are assumed, stiff enough that a 100 N m
+  load flexes the locked knee by 5 mrad, within the explicit step's stability at ``h = 1`` ms).
 """
 
 from __future__ import annotations
@@ -35,6 +42,8 @@ class GaitDevice:
         walker_max: walker moment bound (N m).
         f_s: stimulation frequency (Hz).
         w_p: pulse width (us).
+        clutch_stiffness: knee clutch stiffness ``k_c`` against flexion (N m/rad).
+        clutch_damping: knee clutch damping ``d_c`` against flexion (N m s/rad).
     """
 
     K_m: float = 6.0
@@ -43,6 +52,8 @@ class GaitDevice:
     walker_max: float = 200.0
     f_s: float = 24.0
     w_p: float = 150.0
+    clutch_stiffness: float = 2.0e4
+    clutch_damping: float = 50.0
 
 
 def motor_power_W(K_m: float, efficiency: float, current_A: Any, joint_rate: Any) -> Any:

@@ -4,8 +4,10 @@ loop over the columns so that a batch of one is bit for bit a column of a batch 
 
 For each column it evaluates, from the hinge angles and rates, the joint moments of
 :mod:`.gait_muscles` (compiled from the same source), the heel and toe positions, velocities and
-height Jacobians, and the ground forces of :mod:`.gait_contact` with the normal damping taken
-implicitly (that module's docstring); it writes the generalized force MuJoCo applies over the next step and advances the fatigue states by
+height Jacobians, the ground forces of :mod:`.gait_contact` with the normal damping taken
+implicitly (that module's docstring), and the knee clutch's one-way moment where a column's clutch
+is ``locked`` (:mod:`.gait_actuators`; its ratchet angle ``lock_angle`` follows the knee while
+unlocked and its extension while locked); it writes the generalized force MuJoCo applies over the next step and advances the fatigue states by
 their exact solution.
 
 Contact-point kinematics (spec sec. 2): with ``q = cumsum(theta) + [0, 0, 0, pi/2]`` the ankle is
@@ -30,9 +32,9 @@ from .gait_subject import GROUP_JOINT, GROUP_SIGN, MUSCLE_FORM
 from .kernel_cache import kernel_factory
 
 SIGNALS = ("fes_h", "fes_k", "fes_a", "passive_h", "passive_k", "passive_a", "heel_fx", "heel_fz", "toe_fx",
-           "toe_fz", "penetration")
+           "toe_fz", "penetration", "clutch_k")
 """Rows of the kernel's per-column signal output (joint moments N m, ground forces N, the deepest
-penetration m)."""
+penetration m, the knee clutch's moment N m)."""
 GEOMETRY = ("L_stance", "L_thigh", "L_shank", "L_foot", "heel_m")
 """Rows of the geometry input (m)."""
 
@@ -58,7 +60,8 @@ def make_force_kernel(ops: Any, compile: Callable, solve: Callable[..., None] = 
     half_pi = 0.5 * math.pi
 
     def forces_into(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h,
-                    mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e, work, mat):
+                    mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, locked, lock_angle, clutch, qfrc,
+                    sig, motor_e, work, mat):
         """:func:`forces` on scratch the caller holds (``work`` :data:`FORCE_WORK` numbers, ``mat`` ``(4, 4, 4)``)."""
         n = theta.shape[1]
         phi, phid, T, pz, vx, vz = work[0:3], work[3:6], work[6:9], work[9:11], work[11:13], work[13:15]
@@ -82,6 +85,15 @@ def make_force_kernel(ops: Any, compile: Callable, solve: Callable[..., None] = 
                 sig[i, j] += m
                 T[i] += m
             T[0] += tau_d[j]
+            sig[11, j] = 0.0
+            if locked[j]:  # the wrap spring clutch: a ratchet that follows extension and stops flexion
+                if active[j]:
+                    lock_angle[j] = min(lock_angle[j], phi[1])
+                tc = max(clutch[0] * (phi[1] - lock_angle[j]) + clutch[1] * phid[1], 0.0)
+                T[1] -= tc
+                sig[11, j] = -tc
+            elif active[j]:
+                lock_angle[j] = phi[1]
             Q0, Q1, Q2, Q3 = tau_w[j] + T[0], T[0], -T[1], T[2]
             # contact points: positions, Jacobians (d(x, z)/dtheta) and velocities
             L_l, L_t, L_s, L_f, heel = geo[0, j], geo[1, j], geo[2, j], geo[3, j], geo[4, j]
@@ -163,10 +175,11 @@ def make_force_kernel(ops: Any, compile: Callable, solve: Callable[..., None] = 
     forces_into = compile(forces_into)
 
     def forces(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h,
-               mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e):
+               mu_inf, decay, decay_stance, mu_stance, fatigue, efficiency, locked, lock_angle, clutch, qfrc, sig,
+               motor_e):
         forces_into(theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h, mu_inf,
-                    decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e, np.empty(FORCE_WORK),
-                    np.empty((4, 4, 4)))
+                    decay, decay_stance, mu_stance, fatigue, efficiency, locked, lock_angle, clutch, qfrc, sig,
+                    motor_e, np.empty(FORCE_WORK), np.empty((4, 4, 4)))
 
     return compile(forces), forces_into
 
@@ -199,8 +212,8 @@ def make_step_kernel(forces: Callable[..., None], mass_and_bias: Callable[..., N
     A column whose accelerations turn unstable stops where it is and is flagged in ``bad``."""
 
     def control_step(substeps, tables, gravity, theta, thetad, M, bias, active, tau_w, T_motor, u, mu, tau_d,
-                     P, C, geo, ground, h, fat, stim, f_s, w_p, dt, mu_stance, fatigue, efficiency, qfrc, sig,
-                     motor_e, fes_e, pen_max, bad):
+                     P, C, geo, ground, h, fat, stim, f_s, w_p, dt, mu_stance, fatigue, efficiency, locked,
+                     lock_angle, clutch, qfrc, sig, motor_e, fes_e, pen_max, bad):
         n, nq, n_seg = theta.shape[1], theta.shape[0], tables.shape[1]
         ws = (np.zeros((6, n_seg)), np.zeros((2, nq)), np.zeros((nq, nq)), np.zeros(nq), np.zeros((nq, nq)),
               np.zeros(nq))
@@ -230,7 +243,8 @@ def make_step_kernel(forces: Callable[..., None], mass_and_bias: Callable[..., N
                     for b in range(nq):
                         M[a, b, j] = ws[2][a, b]
             forces(theta, thetad, M, bias, run, tau_w, T_motor, u, mu, tau_d, P, C, geo, ground, h, mu_inf,
-                   decay, decay_stance, mu_stance, fatigue, efficiency, qfrc, sig, motor_e, work, mat)
+                   decay, decay_stance, mu_stance, fatigue, efficiency, locked, lock_angle, clutch, qfrc, sig, motor_e,
+                   work, mat)
             for j in range(n):
                 if not run[j]:
                     continue
