@@ -41,6 +41,8 @@ POLICIES: dict[str, str] = {
     # walkers with impacts (seed 002, Molazadeh 2020)
     "switching_stsmc_vc": "baselines.switching_stsmc_vc:SwitchingSTSMCVC",
     "switching_ilc_vc": "baselines.switching_ilc_vc:SwitchingILCVC",
+    # gait with SEAHO's knee clutch (seed 000 ch. 8)
+    "fsm_seaho": "baselines.fsm_seaho:FSMSEAHO",
 }
 
 

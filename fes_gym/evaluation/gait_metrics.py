@@ -78,9 +78,14 @@ def steps_completed(traj: Trajectory, params: MetricParams) -> float | None:
     return float(np.asarray(traj["steps_completed"], dtype=float)[-1])
 
 
+def joint_limit_steps(traj: Trajectory, params: MetricParams) -> float | None:
+    """Control steps that ended with a swing-leg joint outside the env's ``joint_limits`` (0: none)."""
+    return float(np.asarray(traj["joint_limit_steps"], dtype=float)[-1])
+
+
 GAIT_METRICS = {f.__name__: f for f in (
     hip_rmse_deg, knee_rmse_deg, ankle_rmse_deg, fes_energy_per_step_J, fes_energy_floor_per_step_J,
     motor_energy_per_step_J, fes_share, final_fatigue_min, walker_moment_rms, terminal_residual_rad,
-    steps_completed, *GENERIC_METRICS)}
+    steps_completed, joint_limit_steps, *GENERIC_METRICS)}
 GAIT_HEADLINE_METRICS = ("knee_rmse_deg", "fes_energy_floor_per_step_J", "motor_energy_per_step_J", "fes_share",
                          "final_fatigue_min", "terminal_residual_rad")

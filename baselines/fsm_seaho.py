@@ -1,0 +1,187 @@
+"""Finite-state machine of the semi-active hybrid orthosis SEAHO (seed 000 ch. 8, Figs. 8.2-8.3).
+
+SEAHO (sec. 8.1): hip motors in position feedback control, bang-bang stimulation of the
+gastrocnemii, hamstrings and quadriceps switched by the hip angle, and wrap spring clutches that lock
+the knees against flexion. Per step of the swing leg (``fes_gym/GaitSEAHO-v0``), the states follow
+the regions of Fig. 8.3 as sec. 8.2 describes them:
+
+1. ``push_off`` (Region 1): the clutch locked, the plantarflexors (``ae``, the gastrocnemius)
+   stimulated for heel-off, until the hip leaves the region around its starting angle
+   ``phi_h0 = -alpha``: it starts to flex (``phi_h >= phi_h0 + flex_onset_rad``, K16's "as the
+   hip began to flex") or the body has rolled over the rear toe (``phi_h <= phi_h0 -
+   heel_off_extension_rad``). With ``push_off_ankle_current_A`` the ankle motor plantarflexes
+   too (not in SEAHO, which has hip motors only: with this model's assumed 56 N m plantarflexors
+   alone the heel never leaves the ground, GAIT.md).
+2. ``knee_flexion`` (Region 2): the clutch unlocked and the knee flexors (``kf``, hamstrings)
+   stimulated for foot clearance while the hip motor flexes the hip, until the hip angle passes
+   ``extension_onset`` of its excursion (K16: about 30 deg, past this model's final 27 deg; here a
+   fraction of the step's hip excursion).
+3. ``knee_extension`` (Region 3): the clutch locked again (it still lets the knee extend), the
+   knee extensors (``ke``, quadriceps) stimulated until heel strike (the swing heel's ground
+   force above ``heel_strike_N``).
+4. ``loading``: after heel strike the clutch stays locked and the quadriceps stay on only until
+   the knee is within ``knee_extended_rad`` of full extension (the ratchet then holds it, K16's
+   "less stimulation ... was required"), until the env hands the step to the other leg; the machine
+   then starts again at ``push_off`` (K16's user pressed a button on the walker between steps;
+   here the env's step timing does it).
+
+The hip motor tracks the task's hip reference with a PD law (K16 used RISE on a recorded hip
+trajectory): ``i_h = (kp e + kd e_dot) / K_m``, saturated at ``i_max``; the knee and ankle motors
+stay off (SEAHO has none) but for the push-off option above. The walker moment (the user's arms, sec. 8.2) is a PD law on the stance
+angle's reference, saturated at ``walker_max``. With ``swing_dorsiflexion`` the ankle
+dorsiflexors (``af``) are stimulated from push-off's end to heel strike so the free foot does not
+drop into the ground: the peroneal-nerve stimulation that ch. 8.3 proposes for SCI users, not in
+the tested SEAHO. Stimulation is bang-bang at ``stimulation`` (normalized, every group; K16 used
+the most comfortable maximum contraction).
+
+Defaults are the best of a coarse search on ``kirsch2016/gait`` (GAIT.md, "fsm_seaho"): the walk
+there also needs a longer step than K16's 0.75 s and a walker bound above 200 N m.
+
+The machine reads the measured joint angles and rates, the reference, the ground forces and the
+step count from ``info``; never the fatigue.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, ClassVar
+
+import numpy as np
+
+from fes_gym.envs import EnvDescription
+from fes_gym.errors import ConfigError
+from fes_gym.plants.gait_subject import GROUPS, step_angle
+from fes_gym.validation import check_bool, check_number
+
+from .base import Policy
+
+STATES = ("push_off", "knee_flexion", "knee_extension", "loading")
+PUSH_OFF, KNEE_FLEXION, KNEE_EXTENSION, LOADING = range(len(STATES))
+# Stimulated groups per state (Fig. 8.2); dorsiflexors added in swing with swing_dorsiflexion.
+STATE_GROUPS = {PUSH_OFF: ("ae",), KNEE_FLEXION: ("kf",), KNEE_EXTENSION: ("ke",), LOADING: ()}
+STATE_LOCKED = {PUSH_OFF: True, KNEE_FLEXION: False, KNEE_EXTENSION: True, LOADING: True}
+
+
+class FSMSEAHO(Policy):
+    """SEAHO's hip-angle finite-state machine (module docstring).
+
+    Args:
+        hip_kp, hip_kd: hip motor PD gains (N m/rad, N m s/rad).
+        walker_kp, walker_kd: walker PD gains on the stance angle (N m/rad, N m s/rad).
+        flex_onset_rad: hip flexion past the step's start that ends push-off (rad).
+        extension_onset: fraction of the hip's excursion (0 at the start, 1 at the end) that ends
+            knee flexion.
+        knee_extended_rad: knee flexion below which the quadriceps stop after heel strike (rad).
+        heel_strike_N: swing heel ground force that counts as heel strike (N).
+        stimulation: bang-bang stimulation level of every stimulated group (0-1].
+        swing_dorsiflexion: stimulate the dorsiflexors in swing (not in the tested SEAHO).
+        push_off_ankle_current_A: ankle motor current plantarflexing in push-off (A; 0: SEAHO's
+            hip-motors-only device).
+        heel_off_extension_rad: hip extension past the step's start that ends push-off (rad).
+    """
+
+    name = "fsm_seaho"
+    plants: ClassVar[tuple[str, ...]] = ("gait",)
+    motors: ClassVar[tuple[int, ...] | None] = (3,)
+
+    def __init__(self, hip_kp: float = 400.0, hip_kd: float = 30.0, walker_kp: float = 1500.0,
+                 walker_kd: float = 150.0, flex_onset_rad: float = 0.05, extension_onset: float = 0.6,
+                 knee_extended_rad: float = 0.05, heel_strike_N: float = 50.0, stimulation: float = 0.7,
+                 swing_dorsiflexion: bool = True, push_off_ankle_current_A: float = 9.0,
+                 heel_off_extension_rad: float = 0.15) -> None:
+        self.hip_kp = check_number(hip_kp, "hip_kp", 0.0, unit="N m/rad")
+        self.hip_kd = check_number(hip_kd, "hip_kd", 0.0, unit="N m s/rad")
+        self.walker_kp = check_number(walker_kp, "walker_kp", 0.0, unit="N m/rad")
+        self.walker_kd = check_number(walker_kd, "walker_kd", 0.0, unit="N m s/rad")
+        self.flex_onset_rad = check_number(flex_onset_rad, "flex_onset_rad", 0.0, 1.0, unit="rad")
+        self.extension_onset = check_number(extension_onset, "extension_onset", 0.0, 1.0)
+        self.knee_extended_rad = check_number(knee_extended_rad, "knee_extended_rad", 0.0, 1.0, unit="rad")
+        self.heel_strike_N = check_number(heel_strike_N, "heel_strike_N", 0.0, unit="N")
+        self.stimulation = check_number(stimulation, "stimulation", 0.0, 1.0, low_open=True)
+        self.swing_dorsiflexion = check_bool(swing_dorsiflexion, "swing_dorsiflexion")
+        self.push_off_ankle_current_A = check_number(push_off_ankle_current_A, "push_off_ankle_current_A", 0.0,
+                                                     unit="A")
+        self.heel_off_extension_rad = check_number(heel_off_extension_rad, "heel_off_extension_rad", 0.0, 1.0,
+                                                   unit="rad")
+
+    def reset(self, description: EnvDescription, model: Any | None = None) -> None:
+        super().reset(description, model)
+        names = [a.name for a in description.actuators]
+        if "knee_clutch" not in names:
+            raise ConfigError(f"description: policy 'fsm_seaho' needs the knee clutch (knee_clutch=True, "
+                              f"fes_gym/GaitSEAHO-v0); {description.env_id} has actuators {names}")
+        self._walker = names.index("walker")
+        self._hip = names.index("motor_hip")
+        self._ankle = names.index("motor_ankle")
+        self._clutch = names.index("knee_clutch")
+        self._stim = {g: names.index(f"stimulation_{g}") for g in GROUPS}
+        acts = description.actuators
+        self._low = np.array([a.low for a in acts])
+        self._span = np.array([a.high - a.low for a in acts])
+        self._K_m = float(description.K_m or 1.0)
+        self._alpha = step_angle(description.subject.values)
+        self._task = description.task
+        self.state, self._steps = PUSH_OFF, 0
+        self.transitions: list[tuple[float, int, str]] = []  # (time s, step, new state)
+
+    def _reference(self, phase: float) -> tuple[np.ndarray, np.ndarray]:
+        """The task's reference ``[q1, phi_h, phi_k, phi_a]`` and its rate (rad/s) at ``phase``."""
+        ds = 1e-4
+        ref = self._task.reference(phase, self._alpha)
+        ahead = self._task.reference(min(phase + ds, 1.0), self._alpha)
+        behind = self._task.reference(max(phase - ds, 0.0), self._alpha)
+        span = (min(phase + ds, 1.0) - max(phase - ds, 0.0)) * self._task.step_time_s
+        return ref, (ahead - behind) / span
+
+    def _advance(self, info: Mapping[str, Any]) -> None:
+        """The state machine's transitions on this step's measurements."""
+        steps = int(info["steps_completed"])
+        if steps != self._steps:  # the env handed the step over: the other leg swings
+            self._steps = steps
+            self._enter(PUSH_OFF, info)
+        phi_h = float(info["joint_angle"][0])
+        heel_fz = float(info["ground_force"][1])
+        excursion = (phi_h + self._alpha) / (2.0 * self._alpha)
+        if self.state == PUSH_OFF and not (-self._alpha - self.heel_off_extension_rad < phi_h
+                                           < -self._alpha + self.flex_onset_rad):
+            self._enter(KNEE_FLEXION, info)
+        if self.state == KNEE_FLEXION and excursion >= self.extension_onset:
+            self._enter(KNEE_EXTENSION, info)
+        if self.state == KNEE_EXTENSION and heel_fz > self.heel_strike_N:
+            self._enter(LOADING, info)
+
+    def _enter(self, state: int, info: Mapping[str, Any]) -> None:
+        self.state = state
+        self.transitions.append((float(info["time"]), self._steps, STATES[state]))
+
+    def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
+        self._advance(info)
+        ref, ref_dot = self._reference(float(obs[8]))
+        q1, q1_dot = float(info["q"][0]), float(info["q_dot"][0])
+        phi_h, phi_h_dot = float(info["joint_angle"][0]), float(info["joint_velocity"][0])
+        physical = self._low.copy()
+        physical[self._walker] = self.walker_kp * (ref[0] - q1) + self.walker_kd * (ref_dot[0] - q1_dot)
+        hip_moment = self.hip_kp * (ref[1] - phi_h) + self.hip_kd * (ref_dot[1] - phi_h_dot)
+        physical[self._hip] = hip_moment / self._K_m
+        for i, a in enumerate(self.description.actuators):
+            if a.kind == "motor" and i != self._hip:
+                physical[i] = 0.0
+        if self.state == PUSH_OFF:
+            physical[self._ankle] = -self.push_off_ankle_current_A
+        groups = STATE_GROUPS[self.state]
+        if self.state == LOADING and float(info["joint_angle"][1]) > self.knee_extended_rad:
+            groups = ("ke",)  # the quadriceps finish the extension the clutch then holds
+        if self.swing_dorsiflexion and self.state in (KNEE_FLEXION, KNEE_EXTENSION):
+            groups = (*groups, "af")
+        for g in groups:
+            physical[self._stim[g]] = self.stimulation
+        physical[self._clutch] = 1.0 if STATE_LOCKED[self.state] else 0.0
+        physical = np.minimum(np.maximum(physical, self._low), self._low + self._span)
+        return (2.0 * (physical - self._low) / self._span - 1.0).astype(np.float32)
+
+    @property
+    def stats(self) -> dict[str, Any]:
+        return {"transitions": len(self.transitions)}
+
+
+__all__ = ["FSMSEAHO", "STATES"]
