@@ -239,13 +239,8 @@ class GaitCore(HoldsKernels):
     def observation(self) -> np.ndarray:
         dt, step_time, _ = self.task_args
         p = self.plant
-        if self.clutch_row is None:
-            self.observe(p.theta, p.theta_dot, self.k_step, dt, step_time, p._geometry, p.mu, p.mu_stance,
-                         self.cfg.observe == "full", OBS_BOUND, self._obs)
-        else:  # the clutch's held command as the last column
-            self.observe(p.theta, p.theta_dot, self.k_step, dt, step_time, p._geometry, p.mu, p.mu_stance,
-                         self.cfg.observe == "full", OBS_BOUND, self._obs[:, :-1])
-            self._obs[:, -1] = self.locked
+        self.observe(p.theta, p.theta_dot, self.k_step, dt, step_time, p._geometry, p.mu, p.mu_stance,
+                     self.cfg.observe == "full", self.clutch_row is not None, self.locked, OBS_BOUND, self._obs)
         return self._obs.copy()
 
     def info(self, row: int | None = None) -> dict[str, Any]:
@@ -302,9 +297,9 @@ class GaitEnv(PlantEnv):
 
     ## Observation Space
     ``[q1, phi_h, phi_k, phi_a]`` (stance angle and anatomical swing-leg angles, rad), their rates,
-    the phase of the step (0-1), heel and toe heights (m); ``observe="full"`` adds the twelve
-    fatigue states (swing leg, then stance leg); with ``knee_clutch`` the clutch's held command
-    last (``knee_clutch_locked``, 1 locked, 0 free). float32, clipped to +-50.
+    the phase of the step (0-1), heel and toe heights (m), with ``knee_clutch`` the clutch's held
+    command (``knee_clutch_locked``, 1 locked, 0 free); ``observe="full"`` adds the twelve fatigue
+    states (swing leg, then stance leg). float32, clipped to +-50.
 
     ## Rewards
     ``-(w_tracking |ref - angles|^2 + w_stimulation mean(u^2) + w_motor_power P_motor
@@ -343,13 +338,14 @@ class GaitEnv(PlantEnv):
 
     def __init__(self, render_mode: str | None = None, backend: str | None = None, **kwargs: Any) -> None:
         self.config = GaitConfig.from_kwargs(kwargs)
-        self._init_template(render_mode, backend, {})
+        self.knee_clutch = self.config.knee_clutch  # the variant flag (GaitSEAHO-v0)
+        self._init_template(render_mode, backend, {"knee_clutch": True} if self.knee_clutch else {})
         self._set_render_fps(self.config.dt)
         cfg = self.config
         self.actuators = cfg.actuators()
         self.n_act = len(self.actuators)
-        self.observation_names = (MEASURED + (FULL_EXTRA if cfg.observe == "full" else ())
-                                  + ((CLUTCH_OBS,) if cfg.knee_clutch else ()))
+        self.observation_names = (MEASURED + ((CLUTCH_OBS,) if cfg.knee_clutch else ())
+                                  + (FULL_EXTRA if cfg.observe == "full" else ()))
         self.action_space = spaces.Box(-1.0, 1.0, (self.n_act,), dtype=np.float32)
         high = np.full(len(self.observation_names), OBS_BOUND, dtype=np.float32)
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)
@@ -435,6 +431,10 @@ class GaitVectorEnv(PlantVectorEnv):
 
     def _load(self, j: int, x0: np.ndarray) -> None:
         self._core.load(j, self.template.plant, x0[:8], x0[8:8 + N_GROUPS], x0[8 + N_GROUPS:])
+
+    @property
+    def knee_clutch(self) -> bool:
+        return bool(self.config.knee_clutch)
 
     def _step_batch(self, actions: np.ndarray, pending: np.ndarray) -> tuple:
         return self._core.step(actions, ~pending)

@@ -173,8 +173,9 @@ def make_env_kernels(compile: Callable, power: Callable[..., float]) -> tuple[Ca
             s = -geo[4, j] if k == 0 else geo[3, j]
             out[2 * k], out[2 * k + 1] = ax + s * math.sin(q4), az - s * math.cos(q4)
 
-    def observe(theta, thetad, k_step, dt, step_time, geo, mu, mu_stance, full, bound, obs):
-        """The observation (float32 rows), NaN read as 0 and clipped to ``+-bound``."""
+    def observe(theta, thetad, k_step, dt, step_time, geo, mu, mu_stance, full, clutch, locked, bound, obs):
+        """The observation (float32 rows), NaN read as 0 and clipped to ``+-bound``; with ``clutch``
+        the held clutch command ``locked`` (0/1) ends the measured block."""
         n, n_g = theta.shape[1], mu.shape[0]
         row, pts = np.empty(obs.shape[1]), np.empty(4)
         for j in range(n):
@@ -183,9 +184,13 @@ def make_env_kernels(compile: Callable, power: Callable[..., float]) -> tuple[Ca
             row[8] = phase(k_step[j], dt, step_time)
             feet(theta, geo, j, pts)
             row[9], row[10] = pts[1], pts[3]
+            c0 = 11
+            if clutch:
+                row[11] = 1.0 if locked[j] else 0.0
+                c0 = 12
             if full:
                 for g in range(n_g):
-                    row[11 + g], row[11 + n_g + g] = mu[g, j], mu_stance[g, j]
+                    row[c0 + g], row[c0 + n_g + g] = mu[g, j], mu_stance[g, j]
             for c in range(obs.shape[1]):
                 x = 0.0 if math.isnan(row[c]) else row[c]
                 obs[j, c] = min(max(x, -bound), bound)
