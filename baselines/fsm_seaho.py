@@ -1,44 +1,45 @@
 """Finite-state machine of the semi-active hybrid orthosis SEAHO (seed 000 ch. 8, Figs. 8.2-8.3).
 
 SEAHO (sec. 8.1): hip motors in position feedback control, bang-bang stimulation of the
-gastrocnemii, hamstrings and quadriceps switched by the hip angle, and wrap spring clutches that lock
-the knees against flexion. Per step of the swing leg (``fes_gym/GaitSEAHO-v0``), the states follow
-the regions of Fig. 8.3 as sec. 8.2 describes them:
+gastrocnemii, hamstrings and quadriceps switched by the hip angle, and wrap spring clutches that
+lock the knees against flexion (``fes_gym/GaitSEAHO-v0``). Per step of the swing leg, the states
+follow the regions of Fig. 8.3 as sec. 8.2 describes them:
 
 1. ``push_off`` (Region 1): the clutch locked, the plantarflexors (``ae``, the gastrocnemius)
    stimulated for heel-off, until the hip leaves the region around its starting angle
    ``phi_h0 = -alpha``: it starts to flex (``phi_h >= phi_h0 + flex_onset_rad``, K16's "as the
    hip began to flex") or the body has rolled over the rear toe (``phi_h <= phi_h0 -
-   heel_off_extension_rad``). With ``push_off_ankle_current_A`` the ankle motor plantarflexes
-   too (not in SEAHO, which has hip motors only: with this model's assumed 56 N m plantarflexors
-   alone the heel never leaves the ground, GAIT.md).
-2. ``knee_flexion`` (Region 2): the clutch unlocked and the knee flexors (``kf``, hamstrings)
-   stimulated for foot clearance while the hip motor flexes the hip, until the hip angle passes
-   ``extension_onset`` of its excursion (K16: about 30 deg, past this model's final 27 deg; here a
-   fraction of the step's hip excursion).
-3. ``knee_extension`` (Region 3): the clutch locked again (it still lets the knee extend), the
-   knee extensors (``ke``, quadriceps) stimulated until heel strike (the swing heel's ground
-   force above ``heel_strike_N``).
-4. ``loading``: after heel strike the clutch stays locked and the quadriceps stay on only until
-   the knee is within ``knee_extended_rad`` of full extension (the ratchet then holds it, K16's
-   "less stimulation ... was required"), until the env hands the step to the other leg; the machine
-   then starts again at ``push_off`` (K16's user pressed a button on the walker between steps;
-   here the env's step timing does it).
+   heel_off_extension_rad``).
+2. ``knee_flexion`` (Region 2): the clutch released and the knee flexors (``kf``, hamstrings)
+   stimulated for foot clearance while the hip motor flexes the hip, until the hip passes
+   ``extension_onset`` of its excursion from ``-alpha`` to ``alpha`` (K16: a hip angle of about
+   30 deg, past this model's final 27 deg, so a fraction here).
+3. ``knee_extension`` (Region 3): the clutch locked again (it still lets the knee extend) and the
+   knee extensors (``ke``, quadriceps) stimulated until the knee is within ``knee_extended_rad``
+   of full extension (the ratchet then holds it: K16's "less stimulation ... was required"),
+   until heel strike: the swing heel's ground force above ``heel_strike_N``.
+4. ``loading``: the clutch locked, the quadriceps on only while the knee is still flexed, until
+   the env hands the step to the other leg; the machine then starts again at ``push_off`` for the
+   other leg (K16's user pressed a button on the walker between steps; the env's step timing does
+   it here).
 
-The hip motor tracks the task's hip reference with a PD law (K16 used RISE on a recorded hip
-trajectory): ``i_h = (kp e + kd e_dot) / K_m``, saturated at ``i_max``; the knee and ankle motors
-stay off (SEAHO has none) but for the push-off option above. The walker moment (the user's arms, sec. 8.2) is a PD law on the stance
-angle's reference, saturated at ``walker_max``. With ``swing_dorsiflexion`` the ankle
-dorsiflexors (``af``) are stimulated from push-off's end to heel strike so the free foot does not
-drop into the ground: the peroneal-nerve stimulation that ch. 8.3 proposes for SCI users, not in
-the tested SEAHO. Stimulation is bang-bang at ``stimulation`` (normalized, every group; K16 used
-the most comfortable maximum contraction).
+Hip motor: PD on the task's hip reference (K16 used RISE on a recorded hip trajectory),
+``i_h = (hip_kp e + hip_kd e_dot) / K_m``, saturated at ``i_max``; the knee motor stays off.
+Walker (the user's arms, sec. 8.2): PD on the stance angle, toward the task's reference in
+push-off, toward ``swing_hold_rad`` while the swing knee is bent (the arms hold the body until the
+leg is straight) and toward the final ``-alpha`` once it is, saturated at ``walker_max``.
+Stimulation is bang-bang at ``stimulation`` (normalized; K16 used the most comfortable maximum).
 
-Defaults are the best of a coarse search on ``kirsch2016/gait`` (GAIT.md, "fsm_seaho"): the walk
-there also needs a longer step than K16's 0.75 s and a walker bound above 200 N m.
+Beyond the tested SEAHO (which has hip motors only), the ankle motor is used: it plantarflexes
+with ``push_off_ankle_current_A`` in push-off (with this model's assumed 56 N m plantarflexors
+alone the heel never leaves the ground, GAIT.md) and, from then on, holds the ankle by PD at
+``ankle_swing_rad`` of dorsiflexion while the knee is bent (clearance) and level (foot horizontal)
+once it is straight (a flat landing). Defaults are the result of a coarse search on
+``kirsch2016/gait`` (GAIT.md, "fsm_seaho"); the walk there also needs a longer step than K16's
+0.75 s and a walker bound above 200 N m.
 
-The machine reads the measured joint angles and rates, the reference, the ground forces and the
-step count from ``info``; never the fatigue.
+The machine reads the measured joint angles and rates, the absolute shank angle, the reference,
+the ground forces and the step count from ``info``; never the fatigue.
 """
 
 from __future__ import annotations
@@ -51,13 +52,13 @@ import numpy as np
 from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.plants.gait_subject import GROUPS, step_angle
-from fes_gym.validation import check_bool, check_number
+from fes_gym.validation import check_number
 
 from .base import Policy
 
 STATES = ("push_off", "knee_flexion", "knee_extension", "loading")
 PUSH_OFF, KNEE_FLEXION, KNEE_EXTENSION, LOADING = range(len(STATES))
-# Stimulated groups per state (Fig. 8.2); dorsiflexors added in swing with swing_dorsiflexion.
+# Stimulated groups per state (Fig. 8.2), the quadriceps only while the knee is bent.
 STATE_GROUPS = {PUSH_OFF: ("ae",), KNEE_FLEXION: ("kf",), KNEE_EXTENSION: ("ke",), LOADING: ()}
 STATE_LOCKED = {PUSH_OFF: True, KNEE_FLEXION: False, KNEE_EXTENSION: True, LOADING: True}
 
@@ -74,10 +75,12 @@ class FSMSEAHO(Policy):
         knee_extended_rad: knee flexion below which the quadriceps stop after heel strike (rad).
         heel_strike_N: swing heel ground force that counts as heel strike (N).
         stimulation: bang-bang stimulation level of every stimulated group (0-1].
-        swing_dorsiflexion: stimulate the dorsiflexors in swing (not in the tested SEAHO).
         push_off_ankle_current_A: ankle motor current plantarflexing in push-off (A; 0: SEAHO's
             hip-motors-only device).
         heel_off_extension_rad: hip extension past the step's start that ends push-off (rad).
+        swing_hold_rad: stance angle the walker holds while the swing knee is bent (rad).
+        ankle_kp, ankle_kd: ankle motor PD gains after push-off (N m/rad, N m s/rad).
+        ankle_swing_rad: ankle dorsiflexion held while the swing knee is bent (rad).
     """
 
     name = "fsm_seaho"
@@ -87,8 +90,13 @@ class FSMSEAHO(Policy):
     def __init__(self, hip_kp: float = 400.0, hip_kd: float = 30.0, walker_kp: float = 1500.0,
                  walker_kd: float = 150.0, flex_onset_rad: float = 0.05, extension_onset: float = 0.6,
                  knee_extended_rad: float = 0.05, heel_strike_N: float = 50.0, stimulation: float = 0.7,
-                 swing_dorsiflexion: bool = True, push_off_ankle_current_A: float = 9.0,
-                 heel_off_extension_rad: float = 0.15) -> None:
+                 push_off_ankle_current_A: float = 9.0, heel_off_extension_rad: float = 0.12,
+                 swing_hold_rad: float = -0.2,
+                 ankle_kp: float = 100.0, ankle_kd: float = 5.0, ankle_swing_rad: float = 0.4) -> None:
+        self.ankle_swing_rad = check_number(ankle_swing_rad, "ankle_swing_rad", -0.8, 0.6, unit="rad")
+        self.ankle_kp = check_number(ankle_kp, "ankle_kp", 0.0, unit="N m/rad")
+        self.ankle_kd = check_number(ankle_kd, "ankle_kd", 0.0, unit="N m s/rad")
+        self.swing_hold_rad = check_number(swing_hold_rad, "swing_hold_rad", -1.0, 1.0, unit="rad")
         self.hip_kp = check_number(hip_kp, "hip_kp", 0.0, unit="N m/rad")
         self.hip_kd = check_number(hip_kd, "hip_kd", 0.0, unit="N m s/rad")
         self.walker_kp = check_number(walker_kp, "walker_kp", 0.0, unit="N m/rad")
@@ -98,7 +106,6 @@ class FSMSEAHO(Policy):
         self.knee_extended_rad = check_number(knee_extended_rad, "knee_extended_rad", 0.0, 1.0, unit="rad")
         self.heel_strike_N = check_number(heel_strike_N, "heel_strike_N", 0.0, unit="N")
         self.stimulation = check_number(stimulation, "stimulation", 0.0, 1.0, low_open=True)
-        self.swing_dorsiflexion = check_bool(swing_dorsiflexion, "swing_dorsiflexion")
         self.push_off_ankle_current_A = check_number(push_off_ankle_current_A, "push_off_ankle_current_A", 0.0,
                                                      unit="A")
         self.heel_off_extension_rad = check_number(heel_off_extension_rad, "heel_off_extension_rad", 0.0, 1.0,
@@ -160,7 +167,14 @@ class FSMSEAHO(Policy):
         q1, q1_dot = float(info["q"][0]), float(info["q_dot"][0])
         phi_h, phi_h_dot = float(info["joint_angle"][0]), float(info["joint_velocity"][0])
         physical = self._low.copy()
-        physical[self._walker] = self.walker_kp * (ref[0] - q1) + self.walker_kd * (ref_dot[0] - q1_dot)
+        extended = float(info["joint_angle"][1]) <= self.knee_extended_rad
+        if self.state == PUSH_OFF:
+            target, target_dot = ref[0], ref_dot[0]
+        elif self.state != LOADING and not extended:
+            target, target_dot = self.swing_hold_rad, 0.0  # hold the body until the swing knee is straight
+        else:
+            target, target_dot = -self._alpha, 0.0
+        physical[self._walker] = self.walker_kp * (target - q1) + self.walker_kd * (target_dot - q1_dot)
         hip_moment = self.hip_kp * (ref[1] - phi_h) + self.hip_kd * (ref_dot[1] - phi_h_dot)
         physical[self._hip] = hip_moment / self._K_m
         for i, a in enumerate(self.description.actuators):
@@ -168,11 +182,16 @@ class FSMSEAHO(Policy):
                 physical[i] = 0.0
         if self.state == PUSH_OFF:
             physical[self._ankle] = -self.push_off_ankle_current_A
+        else:  # the foot dorsiflexed for clearance while the knee is bent, then level to land flat
+            phi_a, phi_a_dot = float(info["joint_angle"][2]), float(info["joint_velocity"][2])
+            level = -float(info["q"][2])  # the ankle angle that puts the foot horizontal (q4 = pi/2)
+            target_a = self.ankle_swing_rad if self.state != LOADING and not extended else level
+            physical[self._ankle] = (self.ankle_kp * (target_a - phi_a) - self.ankle_kd * phi_a_dot) / self._K_m
         groups = STATE_GROUPS[self.state]
-        if self.state == LOADING and float(info["joint_angle"][1]) > self.knee_extended_rad:
+        if self.state == LOADING and not extended:
             groups = ("ke",)  # the quadriceps finish the extension the clutch then holds
-        if self.swing_dorsiflexion and self.state in (KNEE_FLEXION, KNEE_EXTENSION):
-            groups = (*groups, "af")
+        elif self.state == KNEE_EXTENSION and extended:
+            groups = ()  # straight: the locked clutch holds it
         for g in groups:
             physical[self._stim[g]] = self.stimulation
         physical[self._clutch] = 1.0 if STATE_LOCKED[self.state] else 0.0

@@ -86,6 +86,7 @@ def test_clutch_channels_and_bad_input():
     obs, _, _, _, info = seaho.step(np.zeros(ACTIONS))  # the neutral action locks
     assert obs[-1] == 1.0 and info["knee_clutch_locked"] == 1
     for kwargs, field in (({"clutch_stiffness": 0.0}, "clutch_stiffness"), ({"clutch_damping": -1.0}, "clutch_damping"),
+                          ({"clutch_max_torque": 0.0}, "clutch_max_torque"),
                           ({"knee_clutch": "yes"}, "knee_clutch")):
         with pytest.raises(ConfigError, match=field):
             gym.make("fes_gym/GaitSEAHO-v0", **kwargs)
@@ -123,12 +124,13 @@ def test_fsm_walks_through_its_states_on_the_hip_angle_and_heel_strike():
     # push-off: clutch locked, plantarflexors on, until the hip extends past heel-off or starts to flex
     assert act(hip=-alpha) == ("push_off", True, {"ae"})
     assert act(hip=-alpha - 0.1) == ("push_off", True, {"ae"})
-    # knee flexion: released, hamstrings (and the dorsiflexors in swing)
-    assert act(hip=-alpha - 0.2) == ("knee_flexion", False, {"kf", "af"})
-    assert act(hip=0.0, knee=1.0) == ("knee_flexion", False, {"kf", "af"})
-    # past extension_onset of the hip's excursion: locked again, quadriceps
-    assert act(hip=-alpha + 0.7 * 2 * alpha, knee=1.0) == ("knee_extension", True, {"ke", "af"})
-    assert act(hip=alpha, knee=0.5, heel_N=10.0) == ("knee_extension", True, {"ke", "af"})  # no heel strike yet
+    # knee flexion: released, hamstrings
+    assert act(hip=-alpha - 0.2) == ("knee_flexion", False, {"kf"})
+    assert act(hip=0.0, knee=1.0) == ("knee_flexion", False, {"kf"})
+    # past extension_onset of the hip's excursion: locked again, quadriceps while the knee is bent
+    assert act(hip=-alpha + 0.7 * 2 * alpha, knee=1.0) == ("knee_extension", True, {"ke"})
+    assert act(hip=alpha, knee=0.5, heel_N=10.0) == ("knee_extension", True, {"ke"})  # no heel strike yet
+    assert act(hip=alpha, knee=0.0, heel_N=10.0) == ("knee_extension", True, set())  # straight: the clutch holds
     # heel strike: loading, the quadriceps only until the knee is extended
     assert act(hip=alpha, knee=0.5, heel_N=200.0) == ("loading", True, {"ke"})
     assert act(hip=alpha, knee=0.0, heel_N=200.0) == ("loading", True, set())

@@ -74,8 +74,9 @@ class GaitConfig:
     max_penetration: float = 0.05
     physics: str = "compiled"
     knee_clutch: bool = False
-    clutch_stiffness: float = 2.0e4
-    clutch_damping: float = 50.0
+    clutch_stiffness: float = 1.0e4
+    clutch_damping: float = 30.0
+    clutch_max_torque: float = 500.0
 
     task_obj: GaitTask = field(init=False)
     weights: dict = field(init=False)
@@ -104,7 +105,9 @@ class GaitConfig:
             w_p=check_number(self.pulse_width, "pulse_width", 0.0, 1000.0, low_open=True, unit="us"),
             clutch_stiffness=check_number(self.clutch_stiffness, "clutch_stiffness", 0.0, 1.0e6, low_open=True,
                                           unit="N m/rad"),
-            clutch_damping=check_number(self.clutch_damping, "clutch_damping", 0.0, 500.0, unit="N m s/rad"))
+            clutch_damping=check_number(self.clutch_damping, "clutch_damping", 0.0, 500.0, unit="N m s/rad"),
+            clutch_max_torque=check_number(self.clutch_max_torque, "clutch_max_torque", 0.0, low_open=True,
+                                           unit="N m"))
         self.knee_clutch = check_bool(self.knee_clutch, "knee_clutch")
         self.safe_stance_angle = check_interval(self.safe_stance_angle, "safe_stance_angle", "rad")
         if not isinstance(self.joint_limits, (tuple, list)) or len(self.joint_limits) != 3:
@@ -279,7 +282,8 @@ class GaitEnv(PlantEnv):
     ``"motor"`` (walker + motors). ``knee_clutch=True`` (``fes_gym/GaitSEAHO-v0``) adds SEAHO's
     wrap spring clutch at the swing knee (seed 000 ch. 8 sec. 8.1): locked, it stops knee flexion
     and lets the knee extend (a stiff one-way ratchet, ``clutch_stiffness`` N m/rad and
-    ``clutch_damping`` N m s/rad, :mod:`fes_gym.plants.gait_actuators`); unlocked, the knee is free
+    ``clutch_damping`` N m s/rad, slipping at ``clutch_max_torque`` N m,
+    :mod:`fes_gym.plants.gait_actuators`); unlocked, the knee is free
     with its passive moments. Each step starts with the ratchet at the knee's angle.
 
     ``physics``: ``"compiled"`` (default: fast) runs each control step (forces, ``substeps``

@@ -108,7 +108,7 @@ class GaitPlantBatch(HoldsKernels):
         self.mu = np.ones((N_GROUPS, n))        # swing leg
         self.mu_stance = np.ones((N_GROUPS, n))  # stance leg (recovering)
         self.lock_angle = np.zeros(n)  # knee clutch's ratchet angle (knee flexion, rad)
-        self._clutch = np.array([device.clutch_stiffness, device.clutch_damping])
+        self._clutch = np.array([device.clutch_stiffness, device.clutch_damping, device.clutch_max_torque])
 
     def load(self, j: int, plant: GaitSubjectPlant, theta: np.ndarray, theta_dot: np.ndarray,
              mu: np.ndarray, mu_stance: np.ndarray) -> None:

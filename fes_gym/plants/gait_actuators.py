@@ -13,9 +13,12 @@
   Locked, it stops knee flexion but lets the knee extend; unlocked, the knee is free with only its
   passive moments. Modelled as a one-way ratchet at the lock angle ``phi_lock`` (the knee angle
   when the clutch locked, then the most extended angle since): the knee moment
-  ``-max(k_c (phi_k - phi_lock) + d_c phi_k_dot, 0)``, a stiff spring-damper that only resists
-  flexion (K16 gives no clutch numbers: ``k_c``, ``d_c`` are assumed, stiff enough that a 100 N m
-  load flexes the locked knee by 5 mrad, within the explicit step's stability at ``h = 1`` ms).
+  ``-min(max(k_c (phi_k - phi_lock) + d_c phi_k_dot, 0), T_c)``, a stiff spring-damper that only
+  resists flexion and slips at its rated moment ``T_c`` as a wrap spring clutch does (K16 gives no
+  clutch numbers: ``k_c``, ``d_c``, ``T_c`` are assumed; a 100 N m load flexes the locked knee by
+  10 mrad; the explicit spring is stable at ``h = 1`` ms on the free leg, and the slip bounds it
+  where a heel strike through the locked knee would not be: the 20 kN spikes of the spec's
+  ground).
 """
 
 from __future__ import annotations
@@ -44,6 +47,7 @@ class GaitDevice:
         w_p: pulse width (us).
         clutch_stiffness: knee clutch stiffness ``k_c`` against flexion (N m/rad).
         clutch_damping: knee clutch damping ``d_c`` against flexion (N m s/rad).
+        clutch_max_torque: the clutch's slip moment ``T_c`` (N m).
     """
 
     K_m: float = 6.0
@@ -52,8 +56,9 @@ class GaitDevice:
     walker_max: float = 200.0
     f_s: float = 24.0
     w_p: float = 150.0
-    clutch_stiffness: float = 2.0e4
-    clutch_damping: float = 50.0
+    clutch_stiffness: float = 1.0e4
+    clutch_damping: float = 30.0
+    clutch_max_torque: float = 500.0
 
 
 def motor_power_W(K_m: float, efficiency: float, current_A: Any, joint_rate: Any) -> Any:

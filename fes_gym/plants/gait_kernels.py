@@ -89,7 +89,7 @@ def make_force_kernel(ops: Any, compile: Callable, solve: Callable[..., None] = 
             if locked[j]:  # the wrap spring clutch: a ratchet that follows extension and stops flexion
                 if active[j]:
                     lock_angle[j] = min(lock_angle[j], phi[1])
-                tc = max(clutch[0] * (phi[1] - lock_angle[j]) + clutch[1] * phid[1], 0.0)
+                tc = min(max(clutch[0] * (phi[1] - lock_angle[j]) + clutch[1] * phid[1], 0.0), clutch[2])
                 T[1] -= tc
                 sig[11, j] = -tc
             elif active[j]:
