@@ -84,7 +84,8 @@ def _agree(value, batched, key: str, atol: float) -> bool:
     value, batched = np.asarray(value), np.asarray(batched)
     if atol == 0.0 or value.dtype.kind != "f":
         return np.array_equal(value, batched)
-    return bool(np.allclose(value, batched, rtol=0.0, atol=atol))
+    # rtol: the ground (89 kN/m) turns 1e-12 m of rounding in the feet into 1e-8 N of contact force
+    return bool(np.allclose(value, batched, rtol=1e-9, atol=atol))
 
 
 def run_side_by_side(env_id: str, n: int, steps: int, seed: int, kwargs: dict, policy,
