@@ -83,7 +83,9 @@ def test_clutch_channels_and_bad_input():
     assert "clutch_torque" not in info
     obs, info = seaho.reset(seed=0)
     assert obs[-1] == 0.0 and info["knee_clutch_locked"] == 0
-    obs, _, _, _, info = seaho.step(np.zeros(ACTIONS))  # the neutral action locks
+    obs, _, _, _, info = seaho.step(np.zeros(ACTIONS))  # the neutral action leaves the knee free
+    assert obs[-1] == 0.0 and info["knee_clutch_locked"] == 0
+    obs, _, _, _, info = seaho.step(_action(locked=True))
     assert obs[-1] == 1.0 and info["knee_clutch_locked"] == 1
     for kwargs, field in (({"clutch_stiffness": 0.0}, "clutch_stiffness"), ({"clutch_damping": -1.0}, "clutch_damping"),
                           ({"clutch_max_torque": 0.0}, "clutch_max_torque"),
@@ -119,7 +121,7 @@ def test_fsm_walks_through_its_states_on_the_hip_angle_and_heel_strike():
         a = policy.act(obs, _measured(info, **measured))
         phys = np.array([act_.to_physical(x) for act_, x in zip(desc.actuators, a)])
         stimulated = {n.removeprefix("stimulation_") for n, p in zip(names, phys) if n.startswith("stim") and p > 0}
-        return STATES[policy.state], phys[names.index("knee_clutch")] >= 0.5, stimulated
+        return STATES[policy.state], phys[names.index("knee_clutch")] > 0.5, stimulated
 
     # push-off: clutch locked, plantarflexors on, until the hip extends past heel-off or starts to flex
     assert act(hip=-alpha) == ("push_off", True, {"ae"})
@@ -144,3 +146,32 @@ def test_fsm_applicability_and_options():
         make_policy("fsm_seaho").reset(gym.make("fes_gym/Gait-v0").unwrapped.description)
     with pytest.raises(ConfigError, match="extension_onset"):
         make_policy("fsm_seaho", extension_onset=1.5)
+
+
+# --- the 20-step walk (slow) ----------------------------------------------------------------------
+WALK = {"task": "seaho_walk"}
+"""GAIT.md's "fsm_seaho" walk: GaitSEAHO-v0's 400 N m walker (K16's 200 N m cannot start a step
+from rest) and seaho_walk's 1.5 s steps (0.75 s is too short for the 54 N m hip motor)."""
+
+
+@pytest.mark.slow
+def test_fsm_seaho_walks_20_steps_without_a_fall_or_a_joint_limit_violation():
+    from fes_gym.evaluation.gait_metrics import GAIT_METRICS
+    from fes_gym.evaluation.metric_common import MetricParams
+    from fes_gym.evaluation.runner import run_episode
+
+    env = gym.make("fes_gym/GaitSEAHO-v0", **WALK)
+    traj, extras = run_episode(env, make_policy("fsm_seaho"), seed=0)
+    env.close()
+    params = MetricParams()
+    assert extras["termination_reason"] is None  # truncated at the end: no fall, no missed step
+    assert GAIT_METRICS["steps_completed"](traj, params) == 20.0
+    assert GAIT_METRICS["joint_limit_steps"](traj, params) == 0.0
+    assert np.all(np.abs(traj["q"][:, 0]) < 1.2)  # the stance leg inside safe_stance_angle all along
+    # the clutch released once per step (push-off -> knee flexion) and the stimulation went where
+    # the states say: plantarflexors, hamstrings, quadriceps; never the hip groups
+    released = np.diff(traj["knee_clutch_locked"].astype(int)) == -1
+    assert released.sum() == 20
+    stim = traj["stimulation"]
+    assert stim[:, [0, 1]].max() == 0.0 and stim[:, [2, 3, 5]].max(axis=0).min() > 0.0
+    assert 0.0 < GAIT_METRICS["fes_share"](traj, params) < 1.0

@@ -38,7 +38,7 @@ MEASURED = ("q1", "phi_h", "phi_k", "phi_a", "q1_dot", "phi_h_dot", "phi_k_dot",
             "heel_z", "toe_z")
 FULL_EXTRA = tuple(f"fatigue_{g}" for g in GROUPS) + tuple(f"fatigue_stance_{g}" for g in GROUPS)
 CLUTCH_ACTION = "knee_clutch"
-"""The clutch's action channel (``knee_clutch=True``): physical value ``>= 0.5`` (normalized ``>= 0``) locks."""
+"""The clutch's action channel (``knee_clutch=True``): physical value ``> 0.5`` (normalized ``> 0``) locks."""
 CLUTCH_OBS = "knee_clutch_locked"
 OBS_BOUND = 50.0  # observation box; angular rates beyond it terminate
 # Anatomical ranges (rad) an orthosis keeps its joints in (info "joint_limit_steps" counts the steps
@@ -216,7 +216,7 @@ class GaitCore(HoldsKernels):
                          self.stim_rows, tau_w, current, u, self.tau_w, self.current, self.u)
         locked = None
         if self.clutch_row is not None:
-            locked = np.asarray(A, dtype=float)[:, self.clutch_row] >= 0.0
+            locked = np.asarray(A, dtype=float)[:, self.clutch_row] > 0.0
             self.locked[active] = locked[active]
         s = self.plant.step(active, tau_w, current, u, self.tau_d[self.k], locked)
         self.clutch_torque[active] = s.clutch_torque[active]
@@ -279,7 +279,9 @@ class GaitEnv(PlantEnv):
     (``K_m = 6`` N m/A, ``|i| <= 9`` A) and six stimulated muscle groups with their own fatigue,
     passive joint moments and a spring-damper-friction ground at the heel and toe
     (``shared/spec/gait.md``). ``actuation``: ``"hybrid"`` (all), ``"fes"`` (walker + FES) or
-    ``"motor"`` (walker + motors). ``knee_clutch=True`` (``fes_gym/GaitSEAHO-v0``) adds SEAHO's
+    ``"motor"`` (walker + motors). ``knee_clutch=True`` (``fes_gym/GaitSEAHO-v0``, which also
+    raises ``walker_max`` to 400 N m: ch. 8 gives no bound, and 200 N m cannot start a step from
+    rest, GAIT.md) adds SEAHO's
     wrap spring clutch at the swing knee (seed 000 ch. 8 sec. 8.1): locked, it stops knee flexion
     and lets the knee extend (a stiff one-way ratchet, ``clutch_stiffness`` N m/rad and
     ``clutch_damping`` N m s/rad, slipping at ``clutch_max_torque`` N m,
@@ -296,8 +298,8 @@ class GaitEnv(PlantEnv):
     ``Box(-1, 1, (n,))``: the walker moment (``a walker_max`` N m), then with motors the hip, knee
     and ankle currents (``a i_max`` A), then with FES the stimulation of hf, he, kf, ke, af, ae
     (``(a + 1) / 2``): ``n`` = 10 (hybrid), 7 (fes), 4 (motor); with ``knee_clutch`` one more, last:
-    the clutch command, locked for ``a >= 0`` (so the neutral action 0 locks, as the wrap spring
-    clutch does unless its actuator releases it).
+    the clutch command, locked for ``a > 0`` (the neutral action 0 leaves the knee free, as in
+    ``Gait-v0``).
 
     ## Observation Space
     ``[q1, phi_h, phi_k, phi_a]`` (stance angle and anatomical swing-leg angles, rad), their rates,
@@ -334,15 +336,16 @@ class GaitEnv(PlantEnv):
     * v0, ``physics`` option: the compiled control step (default) beside MuJoCo; both now evaluate
       the ground law's implicit damping with ``M`` and ``C qd + G`` at each MuJoCo step's start
       (trajectories differ from the first release's after the first contact step).
-    * v0, ``knee_clutch`` option and ``fes_gym/GaitSEAHO-v0``: the knee clutch of seed 000 ch. 8
-      (Gait-v0 without it unchanged, bit for bit).
+    * v0, ``knee_clutch`` option, ``fes_gym/GaitSEAHO-v0`` and the ``seaho_walk`` task: the knee
+      clutch of seed 000 ch. 8 (Gait-v0 without it unchanged, bit for bit).
     """
 
     plant_name = "gait"
 
     def __init__(self, render_mode: str | None = None, backend: str | None = None, **kwargs: Any) -> None:
         self.config = GaitConfig.from_kwargs(kwargs)
-        self.knee_clutch = self.config.knee_clutch  # the variant flag (GaitSEAHO-v0)
+        self.knee_clutch = self.config.knee_clutch  # the variant flags (GaitSEAHO-v0)
+        self.walker_max = self.config.device.walker_max
         self._init_template(render_mode, backend, {"knee_clutch": True} if self.knee_clutch else {})
         self._set_render_fps(self.config.dt)
         cfg = self.config
@@ -439,6 +442,10 @@ class GaitVectorEnv(PlantVectorEnv):
     @property
     def knee_clutch(self) -> bool:
         return bool(self.config.knee_clutch)
+
+    @property
+    def walker_max(self) -> float:
+        return float(self.config.device.walker_max)
 
     def _step_batch(self, actions: np.ndarray, pending: np.ndarray) -> tuple:
         return self._core.step(actions, ~pending)

@@ -10,9 +10,10 @@ RECORD = register_plant(PlantRecord(
     variants=(
         EnvVariant("fes_gym/Gait-v0", "Swing-leg gait: walker with motors and/or six stimulated groups "
                    "(actuation='hybrid' | 'fes' | 'motor'; seed 000 ch. 7).", metric_kind="gait"),
+        # walker_max: ch. 8 gives no walker bound; ch. 7's 200 N m cannot start a step from rest (GAIT.md)
         EnvVariant("fes_gym/GaitSEAHO-v0", "Swing-leg gait with SEAHO's knee clutch (locked: no knee flexion) "
-                   "beside the walker, motors and six stimulated groups (seed 000 ch. 8).",
-                   kwargs={"knee_clutch": True}, metric_kind="gait"),
+                   "beside the walker (400 N m), motors and six stimulated groups (seed 000 ch. 8).",
+                   kwargs={"knee_clutch": True, "walker_max": 400.0}, metric_kind="gait"),
     ),
     tasks="fes_gym.tasks.gait:GAIT_TASKS",
     make_task="fes_gym.tasks.gait:make_gait_task",

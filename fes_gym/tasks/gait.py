@@ -7,6 +7,8 @@
   next step starts from ``q0`` at rest (as every step of K16 does) and the two legs' fatigue sets
   trade places; the stance leg's set recovers (``u = 0``) all along. A step that ends farther from
   ``qf`` ends the episode.
+* ``seaho_walk``: 20 such steps of 1.5 s, for the SEAHO orthosis (seed 000 ch. 8: its user walked
+  at their own pace; the hip motor's 54 N m cannot swing the leg in 0.75 s, GAIT.md).
 
 The reward's joint-angle reference (not in K16, whose optimization constrains only the end pose) is
 assumed: hip ``phi_h`` from ``-a`` to ``a`` and the stance angle from ``a`` to ``-a`` along a
@@ -64,6 +66,7 @@ class GaitTask:
 GAIT_TASKS: dict[str, GaitTask] = {t.name: t for t in (
     GaitTask("gait_step", 0.75),
     GaitTask("gait_walk", 75.0, n_steps=100),
+    GaitTask("seaho_walk", 30.0, n_steps=20, step_time_s=1.5),
 )}
 
 
