@@ -35,6 +35,7 @@ SUBJECTS = {
     "fes_gym/SitToStandFES-v0": ("molazadeh2020/S2",),
     "fes_gym/SitToStandMotor-v0": ("molazadeh2020/P4",),
     "fes_gym/Gait-v0": ("kirsch2016/gait", "kirsch2016/gait-APknee"),
+    "fes_gym/GaitSEAHO-v0": ("kirsch2016/gait",),
     "fes_gym/Walker-v0": ("grizzle2001/walker3", "winter2009/walker3"),
 }
 # One paper controller per env: (policy, task, duration s).
@@ -47,6 +48,7 @@ CONTROLLERS = {
     "fes_gym/SitToStandFES-v0": ("rnnilsc", "sts_rise", 1.0),
     "fes_gym/SitToStandMotor-v0": ("rnnilsc", "sts_rise", 1.0),
     "fes_gym/Walker-v0": ("switching_stsmc_vc", "walk", 2.0),
+    "fes_gym/GaitSEAHO-v0": ("fsm_seaho", "seaho_walk", 3.0),  # two steps, every state of the machine
 }
 # Further harness policies (a second paper controller of an env, oracles, baselines):
 # name -> (policy spec, env, task, duration s, seeds), on the env's golden subjects.
