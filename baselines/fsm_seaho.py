@@ -92,7 +92,10 @@ class FSMSEAHO(Policy):
                  knee_extended_rad: float = 0.05, heel_strike_N: float = 50.0, stimulation: float = 0.7,
                  push_off_ankle_current_A: float = 9.0, heel_off_extension_rad: float = 0.12,
                  swing_hold_rad: float = -0.2,
-                 ankle_kp: float = 100.0, ankle_kd: float = 5.0, ankle_swing_rad: float = 0.4) -> None:
+                 ankle_kp: float = 100.0, ankle_kd: float = 5.0, ankle_swing_rad: float = 0.4,
+                 landing_rate_radps: float = -0.6, cadence_s: float = 1.5) -> None:
+        self.cadence_s = check_number(cadence_s, "cadence_s", 0.0, low_open=True, unit="s")
+        self.landing_rate_radps = check_number(landing_rate_radps, "landing_rate_radps", -5.0, 0.0, unit="rad/s")
         self.ankle_swing_rad = check_number(ankle_swing_rad, "ankle_swing_rad", -0.8, 0.6, unit="rad")
         self.ankle_kp = check_number(ankle_kp, "ankle_kp", 0.0, unit="N m/rad")
         self.ankle_kd = check_number(ankle_kd, "ankle_kd", 0.0, unit="N m s/rad")
@@ -132,12 +135,13 @@ class FSMSEAHO(Policy):
         self.transitions: list[tuple[float, int, str]] = []  # (time s, step, new state)
 
     def _reference(self, phase: float) -> tuple[np.ndarray, np.ndarray]:
-        """The task's reference ``[q1, phi_h, phi_k, phi_a]`` and its rate (rad/s) at ``phase``."""
+        """The task's reference shape ``[q1, phi_h, phi_k, phi_a]`` over the machine's own
+        ``cadence_s`` and its rate (rad/s) at ``phase`` of it."""
         ds = 1e-4
         ref = self._task.reference(phase, self._alpha)
         ahead = self._task.reference(min(phase + ds, 1.0), self._alpha)
         behind = self._task.reference(max(phase - ds, 0.0), self._alpha)
-        span = (min(phase + ds, 1.0) - max(phase - ds, 0.0)) * self._task.step_time_s
+        span = (min(phase + ds, 1.0) - max(phase - ds, 0.0)) * self.cadence_s
         return ref, (ahead - behind) / span
 
     def _advance(self, info: Mapping[str, Any]) -> None:
@@ -163,18 +167,23 @@ class FSMSEAHO(Policy):
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         self._advance(info)
-        ref, ref_dot = self._reference(float(obs[8]))
+        elapsed_s = float(obs[8]) * self._task.step_time_s  # since the env's step began
+        ref, ref_dot = self._reference(min(elapsed_s / self.cadence_s, 1.0))
         q1, q1_dot = float(info["q"][0]), float(info["q_dot"][0])
         phi_h, phi_h_dot = float(info["joint_angle"][0]), float(info["joint_velocity"][0])
         physical = self._low.copy()
         extended = float(info["joint_angle"][1]) <= self.knee_extended_rad
         if self.state == PUSH_OFF:
             target, target_dot = ref[0], ref_dot[0]
-        elif self.state != LOADING and not extended:
+        elif not extended:
             target, target_dot = self.swing_hold_rad, 0.0  # hold the body until the swing knee is straight
         else:
-            target, target_dot = -self._alpha, 0.0
-        physical[self._walker] = self.walker_kp * (target - q1) + self.walker_kd * (target_dot - q1_dot)
+            target = None  # lower the body onto the straight leg at landing_rate, slowing to 0 at -alpha
+        if target is None:
+            rate = self.landing_rate_radps * min(max((q1 + self._alpha) / 0.1, 0.0), 1.0)
+            physical[self._walker] = 4.0 * self.walker_kd * (rate - q1_dot)
+        else:
+            physical[self._walker] = self.walker_kp * (target - q1) + self.walker_kd * (target_dot - q1_dot)
         hip_moment = self.hip_kp * (ref[1] - phi_h) + self.hip_kd * (ref_dot[1] - phi_h_dot)
         physical[self._hip] = hip_moment / self._K_m
         for i, a in enumerate(self.description.actuators):
