@@ -23,11 +23,15 @@ follow the regions of Fig. 8.3 as sec. 8.2 describes them:
    other leg (K16's user pressed a button on the walker between steps; the env's step timing does
    it here).
 
-Hip motor: PD on the task's hip reference (K16 used RISE on a recorded hip trajectory),
-``i_h = (hip_kp e + hip_kd e_dot) / K_m``, saturated at ``i_max``; the knee motor stays off.
-Walker (the user's arms, sec. 8.2): PD on the stance angle, toward the task's reference in
-push-off, toward ``swing_hold_rad`` while the swing knee is bent (the arms hold the body until the
-leg is straight) and toward the final ``-alpha`` once it is, saturated at ``walker_max``.
+Hip motor: PD on a hip reference (K16 used RISE on a hip trajectory recorded in the brace),
+``i_h = (hip_kp e + hip_kd e_dot) / K_m``, saturated at ``i_max``; the knee motor stays off. The
+reference is the task's profile (:meth:`fes_gym.tasks.gait.GaitTask.reference`) over the
+machine's own ``cadence_s`` from the step's start, held at its end, so an env step longer than
+the cadence only lengthens loading (K16's user set the pace). Walker (the user's arms, sec. 8.2),
+saturated at ``walker_max``: in push-off a PD on the same profile's stance angle; while the swing
+knee is bent, a PD toward ``swing_hold_rad`` (the arms hold the body until the leg is straight,
+and pull it back off a loaded, bent knee); once it is straight, the body is lowered onto it at
+``landing_rate_radps``, slowing to rest at the final ``-alpha`` (a soft heel strike).
 Stimulation is bang-bang at ``stimulation`` (normalized; K16 used the most comfortable maximum).
 
 Beyond the tested SEAHO (which has hip motors only), the ankle motor is used: it plantarflexes
@@ -61,6 +65,8 @@ PUSH_OFF, KNEE_FLEXION, KNEE_EXTENSION, LOADING = range(len(STATES))
 # Stimulated groups per state (Fig. 8.2), the quadriceps only while the knee is bent.
 STATE_GROUPS = {PUSH_OFF: ("ae",), KNEE_FLEXION: ("kf",), KNEE_EXTENSION: ("ke",), LOADING: ()}
 STATE_LOCKED = {PUSH_OFF: True, KNEE_FLEXION: False, KNEE_EXTENSION: True, LOADING: True}
+LANDING_BAND_RAD = 0.1  # the landing rate tapers to 0 over the last 0.1 rad before -alpha
+LANDING_GAIN = 4.0  # walker rate gain while landing, in walker_kd: a stiff rate loop
 
 
 class FSMSEAHO(Policy):
@@ -81,6 +87,9 @@ class FSMSEAHO(Policy):
         swing_hold_rad: stance angle the walker holds while the swing knee is bent (rad).
         ankle_kp, ankle_kd: ankle motor PD gains after push-off (N m/rad, N m s/rad).
         ankle_swing_rad: ankle dorsiflexion held while the swing knee is bent (rad).
+        landing_rate_radps: stance-angle rate the walker lowers the body at onto the straight
+            leg (rad/s, <= 0).
+        cadence_s: the machine's step time for its hip and stance references (s).
     """
 
     name = "fsm_seaho"
@@ -90,7 +99,7 @@ class FSMSEAHO(Policy):
     def __init__(self, hip_kp: float = 400.0, hip_kd: float = 30.0, walker_kp: float = 1500.0,
                  walker_kd: float = 150.0, flex_onset_rad: float = 0.05, extension_onset: float = 0.6,
                  knee_extended_rad: float = 0.05, heel_strike_N: float = 50.0, stimulation: float = 0.7,
-                 push_off_ankle_current_A: float = 9.0, heel_off_extension_rad: float = 0.12,
+                 push_off_ankle_current_A: float = 9.0, heel_off_extension_rad: float = 0.1,
                  swing_hold_rad: float = -0.2,
                  ankle_kp: float = 100.0, ankle_kd: float = 5.0, ankle_swing_rad: float = 0.4,
                  landing_rate_radps: float = -0.6, cadence_s: float = 1.5) -> None:
@@ -174,16 +183,13 @@ class FSMSEAHO(Policy):
         physical = self._low.copy()
         extended = float(info["joint_angle"][1]) <= self.knee_extended_rad
         if self.state == PUSH_OFF:
-            target, target_dot = ref[0], ref_dot[0]
-        elif not extended:
-            target, target_dot = self.swing_hold_rad, 0.0  # hold the body until the swing knee is straight
-        else:
-            target = None  # lower the body onto the straight leg at landing_rate, slowing to 0 at -alpha
-        if target is None:
-            rate = self.landing_rate_radps * min(max((q1 + self._alpha) / 0.1, 0.0), 1.0)
-            physical[self._walker] = 4.0 * self.walker_kd * (rate - q1_dot)
-        else:
-            physical[self._walker] = self.walker_kp * (target - q1) + self.walker_kd * (target_dot - q1_dot)
+            tau_w = self.walker_kp * (ref[0] - q1) + self.walker_kd * (ref_dot[0] - q1_dot)
+        elif not extended:  # hold the body until the swing knee is straight
+            tau_w = self.walker_kp * (self.swing_hold_rad - q1) - self.walker_kd * q1_dot
+        else:  # lower it onto the straight leg, slowing to rest at -alpha
+            rate = self.landing_rate_radps * min(max((q1 + self._alpha) / LANDING_BAND_RAD, 0.0), 1.0)
+            tau_w = LANDING_GAIN * self.walker_kd * (rate - q1_dot)
+        physical[self._walker] = tau_w
         hip_moment = self.hip_kp * (ref[1] - phi_h) + self.hip_kd * (ref_dot[1] - phi_h_dot)
         physical[self._hip] = hip_moment / self._K_m
         for i, a in enumerate(self.description.actuators):

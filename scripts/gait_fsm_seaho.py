@@ -24,8 +24,16 @@ def walk(steps: int, step_time_s: float, walker_max: float, subject: str, config
     """Run the walk; the metrics, the per-actuator energies and the fatigue of every group."""
     env = gym.make("fes_gym/GaitSEAHO-v0", subject=subject, walker_max=walker_max,
                    task={"name": "seaho_walk", "n_steps": steps, "step_time_s": step_time_s})
-    traj, extras = run_episode(env, make_policy("fsm_seaho", **config), seed=0)
+    policy = make_policy("fsm_seaho", **config)
+    traj, extras = run_episode(env, policy, seed=0)
     env.close()
+    # when each state began, in s since its step began and in % of the swing leg's gait cycle
+    # (the step is the second half, 50-100 %, as in K16's Fig. 8.3)
+    starts: dict[str, list[float]] = {}
+    for t, k, state in policy.transitions:  # type: ignore[attr-defined]
+        starts.setdefault(state, []).append(t - k * step_time_s)
+    onsets = {state: {"s": round(float(np.mean(ts)), 3), "cycle_pct": round(50.0 + 50.0 * float(np.mean(ts)) / step_time_s, 1)}
+              for state, ts in starts.items()}
     done = int(traj["steps_completed"][-1])
     params = MetricParams()
     metrics = {k: GAIT_METRICS[k](traj, params) for k in (
@@ -40,7 +48,9 @@ def walk(steps: int, step_time_s: float, walker_max: float, subject: str, config
             "fatigue_end": dict(zip(GROUPS, np.round(traj["fatigue"][-1], 3).tolist())),
             "fatigue_stance_end": dict(zip(GROUPS, np.round(traj["fatigue_stance"][-1], 3).tolist())),
             "heel_force_peak_N": float(np.asarray(traj["ground_force"])[:, 1].max()),
-            "clutch_torque_peak": float(-np.asarray(traj["clutch_torque"]).min())}
+            "clutch_torque_peak": float(-np.asarray(traj["clutch_torque"]).min()),
+            "state_onsets": onsets, "step_length_m": float(env.unwrapped.subject.values["step_length"]),
+            "step_time_s": step_time_s}
 
 
 def main() -> None:
