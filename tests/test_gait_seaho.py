@@ -65,6 +65,22 @@ def test_the_clutch_stops_flexion_lets_extension_and_releases():
     assert knee[40:].max() < lock[39] + 0.01
 
 
+def test_the_orthosis_stops_knee_hyperextension():
+    """The quadriceps alone extend the airborne knee to the stop at 0 (the AP knee row's passive
+    moments would let it pass); without the stop it hyperextends."""
+    knees = {}
+    for stop in (0.0, None):
+        env = gym.make("fes_gym/GaitSEAHO-v0", subject="kirsch2016/gait-APknee", fatigue=False,
+                       knee_extension_stop_rad=stop)
+        env.reset(seed=0, options={"state": AIRBORNE})
+        infos = [env.step(_action({"ke": 1.0}, locked=False))[-1] for _ in range(40)]
+        knees[stop] = min(i["joint_angle"][1] for i in infos)
+        if stop is not None:
+            assert max(i["extension_stop_torque"] for i in infos) > 10.0
+            assert min(i["extension_stop_torque"] for i in infos) >= 0.0
+    assert -0.03 < knees[0.0] and knees[None] < -0.1
+
+
 def test_compiled_and_mujoco_agree_through_a_lock_and_a_release():
     compiled, mujoco = _run("compiled", SCHEDULE), _run("mujoco", SCHEDULE)
     for c, m in zip(compiled, mujoco):
@@ -125,9 +141,9 @@ def test_fsm_walks_through_its_states_on_the_hip_angle_and_heel_strike():
 
     # push-off: clutch locked, plantarflexors on, until the hip extends past heel-off or starts to flex
     assert act(hip=-alpha) == ("push_off", True, {"ae"})
-    assert act(hip=-alpha - 0.1) == ("push_off", True, {"ae"})
+    assert act(hip=-alpha - 0.05) == ("push_off", True, {"ae"})
     # knee flexion: released, hamstrings
-    assert act(hip=-alpha - 0.2) == ("knee_flexion", False, {"kf"})
+    assert act(hip=-alpha - 0.15) == ("knee_flexion", False, {"kf"})
     assert act(hip=0.0, knee=1.0) == ("knee_flexion", False, {"kf"})
     # past extension_onset of the hip's excursion: locked again, quadriceps while the knee is bent
     assert act(hip=-alpha + 0.7 * 2 * alpha, knee=1.0) == ("knee_extension", True, {"ke"})

@@ -7,6 +7,7 @@ native :class:`GaitVectorEnv` alike. Physics in :mod:`fes_gym.plants.gait`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
@@ -77,6 +78,7 @@ class GaitConfig:
     clutch_stiffness: float = 1.0e4
     clutch_damping: float = 30.0
     clutch_max_torque: float = 500.0
+    knee_extension_stop_rad: float | None = 0.0
 
     task_obj: GaitTask = field(init=False)
     weights: dict = field(init=False)
@@ -107,7 +109,8 @@ class GaitConfig:
                                           unit="N m/rad"),
             clutch_damping=check_number(self.clutch_damping, "clutch_damping", 0.0, 500.0, unit="N m s/rad"),
             clutch_max_torque=check_number(self.clutch_max_torque, "clutch_max_torque", 0.0, low_open=True,
-                                           unit="N m"))
+                                           unit="N m"),
+            knee_extension_stop_rad=self._extension_stop())
         self.knee_clutch = check_bool(self.knee_clutch, "knee_clutch")
         self.safe_stance_angle = check_interval(self.safe_stance_angle, "safe_stance_angle", "rad")
         if not isinstance(self.joint_limits, (tuple, list)) or len(self.joint_limits) != 3:
@@ -117,6 +120,12 @@ class GaitConfig:
                                   for name, lim in zip(JOINT_NAMES, self.joint_limits))
         self.max_penetration = check_number(self.max_penetration, "max_penetration", 0.0, low_open=True, unit="m")
         self.physics = check_choice(self.physics, "physics", PHYSICS)
+
+    def _extension_stop(self) -> float:
+        """The orthosis' knee extension stop: only with the knee clutch, ``None`` for none."""
+        if not check_bool(self.knee_clutch, "knee_clutch") or self.knee_extension_stop_rad is None:
+            return -math.inf
+        return check_number(self.knee_extension_stop_rad, "knee_extension_stop_rad", -0.5, 0.5, unit="rad")
 
     @classmethod
     def from_kwargs(cls, kwargs: Mapping[str, Any]) -> GaitConfig:
@@ -169,7 +178,7 @@ class GaitCore(HoldsKernels):
         self.stim_rows = np.array([i for i, a in enumerate(acts) if a.kind == "stimulation"], dtype=np.int64)
         self.clutch_row = len(acts) - 1 if cfg.knee_clutch else None
         self.locked = np.zeros(n, dtype=bool)  # the held clutch command
-        self.clutch_torque = np.zeros(n)
+        self.clutch_torque, self.stop_torque = np.zeros(n), np.zeros(n)
         self.tau_d = cfg.disturbance_grid()
         task = cfg.task_obj
         self.weights = np.array([cfg.weights[key] for key in REWARD_TERMS])
@@ -205,7 +214,7 @@ class GaitCore(HoldsKernels):
         self.alpha[j] = step_angle(plant.subject.values)
         self.k[j] = self.k_step[j] = self.steps_done[j] = self.limit_hits[j] = 0
         self.tau_w[j], self.current[:, j], self.u[:, j] = 0.0, 0.0, 0.0
-        self.locked[j], self.clutch_torque[j] = False, 0.0
+        self.locked[j], self.clutch_torque[j], self.stop_torque[j] = False, 0.0, 0.0
         self.ids[j] = plant.subject.id
         self.signals[:, j] = 0.0
 
@@ -219,7 +228,7 @@ class GaitCore(HoldsKernels):
             locked = np.asarray(A, dtype=float)[:, self.clutch_row] > 0.0
             self.locked[active] = locked[active]
         s = self.plant.step(active, tau_w, current, u, self.tau_d[self.k], locked)
-        self.clutch_torque[active] = s.clutch_torque[active]
+        self.clutch_torque[active], self.stop_torque[active] = s.clutch_torque[active], s.stop_torque[active]
         reward, truncated = np.empty(n), np.empty(n, dtype=bool)
         missed, swap = np.empty(n, dtype=bool), np.empty(n, dtype=bool)
         dt, step_time, peak = self.task_args
@@ -266,7 +275,7 @@ class GaitCore(HoldsKernels):
             subject = self.ids[row]
         if self.clutch_row is not None:
             clutch = {"knee_clutch_locked": self.locked.astype(np.int64), "clutch_torque": self.clutch_torque.copy(),
-                      "clutch_angle": p.lock_angle.copy()}
+                      "clutch_angle": p.lock_angle.copy(), "extension_stop_torque": self.stop_torque.copy()}
             counts.update(clutch if row is None else {k: v[row].item() for k, v in clutch.items()})
         return {"time": floats.pop("time"), **counts, **floats, "subject": subject}
 
@@ -286,7 +295,9 @@ class GaitEnv(PlantEnv):
     and lets the knee extend (a stiff one-way ratchet, ``clutch_stiffness`` N m/rad and
     ``clutch_damping`` N m s/rad, slipping at ``clutch_max_torque`` N m,
     :mod:`fes_gym.plants.gait_actuators`); unlocked, the knee is free
-    with its passive moments. Each step starts with the ratchet at the knee's angle.
+    with its passive moments. Each step starts with the ratchet at the knee's angle. The orthosis'
+    knee also stops hyperextension at ``knee_extension_stop_rad`` (default 0, full extension;
+    ``None``: no stop), with the clutch's stiffness, damping and slip.
 
     ``physics``: ``"compiled"`` (default: fast) runs each control step (forces, ``substeps``
     semi-implicit Euler steps, fatigue) in one numba kernel on the planar core's compiled rigid-body
@@ -322,8 +333,8 @@ class GaitEnv(PlantEnv):
     ``motor_energy_J`` over the step, ``ground_force`` (heel ``F_x, F_z``, toe ``F_x, F_z``, N),
     ``heel_xz``/``toe_xz``, ``steps_completed``, ``swing_leg``, ``joint_limit_steps``; with
     ``knee_clutch`` also ``knee_clutch_locked`` (0/1), ``clutch_torque`` (its knee moment over the
-    last MuJoCo step, N m, ``<= 0``: against flexion) and ``clutch_angle`` (the ratchet's knee
-    flexion, rad).
+    last MuJoCo step, N m, ``<= 0``: against flexion), ``clutch_angle`` (the ratchet's knee
+    flexion, rad) and ``extension_stop_torque`` (the extension stop's knee moment, N m, ``>= 0``).
 
     ## Episode End
     Terminated when the state is not finite (or its accelerations are, or exceed 1e10: MuJoCo's

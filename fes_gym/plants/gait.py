@@ -81,6 +81,7 @@ class StepSignals:
     max_penetration_m: np.ndarray  # (N,)
     unstable: np.ndarray          # (N,) MuJoCo reset the state (bad accelerations)
     clutch_torque: np.ndarray     # (N,) N m on the knee (<= 0: it only resists flexion)
+    stop_torque: np.ndarray       # (N,) N m on the knee from the extension stop (>= 0)
 
 
 class GaitPlantBatch(HoldsKernels):
@@ -108,7 +109,8 @@ class GaitPlantBatch(HoldsKernels):
         self.mu = np.ones((N_GROUPS, n))        # swing leg
         self.mu_stance = np.ones((N_GROUPS, n))  # stance leg (recovering)
         self.lock_angle = np.zeros(n)  # knee clutch's ratchet angle (knee flexion, rad)
-        self._clutch = np.array([device.clutch_stiffness, device.clutch_damping, device.clutch_max_torque])
+        self._clutch = np.array([device.clutch_stiffness, device.clutch_damping, device.clutch_max_torque,
+                                 device.knee_extension_stop_rad])
 
     def load(self, j: int, plant: GaitSubjectPlant, theta: np.ndarray, theta_dot: np.ndarray,
              mu: np.ndarray, mu_stance: np.ndarray) -> None:
@@ -178,7 +180,7 @@ class GaitPlantBatch(HoldsKernels):
             fes_e[:] = self.dt * np.stack([fes_power_W(u, I_t, I_s, R_s, dev.f_s, dev.w_p, c)
                                            for c in FES_POWER_CONVENTIONS]).sum(axis=1)
             bad = self._step_mujoco(active, tau_w, T_motor, u, tau_dist, locked, qfrc, sig, motor_e, pen_max)
-        return StepSignals(sig[0:3], T_motor, sig[3:6], sig[6:10], fes_e, motor_e, pen_max, bad, sig[11])
+        return StepSignals(sig[0:3], T_motor, sig[3:6], sig[6:10], fes_e, motor_e, pen_max, bad, sig[11], sig[12])
 
     def _step_mujoco(self, active: np.ndarray, tau_w: np.ndarray, T_motor: np.ndarray, u: np.ndarray,
                      tau_dist: np.ndarray, locked: np.ndarray, qfrc: np.ndarray, sig: np.ndarray, motor_e: np.ndarray,

@@ -18,11 +18,14 @@
   clutch numbers: ``k_c``, ``d_c``, ``T_c`` are assumed; a 100 N m load flexes the locked knee by
   10 mrad; the explicit spring is stable at ``h = 1`` ms on the free leg, and the slip bounds it
   where a heel strike through the locked knee would not be: the 20 kN spikes of the spec's
-  ground).
+  ground). The orthosis' knee joint also has an extension stop at ``knee_extension_stop_rad``
+  (0: full extension; an orthotic knee joint's hyperextension stop, assumed), the same
+  spring-damper and slip pushing toward flexion; ``-inf`` (``Gait-v0``) is none.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -48,6 +51,8 @@ class GaitDevice:
         clutch_stiffness: knee clutch stiffness ``k_c`` against flexion (N m/rad).
         clutch_damping: knee clutch damping ``d_c`` against flexion (N m s/rad).
         clutch_max_torque: the clutch's slip moment ``T_c`` (N m).
+        knee_extension_stop_rad: the orthosis' knee extension stop (knee flexion, rad; ``-inf``:
+            none).
     """
 
     K_m: float = 6.0
@@ -59,6 +64,7 @@ class GaitDevice:
     clutch_stiffness: float = 1.0e4
     clutch_damping: float = 30.0
     clutch_max_torque: float = 500.0
+    knee_extension_stop_rad: float = -math.inf
 
 
 def motor_power_W(K_m: float, efficiency: float, current_A: Any, joint_rate: Any) -> Any:

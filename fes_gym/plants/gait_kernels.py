@@ -7,7 +7,8 @@ For each column it evaluates, from the hinge angles and rates, the joint moments
 height Jacobians, the ground forces of :mod:`.gait_contact` with the normal damping taken
 implicitly (that module's docstring), and the knee clutch's one-way moment where a column's clutch
 is ``locked`` (:mod:`.gait_actuators`; its ratchet angle ``lock_angle`` follows the knee while
-unlocked and its extension while locked); it writes the generalized force MuJoCo applies over the next step and advances the fatigue states by
+unlocked and its extension while locked) and the orthosis' extension stop where the knee passes
+it; it writes the generalized force MuJoCo applies over the next step and advances the fatigue states by
 their exact solution.
 
 Contact-point kinematics (spec sec. 2): with ``q = cumsum(theta) + [0, 0, 0, pi/2]`` the ankle is
@@ -32,9 +33,9 @@ from .gait_subject import GROUP_JOINT, GROUP_SIGN, MUSCLE_FORM
 from .kernel_cache import kernel_factory
 
 SIGNALS = ("fes_h", "fes_k", "fes_a", "passive_h", "passive_k", "passive_a", "heel_fx", "heel_fz", "toe_fx",
-           "toe_fz", "penetration", "clutch_k")
+           "toe_fz", "penetration", "clutch_k", "stop_k")
 """Rows of the kernel's per-column signal output (joint moments N m, ground forces N, the deepest
-penetration m, the knee clutch's moment N m)."""
+penetration m, the knee clutch's and the orthosis' extension stop's moments N m)."""
 GEOMETRY = ("L_stance", "L_thigh", "L_shank", "L_foot", "heel_m")
 """Rows of the geometry input (m)."""
 
@@ -94,6 +95,11 @@ def make_force_kernel(ops: Any, compile: Callable, solve: Callable[..., None] = 
                 sig[11, j] = -tc
             elif active[j]:
                 lock_angle[j] = phi[1]
+            sig[12, j] = 0.0
+            if phi[1] < clutch[3]:  # the orthosis' knee extension stop (-inf: none)
+                ts = min(max(clutch[0] * (clutch[3] - phi[1]) - clutch[1] * phid[1], 0.0), clutch[2])
+                T[1] += ts
+                sig[12, j] = ts
             Q0, Q1, Q2, Q3 = tau_w[j] + T[0], T[0], -T[1], T[2]
             # contact points: positions, Jacobians (d(x, z)/dtheta) and velocities
             L_l, L_t, L_s, L_f, heel = geo[0, j], geo[1, j], geo[2, j], geo[3, j], geo[4, j]
