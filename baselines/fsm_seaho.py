@@ -54,7 +54,6 @@ from typing import Any, ClassVar
 import numpy as np
 
 from fes_gym.envs import EnvDescription
-from fes_gym.errors import ConfigError
 from fes_gym.plants.gait_subject import GROUPS, step_angle
 from fes_gym.validation import check_number
 
@@ -123,12 +122,14 @@ class FSMSEAHO(Policy):
         self.heel_off_extension_rad = check_number(heel_off_extension_rad, "heel_off_extension_rad", 0.0, 1.0,
                                                    unit="rad")
 
+    @classmethod
+    def applicable(cls, description: EnvDescription) -> bool:
+        """The gait plant with its three motors and the knee clutch (``fes_gym/GaitSEAHO-v0``)."""
+        return super().applicable(description) and any(a.kind == "clutch" for a in description.actuators)
+
     def reset(self, description: EnvDescription, model: Any | None = None) -> None:
         super().reset(description, model)
         names = [a.name for a in description.actuators]
-        if "knee_clutch" not in names:
-            raise ConfigError(f"description: policy 'fsm_seaho' needs the knee clutch (knee_clutch=True, "
-                              f"fes_gym/GaitSEAHO-v0); {description.env_id} has actuators {names}")
         self._walker = names.index("walker")
         self._hip = names.index("motor_hip")
         self._ankle = names.index("motor_ankle")

@@ -158,8 +158,9 @@ def test_fsm_walks_through_its_states_on_the_hip_angle_and_heel_strike():
 
 
 def test_fsm_applicability_and_options():
-    with pytest.raises(ConfigError, match="knee clutch"):
+    with pytest.raises(ConfigError, match="does not run on fes_gym/Gait-v0"):
         make_policy("fsm_seaho").reset(gym.make("fes_gym/Gait-v0").unwrapped.description)
+    assert type(make_policy("fsm_seaho")).supported_env_ids() == ("fes_gym/GaitSEAHO-v0",)
     with pytest.raises(ConfigError, match="extension_onset"):
         make_policy("fsm_seaho", extension_onset=1.5)
 

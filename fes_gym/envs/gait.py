@@ -122,7 +122,7 @@ class GaitConfig:
         self.physics = check_choice(self.physics, "physics", PHYSICS)
 
     def _extension_stop(self) -> float:
-        """The orthosis' knee extension stop: only with the knee clutch, ``None`` for none."""
+        """The orthosis' knee extension stop (rad): ``-inf`` (none) without the knee clutch or for ``None``."""
         if not check_bool(self.knee_clutch, "knee_clutch") or self.knee_extension_stop_rad is None:
             return -math.inf
         return check_number(self.knee_extension_stop_rad, "knee_extension_stop_rad", -0.5, 0.5, unit="rad")
@@ -288,16 +288,17 @@ class GaitEnv(PlantEnv):
     (``K_m = 6`` N m/A, ``|i| <= 9`` A) and six stimulated muscle groups with their own fatigue,
     passive joint moments and a spring-damper-friction ground at the heel and toe
     (``shared/spec/gait.md``). ``actuation``: ``"hybrid"`` (all), ``"fes"`` (walker + FES) or
-    ``"motor"`` (walker + motors). ``knee_clutch=True`` (``fes_gym/GaitSEAHO-v0``, which also
-    raises ``walker_max`` to 400 N m: ch. 8 gives no bound, and 200 N m cannot start a step from
-    rest, GAIT.md) adds SEAHO's
-    wrap spring clutch at the swing knee (seed 000 ch. 8 sec. 8.1): locked, it stops knee flexion
-    and lets the knee extend (a stiff one-way ratchet, ``clutch_stiffness`` N m/rad and
+    ``"motor"`` (walker + motors).
+
+    ``knee_clutch=True`` (``fes_gym/GaitSEAHO-v0``, which also raises ``walker_max`` to 400 N m:
+    ch. 8 gives no bound, and 200 N m cannot start a step from rest, GAIT.md) adds SEAHO's wrap
+    spring clutch at the swing knee (seed 000 ch. 8 sec. 8.1): locked, it stops knee flexion and
+    lets the knee extend (a stiff one-way ratchet, ``clutch_stiffness`` N m/rad and
     ``clutch_damping`` N m s/rad, slipping at ``clutch_max_torque`` N m,
-    :mod:`fes_gym.plants.gait_actuators`); unlocked, the knee is free
-    with its passive moments. Each step starts with the ratchet at the knee's angle. The orthosis'
-    knee also stops hyperextension at ``knee_extension_stop_rad`` (default 0, full extension;
-    ``None``: no stop), with the clutch's stiffness, damping and slip.
+    :mod:`fes_gym.plants.gait_actuators`); unlocked, the knee is free with its passive moments.
+    Each step starts with the ratchet at the knee's angle. The orthosis' knee also stops
+    hyperextension at ``knee_extension_stop_rad`` (default 0, full extension; ``None``: no stop)
+    with the clutch's stiffness, damping and slip.
 
     ``physics``: ``"compiled"`` (default: fast) runs each control step (forces, ``substeps``
     semi-implicit Euler steps, fatigue) in one numba kernel on the planar core's compiled rigid-body
