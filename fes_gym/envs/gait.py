@@ -226,9 +226,11 @@ class GaitCore(HoldsKernels):
         locked = None
         if self.clutch_row is not None:
             locked = np.asarray(A, dtype=float)[:, self.clutch_row] > 0.0
-            self.locked[active] = locked[active]
+            np.copyto(self.locked, locked, where=active)
         s = self.plant.step(active, tau_w, current, u, self.tau_d[self.k], locked)
-        self.clutch_torque[active], self.stop_torque[active] = s.clutch_torque[active], s.stop_torque[active]
+        if locked is not None:
+            np.copyto(self.clutch_torque, s.clutch_torque, where=active)
+            np.copyto(self.stop_torque, s.stop_torque, where=active)
         reward, truncated = np.empty(n), np.empty(n, dtype=bool)
         missed, swap = np.empty(n, dtype=bool), np.empty(n, dtype=bool)
         dt, step_time, peak = self.task_args
@@ -273,10 +275,12 @@ class GaitCore(HoldsKernels):
             done = int(self.steps_done[row])
             counts = {"steps_completed": done, "swing_leg": done % 2, "joint_limit_steps": int(self.limit_hits[row])}
             subject = self.ids[row]
-        if self.clutch_row is not None:
-            clutch = {"knee_clutch_locked": self.locked.astype(np.int64), "clutch_torque": self.clutch_torque.copy(),
-                      "clutch_angle": p.lock_angle.copy(), "extension_stop_torque": self.stop_torque.copy()}
-            counts.update(clutch if row is None else {k: v[row].item() for k, v in clutch.items()})
+        if self.clutch_row is not None and row is None:
+            counts.update(knee_clutch_locked=self.locked.astype(np.int64), clutch_torque=self.clutch_torque.copy(),
+                          clutch_angle=p.lock_angle.copy(), extension_stop_torque=self.stop_torque.copy())
+        elif self.clutch_row is not None:
+            counts.update(knee_clutch_locked=int(self.locked[row]), clutch_torque=float(self.clutch_torque[row]),
+                          clutch_angle=float(p.lock_angle[row]), extension_stop_torque=float(self.stop_torque[row]))
         return {"time": floats.pop("time"), **counts, **floats, "subject": subject}
 
 
