@@ -22,6 +22,7 @@ EXPECTED = {
     "rnnilsc": ("fes_gym/SitToStand-v0", "fes_gym/SitToStandFES-v0", "fes_gym/SitToStandMotor-v0"),
     "nnilc_mpc": ("fes_gym/SitToStand-v0", "fes_gym/SitToStandFES-v0", "fes_gym/SitToStandMotor-v0"),
     "switching_stsmc_vc": ("fes_gym/Walker-v0",), "switching_ilc_vc": ("fes_gym/Walker-v0",),
+    "fsm_seaho": ("fes_gym/GaitSEAHO-v0",),
 }
 
 
