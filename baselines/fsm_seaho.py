@@ -77,7 +77,8 @@ class FSMSEAHO(Policy):
         flex_onset_rad: hip flexion past the step's start that ends push-off (rad).
         extension_onset: fraction of the hip's excursion (0 at the start, 1 at the end) that ends
             knee flexion.
-        knee_extended_rad: knee flexion below which the quadriceps stop after heel strike (rad).
+        knee_extended_rad: knee flexion below which the knee counts as straight: the quadriceps
+            stop, the walker lowers the body, the ankle levels the foot (rad).
         heel_strike_N: swing heel ground force that counts as heel strike (N).
         stimulation: bang-bang stimulation level of every stimulated group (0-1].
         push_off_ankle_current_A: ankle motor current plantarflexing in push-off (A; 0: SEAHO's
