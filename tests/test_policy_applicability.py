@@ -23,6 +23,7 @@ EXPECTED = {
     "nnilc_mpc": ("fes_gym/SitToStand-v0", "fes_gym/SitToStandFES-v0", "fes_gym/SitToStandMotor-v0"),
     "switching_stsmc_vc": ("fes_gym/Walker-v0", "fes_gym/Walker5-v0"),
     "switching_ilc_vc": ("fes_gym/Walker-v0", "fes_gym/Walker5-v0"),
+    "fsm_seaho": ("fes_gym/GaitSEAHO-v0",),
 }
 
 

@@ -7,6 +7,7 @@ native :class:`GaitVectorEnv` alike. Physics in :mod:`fes_gym.plants.gait`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
@@ -37,6 +38,9 @@ DEFAULT_REWARD_WEIGHTS = {"tracking": 1.0, "stimulation": 0.01, "motor_power": 0
 MEASURED = ("q1", "phi_h", "phi_k", "phi_a", "q1_dot", "phi_h_dot", "phi_k_dot", "phi_a_dot", "step_phase",
             "heel_z", "toe_z")
 FULL_EXTRA = tuple(f"fatigue_{g}" for g in GROUPS) + tuple(f"fatigue_stance_{g}" for g in GROUPS)
+CLUTCH_ACTION = "knee_clutch"
+"""The clutch's action channel (``knee_clutch=True``): physical value ``> 0.5`` (normalized ``> 0``) locks."""
+CLUTCH_OBS = "knee_clutch_locked"
 OBS_BOUND = 50.0  # observation box; angular rates beyond it terminate
 # Anatomical ranges (rad) an orthosis keeps its joints in (info "joint_limit_steps" counts the steps
 # ending outside; the passive walls, not a stop, hold the joints): hip -35..100 deg, knee -10..140
@@ -70,6 +74,11 @@ class GaitConfig:
     joint_limits: tuple[tuple[float, float], ...] = DEFAULT_JOINT_LIMITS
     max_penetration: float = 0.05
     physics: str = "compiled"
+    knee_clutch: bool = False
+    clutch_stiffness: float = 1.0e4
+    clutch_damping: float = 30.0
+    clutch_max_torque: float = 500.0
+    knee_extension_stop_rad: float | None = 0.0
 
     task_obj: GaitTask = field(init=False)
     weights: dict = field(init=False)
@@ -95,7 +104,14 @@ class GaitConfig:
             efficiency=check_number(self.motor_efficiency, "motor_efficiency", 0.0, 1.0, low_open=True),
             walker_max=check_number(self.walker_max, "walker_max", 0.0, unit="N m"),
             f_s=check_number(self.stimulation_frequency, "stimulation_frequency", 0.0, 200.0, low_open=True, unit="Hz"),
-            w_p=check_number(self.pulse_width, "pulse_width", 0.0, 1000.0, low_open=True, unit="us"))
+            w_p=check_number(self.pulse_width, "pulse_width", 0.0, 1000.0, low_open=True, unit="us"),
+            clutch_stiffness=check_number(self.clutch_stiffness, "clutch_stiffness", 0.0, 1.0e6, low_open=True,
+                                          unit="N m/rad"),
+            clutch_damping=check_number(self.clutch_damping, "clutch_damping", 0.0, 500.0, unit="N m s/rad"),
+            clutch_max_torque=check_number(self.clutch_max_torque, "clutch_max_torque", 0.0, low_open=True,
+                                           unit="N m"),
+            knee_extension_stop_rad=self._extension_stop())
+        self.knee_clutch = check_bool(self.knee_clutch, "knee_clutch")
         self.safe_stance_angle = check_interval(self.safe_stance_angle, "safe_stance_angle", "rad")
         if not isinstance(self.joint_limits, (tuple, list)) or len(self.joint_limits) != 3:
             raise ConfigError(f"joint_limits must be three (low, high) pairs (rad) for {list(JOINT_NAMES)}, "
@@ -104,6 +120,12 @@ class GaitConfig:
                                   for name, lim in zip(JOINT_NAMES, self.joint_limits))
         self.max_penetration = check_number(self.max_penetration, "max_penetration", 0.0, low_open=True, unit="m")
         self.physics = check_choice(self.physics, "physics", PHYSICS)
+
+    def _extension_stop(self) -> float:
+        """The orthosis' knee extension stop (rad): ``-inf`` (none) without the knee clutch or for ``None``."""
+        if not check_bool(self.knee_clutch, "knee_clutch") or self.knee_extension_stop_rad is None:
+            return -math.inf
+        return check_number(self.knee_extension_stop_rad, "knee_extension_stop_rad", -0.5, 0.5, unit="rad")
 
     @classmethod
     def from_kwargs(cls, kwargs: Mapping[str, Any]) -> GaitConfig:
@@ -126,6 +148,8 @@ class GaitConfig:
             out += [Actuator(f"motor_{j}", "motor", "A", -dev.i_max, dev.i_max) for j in JOINT_NAMES]
         if self.actuation != "motor":
             out += [Actuator(f"stimulation_{g}", "stimulation", "1", 0.0, 1.0) for g in GROUPS]
+        if self.knee_clutch:
+            out.append(Actuator(CLUTCH_ACTION, "clutch", "1", 0.0, 1.0))
         return tuple(out)
 
     def disturbance_grid(self) -> np.ndarray:
@@ -152,6 +176,9 @@ class GaitCore(HoldsKernels):
         self.span = np.array([a.high - a.low for a in acts])
         self.motor_rows = np.array([i for i, a in enumerate(acts) if a.kind == "motor"], dtype=np.int64)
         self.stim_rows = np.array([i for i, a in enumerate(acts) if a.kind == "stimulation"], dtype=np.int64)
+        self.clutch_row = len(acts) - 1 if cfg.knee_clutch else None
+        self.locked = np.zeros(n, dtype=bool)  # the held clutch command
+        self.clutch_torque, self.stop_torque = np.zeros(n), np.zeros(n)
         self.tau_d = cfg.disturbance_grid()
         task = cfg.task_obj
         self.weights = np.array([cfg.weights[key] for key in REWARD_TERMS])
@@ -169,7 +196,7 @@ class GaitCore(HoldsKernels):
         self.ids = np.full(n, "", dtype=object)
         self.reasons = np.array([""] + [self._reason_text(c) for c in TERMINATION_CODES[1:]], dtype=object)
         n_obs = len(MEASURED) + (len(FULL_EXTRA) if cfg.observe == "full" else 0)
-        self._obs = np.zeros((n, n_obs), dtype=np.float32)
+        self._obs = np.zeros((n, n_obs + (1 if cfg.knee_clutch else 0)), dtype=np.float32)
 
     def _reason_text(self, code: str) -> str:
         cfg = self.cfg
@@ -187,6 +214,7 @@ class GaitCore(HoldsKernels):
         self.alpha[j] = step_angle(plant.subject.values)
         self.k[j] = self.k_step[j] = self.steps_done[j] = self.limit_hits[j] = 0
         self.tau_w[j], self.current[:, j], self.u[:, j] = 0.0, 0.0, 0.0
+        self.locked[j], self.clutch_torque[j], self.stop_torque[j] = False, 0.0, 0.0
         self.ids[j] = plant.subject.id
         self.signals[:, j] = 0.0
 
@@ -195,7 +223,14 @@ class GaitCore(HoldsKernels):
         tau_w, current, u = np.empty(n), np.empty((3, n)), np.empty((N_GROUPS, n))
         self.before_step(np.ascontiguousarray(A, dtype=float), active, self.low, self.span, self.motor_rows,
                          self.stim_rows, tau_w, current, u, self.tau_w, self.current, self.u)
-        s = self.plant.step(active, tau_w, current, u, self.tau_d[self.k])
+        locked = None
+        if self.clutch_row is not None:
+            locked = np.asarray(A, dtype=float)[:, self.clutch_row] > 0.0
+            np.copyto(self.locked, locked, where=active)
+        s = self.plant.step(active, tau_w, current, u, self.tau_d[self.k], locked)
+        if locked is not None:
+            np.copyto(self.clutch_torque, s.clutch_torque, where=active)
+            np.copyto(self.stop_torque, s.stop_torque, where=active)
         reward, truncated = np.empty(n), np.empty(n, dtype=bool)
         missed, swap = np.empty(n, dtype=bool), np.empty(n, dtype=bool)
         dt, step_time, peak = self.task_args
@@ -219,7 +254,7 @@ class GaitCore(HoldsKernels):
         dt, step_time, _ = self.task_args
         p = self.plant
         self.observe(p.theta, p.theta_dot, self.k_step, dt, step_time, p._geometry, p.mu, p.mu_stance,
-                     self.cfg.observe == "full", OBS_BOUND, self._obs)
+                     self.cfg.observe == "full", self.clutch_row is not None, self.locked, OBS_BOUND, self._obs)
         return self._obs.copy()
 
     def info(self, row: int | None = None) -> dict[str, Any]:
@@ -240,6 +275,12 @@ class GaitCore(HoldsKernels):
             done = int(self.steps_done[row])
             counts = {"steps_completed": done, "swing_leg": done % 2, "joint_limit_steps": int(self.limit_hits[row])}
             subject = self.ids[row]
+        if self.clutch_row is not None and row is None:
+            counts.update(knee_clutch_locked=self.locked.astype(np.int64), clutch_torque=self.clutch_torque.copy(),
+                          clutch_angle=p.lock_angle.copy(), extension_stop_torque=self.stop_torque.copy())
+        elif self.clutch_row is not None:
+            counts.update(knee_clutch_locked=int(self.locked[row]), clutch_torque=float(self.clutch_torque[row]),
+                          clutch_angle=float(p.lock_angle[row]), extension_stop_torque=float(self.stop_torque[row]))
         return {"time": floats.pop("time"), **counts, **floats, "subject": subject}
 
 
@@ -253,6 +294,16 @@ class GaitEnv(PlantEnv):
     (``shared/spec/gait.md``). ``actuation``: ``"hybrid"`` (all), ``"fes"`` (walker + FES) or
     ``"motor"`` (walker + motors).
 
+    ``knee_clutch=True`` (``fes_gym/GaitSEAHO-v0``, which also raises ``walker_max`` to 400 N m:
+    ch. 8 gives no bound, and 200 N m cannot start a step from rest, GAIT.md) adds SEAHO's wrap
+    spring clutch at the swing knee (seed 000 ch. 8 sec. 8.1): locked, it stops knee flexion and
+    lets the knee extend (a stiff one-way ratchet, ``clutch_stiffness`` N m/rad and
+    ``clutch_damping`` N m s/rad, slipping at ``clutch_max_torque`` N m,
+    :mod:`fes_gym.plants.gait_actuators`); unlocked, the knee is free with its passive moments.
+    Each step starts with the ratchet at the knee's angle. The orthosis' knee also stops
+    hyperextension at ``knee_extension_stop_rad`` (default 0, full extension; ``None``: no stop)
+    with the clutch's stiffness, damping and slip.
+
     ``physics``: ``"compiled"`` (default: fast) runs each control step (forces, ``substeps``
     semi-implicit Euler steps, fatigue) in one numba kernel on the planar core's compiled rigid-body
     dynamics; ``"mujoco"`` steps MuJoCo (the tested reference: both agree to rounding). On the
@@ -262,12 +313,15 @@ class GaitEnv(PlantEnv):
     ## Action Space
     ``Box(-1, 1, (n,))``: the walker moment (``a walker_max`` N m), then with motors the hip, knee
     and ankle currents (``a i_max`` A), then with FES the stimulation of hf, he, kf, ke, af, ae
-    (``(a + 1) / 2``): ``n`` = 10 (hybrid), 7 (fes), 4 (motor).
+    (``(a + 1) / 2``): ``n`` = 10 (hybrid), 7 (fes), 4 (motor); with ``knee_clutch`` one more, last:
+    the clutch command, locked for ``a > 0`` (the neutral action 0 leaves the knee free, as in
+    ``Gait-v0``).
 
     ## Observation Space
     ``[q1, phi_h, phi_k, phi_a]`` (stance angle and anatomical swing-leg angles, rad), their rates,
-    the phase of the step (0-1), heel and toe heights (m); ``observe="full"`` adds the twelve
-    fatigue states (swing leg, then stance leg). float32, clipped to +-50.
+    the phase of the step (0-1), heel and toe heights (m), with ``knee_clutch`` the clutch's held
+    command (``knee_clutch_locked``, 1 locked, 0 free); ``observe="full"`` adds the twelve fatigue
+    states (swing leg, then stance leg). float32, clipped to +-50.
 
     ## Rewards
     ``-(w_tracking |ref - angles|^2 + w_stimulation mean(u^2) + w_motor_power P_motor
@@ -282,7 +336,10 @@ class GaitEnv(PlantEnv):
     ``walker_moment``, ``motor_power_W``, ``fes_power_W`` / ``fes_power_floor_W`` (per channel, idle
     channels free / at the threshold current), ``fes_energy_J`` (both conventions) and
     ``motor_energy_J`` over the step, ``ground_force`` (heel ``F_x, F_z``, toe ``F_x, F_z``, N),
-    ``heel_xz``/``toe_xz``, ``steps_completed``, ``swing_leg``, ``joint_limit_steps``.
+    ``heel_xz``/``toe_xz``, ``steps_completed``, ``swing_leg``, ``joint_limit_steps``; with
+    ``knee_clutch`` also ``knee_clutch_locked`` (0/1), ``clutch_torque`` (its knee moment over the
+    last MuJoCo step, N m, ``<= 0``: against flexion), ``clutch_angle`` (the ratchet's knee
+    flexion, rad) and ``extension_stop_torque`` (the extension stop's knee moment, N m, ``>= 0``).
 
     ## Episode End
     Terminated when the state is not finite (or its accelerations are, or exceed 1e10: MuJoCo's
@@ -295,18 +352,23 @@ class GaitEnv(PlantEnv):
     * v0, ``physics`` option: the compiled control step (default) beside MuJoCo; both now evaluate
       the ground law's implicit damping with ``M`` and ``C qd + G`` at each MuJoCo step's start
       (trajectories differ from the first release's after the first contact step).
+    * v0, ``knee_clutch`` option, ``fes_gym/GaitSEAHO-v0`` and the ``seaho_walk`` task: the knee
+      clutch of seed 000 ch. 8 (Gait-v0 without it unchanged, bit for bit).
     """
 
     plant_name = "gait"
 
     def __init__(self, render_mode: str | None = None, backend: str | None = None, **kwargs: Any) -> None:
         self.config = GaitConfig.from_kwargs(kwargs)
-        self._init_template(render_mode, backend, {})
+        self.knee_clutch = self.config.knee_clutch  # the variant flags (GaitSEAHO-v0)
+        self.walker_max = self.config.device.walker_max
+        self._init_template(render_mode, backend, {"knee_clutch": True} if self.knee_clutch else {})
         self._set_render_fps(self.config.dt)
         cfg = self.config
         self.actuators = cfg.actuators()
         self.n_act = len(self.actuators)
-        self.observation_names = MEASURED + (FULL_EXTRA if cfg.observe == "full" else ())
+        self.observation_names = (MEASURED + ((CLUTCH_OBS,) if cfg.knee_clutch else ())
+                                  + (FULL_EXTRA if cfg.observe == "full" else ()))
         self.action_space = spaces.Box(-1.0, 1.0, (self.n_act,), dtype=np.float32)
         high = np.full(len(self.observation_names), OBS_BOUND, dtype=np.float32)
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)
@@ -392,6 +454,14 @@ class GaitVectorEnv(PlantVectorEnv):
 
     def _load(self, j: int, x0: np.ndarray) -> None:
         self._core.load(j, self.template.plant, x0[:8], x0[8:8 + N_GROUPS], x0[8 + N_GROUPS:])
+
+    @property
+    def knee_clutch(self) -> bool:
+        return bool(self.config.knee_clutch)
+
+    @property
+    def walker_max(self) -> float:
+        return float(self.config.device.walker_max)
 
     def _step_batch(self, actions: np.ndarray, pending: np.ndarray) -> tuple:
         return self._core.step(actions, ~pending)

@@ -9,10 +9,23 @@
   ``I = I_t + u (I_s - I_t)`` (Parastep: 24 Hz, 150 us; K16 L1955). Two conventions (spec sec. 10):
   ``"zero_at_rest"`` bills nothing for ``u = 0``; ``"threshold_floor"`` bills ``I_t`` even at
   ``u = 0`` (what K16's 6.85e-4 J/step suggests).
+* Knee clutch (``GaitSEAHO-v0``; seed 000 ch. 8 sec. 8.1, Fig. 8.1): SEAHO's wrap spring clutch.
+  Locked, it stops knee flexion but lets the knee extend; unlocked, the knee is free with only its
+  passive moments. Modelled as a one-way ratchet at the lock angle ``phi_lock`` (the knee angle
+  when the clutch locked, then the most extended angle since): the knee moment
+  ``-min(max(k_c (phi_k - phi_lock) + d_c phi_k_dot, 0), T_c)``, a stiff spring-damper that only
+  resists flexion and slips at its rated moment ``T_c`` as a wrap spring clutch does (K16 gives no
+  clutch numbers: ``k_c``, ``d_c``, ``T_c`` are assumed; a 100 N m load flexes the locked knee by
+  10 mrad; the explicit spring is stable at ``h = 1`` ms on the free leg, and the slip bounds it
+  where a heel strike through the locked knee would not be: the 20 kN spikes of the spec's
+  ground). The orthosis' knee joint also has an extension stop at ``knee_extension_stop_rad``
+  (0: full extension; an orthotic knee joint's hyperextension stop, assumed), the same
+  spring-damper and slip pushing toward flexion; ``-inf`` (``Gait-v0``) is none.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -35,6 +48,11 @@ class GaitDevice:
         walker_max: walker moment bound (N m).
         f_s: stimulation frequency (Hz).
         w_p: pulse width (us).
+        clutch_stiffness: knee clutch stiffness ``k_c`` against flexion (N m/rad).
+        clutch_damping: knee clutch damping ``d_c`` against flexion (N m s/rad).
+        clutch_max_torque: the clutch's slip moment ``T_c`` (N m).
+        knee_extension_stop_rad: the orthosis' knee extension stop (knee flexion, rad; ``-inf``:
+            none).
     """
 
     K_m: float = 6.0
@@ -43,6 +61,10 @@ class GaitDevice:
     walker_max: float = 200.0
     f_s: float = 24.0
     w_p: float = 150.0
+    clutch_stiffness: float = 1.0e4
+    clutch_damping: float = 30.0
+    clutch_max_torque: float = 500.0
+    knee_extension_stop_rad: float = -math.inf
 
 
 def motor_power_W(K_m: float, efficiency: float, current_A: Any, joint_rate: Any) -> Any:
