@@ -9,7 +9,9 @@ import this module, never each other.
 
 An allocator (batched over ``num_envs``) has ``action_space``, ``observation_space(env_space)``,
 ``observation_names``, ``start(obs, info)``, ``command(action) -> (env_action, diagnostics)``,
-``update(obs, info)`` and the observer estimates ``a_hat``, ``mu_hat``.
+``update(obs, info)`` and the observer estimates ``a_hat``, ``mu_hat``. An allocator whose model
+follows each episode's subject also has ``use_subjects(subjects, indices)``, which the wrapper and the
+SB3 adapter call with the plant subjects before ``start``.
 """
 
 from __future__ import annotations
@@ -63,6 +65,8 @@ class AllocationWrapperBase(gym.Wrapper):
 
     def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
         obs, info = self.env.reset(**kwargs)
+        if hasattr(self.allocator, "use_subjects"):
+            self.allocator.use_subjects([cast(Any, self.env.unwrapped).subject], [0])
         aug = self.allocator.start(obs[None], info)
         self._add_estimates(info)
         return aug[0], info

@@ -264,6 +264,8 @@ class PlantVectorEnv(VectorEnv, HoldsKernels):
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
         self._ids = np.full(self.num_envs, "", dtype=object)
+        self.subjects: list[Subject | None] = [None] * self.num_envs
+        """The subject of each sub-env's current episode (``None`` before its first reset)."""
         self._done = np.zeros(self.num_envs, dtype=bool)
         self._started = False
 
@@ -292,6 +294,7 @@ class PlantVectorEnv(VectorEnv, HoldsKernels):
         self._load(j, x0)
         assert env._plant_subject is not None  # _begin_episode set it
         self._ids[j] = env._plant_subject.id
+        self.subjects[j] = env._plant_subject
         self._done[j] = False
 
     # --- Gymnasium API ---------------------------------------------------------------------------
