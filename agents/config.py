@@ -13,6 +13,7 @@ Keys (``n_timesteps`` and ``algo`` and ``env_id`` required; everything else has 
     mode: allocation               # direct | allocation
     allocation: {outer_law: feedback_linearization, kp: 100, kd: 20, model_subject: kirsch2016/SCI}
     action_repeat: 1               # env steps per agent decision (10 on the 500 Hz cycle: 50 Hz)
+    termination_penalty: 0.0       # subtracted from the reward of a step that terminates (not truncates) an episode
     env_kwargs: {task: ch6_step}   # keyword arguments of the env (training and evaluation)
     train_env_kwargs: {}           # overrides for the training episodes only (e.g. a shorter duration)
     domain_randomization:
@@ -54,6 +55,7 @@ import yaml
 
 from fes_gym.errors import ConfigError
 from fes_gym.registry import plant_of_env
+from fes_gym.validation import check_number
 
 from .allocation_base import AnyAllocationConfig, allocation_config_for
 from .vec_env import check_action_repeat, parse_initial_fatigue
@@ -111,6 +113,7 @@ class TrainConfig:
     mode: str = "direct"
     allocation: AnyAllocationConfig | None = None
     action_repeat: int = 1
+    termination_penalty: float = 0.0
     env_kwargs: dict = field(default_factory=dict)
     train_env_kwargs: dict = field(default_factory=dict)
     domain_randomization: dict = field(default_factory=dict)
@@ -163,6 +166,7 @@ class TrainConfig:
         self.checkpoint_freq = _positive_int(self.checkpoint_freq, "checkpoint_freq", 0)
         self.torch_threads = _positive_int(self.torch_threads, "torch_threads")
         self.action_repeat = check_action_repeat(self.action_repeat)
+        self.termination_penalty = check_number(self.termination_penalty, "termination_penalty", 0.0)
         if not isinstance(self.policy, str):
             raise ConfigError(f"policy must be an SB3 policy name such as 'MlpPolicy', got {self.policy!r}")
         if self.device not in ("cpu", "cuda", "auto"):
@@ -282,6 +286,7 @@ class TrainConfig:
             out["allocation"] = self.allocation.to_dict()
         out.update({
             "action_repeat": self.action_repeat,
+            "termination_penalty": self.termination_penalty,
             "env_kwargs": copy.deepcopy(self.env_kwargs),
             "train_env_kwargs": copy.deepcopy(self.train_env_kwargs),
             "domain_randomization": copy.deepcopy(self.domain_randomization),

@@ -89,7 +89,8 @@ def training_setup(env: gym.Env, config: str) -> gym.Env:
     sampler = subject_sampler(cfg)
     if sampler is not None:
         env = EpisodeSubjects(env, sampler)
-    return wrap_single_env(env, cfg.allocation, cfg.domain_randomization["initial_fatigue"], cfg.action_repeat)
+    return wrap_single_env(env, cfg.allocation, cfg.domain_randomization["initial_fatigue"], cfg.action_repeat,
+                           cfg.termination_penalty)
 
 
 def _python(value: Any) -> str:

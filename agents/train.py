@@ -115,7 +115,8 @@ def make_train_venv(cfg: TrainConfig) -> FesSB3VecEnv:
     """The adapter over ``n_envs`` training episodes (randomized subjects and fatigue)."""
     try:
         return FesSB3VecEnv(cfg.env_id, cfg.n_envs, env_kwargs_for(cfg), cfg.allocation,
-                            cfg.domain_randomization["initial_fatigue"], action_repeat=cfg.action_repeat)
+                            cfg.domain_randomization["initial_fatigue"], action_repeat=cfg.action_repeat,
+                            termination_penalty=cfg.termination_penalty)
     except ConfigError as exc:
         raise ConfigError(f"env_kwargs: {exc}") from exc
 
@@ -138,7 +139,8 @@ def make_eval_venv(cfg: TrainConfig) -> FesSB3VecEnv:
     subjects = evaluation_subjects(cfg)
     kwargs = copy.deepcopy(cfg.env_kwargs)
     return FesSB3VecEnv(cfg.env_id, 1 if subjects is None else len(subjects), kwargs, cfg.allocation,
-                        cfg.evaluation["initial_fatigue"], subjects, action_repeat=cfg.action_repeat)
+                        cfg.evaluation["initial_fatigue"], subjects, action_repeat=cfg.action_repeat,
+                        termination_penalty=cfg.termination_penalty)
 
 
 def _unwrap_adapter(venv: VecEnv) -> FesSB3VecEnv:

@@ -20,6 +20,10 @@ direct: no stimulation, motor off) and the agent's first decision there sees the
 follows. Those few steps' rewards belong to no decision and are dropped. With an episode length a
 multiple of ``n`` (validated) this only happens after a termination.
 
+Termination penalty (``termination_penalty = c``): the step that terminates an episode (not a
+time-out) earns ``reward - c``. Where the env's reward is a sum of costs, ending early would
+otherwise save the cost of the rest of the episode (e.g. a fall in the sit-to-stand).
+
 Sub-env ``j`` seeded with ``s`` (``venv.seed(s)``, SB3's convention ``s + j``) follows a single
 env ``reset(seed=s + j)`` wrapped the same way (:func:`make_single_env`: :class:`RandomInitialFatigue`,
 the allocation wrapper, :class:`ActionRepeat`) step for step, as long as no episode ends inside a
@@ -49,6 +53,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 import fes_gym  # noqa: F401  (registers the envs)
 from fes_gym.envs import EnvDescription, PlantVectorEnv
 from fes_gym.errors import ConfigError
+from fes_gym.validation import check_number
 
 from .allocation_base import AnyAllocationConfig, make_allocator
 
@@ -133,11 +138,13 @@ class FesSB3VecEnv(VecEnv):
         initial_fatigue: ``None`` (the env's ``initial_fatigue``), a value or ``[low, high]``.
         subjects: one fixed subject per sub-env (evaluation on held-out subjects).
         action_repeat: env steps per agent decision (module docstring).
+        termination_penalty: subtracted from the reward of a terminating step (module docstring).
     """
 
     def __init__(self, env_id: str, num_envs: int = 1, env_kwargs: dict | None = None,
                  allocation: AnyAllocationConfig | None = None, initial_fatigue: FatigueSpec = None,
-                 subjects: Sequence[Any] | None = None, action_repeat: int = 1) -> None:
+                 subjects: Sequence[Any] | None = None, action_repeat: int = 1,
+                 termination_penalty: float = 0.0) -> None:
         native = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
                               **dict(env_kwargs or {})).unwrapped
         if not isinstance(native, PlantVectorEnv):
@@ -147,6 +154,7 @@ class FesSB3VecEnv(VecEnv):
         self.native = native
         self.env_id = env_id
         self.action_repeat = check_action_repeat(action_repeat)
+        self.termination_penalty = check_number(termination_penalty, "termination_penalty", 0.0)
         n_steps = len(native.config.time_grid()) - 1
         if n_steps % self.action_repeat:
             raise ConfigError(f"action_repeat {self.action_repeat} must divide the episode's {n_steps} env steps "
@@ -201,7 +209,16 @@ class FesSB3VecEnv(VecEnv):
         obs, info = self.native.reset_at(indices, options=[self._episode_options(j) for j in indices],
                                          seeds=seeds if reseed else None)
         self.step_info = info
-        return self.allocator.start(obs, info) if self.allocator is not None else obs
+        return self._start_allocator(obs, info, indices) if self.allocator is not None else obs
+
+    def _start_allocator(self, obs: np.ndarray, info: dict[str, Any], indices: Any) -> np.ndarray:
+        """The allocator's :meth:`start` of the sub-envs ``indices``, telling an allocator whose model
+        follows each episode's subject (``use_subjects``) which subjects they are."""
+        assert self.allocator is not None
+        use_subjects = getattr(self.allocator, "use_subjects", None)
+        if use_subjects is not None:
+            use_subjects([self.native.subjects[int(j)] for j in indices], indices)
+        return self.allocator.start(obs, info, indices)
 
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = np.asarray(actions)
@@ -223,7 +240,7 @@ class FesSB3VecEnv(VecEnv):
             if self.allocator is not None:
                 obs = self.allocator.update(obs, info)
             counts = ~dones
-            rewards += np.where(counts, reward, 0.0)
+            rewards += np.where(counts, reward - self.termination_penalty * terminated, 0.0)
             if self.record_steps:
                 self.env_steps.append((info, self.allocation_info, reward, counts))
             ending = terminated | truncated
@@ -237,7 +254,7 @@ class FesSB3VecEnv(VecEnv):
             if len(ended):
                 new_obs, new_info = self.native.reset_at(ended, options=[self._episode_options(int(j)) for j in ended])
                 if self.allocator is not None:
-                    new_obs = self.allocator.start(new_obs, new_info, ended)
+                    new_obs = self._start_allocator(new_obs, new_info, ended)
                 obs[ended] = new_obs[ended]
                 held[ended] = self.idle_action
         return obs, rewards.astype(np.float32), dones, infos
@@ -267,6 +284,18 @@ class FesSB3VecEnv(VecEnv):
         return [False for _ in self._indices(indices)]
 
 
+class TerminationPenalty(gym.Wrapper):
+    """Single-env twin of the adapter's termination penalty: a terminating step earns ``reward - c``."""
+
+    def __init__(self, env: gym.Env, penalty: float) -> None:
+        super().__init__(env)
+        self.penalty = check_number(penalty, "termination_penalty", 0.0)
+
+    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        return obs, float(reward) - (self.penalty if terminated else 0.0), terminated, truncated, info
+
+
 class ActionRepeat(gym.Wrapper):
     """Single-env twin of the adapter's decision interval: each action is held for ``n`` env steps.
 
@@ -289,25 +318,29 @@ class ActionRepeat(gym.Wrapper):
 
 
 def make_single_env(env_id: str, env_kwargs: dict | None = None, allocation: AnyAllocationConfig | None = None,
-                    initial_fatigue: FatigueSpec = None, action_repeat: int = 1) -> gym.Env:
+                    initial_fatigue: FatigueSpec = None, action_repeat: int = 1,
+                    termination_penalty: float = 0.0) -> gym.Env:
     """The single-env equivalent of one :class:`FesSB3VecEnv` sub-env (for tests and inspection)."""
-    return wrap_single_env(gym.make(env_id, **dict(env_kwargs or {})), allocation, initial_fatigue, action_repeat)
+    return wrap_single_env(gym.make(env_id, **dict(env_kwargs or {})), allocation, initial_fatigue, action_repeat,
+                           termination_penalty)
 
 
 def wrap_single_env(env: gym.Env, allocation: AnyAllocationConfig | None = None, initial_fatigue: FatigueSpec = None,
-                    action_repeat: int = 1) -> gym.Env:
+                    action_repeat: int = 1, termination_penalty: float = 0.0) -> gym.Env:
     """``env`` wrapped as one :class:`FesSB3VecEnv` sub-env: :class:`RandomInitialFatigue`, the
-    allocation wrapper, :class:`ActionRepeat` (each only where it applies)."""
+    allocation wrapper, :class:`TerminationPenalty`, :class:`ActionRepeat` (each only where it applies)."""
     from .allocation_base import make_allocation_wrapper
 
     if parse_initial_fatigue(initial_fatigue) is not None:
         env = RandomInitialFatigue(env, initial_fatigue)
     if allocation is not None:
         env = make_allocation_wrapper(env, allocation)
+    if termination_penalty:
+        env = TerminationPenalty(env, termination_penalty)
     if action_repeat != 1:
         env = ActionRepeat(env, action_repeat)
     return env
 
 
-__all__ = ["ActionRepeat", "FesSB3VecEnv", "RandomInitialFatigue", "make_single_env",
+__all__ = ["ActionRepeat", "FesSB3VecEnv", "RandomInitialFatigue", "TerminationPenalty", "make_single_env",
            "parse_initial_fatigue", "wrap_single_env"]
