@@ -1,4 +1,5 @@
-"""The held-out test subjects (fes_gym/subjects/data/heldout: SCI-like and P-like) are exact, registered draws."""
+"""The held-out test subjects (fes_gym/subjects/data/heldout: SCI-like, P-like knees and sit-to-stand) are exact,
+registered draws."""
 
 from __future__ import annotations
 
@@ -11,11 +12,13 @@ import numpy as np
 import pytest
 
 from fes_gym.plants.knee import KneePlant
+from fes_gym.plants.sit_to_stand_params import validate_sit_to_stand_parameters
 from fes_gym.subjects import SubjectSampler, held_out_subjects, list_subjects, load_subject
 from fes_gym.subjects.schema import validate_knee_parameters
 
 ROOT = Path(__file__).resolve().parents[1]
-IDS = {"SCI": [f"heldout/SCI-{i:02d}" for i in range(1, 9)], "P": [f"heldout/P-{i:02d}" for i in range(1, 9)]}
+IDS = {"SCI": [f"heldout/SCI-{i:02d}" for i in range(1, 9)], "P": [f"heldout/P-{i:02d}" for i in range(1, 9)],
+       "STS": [f"heldout/STS-{i:02d}" for i in range(1, 5)]}
 
 
 def _script():
@@ -43,7 +46,7 @@ def fresh(script, populations):
 
 def test_registered_ids(populations):
     registered = [s for s in list_subjects() if s.startswith("heldout/")]
-    assert sorted(registered) == sorted(IDS["SCI"] + IDS["P"])
+    assert sorted(registered) == sorted(IDS["SCI"] + IDS["P"] + IDS["STS"])
     assert set(populations) == set(IDS)
 
 
@@ -74,7 +77,8 @@ def test_files_say_they_are_generated_and_held_out(prefix):
 def test_subjects_lie_inside_the_schema_ranges(prefix):
     for subject_id in IDS[prefix]:
         s = load_subject(subject_id)
-        assert validate_knee_parameters(s.values, s.muscle_form, subject_id) == dict(s.values)
+        validate = validate_sit_to_stand_parameters if prefix == "STS" else validate_knee_parameters
+        assert validate(s.values, s.muscle_form, subject_id) == dict(s.values)
 
 
 def test_script_check_mode_finds_files_current(script):
@@ -147,3 +151,31 @@ def test_subjects_are_distinct_plausible_p_like_legs(fresh):
         assert 0.3 < s.values["T_f"] / base.values["T_f"] < 3.0
     assert len(alphas) == len(IDS["P"])
     assert len(drawn_from) > 1  # a mixture over P1-P3, not one participant's neighbourhood
+
+
+def test_sit_to_stand_subjects_start_seated_and_the_skip_rule_is_the_only_filter(script, populations, fresh):
+    population = populations["STS"]
+    drawn_from = set()
+    for subject_id in IDS["STS"]:
+        s = load_subject(subject_id)
+        assert s.plant == "sit_to_stand" and script.seated_start(s)
+        drawn_from.add(s.description.split("drawn as sampled/")[1].split("-")[0])
+    assert drawn_from <= {"S1", "S2", "S3"} and len(drawn_from) > 1
+    # the kept subjects are the usable ones of the plain held_out_subjects stream, in order
+    sampler = SubjectSampler(bases=population.bases, spread=population.spread)
+    stream = held_out_subjects(8, population.seed, sampler)
+    usable = [s for s in stream if script.seated_start(s)]
+    assert [s.id for s in usable[:4]] == [s.id for s in fresh["STS"]]
+    # the segments are the bases' (the training population's spread), the muscles vary
+    for s in fresh["STS"]:
+        base = load_subject(f"molazadeh2020/{s.id.split('/')[1].split('-')[0]}").values
+        assert all(s.values[name] == base[name] for name in population.spread)
+        assert s.values["c0"] != base["c0"]
+
+
+def test_the_seated_start_rule_refuses_a_fallen_equilibrium(script):
+    # with the 5 % segment spread some draws settle in a fallen "seated" equilibrium (knee ~0.6, hip ~2.5 rad)
+    fallen = held_out_subjects(4, 70_2020, SubjectSampler(bases=("molazadeh2020/S1", "molazadeh2020/S2",
+                                                                 "molazadeh2020/S3")))[1]
+    assert not script.seated_start(fallen)
+    assert script.seated_start(load_subject("molazadeh2020/S1"))
