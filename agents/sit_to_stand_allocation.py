@@ -275,7 +275,7 @@ class StsTorqueAllocator:
         for j in idx:
             model = self._episode_model(int(j))
             self._set_model(int(j), model)
-            self.top[j].reset(dataclasses.replace(self.description, subject=model))
+            self.top[j].reset(dataclasses.replace(self.description, subject=model, K_m=model["hip_Km"]))
         self.a_hat[idx] = 0.0
         self.mu_hat[idx] = self.config.initial_fatigue_estimate
         self.trial[idx] = _rows(info, "trial", n)[idx, 0].astype(np.int64)
