@@ -49,8 +49,9 @@ Model. The controller's model (the top level's rigid-body twin, the quadriceps g
 observers' time constants) is, with ``model_subject = None`` (default), each episode's own subject,
 as ``nnilc_mpc`` takes it from the env description: the adapter (:mod:`agents.vec_env`) and the
 wrapper pass each sub-env's subject through :meth:`StsTorqueAllocator.use_subjects`, a single env's
-description names it otherwise. A subject id fixes the model (mismatch studies); a
-:class:`~fes_gym.subjects.Subject` (or id) passed as ``model`` replaces both.
+description names it otherwise. A subject id fixes the model (mismatch studies); a model passed to
+the allocator (the harness's :class:`~fes_gym.plants.sit_to_stand.SitToStandPlant`, a
+:class:`~fes_gym.subjects.Subject` or an id) replaces both.
 
 Observation in allocation mode (float32): the env's measured observation followed by
 
@@ -99,8 +100,9 @@ _QUADRICEPS = make_torque_functions("quadratic_capped", NUMPY)
 
 
 def _model_subject(value: Any, where: str) -> Subject:
+    """A subject from an id, a :class:`~fes_gym.subjects.Subject` or a model with one (``SitToStandPlant``)."""
     try:
-        subject = load_subject(value)
+        subject = load_subject(getattr(value, "subject", value))
     except ValueError as exc:
         raise ConfigError(f"{where}: {exc}") from exc
     if subject.plant != "sit_to_stand":
@@ -184,8 +186,8 @@ class StsTorqueAllocator:
         config: allocation settings.
         description: the env's :class:`fes_gym.envs.EnvDescription` (dt, actuators, task, hip ``K_m``).
         num_envs: batch size.
-        model: the controller's model subject (a :class:`~fes_gym.subjects.Subject` or id),
-            replacing ``config.model_subject``.
+        model: the controller's model (a :class:`~fes_gym.plants.sit_to_stand.SitToStandPlant`, a
+            :class:`~fes_gym.subjects.Subject` or an id), replacing ``config.model_subject``.
     """
 
     def __init__(self, config: StsAllocationConfig, description: EnvDescription, num_envs: int = 1,

@@ -39,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from ..subjects import Subject
+from ..subjects import Subject, load_subject
 from .kernel_cache import HoldsKernels, kernel_factory
 from .planar import BodyTree, MujocoTree, Segment, Site
 from .sit_to_stand_forces import DIAGNOSTICS, SIGN, Laws, make_laws
@@ -240,6 +240,12 @@ class SitToStandPlant:
     @property
     def body_weight_N(self) -> float:
         return body_weight_N(self.subject.values)
+
+
+def sit_to_stand_model(subject: Any, description: Any, env_kwargs: Mapping[str, Any]) -> SitToStandPlant:
+    """The controller's model of ``subject`` (the record's ``model_factory``): its parameters, from
+    which a model-based controller builds its twin, muscle gain and observers."""
+    return SitToStandPlant(load_subject(subject))
 
 
 PHYSICS = ("compiled", "mujoco")

@@ -23,6 +23,7 @@ RECORD = register_plant(PlantRecord(
     subject_schema="fes_gym.plants.sit_to_stand_params:validate_sit_to_stand_parameters",
     subject_spread="fes_gym.plants.sit_to_stand_spread:STS_SPREAD",
     allocator="agents.sit_to_stand_allocation:STS_ALLOCATION",
+    model_factory="fes_gym.plants.sit_to_stand:sit_to_stand_model",
     conventions={"angle": "anatomical flexion (rad): ankle dorsiflexion, knee flexion, hip flexion; 0 standing "
                           "straight, sitting about (0, pi/2, pi/2)",
                  "torque": "N m per leg, positive in the joint's flexion direction",
