@@ -36,7 +36,7 @@ from .config import TrainConfig, load_config
 ZOO_DIR = "configs/rl_zoo"
 AGENT_CONFIGS = "configs/agents"
 ZOO_SOURCES: dict[str, tuple[str, ...]] = {
-    "ppo": ("ppo_knee_hybrid_allocation", "ppo_cycle_allocation"),
+    "ppo": ("ppo_knee_hybrid_allocation", "ppo_cycle_allocation", "ppo_sts_allocation"),
     "sac": ("sac_knee_hybrid_allocation", "sac_cycle_allocation"),
 }
 """Algorithm -> the training configs (``configs/agents/<name>.yaml``) of its Zoo file, one per env id."""

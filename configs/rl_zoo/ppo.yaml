@@ -60,3 +60,35 @@ fes_gym/Cycle-v0:
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs: dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)
+
+# configs/agents/ppo_sts_allocation.yaml; seed 0, torch_threads 1, device cpu, checkpoint_freq 32000: --seed 0 --num-threads 1 --device cpu --save-freq 32000
+fes_gym/SitToStand-v0:
+  policy: MlpPolicy
+  n_timesteps: 96000
+  n_envs: 8
+  normalize:
+    norm_obs: true
+    norm_reward: true
+    clip_obs: 10.0
+    clip_reward: 10.0
+    epsilon: 1.0e-08
+  env_kwargs:
+    task: sts_a
+    reward_weights:
+      tracking: 1.0
+      stimulation: 0.0
+      motor_power: 1.0
+      fatigue: 0.3
+      handle: 0.0
+  env_wrapper:
+  - agents.rl_zoo.training_setup:
+      config: configs/agents/ppo_sts_allocation.yaml
+  learning_rate: lin_3.0e-4
+  n_steps: 800
+  batch_size: 400
+  n_epochs: 10
+  gamma: 0.995
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.5)
