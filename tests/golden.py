@@ -64,6 +64,7 @@ SHIPPED_MODELS = {
     "models/sac_knee_hybrid_allocation": ("fes_gym/KneeHybrid-v0", "ch6_step", 2.5),
     "models/ppo_cycle_allocation": ("fes_gym/Cycle-v0", "cycle_power", 0.6),
     "models/sac_cycle_allocation": ("fes_gym/Cycle-v0", "cycle_power", 0.6),
+    "models/ppo_sts_allocation": ("fes_gym/SitToStand-v0", "sts_rise", 1.0),
 }
 TIMING_KEYS = ("act_ms", "solve_ms")  # wall-clock measurements, not behaviour
 

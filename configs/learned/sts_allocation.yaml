@@ -17,7 +17,7 @@ seeds: [0]
 metrics: [knee_rmse_deg, hip_rmse_deg, knee_rmse_per_trial_deg, hip_rmse_per_trial_deg, motor_energy_J,
           fes_energy_J, mean_stimulation, knee_motor_mean_abs_Nm, final_fatigue_L, final_fatigue_R,
           handle_force_mean_N, seat_off_time_s, episode_time_s, terminated]
-summary_metrics: [knee_rmse_deg, hip_rmse_deg, motor_energy_J, final_fatigue_L, final_fatigue_R, terminated]
+summary_metrics: [knee_rmse_deg, hip_rmse_deg, motor_energy_J, final_fatigue_L, final_fatigue_R, episode_time_s, terminated]
 sweeps:
   - name: heldout
     envs: fes_gym/SitToStand-v0
