@@ -289,3 +289,32 @@ def test_policy_spec_and_harness_registration(monkeypatch, tmp_path):
         registered["sac"](str(tmp_path / "model.zip"))
     monkeypatch.setitem(sys.modules, "fes_gym.evaluation", types.ModuleType("fes_gym.evaluation"))
     assert not register_with_harness()
+
+
+def test_termination_penalty_is_charged_on_terminating_steps_only():
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-1, 1, (300, 2, 2)).astype(np.float32)
+    actions[:, 0, 1] = rng.uniform(0.6, 1.0, 300)  # strong extension: the knee leaves its safe range
+    actions[:, 1] = (-1.0, 0.0)  # no actuation: the second sub-env runs to the time limit
+    kwargs = {"duration": 1.0, "safe_knee_angle": (0.3, 1.6)}
+    plain, charged = (FesSB3VecEnv(HYBRID, 2, kwargs, termination_penalty=c) for c in (0.0, 50.0))
+    single = make_single_env(HYBRID, kwargs, termination_penalty=50.0)
+    for venv in (plain, charged):
+        venv.seed(2)
+        venv.reset()
+    single.reset(seed=2)
+    ends = {"terminated": 0, "truncated": 0}
+    for k in range(len(actions)):
+        _, r0, dones, infos = plain.step(actions[k])
+        _, r1, _, _ = charged.step(actions[k])
+        _, r, terminated, truncated, _ = single.step(actions[k, 0])
+        assert r1[0] == np.float32(r)  # the single-env twin charges the same
+        if terminated or truncated:
+            single.reset()
+        for j in range(2):
+            ended = bool(dones[j]) and not infos[j]["TimeLimit.truncated"]
+            ends["terminated" if ended else "truncated"] += bool(dones[j])
+            assert r1[j] == pytest.approx(r0[j] - 50.0 * ended, abs=1e-3)  # float32 rewards
+    assert ends["terminated"] > 0 and ends["truncated"] > 0
+    with pytest.raises(ConfigError, match="termination_penalty"):
+        load_config({**_base_config("ppo"), "termination_penalty": -1.0})
