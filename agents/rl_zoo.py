@@ -36,7 +36,7 @@ from .config import TrainConfig, load_config
 ZOO_DIR = "configs/rl_zoo"
 AGENT_CONFIGS = "configs/agents"
 ZOO_SOURCES: dict[str, tuple[str, ...]] = {
-    "ppo": ("ppo_knee_hybrid_allocation", "ppo_cycle_allocation"),
+    "ppo": ("ppo_knee_hybrid_allocation", "ppo_cycle_allocation", "ppo_sts_allocation"),
     "sac": ("sac_knee_hybrid_allocation", "sac_cycle_allocation"),
 }
 """Algorithm -> the training configs (``configs/agents/<name>.yaml``) of its Zoo file, one per env id."""
@@ -89,7 +89,8 @@ def training_setup(env: gym.Env, config: str) -> gym.Env:
     sampler = subject_sampler(cfg)
     if sampler is not None:
         env = EpisodeSubjects(env, sampler)
-    return wrap_single_env(env, cfg.allocation, cfg.domain_randomization["initial_fatigue"], cfg.action_repeat)
+    return wrap_single_env(env, cfg.allocation, cfg.domain_randomization["initial_fatigue"], cfg.action_repeat,
+                           cfg.termination_penalty)
 
 
 def _python(value: Any) -> str:
