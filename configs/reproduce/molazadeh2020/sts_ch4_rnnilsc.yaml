@@ -41,12 +41,13 @@ paper:
       paper: {mean: 51.18, molazadeh2020/S1: 56.17, molazadeh2020/S2: 45.2, molazadeh2020/S3: 43.375,
               molazadeh2020/P4: 53.87}
       ref: Tables 1-2 (per participant, RK/LK mean), Fig. 20 and ch. 4 text (mean)
-      acceptance: {op: ">=", value: 50, subjects: [molazadeh2020/S1, molazadeh2020/S2]}
+      acceptance: {op: ">=", value: 50, subjects: [molazadeh2020/S1, molazadeh2020/S2, molazadeh2020/S3, molazadeh2020/P4]}
       note: >
         The printed mean is the text's 51.18 %; the per-participant values are our means of the
-        right and left knee columns. The issue asks for at least 50 % on the simulated subjects;
-        ours learns from a larger first error than the people's (see the notes), which leaves more
-        to improve. S3 has no value: its episode ends in the first trial (the completion row).
+        right and left knee columns. The issue asks for at least 50 % on the simulated subjects.
+        Ours starts from a smaller first error than the people's (4-5 deg against 7-16 deg: the
+        feedback gain lambda1 = 30 that keeps the standing knee stable, docs/sit_to_stand.md), so
+        the percentages compare learning from a different start.
     - quantity: hip RMSE improvement, iteration 1 -> 4 (%)
       sweeps: rnnilsc
       policy: "RNNILSC 0.1/0.9"
@@ -54,7 +55,7 @@ paper:
       paper: {mean: 57.31, molazadeh2020/S1: 61.065, molazadeh2020/S2: 61.02, molazadeh2020/S3: 51.9,
               molazadeh2020/P4: 52.785}
       ref: Tables 1-2 (per participant, RH/LH mean), Fig. 20 and ch. 4 text (mean)
-      acceptance: {op: ">=", value: 50, subjects: [molazadeh2020/S1, molazadeh2020/S2]}
+      acceptance: {op: ">=", value: 50, subjects: [molazadeh2020/S1, molazadeh2020/S2, molazadeh2020/S3, molazadeh2020/P4]}
       note: >
         As for the knee. Our hip is motor-only (the hip has no FES group), so its error falls faster
         than the knee's, as in the tables for three of the four participants.
@@ -66,9 +67,8 @@ paper:
       paper: {molazadeh2020/S1: 12.22, molazadeh2020/S2: 7.765, molazadeh2020/S3: 11.095, molazadeh2020/P4: 7.635}
       ref: Tables 1-2 (RK/LK mean)
       note: >
-        Ours is larger: the rise of the lumped chain in simulation starts with no learned terms and
-        the 10 % FES share of a quadriceps that cannot carry the knee; the people's exoskeleton
-        controller had its gains tuned on them.
+        Ours is smaller: the feedback gain lambda1 = 30, which the lumped chain's standing knee needs
+        to be stable (docs/sit_to_stand.md), tracks much of the rise before anything is learned.
     - quantity: knee RMSE, iteration 4 (deg)
       sweeps: rnnilsc
       policy: "RNNILSC 0.1/0.9"
@@ -76,7 +76,7 @@ paper:
       index: -1
       paper: {molazadeh2020/S1: 5.295, molazadeh2020/S2: 4.24, molazadeh2020/S3: 6.245, molazadeh2020/P4: 3.12}
       ref: Tables 1-2 (RK/LK mean)
-      note: As above; the learning removes a similar share of a larger first error.
+      note: As above; the learning removes a larger share of a smaller first error.
     - quantity: hip RMSE, iteration 1 (deg)
       sweeps: rnnilsc
       policy: "RNNILSC 0.1/0.9"
@@ -113,8 +113,7 @@ paper:
       ref: ch. 4.4 text (4 trials of 20 s)
       note: >
         80 s is the protocol (the rests are not simulated time); less means the episode ended on a
-        fall or a joint limit (docs/sit_to_stand.md: S3 ends its first trial with the hand-set
-        profile).
+        fall or a joint limit.
     - quantity: mean handle force (N)
       sweeps: rnnilsc
       policy: "RNNILSC 0.1/0.9"

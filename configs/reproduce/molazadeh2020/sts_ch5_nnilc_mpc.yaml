@@ -28,8 +28,8 @@ paper:
     between FES and motor by the MPC allocator, and prints the RMSE per joint and leg in the 1st and
     4th iteration (Table 6) and participant 4's mean handle force (Fig. 36). Ours is nnilc_mpc
     (ch. 5's learning law, no forgetting or Q-filter) on the lumped-leg chain with the task sts_a
-    (rise in 10 s, 4 trials of 20 s): with ch. 5's own timing (sts_b, rise in 5.5 s) every episode
-    ends in the first trial (last row), so the per-iteration rows are on the slower rise.
+    (rise in 10 s, 4 trials of 20 s); ch. 5's own timing (sts_b, rise in 5.5 s) also completes its
+    4 trials on every subject (last row), the per-iteration rows are on the slower rise.
   notes:
     - >
       ch. 5's participant 4 did not respond to stimulation (the text) although Table 7 lists FES
@@ -48,9 +48,10 @@ paper:
       note: >
         The mean 71.96 % is read off Fig. 33 (the text prints no mean; the mean of Table 6's eight
         knee improvements is 73.17 %); the per-participant values are our means of the right and
-        left knee of Table 6. Ours learns over the same 4 iterations from a larger first error (the
-        next rows), so a similar improvement leaves a larger last error. S3's episode ends in its
-        4th trial (the completion row), so its 4th-iteration error is over a partial trial.
+        left knee of Table 6. Ours learns over the same 4 iterations from a first error that is
+        smaller than the people's for the able-bodied stand-ins and about theirs for P4 (the next
+        rows): the feedback gain lambda1 = 30 (docs/sit_to_stand.md) tracks much of the rise before
+        anything is learned.
     - quantity: hip RMSE improvement, iteration 1 -> 4 (%)
       sweeps: nnilc_mpc
       policy: NNILC-MPC
@@ -71,9 +72,10 @@ paper:
       ref: Table 6 (right/left mean)
       note: >
         Table 6's right and left knees differ by up to a factor of 7 (23.11 vs 3.32 deg for
-        participant 1), which a lumped chain cannot show; compare the means. Ours is larger: the
-        controller starts with untrained NNs and no feed-forward on a simulated chain whose subjects
-        do not help with their trunk or arms, where the people's gains were tuned on them.
+        participant 1), which a lumped chain cannot show; compare the means. Ours is smaller for S1-S3 and close to
+        Table 6's for P4: the controller starts with untrained NNs and no feed-forward, but its
+        feedback gain lambda1 = 30 (which the lumped chain's standing knee needs) tracks much of the
+        rise; the people's gains were tuned on them and they helped with trunk and arms.
     - quantity: knee RMSE, iteration 4 (deg)
       sweeps: nnilc_mpc
       policy: NNILC-MPC
@@ -82,7 +84,7 @@ paper:
       paper: {molazadeh2020/S1: 2.915, molazadeh2020/S2: 1.25, molazadeh2020/S3: 3.005, molazadeh2020/P4: 0.955}
       ref: Table 6 (right/left mean)
       note: >
-        As above: the learning removes a similar share (the improvement rows) of a larger first
+        As above: the learning removes a similar share (the improvement rows) of a different first
         error.
     - quantity: hip RMSE, iteration 1 (deg)
       sweeps: nnilc_mpc
@@ -153,8 +155,6 @@ paper:
       paper: 80
       ref: ch. 5.5 text (rise in 5-6 s, 4 trials)
       note: >
-        Not reproduced: on every subject the first trial ends about 6.5 s in (the task sts_b's rise
-        ends at 6 s), before any learning, with the hip angle leaving the env's safe range
-        (termination reason "hip angle left safe_hip_angle"). Not diagnosed further; ch. 5's people
-        rose in 5-6 s with gains tuned on them and with their own trunk and arm effort, which our
-        subjects lack.
+        With the feedback gain lambda1 = 30 (docs/sit_to_stand.md) every subject completes the
+        faster rise; at the earlier lambda1 = 10 each first trial ended about 6.5 s in with the hip
+        leaving the env's safe range.
