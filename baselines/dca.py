@@ -45,11 +45,11 @@ class GradientProjectionDCA(GradientProjectionNMPC):
                  max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05,
                  offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
                  fatigue_std: float | None = None, gain_estimate: bool = False,
-                 gain_std: float = GAIN_STD) -> None:
+                 gain_std: float = GAIN_STD, activation_estimate: bool = False) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=True, max_iterations=max_iterations,
                          tolerance=tolerance, step_init=step_init, offset_free=offset_free,
                          disturbance_std=disturbance_std, fatigue_std=fatigue_std, gain_estimate=gain_estimate,
-                         gain_std=gain_std)
+                         gain_std=gain_std, activation_estimate=activation_estimate)
         self.fes_share = check_number(fes_share, "fes_share", 0.0, 1.0)
 
 
@@ -71,9 +71,9 @@ class CasadiDCA(CasadiNMPC):
                  solver: str = "sqpmethod", tolerance: float = 1e-8, max_iterations: int = 100,
                  offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
                  fatigue_std: float | None = None, gain_estimate: bool = False,
-                 gain_std: float = GAIN_STD) -> None:
+                 gain_std: float = GAIN_STD, activation_estimate: bool = False) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=True, solver=solver,
                          tolerance=tolerance, max_iterations=max_iterations, offset_free=offset_free,
                          disturbance_std=disturbance_std, fatigue_std=fatigue_std, gain_estimate=gain_estimate,
-                         gain_std=gain_std)
+                         gain_std=gain_std, activation_estimate=activation_estimate)
         self.fes_share = check_number(fes_share, "fes_share", 0.0, 1.0)

@@ -139,6 +139,9 @@ FATIGUE_STD = 0.05  # 1 per sqrt(s): lets the measured torque correct a model's 
 GAIN_INITIAL_STD = 0.3  # 1: prior spread of the plant's muscle gain over the model's
 GAIN_STD = 0.0  # 1 per sqrt(s): the gain ratio is a constant, identified while it is observable
 GAIN_RATIO_FLOOR = 0.1  # lowest gain ratio a target is computed for
+ACTIVATION_STD = 0.0  # 1 per sqrt(s): the activation-time-constant ratio is a constant, as the gain ratio
+ACTIVATION_INITIAL_STD = 2.0  # 1: prior spread of the plant's activation time constant over the model's
+ACTIVATION_RATIO_FLOOR = 0.1  # lowest activation-time-constant ratio the prediction uses
 
 # Default weights: (4.18) for ch. 4, and (6.11) ff. for ch. 6 (the FES-only NMPC of ch. 6.3 uses
 # the same Q and R = 20, the stimulation weight of the DCA).
@@ -148,18 +151,23 @@ CH6_Q, CH6_R_DCA, CH6_R_FES = (200.0, 20.0, 20.0, 50.0), (1.0, 20.0), 20.0
 _PROBLEMS: dict[tuple, HorizonProblem] = {}
 
 
-def prediction_dynamics(model: KneePlant, form: str, disturbance: bool = False, gain: bool = False) -> ca.Function:
+def prediction_dynamics(model: KneePlant, form: str, disturbance: bool = False, gain: bool = False,
+                        activation: bool = False) -> ca.Function:
     """``f(x, u, p)`` of the prediction model ``form`` from the model's casadi dynamics.
 
-    ``p`` is the knee parameter vector (``N_PARAMS``), followed with ``gain`` by the ratio ``rho``
-    of the plant's muscle gain to the model's (the muscle torque is ``rho`` times the model's) and
+    ``p`` is the knee parameter vector (``N_PARAMS``), followed with ``activation`` by the ratio
+    ``kappa`` of the plant's activation time constant to the model's (``T_a`` is ``kappa`` times the
+    model's, at least :data:`ACTIVATION_RATIO_FLOOR` times), with ``gain`` by the ratio ``rho`` of
+    the plant's muscle gain to the model's (the muscle torque is ``rho`` times the model's) and
     with ``disturbance`` by the unmodelled torque ``tau_d`` (N m) of the offset-free variants,
     last; see the module docstring for the forms.
     """
-    if gain and not disturbance:
-        raise ValueError("a gain-ratio parameter comes with the disturbance torque (disturbance=True)")
-    p = ca.SX.sym("p", N_PARAMS + int(gain) + int(disturbance))
-    tau_d = p[N_PARAMS + int(gain)] if disturbance else 0.0
+    if (gain or activation) and not disturbance:
+        raise ValueError("a gain or activation ratio parameter comes with the disturbance torque (disturbance=True)")
+    n_extra = int(activation) + int(gain)
+    p = ca.SX.sym("p", N_PARAMS + n_extra + int(disturbance))
+    tau_d = p[N_PARAMS + n_extra] if disturbance else 0.0
+    rho = p[N_PARAMS + int(activation)] if gain else None
     if form == "fes":
         x, u = ca.SX.sym("x", 3), ca.SX.sym("u", 1)
         x_full, u_full = ca.vertcat(x, 1.0), ca.vertcat(u, 0.0)
@@ -174,27 +182,34 @@ def prediction_dynamics(model: KneePlant, form: str, disturbance: bool = False, 
     if gain:  # the muscle torque the model's gain leaves out, (rho - 1) psi_l psi_v a mu
         muscle_gain = make_torque_functions(model.form, CASADI).gain(
             HALF_PI - x_full[0] - p[THETA_EQ], -x_full[1], p[M0:M0 + 6])
-        tau_d = tau_d + (p[N_PARAMS] - 1.0) * muscle_gain * x_full[2] * x_full[3]
-    xdot = model.casadi_rhs(x_full, u_full, tau_d, p)[:x.numel()]
+        tau_d = tau_d + (rho - 1.0) * muscle_gain * x_full[2] * x_full[3]
+    p_knee = p[:N_PARAMS]
+    if activation:
+        kappa = ca.fmax(p[N_PARAMS], ACTIVATION_RATIO_FLOOR)
+        p_knee = ca.vertcat(p[:T_A], kappa * p[T_A], p[T_A + 1:N_PARAMS])
+    xdot = model.casadi_rhs(x_full, u_full, tau_d, p_knee)[:x.numel()]
     return ca.Function(f"knee_{form}", [x, u, p], [xdot], ["x", "u", "p"], ["x_dot"])
 
 
 def horizon_problem(model: KneePlant, form: str, Q: np.ndarray, R: np.ndarray, n_steps: int,
-                    h: float, disturbance: bool = False, gain: bool = False) -> HorizonProblem:
+                    h: float, disturbance: bool = False, gain: bool = False,
+                    activation: bool = False) -> HorizonProblem:
     """The discretized problem for ``form``, shared by every model of the same muscle form.
 
     Model parameters are inputs of the problem's expressions, so the graph (built once, ~0.5 s)
     depends only on the muscle form, the prediction form, the weights, the grid and whether the
-    parameters end with a disturbance torque (and a gain ratio before it).
+    parameters end with a disturbance torque (and a gain and an activation ratio before it).
     """
-    key = (model.form, form, Q.tobytes(), R.tobytes(), n_steps, h, disturbance, gain)
+    key = (model.form, form, Q.tobytes(), R.tobytes(), n_steps, h, disturbance, gain, activation)
     if key not in _PROBLEMS:
-        _PROBLEMS[key] = HorizonProblem(prediction_dynamics(model, form, disturbance, gain), Q, R, n_steps, h)
+        _PROBLEMS[key] = HorizonProblem(prediction_dynamics(model, form, disturbance, gain, activation), Q, R,
+                                        n_steps, h)
     return _PROBLEMS[key]
 
 
 def knee_disturbance_ekf(f: ca.Function, dt: float, disturbance_std: float,
-                         fatigue_std: float = 0.0, gain_std: float | None = None) -> DisturbanceEKF:
+                         fatigue_std: float = 0.0, gain_std: float | None = None,
+                         activation_std: float | None = None) -> DisturbanceEKF:
     """The augmented-state EKF of the knee on the prediction model ``f`` (parameters end with ``tau_d``).
 
     Angle and angular velocity are measured; the activation is integrated open loop from the
@@ -205,14 +220,18 @@ def knee_disturbance_ekf(f: ca.Function, dt: float, disturbance_std: float,
     gain ratio ``rho`` is estimated too, from 1 with std :data:`GAIN_INITIAL_STD`: while the
     muscle is still rested (fatigue known) and its activation varies (the rise to a new
     reference), a muscle torque that scales with the activation tells ``rho`` apart from ``tau_d``.
+    With ``activation_std`` (1 per sqrt(s); ``f`` built with ``activation=True``) the ratio
+    ``kappa`` of the activation time constants is estimated before them, from 1 with std
+    :data:`ACTIVATION_INITIAL_STD`, from the shape of the same transient.
     """
     nx = f.size1_in(0)
     process = (0.0, ACCELERATION_STD, 0.0) + ((fatigue_std,) if nx == 4 else ())
-    if gain_std is None:
-        walks: float | tuple[float, float] = disturbance_std
-        initial: tuple[float, ...] = (INITIAL_TORQUE_STD,)
-    else:
-        walks, initial = (gain_std, disturbance_std), (GAIN_INITIAL_STD, INITIAL_TORQUE_STD)
+    walks: tuple[float, ...] = (disturbance_std,)
+    initial: tuple[float, ...] = (INITIAL_TORQUE_STD,)
+    if gain_std is not None:
+        walks, initial = (gain_std,) + walks, (GAIN_INITIAL_STD,) + initial
+    if activation_std is not None:
+        walks, initial = (activation_std,) + walks, (ACTIVATION_INITIAL_STD,) + initial
     return DisturbanceEKF(f, measured=(0, 1), dt=dt, process_std=process,
                           disturbance_std=walks, measurement_std=MEASUREMENT_STD,
                           initial_std=MEASUREMENT_STD + (0.0,) * (nx - 2) + initial,
@@ -260,7 +279,7 @@ class KneeMPC(Policy):
     def __init__(self, horizon: float = 0.5, Q: Any = None, R: Any = None, fatigue_model: bool = False,
                  offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
                  fatigue_std: float | None = None, gain_estimate: bool = False,
-                 gain_std: float = GAIN_STD) -> None:
+                 gain_std: float = GAIN_STD, activation_estimate: bool = False) -> None:
         self.horizon = check_number(horizon, "horizon", 0.0, low_open=True, unit="s")
         check_bool(fatigue_model, "fatigue_model")
         self.offset_free = check_bool(offset_free, "offset_free")
@@ -277,6 +296,10 @@ class KneeMPC(Policy):
             raise ConfigError("gain_estimate: the gain ratio is a state of the offset-free estimator; "
                               "set offset_free=True or gain_estimate=False")
         self.gain_std = check_number(gain_std, "gain_std", 0.0, unit="1/sqrt(s)")
+        self.activation_estimate = check_bool(activation_estimate, "activation_estimate")
+        if self.activation_estimate and not self.offset_free:
+            raise ConfigError("activation_estimate: the activation-time-constant ratio is a state of the "
+                              "offset-free estimator; set offset_free=True or activation_estimate=False")
         self.form = "hybrid" if self.hybrid else ("fes_fatigue" if fatigue_model else "fes")
         nx, nu = (3, 1) if self.form == "fes" else ((4, 2) if self.hybrid else (4, 1))
         default_Q, default_R = {"fes": (CH4_Q, CH4_R), "fes_fatigue": (CH6_Q, CH6_R_FES),
@@ -303,17 +326,19 @@ class KneeMPC(Policy):
         dt = float(description.dt)
         n_steps = max(1, int(round(self.horizon / dt)))
         self._problem = horizon_problem(model, self.form, self.Q, self.R, n_steps, dt, self.offset_free,
-                                        self.gain_estimate)
+                                        self.gain_estimate, self.activation_estimate)
         self._params = model.p.copy()
         if self.form != "fes":
             self._params[FATIGUE_ON] = 1.0
         self._gain_ratio = 1.0
         if self.offset_free:
-            # The estimated parameters, updated every step: gain ratio (from 1) and disturbance torque.
-            self._estimated0 = [1.0, 0.0] if self.gain_estimate else [0.0]
+            # The estimated parameters, updated every step: activation and gain ratios (from 1) and
+            # the disturbance torque.
+            self._estimated0 = [1.0] * (int(self.activation_estimate) + int(self.gain_estimate)) + [0.0]
             self._params = np.append(self._params, self._estimated0)
             self._estimator = knee_disturbance_ekf(self._problem.f, dt, self.disturbance_std, self.fatigue_std,
-                                                   self.gain_std if self.gain_estimate else None)
+                                                   self.gain_std if self.gain_estimate else None,
+                                                   ACTIVATION_STD if self.activation_estimate else None)
         # The observers integrate the same activation/fatigue dynamics as the prediction; the
         # fatigue forms always integrate fatigue, whatever the model instance's flag.
         p = model.p
@@ -338,6 +363,8 @@ class KneeMPC(Policy):
             self._log["disturbance_Nm"] = []
         if self.gain_estimate:
             self._log["gain_ratio"] = []
+        if self.activation_estimate:
+            self._log["activation_ratio"] = []
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         start = time.perf_counter()
@@ -347,6 +374,8 @@ class KneeMPC(Policy):
             self._log["disturbance_Nm"].append(tau_d)
             if self.gain_estimate:
                 self._log["gain_ratio"].append(self._gain_ratio)
+            if self.activation_estimate:
+                self._log["activation_ratio"].append(float(self._params[N_PARAMS]))
             mu_hat = 1.0 if self.form == "fes" else float(x0[3])
             target = self.target(float(info["reference"]), tau_d, mu_hat)
         else:
@@ -502,10 +531,10 @@ class GradientProjectionNMPC(KneeMPC):
                  max_iterations: int = 5, tolerance: float = 1e-6, step_init: float = 0.05,
                  offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
                  fatigue_std: float | None = None, gain_estimate: bool = False,
-                 gain_std: float = GAIN_STD) -> None:
+                 gain_std: float = GAIN_STD, activation_estimate: bool = False) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model, offset_free=offset_free,
                          disturbance_std=disturbance_std, fatigue_std=fatigue_std, gain_estimate=gain_estimate,
-                         gain_std=gain_std)
+                         gain_std=gain_std, activation_estimate=activation_estimate)
         check_int(max_iterations, "max_iterations", 1)
         check_number(tolerance, "tolerance", 0.0)
         check_number(step_init, "step_init", 0.0, low_open=True)
@@ -534,10 +563,10 @@ class CasadiNMPC(KneeMPC):
                  solver: str = "sqpmethod", tolerance: float = 1e-8, max_iterations: int = 100,
                  offset_free: bool = False, disturbance_std: float = DISTURBANCE_STD,
                  fatigue_std: float | None = None, gain_estimate: bool = False,
-                 gain_std: float = GAIN_STD) -> None:
+                 gain_std: float = GAIN_STD, activation_estimate: bool = False) -> None:
         super().__init__(horizon=horizon, Q=Q, R=R, fatigue_model=fatigue_model, offset_free=offset_free,
                          disturbance_std=disturbance_std, fatigue_std=fatigue_std, gain_estimate=gain_estimate,
-                         gain_std=gain_std)
+                         gain_std=gain_std, activation_estimate=activation_estimate)
         if solver not in ShootingNLPSolver.SOLVERS:
             raise ValueError(f"solver must be one of {ShootingNLPSolver.SOLVERS}, got {solver!r}")
         check_int(max_iterations, "max_iterations", 1)

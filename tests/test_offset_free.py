@@ -10,11 +10,12 @@ validation. The population runs (POPULATION.md) and the 60 s DCA comparisons are
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
-from test_nmpc import FES, HYBRID, P1, run_episode, ss_rmse_deg
+from test_nmpc import FES, HYBRID, P1, SCI, run_episode, ss_rmse_deg
 
 from baselines import make_policy
 from baselines.nmpc import knee_disturbance_ekf, prediction_dynamics
@@ -22,6 +23,7 @@ from fes_gym.errors import ConfigError
 from fes_gym.estimation import DisturbanceEKF, MuscleObserver
 from fes_gym.plants import KneePlant
 from fes_gym.plants.knee import FATIGUE_ON, M0, MU_MIN, T_A, T_F, T_R
+from fes_gym.subjects import load_subject
 
 DT = 0.01
 
@@ -187,6 +189,36 @@ def test_estimator_identifies_a_gain_ratio_and_a_torque_offset_together():
         ekf.reset([x[0], x[1], 0.0, 1.0], 0.0)
 
 
+@pytest.mark.parametrize("T_a_factor", [0.8, 1.25])
+def test_activation_estimate_removes_the_gain_bias_of_an_activation_time_constant_mismatch(T_a_factor):
+    # The SCI plant with only its activation time constant scaled, pushed by 4 N m and stimulated
+    # in steps from rest; the filter on the SCI model. The gain ratio alone (true 1) takes the
+    # slower or faster torque rise for a weaker or stronger muscle (~10 % off); with the ratio of
+    # the activation time constants estimated beside it, both come within a few percent.
+    base = load_subject(SCI)
+    plant = KneePlant(dataclasses.replace(base, id="scaled_T_a", values={**base.values,
+                                                                         "T_a": base.values["T_a"] * T_a_factor}))
+    model = KneePlant(base)
+    p = model.p.copy()
+    p[FATIGUE_ON] = 1.0
+    estimates = {}
+    for activation in (False, True):
+        f = prediction_dynamics(model, "hybrid", disturbance=True, gain=True, activation=activation)
+        ekf = knee_disturbance_ekf(f, DT, 20.0, 0.05, gain_std=0.0, activation_std=0.0 if activation else None)
+        x = np.array([0.3, 0.0, 0.0, 1.0])
+        ekf.reset([x[0], x[1], 0.0, 1.0], [1.0] * (1 + activation) + [0.0])
+        for k in range(300):
+            u = 0.0 if k < 50 else (0.2 if k < 150 else 0.35)
+            x = plant.step(x, [u, 0.0], DT, substeps=2, tau_d=4.0)
+            ekf.update([0.0, u], x[:2], p)
+        estimates[activation] = ekf.parameters
+    # Gain only: slower activation (factor > 1) looks weaker.
+    assert (estimates[False][0] - 1.0) * (T_a_factor - 1.0) < 0 and abs(estimates[False][0] - 1.0) > 0.08
+    kappa, rho, d = estimates[True]
+    assert kappa == pytest.approx(T_a_factor, rel=0.04) and rho == pytest.approx(1.0, abs=0.015)
+    assert d == pytest.approx(4.0, abs=0.5)
+
+
 def test_offset_free_switching_stsmc_with_a_mismatched_model():
     """P1 model on the P2 plant, ch. 5 sinusoid (issue 11: at most 2 deg; plain 6.03 deg)."""
     from test_switching_stsmc import rmse
@@ -205,9 +237,10 @@ def test_offset_free_switching_stsmc_with_a_mismatched_model():
 @pytest.mark.parametrize("env_id, policy, config", [
     (FES, "nmpc", {}), (FES, "nmpc", {"fatigue_model": True}), (FES, "nmpc_casadi", {}),
     (HYBRID, "dca", {}), (HYBRID, "dca", {"gain_estimate": True}),  # dca_casadi: the same, at 100 ms per step
+    (HYBRID, "dca", {"gain_estimate": True, "activation_estimate": True}),
 ])
 def test_offset_free_with_the_exact_model_estimates_no_torque_and_reads_no_hidden_state(env_id, policy, config):
-    from test_nmpc import SCI, _MeasuredOnly
+    from test_nmpc import _MeasuredOnly
 
     subject = SCI if env_id == HYBRID or config else P1
     task = "ch6_step" if subject == SCI else "ch4_step"
@@ -220,6 +253,8 @@ def test_offset_free_with_the_exact_model_estimates_no_torque_and_reads_no_hidde
     assert np.max(np.abs(pol.stats["disturbance_Nm"])) < 1e-6
     if pol.gain_estimate:
         assert np.max(np.abs(np.array(pol.stats["gain_ratio"]) - 1.0)) < 1e-6
+    if pol.activation_estimate:
+        assert np.max(np.abs(np.array(pol.stats["activation_ratio"]) - 1.0)) < 1e-6
     assert pol.last_state[2] == pytest.approx(run["a"][-2], abs=1e-6)
     if pol.form != "fes":
         assert pol.last_state[3] == pytest.approx(run["mu"][-2], abs=1e-6)
@@ -236,6 +271,8 @@ def test_offset_free_with_the_exact_model_estimates_no_torque_and_reads_no_hidde
     ("dca", {"gain_estimate": True}, "gain_estimate"),  # a state of the offset-free estimator only
     ("dca", {"offset_free": True, "gain_estimate": "yes"}, "gain_estimate"),
     ("dca_casadi", {"offset_free": True, "gain_estimate": True, "gain_std": -0.1}, "gain_std"),
+    ("dca", {"activation_estimate": True}, "activation_estimate"),
+    ("nmpc", {"offset_free": True, "activation_estimate": 1}, "activation_estimate"),
     ("dca_casadi", {"disturbance_std": "20"}, "disturbance_std"),
     ("switching_stsmc", {"offset_free": "true"}, "offset_free"),
     ("switching_stsmc", {"offset_free": True, "fatigue_std": math.nan}, "fatigue_std"),
