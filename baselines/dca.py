@@ -33,8 +33,9 @@ class GradientProjectionDCA(GradientProjectionNMPC):
         Q, R: weights on ``[theta, theta_dot, a, mu]`` and ``[tau_m, u]``; defaults (6.11) ff.
         fes_share: FES share of the holding torque in the target inputs (0.5 in 6.11).
         max_iterations, tolerance, step_init: see :class:`~baselines.nmpc.GradientProjectionNMPC`.
-        offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std: the offset-free variant
-            and its muscle-gain estimate, see :class:`~baselines.nmpc.KneeMPC`.
+        offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std, activation_estimate: the
+            offset-free variant and its muscle-gain and activation-time-constant estimates, see
+            :class:`~baselines.nmpc.KneeMPC`.
     """
 
     name = "dca"
@@ -59,7 +60,7 @@ class CasadiDCA(CasadiNMPC):
     Args:
         horizon, Q, R, fes_share: see :class:`GradientProjectionDCA`.
         solver, tolerance, max_iterations: see :class:`~baselines.nmpc.CasadiNMPC`.
-        offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std: see
+        offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std, activation_estimate: see
             :class:`~baselines.nmpc.KneeMPC`.
     """
 

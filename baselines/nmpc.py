@@ -83,6 +83,13 @@ times the model's and the targets divide the FES torque by ``rho`` times the mod
 exact model ``rho`` stays at 1. The information comes from the torque transient when the
 stimulation changes, which is also the activation's: a plant whose activation time constant
 differs from the model's biases ``rho`` (slower looks weaker; POPULATION.md).
+
+Activation estimate (``activation_estimate=True``, with ``offset_free``; issue 11). The EKF also
+estimates the ratio ``kappa`` of the plant's activation time constant to the model's, a constant
+from 1 with std ``ACTIVATION_INITIAL_STD``, identified from the shape of the same transient; the
+prediction's (and the filter's) ``T_a`` is ``kappa`` times the model's. It removes the gain
+ratio's bias where the activation time constant is the only difference; where the muscle's angle
+dependence differs too, ``kappa`` takes up part of that mismatch instead (POPULATION.md).
 """
 
 from __future__ import annotations
@@ -167,7 +174,6 @@ def prediction_dynamics(model: KneePlant, form: str, disturbance: bool = False, 
     n_extra = int(activation) + int(gain)
     p = ca.SX.sym("p", N_PARAMS + n_extra + int(disturbance))
     tau_d = p[N_PARAMS + n_extra] if disturbance else 0.0
-    rho = p[N_PARAMS + int(activation)] if gain else None
     if form == "fes":
         x, u = ca.SX.sym("x", 3), ca.SX.sym("u", 1)
         x_full, u_full = ca.vertcat(x, 1.0), ca.vertcat(u, 0.0)
@@ -182,6 +188,7 @@ def prediction_dynamics(model: KneePlant, form: str, disturbance: bool = False, 
     if gain:  # the muscle torque the model's gain leaves out, (rho - 1) psi_l psi_v a mu
         muscle_gain = make_torque_functions(model.form, CASADI).gain(
             HALF_PI - x_full[0] - p[THETA_EQ], -x_full[1], p[M0:M0 + 6])
+        rho = p[N_PARAMS + int(activation)]
         tau_d = tau_d + (rho - 1.0) * muscle_gain * x_full[2] * x_full[3]
     p_knee = p[:N_PARAMS]
     if activation:
@@ -260,10 +267,13 @@ class KneeMPC(Policy):
             estimate"); ``False`` (default) leaves the model's gain.
         gain_std: random-walk intensity of the estimated gain ratio (1 per sqrt(s)); 0 (default)
             identifies it as a constant.
+        activation_estimate: with ``offset_free``, also estimate the ratio of the plant's activation
+            time constant to the model's and predict with it (module docstring, "Activation
+            estimate"); ``False`` (default) leaves the model's.
 
     Subclasses choose the solver (:meth:`_make_solver`). ``stats`` holds per-step ``solve_ms``
     (wall time of :meth:`act`: observer or estimator, target, solve), ``iterations`` and ``cost``,
-    and with ``offset_free`` the estimate ``disturbance_Nm`` (and ``gain_ratio``); the last step's state estimate,
+    and with ``offset_free`` the estimate ``disturbance_Nm`` (and ``gain_ratio``, ``activation_ratio``); the last step's state estimate,
     target and solution are kept as ``last_state``, ``last_target`` and ``last_solution``.
     """
 
@@ -517,7 +527,8 @@ class GradientProjectionNMPC(KneeMPC):
     """NMPC of FES solved by the gradient projection algorithm (seed 000, ch. 4.2, GRAMPC-style).
 
     Args:
-        horizon, Q, R, fatigue_model, offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std:
+        horizon, Q, R, fatigue_model, offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std,
+            activation_estimate:
             see :class:`KneeMPC` (``fatigue_model=True`` with the default weights is the FES-only NMPC
             of ch. 6.3).
         max_iterations: gradient iterations per control step (the cut-off ``N`` of step 2f).
@@ -550,7 +561,8 @@ class CasadiNMPC(KneeMPC):
     """The same NMPC problem solved by a casadi NLP solver (single shooting, warm-started).
 
     Args:
-        horizon, Q, R, fatigue_model, offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std:
+        horizon, Q, R, fatigue_model, offset_free, disturbance_std, fatigue_std, gain_estimate, gain_std,
+            activation_estimate:
             see :class:`KneeMPC`.
         solver: ``"sqpmethod"`` (SQP, Gauss-Newton Hessian, ``qrqp``) or ``"ipopt"``.
         tolerance: solver optimality tolerance.

@@ -12,7 +12,7 @@ cost gap is reported.
 
 Then the cost of the offset-free variants' estimator (issue 11: at most 0.5 ms added to the median
 solve time per step): the gradient-projection NMPC and DCA with and without ``offset_free`` on the
-same episodes (the DCA also with ``gain_estimate``), alternated ``--overhead-repeats`` times in this
+same episodes (the DCA also with ``gain_estimate``, alone and with ``activation_estimate``), alternated ``--overhead-repeats`` times in this
 process; per variant the median over repeats of each episode's median ``solve_ms``, their
 difference and ratio. With the exact model
 the torque estimate stays at zero, so both variants solve the same problems.
@@ -38,9 +38,12 @@ from baselines import make_policy
 from baselines._gradient_projection import ShootingNLPSolver
 from fes_gym.plants import KneePlant
 
-# Offset-free variants timed against the plain controller; the DCA also with the muscle-gain estimate.
+# Offset-free variants timed against the plain controller; the DCA also with the muscle-gain estimate
+# (and the activation-time-constant ratio beside it).
 OVERHEAD_VARIANTS = {"dca": {"offset-free": {"offset_free": True},
-                             "+gain": {"offset_free": True, "gain_estimate": True}}}
+                             "+gain": {"offset_free": True, "gain_estimate": True},
+                             "+gain+activation": {"offset_free": True, "gain_estimate": True,
+                                                  "activation_estimate": True}}}
 
 CASES = (  # label, env id, subject, task, env kwargs, steady-state window start (s)
     ("nmpc", "fes_gym/KneeFES-v0", "kirsch2016/P1", "ch4_step", {"fatigue": False}, 10.0),
