@@ -8,9 +8,13 @@ outputs, the fatigue estimate per FES group and the fatigue-switched FES/motor a
   stimulation the env reports as applied (``info["stimulation"]``) and exchanged between the
   stance and swing groups at each impact (``info["impact"]``), as the plant's groups follow the
   legs. The plant's ``info["fatigue"]`` is never read.
-* Switching (eqs. 2.9-2.10): per actuated joint, FES while the estimated fatigue of its two
-  groups stays above ``mu_off`` and motor once it falls below, back to FES when it recovers
-  above ``mu_on`` (0.5 / 0.9, the hysteresis of seed 000 ch. 5, spec gait.md A.4). In FES mode the
+* Switching (eqs. 2.9-2.10): per stimulator (the flexor/extensor pair of one joint of one leg),
+  FES while the estimated fatigue of its two groups stays above ``mu_off`` and motor once it falls
+  below, back to FES when it recovers above ``mu_on`` (0.5 / 0.9, the hysteresis of seed 000 ch. 5,
+  spec gait.md A.4). The modes are held per actuated joint and exchanged at each impact as the
+  fatigue estimate is: a switched-off stimulator stays off while its leg changes role, so its
+  muscles rest until they recover (seed 002 ch. 1: the muscles "recover when motors are mainly
+  responsible"; ch. 3.4, Fig. 10: stimulators 1 and 2 each switch off and back on). In FES mode the
   joint torque goes to the flexor (positive) or the extensor (negative) group, ``u = T / (psi_l
   psi_v mu_hat)``; torque beyond a saturated group goes to the motor (seed 002 switches whole
   joints; without the residual a saturated group would drop the walker).
@@ -77,7 +81,8 @@ class WalkerVCPolicy(Policy):
 
     # --- the shared pieces --------------------------------------------------------------------------
     def observe_fatigue(self, info: Any) -> None:
-        """Advance the fatigue estimate over the last step and follow the legs at an impact."""
+        """Advance the fatigue estimate over the last step; at an impact the estimate and the
+        stimulators' modes follow the legs."""
         v = self.walker.subject.values
         u = np.asarray(info["stimulation"], dtype=float)
         if info["time"] > 0.0:
@@ -85,6 +90,7 @@ class WalkerVCPolicy(Policy):
                                     for m, ui in zip(self.mu_hat, u)])
         if info["impact"]:
             self.mu_hat = self.mu_hat[self.swap]
+            self.mode = [self.mode[self.swap[2 * j] // 2] for j in range(len(self.mode))]
 
     def update_modes(self, t: float) -> None:
         for j in range(len(self.mode)):

@@ -36,6 +36,27 @@ def test_the_ilc_output_rms_falls_over_iterations_under_a_model_mismatch():
     assert stsmc.stats["switches"] == []  # fresh muscles stay on FES
 
 
+def test_a_switched_off_stimulator_stays_off_with_its_leg():
+    # seed 002 ch. 3.4 / Fig. 10: a stimulator (its leg's groups) rests until it recovers, whatever
+    # role its leg takes; the fatigue estimate and the modes both follow the legs at an impact
+    from baselines._walker_vc import FES, MOTOR
+
+    for links, env_id in ((3, "fes_gym/Walker-v0"), (5, "fes_gym/Walker5-v0")):
+        env = gym.make(env_id)
+        env.reset(seed=0)
+        policy = make_policy("switching_stsmc_vc")
+        policy.reset(env.unwrapped.description)
+        n_j = links - 1
+        policy.mode = [MOTOR] + [FES] * (n_j - 1)
+        policy.mu_hat = np.array([0.2, 0.3] + [1.0] * (2 * n_j - 2))
+        info = {"stimulation": np.zeros(2 * n_j), "time": 0.0, "impact": True}
+        policy.observe_fatigue(info)
+        assert policy.mode == [FES] * (n_j - 1) + [MOTOR]  # stance joint 0 <-> its swing mirror
+        assert policy.mu_hat[-2:].tolist() == [0.2, 0.3] and set(policy.mu_hat[:-2]) == {1.0}
+        policy.update_modes(0.0)
+        assert policy.switches == []  # its leg's estimate keeps it off; the fresh leg stays on FES
+
+
 def test_bad_controller_settings_name_the_field():
     for name, config, field in (("switching_stsmc_vc", {"eta": 0.0}, "eta"),
                                 ("switching_ilc_vc", {"bins": 1}, "bins"),

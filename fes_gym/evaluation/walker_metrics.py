@@ -8,9 +8,12 @@ virtual-constraint outputs at each state.
 
 A step (an iteration of the ILC, seed 002 ch. 3) runs from the sample after an impact's sample
 (the post-impact state, where the next step begins) to that of the next impact: the impact sample
-starts a step. The mode of a hip at a sample is FES while any of its groups is stimulated and
-motor while only its motor drives it (the fatigue-switched controllers' two modes; a sample with
-neither keeps the previous mode), read from ``stimulation`` and ``motor_current_A``.
+starts a step. The mode of a joint's stimulator at a sample is FES while any of its groups is
+stimulated and motor while only its motor drives it (the fatigue-switched controllers' two modes; a
+sample with neither keeps the previous mode), read from ``stimulation`` and ``motor_current_A``.
+A stimulator follows its leg: after an impact sample the previous modes are exchanged between the
+stance and swing joints (the actuated joints are listed stance side first, swing side mirrored, so
+the exchange reverses their order).
 """
 
 from __future__ import annotations
@@ -105,27 +108,29 @@ def step_times_s(traj: Trajectory, params: MetricParams) -> list[float]:
     return np.diff(np.concatenate([[0.0], _impact_rows(traj, "time")])).tolist()
 
 
-def _hip_modes(traj: Trajectory) -> np.ndarray:
-    """Per step sample and hip: 1 FES, 0 motor (see the module docstring)."""
+def _switched(traj: Trajectory) -> np.ndarray:
+    """Per step sample: whether a stimulator changed mode there (see the module docstring)."""
     stim = step_samples(traj, "stimulation")
     current = step_samples(traj, "motor_current_A")
+    impact = step_samples(traj, "impact").astype(bool)
     n_j = current.shape[1]
     stimulated = np.abs(stim.reshape(len(stim), n_j, -1)).max(axis=2) > 0.0
     motor_only = ~stimulated & (current != 0.0)
-    mode = np.ones((len(stim), n_j))
+    prev, switched = np.ones(n_j), np.zeros(len(stim), dtype=bool)
     for k in range(len(stim)):
-        prev = mode[k - 1] if k else np.ones(n_j)
-        mode[k] = np.where(stimulated[k], 1.0, np.where(motor_only[k], 0.0, prev))
-    return mode
+        if k and impact[k - 1]:
+            prev = prev[::-1]
+        mode = np.where(stimulated[k], 1.0, np.where(motor_only[k], 0.0, prev))
+        switched[k] = bool(np.any(mode != prev))
+        prev = mode
+    return switched
 
 
 def switch_times_s(traj: Trajectory, params: MetricParams) -> list[float]:
-    """Instants (s) at which a hip switches between FES and motor: the start of the first control
-    step applied in the new mode (a hip starts in FES)."""
-    mode = _hip_modes(traj)
-    changed = np.diff(np.vstack([np.ones((1, mode.shape[1])), mode]), axis=0) != 0.0
+    """Instants (s) at which a stimulator switches between FES and motor: the start of the first
+    control step applied in the new mode (every stimulator starts in FES)."""
     t = step_samples(traj, "time") - time_step(traj)
-    return [float(t[k]) for k in np.flatnonzero(changed.any(axis=1))]
+    return [float(t[k]) for k in np.flatnonzero(_switched(traj))]
 
 
 def fes_energy_by_group_J(traj: Trajectory, params: MetricParams) -> list[float]:
