@@ -123,9 +123,10 @@ paper:
       policy: switching STSMC-VC
       metric: switch_times_s
       note: >
-        Figs. 3-4 show the switching without times. Ours: the swing hip's extensor falls below 0.5
-        first; recovery from 0.5 to 0.9 takes about 46 s at T_r = 28.5 s, longer than what is left
-        of the 90 s, so no switch back.
+        Figs. 3-4 show the switching without times. Ours: each leg's hip stimulator switches to the
+        motor as its extensor falls below 0.5 (one step apart); recovery from 0.5 to 0.9 takes
+        T_r ln 5 = 45.9 s at T_r = 28.5 s, longer than what is left of the 90 s, so no switch back
+        (run for 105 s they switch back at 99.80 and 100.42 s; WALKER.md).
     - quantity: switch instants (s)
       sweeps: stsmc
       policy: "switching STSMC-VC, model +20 %"
@@ -137,7 +138,7 @@ paper:
       metric: switch_times_s
       note: >
         Fig. 10 marks two switches per stimulator (S1-F, S1-S, S2-F, S2-S) without times. Ours: both
-        hips switch to the motor and one switches back to FES within the 100 s.
+        legs' hip stimulators switch to the motor and back to FES within the 100 s.
     - quantity: switch instants (s)
       sweeps: ilc
       policy: "switching ILC-VC, model +20 %"
