@@ -5,12 +5,18 @@
 # stimulation and knee-motor torque. Task sts_a (STS-A: 4 trials of 20 s, rise 10 s, 60 s rest),
 # the protocol on which nnilc_mpc completes S1 and S2 (sts_c's 7.5 s rise ends its first trial).
 #
-# Reward (env_kwargs.reward_weights; per 10 ms step r = -(w_t (e_knee^2 + e_hip^2) + w_m P_motors /
-# 100 W + w_f (1 - mean mu))): the benchmark's objective is motor energy, with tracking and fatigue as
-# penalties. motor_power 1: 1 per J of the four motors' electrical energy. fatigue 0.3 per
-# step per unit of lost capacity (1 - mu): the integral of the lost reserve, which ends in the final
-# fatigue (the rest between trials recovers ~75 % of it, so the last trial's fatigue dominates the
-# final one). 1.0 per rad^2 per step. stimulation and handle 0 (not part of the objective).
+# Reward (env_kwargs.reward_weights; per 10 ms step r = -(w_t (e_knee^2 + e_hip^2) + w_s mean(u^2) +
+# w_m P_motors / 100 W + w_f (1 - mean mu))), weights chosen from a sweep of CONSTANT shares on the
+# training bases S1-S3 (LEARNED.md, "Reward") so that the best constant share is interior (0.75 on
+# the mean, 0.75 on S1 and S2, 0.375-0.5 on S3) and away from the untrained policy's 0.5:
+# motor_power 1: 1 per J of the four motors' electrical energy (falls with the share, flattening
+# above 0.75). stimulation 0.04 per step per unit of mean(u^2): the FES effort, convex in the share
+# and, as u = s U / (psi mu_hat), rising as the muscle fatigues, so the best share falls with the
+# fatigue (as the MPC's). fatigue 0.05 per step per unit of lost capacity (1 - mu): its integral,
+# which ends in the final fatigue. tracking 1.0 per rad^2 per step (the env's; the top level tracks:
+# it does not depend on the share). handle 0. With fatigue 0.3 and no stimulation term (the first
+# model) every constant share from 0.25 to 1 cost within 1.6 % on S1: the energy saved per unit of
+# fatigue integral hardly changes with the share, so a linear trade-off of the two is flat.
 # termination_penalty 2000 (about an episode's cost): a fall would otherwise save the rest of the
 # episode's costs.
 #
@@ -25,7 +31,7 @@
 env_id: fes_gym/SitToStand-v0
 algo: ppo
 policy: MlpPolicy
-n_timesteps: 96000
+n_timesteps: 64000
 n_envs: 8
 seed: 0
 mode: allocation
@@ -38,7 +44,7 @@ action_repeat: 10            # the agent decides at 10 Hz; the allocator runs at
 termination_penalty: 2000.0
 env_kwargs:
   task: sts_a
-  reward_weights: {tracking: 1.0, stimulation: 0.0, motor_power: 1.0, fatigue: 0.3, handle: 0.0}
+  reward_weights: {tracking: 1.0, stimulation: 0.04, motor_power: 1.0, fatigue: 0.05, handle: 0.0}
 domain_randomization:
   subjects:                # the sampler's spread with the segments held at the bases' (as heldout/STS-*)
     bases: [molazadeh2020/S1, molazadeh2020/S2, molazadeh2020/S3]
@@ -52,11 +58,11 @@ evaluation:
   freq: 32000
   subjects: [molazadeh2020/S1, molazadeh2020/S2, molazadeh2020/S3]
   initial_fatigue: 1.0
-checkpoint_freq: 32000
+checkpoint_freq: 16000
 torch_threads: 1
-learning_rate: lin_3.0e-4
-n_steps: 800                 # one 80 s episode per sub-env per update
-batch_size: 400
+learning_rate: lin_5.0e-4
+n_steps: 400                 # half an 80 s episode per sub-env per update
+batch_size: 800
 n_epochs: 10
 gamma: 0.995                 # 20 s at 10 Hz: the quadriceps' fatigue time constant
 gae_lambda: 0.95
@@ -65,4 +71,4 @@ ent_coef: 0.0
 policy_kwargs:
   net_arch: [64, 64]
   activation_fn: tanh
-  log_std_init: -1.5
+  log_std_init: -1.0

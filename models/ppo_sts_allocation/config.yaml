@@ -1,7 +1,7 @@
 env_id: fes_gym/SitToStand-v0
 algo: ppo
 policy: MlpPolicy
-n_timesteps: 96000
+n_timesteps: 64000
 n_envs: 8
 seed: 0
 mode: allocation
@@ -16,9 +16,9 @@ env_kwargs:
   task: sts_a
   reward_weights:
     tracking: 1.0
-    stimulation: 0.0
+    stimulation: 0.04
     motor_power: 1.0
-    fatigue: 0.3
+    fatigue: 0.05
     handle: 0.0
 train_env_kwargs: {}
 domain_randomization:
@@ -59,12 +59,12 @@ evaluation:
   - molazadeh2020/S2
   - molazadeh2020/S3
   initial_fatigue: 1.0
-checkpoint_freq: 32000
+checkpoint_freq: 16000
 torch_threads: 1
 device: cpu
-learning_rate: lin_3.0e-4
-n_steps: 800
-batch_size: 400
+learning_rate: lin_5.0e-4
+n_steps: 400
+batch_size: 800
 n_epochs: 10
 gamma: 0.995
 gae_lambda: 0.95
@@ -75,4 +75,4 @@ policy_kwargs:
   - 64
   - 64
   activation_fn: tanh
-  log_std_init: -1.5
+  log_std_init: -1.0
