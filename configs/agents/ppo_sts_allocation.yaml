@@ -3,7 +3,7 @@
 # iterative learning controller, agents/sit_to_stand_allocation.py) demands each leg's knee torque
 # and drives the hip motors; the agent picks each leg's FES share, the allocator turns it into
 # stimulation and knee-motor torque. Task sts_a (STS-A: 4 trials of 20 s, rise 10 s, 60 s rest),
-# the protocol on which nnilc_mpc completes S1 and S2 (sts_c's 7.5 s rise ends its first trial).
+# the protocol the harness evaluates (configs/learned/sts_allocation.yaml).
 #
 # Reward (env_kwargs.reward_weights; per 10 ms step r = -(w_t (e_knee^2 + e_hip^2) + w_s mean(u^2) +
 # w_m P_motors / 100 W + w_f (1 - mean mu))), weights chosen from a sweep of CONSTANT shares on the
