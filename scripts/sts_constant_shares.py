@@ -30,7 +30,7 @@ def constant_share(subject: str, share: float, task: str = "sts_a") -> dict:
     env = make_allocation_wrapper(gym.make(ENV, task=task, subject=subject, reward_weights=TRACKING_ONLY),
                                   allocation_config_for(ENV, {"shares": "per_leg"}))
     env.reset(seed=0)
-    dt = env.unwrapped.description.dt
+    dt = float(env.get_wrapper_attr("description").dt)
     action = np.full(2, 2.0 * share - 1.0, dtype=np.float32)
     energy_J = fatigue = effort = tracking = 0.0
     steps = 0

@@ -41,7 +41,7 @@ def schedule(model: str, subject: str) -> dict:
         decisions.append((np.asarray(agent_obs[0, MU_HAT], dtype=float), 0.5 * (action[0] + 1.0)))
         return action
 
-    policy.predict = recording  # type: ignore[method-assign]
+    policy.predict = recording
     env = gym.make(ENV, subject=subject, task="sts_a")
     try:
         traj, _ = run_episode(env, policy, seed=0, model_factory=lambda d: make_model(ENV, subject, d, {}, {}))
