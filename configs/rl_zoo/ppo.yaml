@@ -61,10 +61,10 @@ fes_gym/Cycle-v0:
   ent_coef: 0.0
   policy_kwargs: dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)
 
-# configs/agents/ppo_sts_allocation.yaml; seed 0, torch_threads 1, device cpu, checkpoint_freq 32000: --seed 0 --num-threads 1 --device cpu --save-freq 32000
+# configs/agents/ppo_sts_allocation.yaml; seed 0, torch_threads 1, device cpu, checkpoint_freq 16000: --seed 0 --num-threads 1 --device cpu --save-freq 16000
 fes_gym/SitToStand-v0:
   policy: MlpPolicy
-  n_timesteps: 96000
+  n_timesteps: 64000
   n_envs: 8
   normalize:
     norm_obs: true
@@ -76,19 +76,19 @@ fes_gym/SitToStand-v0:
     task: sts_a
     reward_weights:
       tracking: 1.0
-      stimulation: 0.0
+      stimulation: 0.04
       motor_power: 1.0
-      fatigue: 0.3
+      fatigue: 0.05
       handle: 0.0
   env_wrapper:
   - agents.rl_zoo.training_setup:
       config: configs/agents/ppo_sts_allocation.yaml
-  learning_rate: lin_3.0e-4
-  n_steps: 800
-  batch_size: 400
+  learning_rate: lin_5.0e-4
+  n_steps: 400
+  batch_size: 800
   n_epochs: 10
   gamma: 0.995
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
-  policy_kwargs: dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.5)
+  policy_kwargs: dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)
