@@ -8,7 +8,7 @@
 # Reward (env_kwargs.reward_weights; per 10 ms step r = -(w_t (e_knee^2 + e_hip^2) + w_s mean(u^2) +
 # w_m P_motors / 100 W + w_f (1 - mean mu))), weights chosen from a sweep of CONSTANT shares on the
 # training bases S1-S3 (LEARNED.md, "Reward") so that the best constant share is interior (0.75 on
-# the mean, 0.75 on S1 and S2, 0.375-0.5 on S3) and away from the untrained policy's 0.5:
+# the mean, 0.75 on S1 and S2, 0.5 on S3) and away from the untrained policy's 0.5:
 # motor_power 1: 1 per J of the four motors' electrical energy (falls with the share, flattening
 # above 0.75). stimulation 0.04 per step per unit of mean(u^2): the FES effort, convex in the share
 # and, as u = s U / (psi mu_hat), rising as the muscle fatigues, so the best share falls with the
