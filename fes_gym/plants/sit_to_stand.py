@@ -155,15 +155,15 @@ def compiled_step(fatigue: bool) -> Callable:
 
     ``step(Q, QD, X, U, D, P, CAP, out, h, substeps, active, TABLE, ws, mass, mean_ext, ankle)``:
     per substep the forces at the substep's start (held over it, as MuJoCo's ``qfrc_applied``
-    would be), MuJoCo's RK4 over the rigid bodies from the planar core's compiled dynamics
-    (:func:`~fes_gym.plants.planar.kernels.forward_dynamics` on sub-env ``j``'s segment table
-    ``TABLE[j]``) and the muscle step; then ``out`` at the new state for every column, and for the
+    would be), MuJoCo's RK4 over the rigid bodies by the planar core's compiled
+    :func:`~fes_gym.plants.planar.kernels.rk4` on sub-env ``j``'s segment table ``TABLE[j]``, and
+    the muscle step; then ``out`` at the new state for every column, and for the
     active ones ``mean_ext`` and ``ankle`` as :class:`SitToStandSim` describes them (``mass`` in
     kg). ``ws`` is a :func:`~fes_gym.plants.planar.kernels.workspace` of the tree. numba only: the
     core's rigid-body kernels exist only in numba (the numpy backend steps MuJoCo).
     """
     from ._jit import NUMBA_OPS, njit
-    from .planar.kernels import forward_dynamics
+    from .planar.kernels import rk4
 
     laws: Laws = make_laws(NUMBA_OPS, njit)
     compile = njit
@@ -171,28 +171,6 @@ def compiled_step(fatigue: bool) -> Callable:
     r_fx, r_fz, r_hx, r_hz = ROW["seat_Fx"], ROW["seat_Fz"], ROW["handle_Fx"], ROW["handle_Fz"]
     r_vx, r_vz = ROW["com_vx"], ROW["com_vz"]
     gravity = GRAVITY_MPS2
-
-    def rk4(table, q, qd, tau, h, ws, s):
-        """One RK4 step of ``(q, qd)`` in place under ``tau`` held (MuJoCo's tableau); ``s`` (7, nq)
-        is scratch: start state, stage state, stage acceleration, weighted sums of the rates."""
-        n = q.shape[0]
-        for i in range(n):
-            s[0, i], s[1, i], s[2, i], s[3, i] = q[i], qd[i], q[i], qd[i]
-            s[5, i], s[6, i] = 0.0, 0.0
-        for stage in range(4):
-            forward_dynamics(table, False, gravity, s[2], s[3], tau, ws, s[4])
-            w = 1.0 if stage == 0 or stage == 3 else 2.0
-            c = 0.5 * h if stage < 2 else h
-            for i in range(n):
-                s[5, i] += w * s[3, i]
-                s[6, i] += w * s[4, i]
-                s[2, i] = s[0, i] + c * s[3, i]  # the next stage's state (unused after the last)
-                s[3, i] = s[1, i] + c * s[4, i]
-        for i in range(n):
-            q[i] = s[0, i] + h / 6.0 * s[5, i]
-            qd[i] = s[1, i] + h / 6.0 * s[6, i]
-
-    rk4 = compile(rk4)
 
     def step(Q, QD, X, U, D, P, CAP, out, h, substeps, active, TABLE, ws, mass, mean_ext, ankle):
         nq = Q.shape[0]
@@ -211,7 +189,7 @@ def compiled_step(fatigue: bool) -> Callable:
                     ez += r[r_fz] + r[r_hz]
                     for i in range(nq):
                         tau[i] = r[i]
-                    rk4(TABLE[j], q, qd, tau, h, ws, s)
+                    rk4(TABLE[j], False, gravity, q, qd, tau, h, ws, s)
                     a_l, a_r, mu_l, mu_r = muscle(x, U[:, j], h, P[:, j], fatigue)
                     x[0], x[1], x[2], x[3] = a_l, a_r, mu_l, mu_r
                 for i in range(nq):
