@@ -72,7 +72,7 @@ the residual ``tau_res = a[1] * residual_torque`` when ``residual_torque > 0``.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -94,9 +94,9 @@ from fes_gym.plants.knee import (
     knee_gain_kernel,
     make_knee_rhs,
 )
-from fes_gym.validation import check_choice, check_int, check_keys, check_number
+from fes_gym.validation import check_choice, check_int, check_number
 
-from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationKind, AllocationWrapperBase
+from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationConfigBase, AllocationKind, AllocationWrapperBase
 
 OUTER_LAWS = ("feedback_linearization", "pd")
 LAG_COMPENSATIONS = ("invert", "none")
@@ -106,7 +106,7 @@ _MIN_CAPACITY = 1e-6  # N m: below this the muscle cannot carry a share
 
 
 @dataclass
-class AllocationConfig:
+class AllocationConfig(AllocationConfigBase):
     """Settings of allocation mode (see the module docstring).
 
     Attributes:
@@ -158,16 +158,6 @@ class AllocationConfig:
         assert self.kp is not None and self.kd is not None and self.ki is not None
         return self.kp, self.kd, self.ki
 
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any] | None) -> AllocationConfig:
-        """Build from a YAML mapping; unknown keys raise naming the allowed ones."""
-        return cls(**check_keys(values or {}, "allocation", [f.name for f in fields(cls)]))
-
-    def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        if not isinstance(d["model_subject"], (str, type(None))):
-            d["model_subject"] = getattr(self.model_subject, "id", str(self.model_subject))
-        return d
 
 
 def _as_array(values: Any, n: int) -> np.ndarray:

@@ -17,8 +17,8 @@ SB3 adapter call with the plant subjects before ``start``.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
-from typing import Any, Protocol, SupportsFloat, cast
+from dataclasses import asdict, dataclass, fields
+from typing import Any, Protocol, Self, SupportsFloat, cast
 
 import gymnasium as gym
 import numpy as np
@@ -27,6 +27,7 @@ from baselines.base import Policy
 from fes_gym.envs import EnvDescription
 from fes_gym.errors import ConfigError
 from fes_gym.registry import load_entry, plant_of_env
+from fes_gym.validation import check_keys
 
 LIMIT_STIM, LIMIT_MOTOR = "stimulation_max", "motor_current_max"
 """Values of ``info["allocation_limit"]`` (joined by ``"+"`` when both bind)."""
@@ -44,6 +45,23 @@ class AllocationSettings(Protocol):
 
 
 AnyAllocationConfig = AllocationSettings
+
+
+class AllocationConfigBase:
+    """``from_mapping`` and ``to_dict`` of a plant's allocation config, a dataclass with a
+    ``model_subject`` field (a subject id, ``None`` or a loaded subject, written back as its id)."""
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, Any] | None) -> Self:
+        """Build from a YAML mapping; unknown keys raise naming the allowed ones."""
+        return cls(**check_keys(values or {}, "allocation", [f.name for f in fields(cast(Any, cls))]))
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(cast(Any, self))
+        if not isinstance(d["model_subject"], (str, type(None))):
+            subject = cast(Any, self).model_subject
+            d["model_subject"] = getattr(subject, "id", str(subject))
+        return d
 
 
 class AllocationWrapperBase(gym.Wrapper):

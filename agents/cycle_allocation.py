@@ -81,7 +81,7 @@ Action in allocation mode: ``Box(-1, 1, (1,))`` (``shares="single"``) or ``(3,)`
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
@@ -109,9 +109,16 @@ from fes_gym.plants.cycle import (
     cycle_model,
 )
 from fes_gym.subjects import load_subject
-from fes_gym.validation import check_choice, check_int, check_keys, check_number
+from fes_gym.validation import check_choice, check_int, check_number
 
-from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationKind, AllocationWrapperBase, FixedShareBase
+from .allocation_base import (
+    LIMIT_MOTOR,
+    LIMIT_STIM,
+    AllocationConfigBase,
+    AllocationKind,
+    AllocationWrapperBase,
+    FixedShareBase,
+)
 
 CADENCE_LAWS = ("pi", "inverse_dynamics")
 SHARE_MODES = ("single", "per_group")
@@ -125,7 +132,7 @@ _N = len(MUSCLES)
 
 
 @dataclass
-class CycleAllocationConfig:
+class CycleAllocationConfig(AllocationConfigBase):
     """Settings of cycling allocation mode (see the module docstring).
 
     Attributes:
@@ -186,16 +193,6 @@ class CycleAllocationConfig:
         """Entries of the agent's action."""
         return 1 if self.shares == "single" else len(GROUPS)
 
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any] | None) -> CycleAllocationConfig:
-        """Build from a YAML mapping; unknown keys raise naming the allowed ones."""
-        return cls(**check_keys(values or {}, "allocation", [f.name for f in fields(cls)]))
-
-    def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        if not isinstance(d["model_subject"], (str, type(None))):
-            d["model_subject"] = getattr(self.model_subject, "id", str(self.model_subject))
-        return d
 
 
 @cache

@@ -73,7 +73,7 @@ from __future__ import annotations
 import dataclasses
 import inspect
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -87,7 +87,7 @@ from fes_gym.physiology import NUMPY, make_torque_functions, steady_fatigue
 from fes_gym.subjects import Subject, load_subject
 from fes_gym.validation import check_choice, check_keys, check_number
 
-from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationKind, AllocationWrapperBase
+from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationConfigBase, AllocationKind, AllocationWrapperBase
 
 SHARE_MODES = ("per_leg", "single")
 LEGS = ("L", "R")
@@ -112,7 +112,7 @@ def _model_subject(value: Any, where: str) -> Subject:
 
 
 @dataclass
-class StsAllocationConfig:
+class StsAllocationConfig(AllocationConfigBase):
     """Settings of sit-to-stand allocation mode (see the module docstring).
 
     Attributes:
@@ -141,15 +141,8 @@ class StsAllocationConfig:
         """Entries of the agent's action."""
         return len(LEGS) if self.shares == "per_leg" else 1
 
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any] | None) -> StsAllocationConfig:
-        """Build from a YAML mapping; unknown keys raise naming the allowed ones."""
-        return cls(**check_keys(values or {}, "allocation", [f.name for f in fields(cls)]))
-
     def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        if not isinstance(d["model_subject"], (str, type(None))):
-            d["model_subject"] = getattr(self.model_subject, "id", str(self.model_subject))
+        d = super().to_dict()
         d["top_level"] = dict(self.top_level)
         return d
 
