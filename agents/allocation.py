@@ -96,7 +96,14 @@ from fes_gym.plants.knee import (
 )
 from fes_gym.validation import check_choice, check_int, check_number
 
-from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationConfigBase, AllocationKind, AllocationWrapperBase
+from .allocation_base import (
+    LIMIT_MOTOR,
+    LIMIT_STIM,
+    AllocationConfigBase,
+    AllocationKind,
+    AllocationWrapperBase,
+    check_measured,
+)
 
 OUTER_LAWS = ("feedback_linearization", "pd")
 LAG_COMPENSATIONS = ("invert", "none")
@@ -185,9 +192,7 @@ class TorqueAllocator:
         if not description.hybrid:
             raise ConfigError(f"allocation mode needs a motor: {description.env_id} has none "
                               "(use fes_gym/KneeHybrid-v0)")
-        if description.observe != "measured":
-            raise ConfigError("allocation mode estimates fatigue itself: the env must use observe='measured', "
-                              f"got {description.observe!r}")
+        check_measured(description)
         self.config = config
         self.description = description
         self.num_envs = int(num_envs)

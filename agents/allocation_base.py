@@ -47,6 +47,12 @@ class AllocationSettings(Protocol):
 AnyAllocationConfig = AllocationSettings
 
 
+def check_measured(description: EnvDescription) -> None:
+    """Refuse an env that observes its hidden states: an allocator runs its own observers of them."""
+    if description.observe != "measured":
+        raise ConfigError("allocation mode estimates fatigue itself: the env must use observe='measured', "
+                          f"got {description.observe!r}")
+
 class AllocationConfigBase:
     """``from_mapping`` and ``to_dict`` of a plant's allocation config, a dataclass with a
     ``model_subject`` field (a subject id, ``None`` or a loaded subject, written back as its id)."""

@@ -118,6 +118,7 @@ from .allocation_base import (
     AllocationKind,
     AllocationWrapperBase,
     FixedShareBase,
+    check_measured,
 )
 
 CADENCE_LAWS = ("pi", "inverse_dynamics")
@@ -282,9 +283,7 @@ class CycleTorqueAllocator:
             raise ConfigError(f"cycling allocation mode needs the one crank motor of fes_gym/Cycle-v0; "
                               f"{description.env_id} has {n_motors} (the split crank needs a loop and a motor "
                               "per side; use direct mode there)")
-        if description.observe != "measured":
-            raise ConfigError("allocation mode estimates fatigue itself: the env must use observe='measured', "
-                              f"got {description.observe!r}")
+        check_measured(description)
         self.config = config
         self.description = description
         self.num_envs = n = int(num_envs)

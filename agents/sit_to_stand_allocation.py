@@ -87,7 +87,14 @@ from fes_gym.physiology import NUMPY, make_torque_functions, steady_fatigue
 from fes_gym.subjects import Subject, load_subject
 from fes_gym.validation import check_choice, check_keys, check_number
 
-from .allocation_base import LIMIT_MOTOR, LIMIT_STIM, AllocationConfigBase, AllocationKind, AllocationWrapperBase
+from .allocation_base import (
+    LIMIT_MOTOR,
+    LIMIT_STIM,
+    AllocationConfigBase,
+    AllocationKind,
+    AllocationWrapperBase,
+    check_measured,
+)
 
 SHARE_MODES = ("per_leg", "single")
 LEGS = ("L", "R")
@@ -190,9 +197,7 @@ class StsTorqueAllocator:
         if names != needed:
             raise ConfigError(f"sit-to-stand allocation mode needs quadriceps FES and knee and hip motors per leg "
                               f"(fes_gym/SitToStand-v0, actuation 'hybrid'); {description.env_id} has {names}")
-        if description.observe != "measured":
-            raise ConfigError("allocation mode estimates fatigue itself: the env must use observe='measured', "
-                              f"got {description.observe!r}")
+        check_measured(description)
         self.config = config
         self.description = description
         self.num_envs = n = int(num_envs)
