@@ -103,6 +103,7 @@ from .allocation_base import (
     AllocationKind,
     AllocationWrapperBase,
     check_measured,
+    checked_action,
 )
 
 OUTER_LAWS = ("feedback_linearization", "pd")
@@ -312,12 +313,7 @@ class TorqueAllocator:
         ``fes_torque_requested``, ``fes_torque_expected``, ``motor_torque_command``,
         ``torque_delivered`` (expected FES + motor) and ``allocation_limit``.
         """
-        A = np.asarray(action, dtype=np.float64).reshape(self.num_envs, -1)
-        if A.shape[1] != self.action_space.shape[0]:
-            raise ValueError(f"allocation action must have {self.action_space.shape[0]} entries per env, "
-                             f"got shape {A.shape}")
-        if not np.all(np.abs(A) <= 1.0):  # also false for NaN
-            raise ValueError(f"allocation action must be finite and in [-1, 1], got {A.tolist()}")
+        A = checked_action(action, self.num_envs, self.action_space.shape[0])
         cfg = self.config
         share = 0.5 * (A[:, 0] + 1.0)
         residual = A[:, 1] * cfg.residual_torque if A.shape[1] > 1 else np.zeros(self.num_envs)

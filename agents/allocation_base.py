@@ -53,6 +53,16 @@ def check_measured(description: EnvDescription) -> None:
         raise ConfigError("allocation mode estimates fatigue itself: the env must use observe='measured', "
                           f"got {description.observe!r}")
 
+def checked_action(action: Any, num_envs: int, size: int) -> np.ndarray:
+    """The agent's batched action as a ``(num_envs, size)`` float array, refused unless every entry
+    is finite and in [-1, 1] (an allocator never clips the agent's action)."""
+    A = np.asarray(action, dtype=np.float64).reshape(num_envs, -1)
+    if A.shape[1] != size:
+        raise ValueError(f"allocation action must have {size} entries per env, got shape {A.shape}")
+    if not np.all(np.abs(A) <= 1.0):  # also false for NaN
+        raise ValueError(f"allocation action must be finite and in [-1, 1], got {A.tolist()}")
+    return A
+
 class AllocationConfigBase:
     """``from_mapping`` and ``to_dict`` of a plant's allocation config, a dataclass with a
     ``model_subject`` field (a subject id, ``None`` or a loaded subject, written back as its id)."""

@@ -119,6 +119,7 @@ from .allocation_base import (
     AllocationWrapperBase,
     FixedShareBase,
     check_measured,
+    checked_action,
 )
 
 CADENCE_LAWS = ("pi", "inverse_dynamics")
@@ -478,12 +479,7 @@ class CycleTorqueAllocator:
         ``allocation_limit``.
         """
         n = self.num_envs
-        A = np.asarray(action, dtype=np.float64).reshape(n, -1)
-        if A.shape[1] != self.action_space.shape[0]:
-            raise ValueError(f"allocation action must have {self.action_space.shape[0]} entries per env, "
-                             f"got shape {A.shape}")
-        if not np.all(np.abs(A) <= 1.0):  # also false for NaN
-            raise ValueError(f"allocation action must be finite and in [-1, 1], got {A.tolist()}")
+        A = checked_action(action, n, self.action_space.shape[0])
         share = 0.5 * (A + 1.0)
         s_m = share.T if A.shape[1] == 1 else share[:, GROUP_OF_MUSCLE].T  # (1 or 6, N)
         tau = self.tau_demand

@@ -94,6 +94,7 @@ from .allocation_base import (
     AllocationKind,
     AllocationWrapperBase,
     check_measured,
+    checked_action,
 )
 
 SHARE_MODES = ("per_leg", "single")
@@ -331,12 +332,7 @@ class StsTorqueAllocator:
         ``torque_delivered`` (knee motor minus expected FES) and ``allocation_limit``.
         """
         n = self.num_envs
-        A = np.asarray(action, dtype=np.float64).reshape(n, -1)
-        if A.shape[1] != self.action_space.shape[0]:
-            raise ValueError(f"allocation action must have {self.action_space.shape[0]} entries per env, "
-                             f"got shape {A.shape}")
-        if not np.all(np.abs(A) <= 1.0):  # also false for NaN
-            raise ValueError(f"allocation action must be finite and in [-1, 1], got {A.tolist()}")
+        A = checked_action(action, n, self.action_space.shape[0])
         share = np.broadcast_to(0.5 * (A + 1.0), (n, 2))
         tau = self.knee_demand
         fes_exp = self.gain * self.a_hat * self.mu_hat
